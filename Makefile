@@ -1,0 +1,46 @@
+# rlstudy — run `make` for the list of targets.
+SHELL := /bin/bash
+PYTHON ?= python3
+VENV := .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+PROFILE ?= full
+JOBS ?= 2
+ONLY ?=
+FORCE ?=
+EXECUTOR ?= local
+RAY_ADDRESS ?=
+
+.DEFAULT_GOAL := help
+.PHONY: help setup test runs report lab bench clean
+
+help: ## show this list of targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-8s %s\n", $$1, $$2}'
+
+$(STAMP): environment.txt pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q -r environment.txt
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
+	$(PY) -m ipykernel install --sys-prefix --name python3 > /dev/null
+	touch $(STAMP)
+
+setup: $(STAMP) ## create .venv and install environment.txt and the package (only when they changed)
+
+test: setup ## run the test suite
+	$(PY) -m pytest -q
+
+runs: setup ## run every params file through its notebook (PROFILE=full|smoke JOBS=2 ONLY=glob FORCE=1)
+	$(PY) -m rlstudy sweep --profile $(PROFILE) --jobs $(JOBS) $(if $(ONLY),--only '$(ONLY)') $(if $(FORCE),--force) --executor $(EXECUTOR) $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS))
+
+report: runs ## run what is stale, then build the report as HTML and PDF (PROFILE=full|smoke)
+	$(PY) -m rlstudy report --profile $(PROFILE)
+
+lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel
+	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=.
+
+bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds)
+	$(PY) -m rlstudy bench
+
+clean: ## remove the venv and caches (never the committed reports)
+	rm -rf $(VENV) .pytest_cache lib/*.egg-info
+	find . -name __pycache__ -prune -exec rm -rf {} +

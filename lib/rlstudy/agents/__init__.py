@@ -1,0 +1,1 @@
+"""Seed-stacked agents: Dueling DQN and Monte-Carlo REINFORCE."""

@@ -1,0 +1,133 @@
+"""Seed-stacked Monte-Carlo REINFORCE, without or with a learned baseline (critic)."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from rlstudy.buffers import EpisodeBuffer, discounted_returns
+from rlstudy.config import ReinforceConfig
+from rlstudy.nets import PolicyNetwork, ValueNetwork
+from rlstudy.stacked import PolicyStack, ValueStack, build_seeded, make_adam
+
+__all__ = ["ReinforceAgent", "standardize", "critic_targets"]
+
+
+def standardize(x: torch.Tensor, mask: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
+    """Per-row (x - mean) / (std + eps) over the masked entries: x, mask[S, T] -> [S, T]."""
+    n = mask.sum(dim=1, keepdim=True).clamp(min=1.0)
+    mean = (x * mask).sum(dim=1, keepdim=True) / n
+    var = ((x - mean).square() * mask).sum(dim=1, keepdim=True) / n
+    return (x - mean) / (var.sqrt() + eps) * mask
+
+
+def critic_targets(reward: torch.Tensor, values: torch.Tensor, terminated: torch.Tensor,
+                   length: torch.Tensor, gamma: float) -> torch.Tensor:
+    """TD(0) targets r_t + gamma * V(s_{t+1}), no bootstrap after a terminal step.
+
+    reward[S, T], values[S, T + 1] (V of every observation, detached), terminated[S] bool,
+    length[S] -> targets[S, T]. Only the last step of a terminated episode stops bootstrapping;
+    an episode cut at max_steps bootstraps from V(s_T).
+    """
+    steps = torch.arange(reward.shape[1], device=reward.device)
+    last = steps.unsqueeze(0) == (length - 1).unsqueeze(1)
+    stop = last & terminated.unsqueeze(1)
+    return reward + gamma * values[:, 1:] * (~stop).to(reward.dtype)
+
+
+class ReinforceAgent:
+    """S REINFORCE agents (one per seed): a policy stack and, with a baseline, a critic stack."""
+
+    def __init__(self, cfg: ReinforceConfig, obs_dim: int, n_actions: int,
+                 device: torch.device) -> None:
+        self.cfg = cfg
+        self.obs_dim = obs_dim
+        self.n_actions = n_actions
+        self.device = device
+        policies, critics = [], []
+        for seed in cfg.seeds:  # weights seeded before they are built (the seed's bug 6)
+            pair = build_seeded(seed, lambda: _Pair(self.new_policy(), self.new_critic()))
+            policies.append(pair.policy)
+            critics.append(pair.critic)
+        self.policy = PolicyStack.from_modules(policies, device)
+        self.policy_optimizer = make_adam(self.policy.parameters(), cfg.learning_rate)
+        self.critic: ValueStack | None = None
+        if cfg.baseline:
+            self.critic = ValueStack.from_modules(critics, device)  # type: ignore[assignment]
+            self.critic_optimizer = make_adam(self.critic.parameters(), cfg.critic_learning_rate)
+
+    def new_policy(self) -> PolicyNetwork:
+        return PolicyNetwork(self.obs_dim, self.n_actions, self.cfg.policy_hidden)
+
+    def new_critic(self) -> ValueNetwork:
+        return ValueNetwork(self.obs_dim, self.cfg.critic_hidden)
+
+    def policy_network(self, k: int) -> PolicyNetwork:
+        """Seed k's policy as an ordinary module."""
+        return self.policy.load_into(k, self.new_policy())  # type: ignore[return-value]
+
+    @torch.no_grad()
+    def logits(self, obs: np.ndarray, index: np.ndarray | None = None) -> np.ndarray:
+        """obs[n, obs_dim] for the seeds at ``index`` (all if None) -> logits[n, n_actions]."""
+        x = torch.from_numpy(obs).to(self.device).unsqueeze(1)
+        p = self.policy.params
+        if index is not None and len(index) != self.policy.size:
+            i = torch.from_numpy(index).to(self.device)
+            p = {n: t[i] for n, t in p.items()}
+        h = torch.relu(torch.baddbmm(p["hidden.b"], x, p["hidden.w"]))
+        return torch.baddbmm(p["out.b"], h, p["out.w"]).squeeze(1).cpu().numpy()
+
+    def update(self, episodes: EpisodeBuffer) -> dict[str, np.ndarray]:
+        """One policy step (and one critic step) per seed on its finished episode.
+
+        Returns per-seed diagnostics: actor_loss[S] and, with a baseline, critic_loss[S].
+        """
+        c, dev = self.cfg, self.device
+        T = int(episodes.length.max())
+        obs = torch.from_numpy(episodes.obs[:, : T + 1]).to(dev)
+        action = torch.from_numpy(episodes.action[:, :T]).to(dev)
+        reward_np = episodes.reward[:, :T]
+        mask = torch.from_numpy(episodes.mask()[:, :T]).to(dev)
+        length = torch.from_numpy(episodes.length).to(dev)
+        ret = torch.from_numpy(discounted_returns(reward_np, episodes.length, c.gamma)).to(dev)
+        logp = torch.log_softmax(self.policy.forward(obs[:, :T]), dim=-1)
+        logp = logp.gather(-1, action.unsqueeze(-1)).squeeze(-1)  # [S, T]
+        out: dict[str, np.ndarray] = {}
+        weight = ret
+        critic_loss = None
+        if self.critic is not None:
+            values = self.critic.forward(obs)  # [S, T + 1]
+            weight = ret - values[:, :T].detach()  # the baseline carries no actor gradient
+            if c.critic_trained:
+                if c.critic_target == "td0":
+                    target = critic_targets(torch.from_numpy(reward_np).to(dev), values.detach(),
+                                            torch.from_numpy(episodes.terminated).to(dev),
+                                            length, c.gamma)
+                else:
+                    target = ret
+                n = mask.sum(dim=1).clamp(min=1.0)
+                critic_loss = ((values[:, :T] - target).square() * mask).sum(dim=1) / n
+        if c.normalize:
+            weight = standardize(weight, mask)
+        actor_loss = -(logp * weight * mask).sum(dim=1)  # [S]
+        self.policy_optimizer.zero_grad(set_to_none=True)
+        total = actor_loss.sum()
+        if critic_loss is not None:
+            self.critic_optimizer.zero_grad(set_to_none=True)
+            total = total + critic_loss.sum()
+        total.backward()
+        self.policy_optimizer.step()
+        if critic_loss is not None:
+            self.critic_optimizer.step()
+            out["critic_loss"] = critic_loss.detach().cpu().numpy()
+        out["actor_loss"] = actor_loss.detach().cpu().numpy()
+        return out
+
+
+class _Pair(torch.nn.Module):
+    """A policy and its critic built one after the other under one seeded RNG."""
+
+    def __init__(self, policy: PolicyNetwork, critic: ValueNetwork) -> None:
+        super().__init__()
+        self.policy = policy
+        self.critic = critic

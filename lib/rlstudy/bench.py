@@ -1,0 +1,54 @@
+"""``python -m rlstudy bench``: seed-steps/s of the stacked trainers, one torch thread each."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+__all__ = ["measure", "add_parser"]
+
+
+def measure(algorithm: str, n_seeds: int, env: str = "CartPole-v1", seconds: float = 20.0,
+            device: str = "cpu") -> dict[str, float]:
+    """Train a short run and return its seed-steps/s (warm-up excluded for DQN)."""
+    import torch
+
+    from rlstudy.config import make_config
+    from rlstudy.train import train
+
+    torch.set_num_threads(1)
+    seeds = list(range(n_seeds))
+    if algorithm == "dqn":
+        # enough episodes to pass the warm-up; a fixed seed budget keeps timing comparable
+        raw: dict[str, Any] = dict(algorithm="dqn", env=env, episodes=40, seeds=seeds,
+                                   learning_rate=1.0e-4, device=device)
+    else:
+        raw = dict(algorithm="reinforce", env=env, episodes=200, seeds=seeds, baseline=True,
+                   learning_rate=1.0e-2, critic_learning_rate=5.0e-3, device=device)
+    cfg = make_config(raw, "<bench>")
+    t = time.perf_counter()
+    result = train(cfg)
+    wall = time.perf_counter() - t
+    return {"seed_steps": result.seed_steps, "wall_s": wall,
+            "seed_steps_per_s": result.seed_steps / wall}
+
+
+def _cmd(args: argparse.Namespace) -> int:
+    cases = [("dqn", 1), ("dqn", 5), ("dqn", 10), ("reinforce", 5)]
+    targets = {("dqn", 10): 1800.0, ("reinforce", 5): 30000.0}
+    print(f"{'case':<18}{'seed-steps':>12}{'wall s':>9}{'seed-steps/s':>15}  target")
+    for algo, n in cases:
+        r = measure(algo, n, device=args.device)
+        target = targets.get((algo, n))
+        verdict = "" if target is None else (f">= {target:,.0f} " +
+                                             ("met" if r["seed_steps_per_s"] >= target else "MISSED"))
+        print(f"{algo + ' x' + str(n) + ' seeds':<18}{r['seed_steps']:>12,}{r['wall_s']:>9.1f}"
+              f"{r['seed_steps_per_s']:>15,.0f}  {verdict}", flush=True)
+    return 0
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("bench", help="print seed-steps/s for stacked DQN and REINFORCE")
+    p.add_argument("--device", default="cpu", choices=["cpu", "cuda", "auto"])
+    p.set_defaults(func=_cmd)

@@ -1,0 +1,284 @@
+"""Run configurations: one dataclass per algorithm, loaded from flat YAML and validated.
+
+Every problem with a params file raises :class:`ConfigError` with one line naming the
+file, the field, what is wrong and what is allowed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import hashlib
+import json
+import math
+import types
+import typing
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, Union
+
+import yaml
+
+from rlstudy.envs import check_env_id, optimal_return
+
+__all__ = [
+    "ConfigError",
+    "DQNConfig",
+    "ReinforceConfig",
+    "Config",
+    "load_config",
+    "make_config",
+    "config_hash",
+    "config_to_dict",
+]
+
+
+class ConfigError(ValueError):
+    """A params file or override is invalid; the message is one line for the user."""
+
+
+@dataclass(frozen=True)
+class _Common:
+    """Fields every run has."""
+
+    env: str  # gymnasium id of a discrete-action env, e.g. CartPole-v1
+    episodes: int = 500  # episodes per seed
+    seeds: tuple[int, ...] = (0, 1, 2, 3, 4)  # one independent agent per seed, trained as one stack
+    max_steps: int = 500  # episode cap (truncation, not termination)
+    gamma: float = 0.99  # discount factor
+    device: Literal["auto", "cpu", "cuda"] = "auto"  # auto: cuda when available
+    optimal_return: float | None = None  # best episodic return; None: the env's known value
+    reset_seed_every_episode: bool = False  # the seed's bug 5: reset(seed=seed) every episode
+    eval_episodes: int = 0  # greedy evaluation episodes per seed after training
+    published_regret: float | None = None  # the seed report's regret for this row
+    table: int | None = None  # the seed report's table this row reproduces
+    row: int | None = None  # the row of that table (1-based)
+    figure: int | None = None  # the seed report's figure this run draws
+    label: str | None = None  # a short name for plots and tables
+
+
+@dataclass(frozen=True)
+class DQNConfig(_Common):
+    """A Dueling DQN run (type 1: mean aggregation, type 2: max)."""
+
+    algorithm: Literal["dqn"] = "dqn"
+    aggregation: Literal["mean", "max"] = "mean"  # type 1 (mean) or type 2 (max) dueling head
+    aggregation_scope: Literal["state", "batch"] = "state"  # batch: the seed's bug 1
+    policy: Literal["softmax", "epsilon_greedy"] = "softmax"  # behaviour policy
+    temperature: float = 1.0  # softmax temperature (the seed's "tau")
+    epsilon: float = 0.1  # initial epsilon for epsilon_greedy
+    epsilon_min: float = 1.0e-4  # epsilon floor
+    epsilon_decay: float = 0.99  # epsilon <- max(epsilon_min, epsilon * decay) after each episode
+    learning_rate: float = 1.0e-4  # Adam step size
+    batch_size: int = 64  # transitions per gradient step
+    buffer_size: int = 50000  # replay capacity per seed
+    target_update: Literal["hard", "polyak"] = "hard"  # hard copy or Polyak averaging
+    target_update_every: int = 20  # gradient steps between hard copies
+    target_sync: Literal["steps", "seed_episodes"] = "steps"  # seed_episodes: the seed's bug 2
+    polyak_tau: float = 0.01  # Polyak rate: target <- tau * online + (1 - tau) * target
+    shared_hidden: int = 64  # shared layer width
+    value_hidden: int = 256  # value stream width
+    advantage_hidden: int = 256  # advantage stream width
+
+
+@dataclass(frozen=True)
+class ReinforceConfig(_Common):
+    """A Monte-Carlo REINFORCE run, without or with a learned baseline (critic)."""
+
+    algorithm: Literal["reinforce"] = "reinforce"
+    baseline: bool = False  # subtract a learned V(s) from the return
+    policy_hidden: int = 32  # policy hidden width
+    critic_hidden: int = 16  # critic hidden width
+    learning_rate: float = 1.0e-3  # policy Adam step size
+    critic_learning_rate: float = 1.0e-2  # critic Adam step size
+    critic_target: Literal["td0", "mc"] = "td0"  # TD(0) as the seed's text says, or MC return
+    critic_trained: bool = True  # False: the seed's bug 4 (the critic never learns)
+    normalize: bool = True  # standardise the per-episode weights (G or G - V) before the update
+    eval_sample: bool = False  # evaluation: sample the policy (True) or take its mode (False)
+
+
+Config = Union[DQNConfig, ReinforceConfig]
+_CLASSES: dict[str, type] = {"dqn": DQNConfig, "reinforce": ReinforceConfig}
+
+_POSITIVE = {
+    "learning_rate", "critic_learning_rate", "temperature", "polyak_tau",
+}
+_AT_LEAST_ONE = {
+    "episodes", "max_steps", "batch_size", "buffer_size", "target_update_every",
+    "shared_hidden", "value_hidden", "advantage_hidden", "policy_hidden", "critic_hidden",
+}
+_UNIT_CLOSED = {"epsilon", "epsilon_min"}  # [0, 1]
+_UNIT_HALF_OPEN = {"gamma", "epsilon_decay", "polyak_tau"}  # (0, 1]
+
+
+def _fail(source: str, name: str, message: str) -> ConfigError:
+    return ConfigError(f"{source}: field '{name}': {message}")
+
+
+def _type_name(tp: Any) -> str:
+    return getattr(tp, "__name__", str(tp))
+
+
+def _coerce(source: str, name: str, value: Any, tp: Any) -> Any:
+    """Check ``value`` against the annotation ``tp`` and return it in canonical form."""
+    origin = typing.get_origin(tp)
+    args = typing.get_args(tp)
+    if origin in (Union, types.UnionType):
+        if value is None and type(None) in args:
+            return None
+        inner = [a for a in args if a is not type(None)]
+        return _coerce(source, name, value, inner[0])
+    if origin is Literal:
+        if value not in args:
+            allowed = ", ".join(repr(a) for a in args)
+            return _raise(source, name, f"{value!r} is not allowed; use one of {allowed}")
+        return value
+    if origin is tuple:
+        if not isinstance(value, (list, tuple)):
+            return _raise(source, name, f"expected a list of integers, got {value!r}")
+        return tuple(_coerce(source, name, v, int) for v in value)
+    if tp is bool:
+        if not isinstance(value, bool):
+            return _raise(source, name, f"expected true or false, got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            return _raise(source, name, f"expected an integer, got {value!r}")
+        return value
+    if tp is float:
+        if isinstance(value, str):
+            hint = " (write floats like 1.0e-4: YAML reads 1e-4 as a string)"
+            return _raise(source, name, f"expected a number, got the string {value!r}{hint}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            return _raise(source, name, f"expected a number, got {value!r}")
+        if not math.isfinite(value):
+            return _raise(source, name, f"expected a finite number, got {value!r}")
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            return _raise(source, name, f"expected a string, got {value!r}")
+        return value
+    raise TypeError(f"unsupported annotation {tp!r}")  # pragma: no cover - a programming error
+
+
+def _raise(source: str, name: str, message: str) -> Any:
+    raise _fail(source, name, message)
+
+
+def _check_ranges(source: str, values: dict[str, Any]) -> None:
+    for name, v in values.items():
+        if v is None or isinstance(v, (bool, str, tuple)):
+            continue
+        if name in _POSITIVE and not v > 0:
+            raise _fail(source, name, f"{v} is not allowed; must be > 0")
+        if name in _AT_LEAST_ONE and v < 1:
+            raise _fail(source, name, f"{v} is not allowed; must be >= 1")
+        if name in _UNIT_CLOSED and not 0.0 <= v <= 1.0:
+            raise _fail(source, name, f"{v} is not allowed; must be in [0, 1]")
+        if name in _UNIT_HALF_OPEN and not 0.0 < v <= 1.0:
+            raise _fail(source, name, f"{v} is not allowed; must be in (0, 1]")
+        if name == "eval_episodes" and v < 0:
+            raise _fail(source, name, f"{v} is not allowed; must be >= 0")
+    seeds = values.get("seeds", ())
+    if len(seeds) == 0:
+        raise _fail(source, "seeds", "empty; give at least one seed, e.g. [0, 1, 2]")
+    if len(set(seeds)) != len(seeds):
+        raise _fail(source, "seeds", f"{list(seeds)} has duplicates; each seed once")
+    if any(s < 0 for s in seeds):
+        raise _fail(source, "seeds", f"{list(seeds)} has a negative seed; seeds are >= 0")
+    if "batch_size" in values and values["batch_size"] > values["buffer_size"]:
+        raise _fail(
+            source, "batch_size",
+            f"{values['batch_size']} exceeds buffer_size {values['buffer_size']}; must be <= it",
+        )
+    if "epsilon_min" in values and values["epsilon_min"] > values["epsilon"]:
+        raise _fail(
+            source, "epsilon_min",
+            f"{values['epsilon_min']} exceeds epsilon {values['epsilon']}; must be <= it",
+        )
+
+
+def make_config(raw: dict[str, Any], source: str = "<config>") -> Config:
+    """Build and validate a config from a flat mapping (a parsed params file)."""
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{source}: expected a mapping of field: value, got {type(raw).__name__}")
+    algorithm = raw.get("algorithm")
+    if algorithm not in _CLASSES:
+        allowed = ", ".join(repr(k) for k in _CLASSES)
+        raise _fail(source, "algorithm", f"{algorithm!r} is not allowed; use one of {allowed}")
+    cls = _CLASSES[algorithm]
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    for key in raw:
+        if key not in hints:
+            close = difflib.get_close_matches(str(key), names, n=1, cutoff=0.5)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            raise _fail(source, str(key), f"unknown field for algorithm '{algorithm}'{hint}")
+    if "env" not in raw:
+        raise _fail(source, "env", "missing; name a gymnasium env such as CartPole-v1")
+    values: dict[str, Any] = {}
+    for f in dataclasses.fields(cls):
+        if f.name in raw:
+            values[f.name] = _coerce(source, f.name, raw[f.name], hints[f.name])
+        elif f.default is not dataclasses.MISSING:
+            values[f.name] = f.default
+    problem = check_env_id(values["env"])
+    if problem:
+        raise _fail(source, "env", problem)
+    _check_ranges(source, values)
+    if values["optimal_return"] is None:
+        values["optimal_return"] = optimal_return(values["env"])
+    return cls(**values)
+
+
+def load_config(path: str | Path, **overrides: Any) -> Config:
+    """Read a params YAML file, apply ``overrides`` (same field names) and validate.
+
+    ``overrides`` whose value is None are ignored, so CLI flags can be passed straight in.
+    """
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise ConfigError(f"{source}: no such params file") from None
+    except OSError as err:
+        raise ConfigError(f"{source}: cannot read: {err.strerror}") from None
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(err, "problem", None) or "invalid YAML"
+        raise ConfigError(f"{source}: malformed YAML{where}: {problem}") from None
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{source}: expected a mapping of field: value, got {type(raw).__name__}")
+    merged = dict(raw)
+    merged.update({k: v for k, v in overrides.items() if v is not None})
+    return make_config(merged, source)
+
+
+def config_to_dict(cfg: Config) -> dict[str, Any]:
+    """The config as plain JSON-able data (tuples become lists)."""
+    out = dataclasses.asdict(cfg)
+    out["seeds"] = list(cfg.seeds)
+    return out
+
+
+_NON_TRAINING = {"seeds", "published_regret", "table", "row", "figure", "label", "device"}
+
+
+def config_hash(cfg: Config) -> str:
+    """A short hash of every field that changes what one seed computes (not the seed list)."""
+    data = {k: v for k, v in config_to_dict(cfg).items() if k not in _NON_TRAINING}
+    return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def with_overrides(cfg: Config, **changes: Any) -> Config:
+    """A validated copy of ``cfg`` with some fields changed."""
+    raw = config_to_dict(cfg)
+    raw.update({k: v for k, v in changes.items() if v is not None})
+    return make_config(raw, f"<{cfg.algorithm} config>")
+

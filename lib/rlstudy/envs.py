@@ -1,0 +1,88 @@
+"""Gymnasium environments, one per seed, seeded once at the first reset."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+__all__ = ["OPTIMAL_RETURN", "SOLVED_THRESHOLD", "optimal_return", "solved_threshold",
+           "check_env_id", "SeededEnv", "make_envs"]
+
+OPTIMAL_RETURN: dict[str, float] = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
+SOLVED_THRESHOLD: dict[str, float] = {"CartPole-v1": 475.0, "Acrobot-v1": -100.0}
+
+
+def optimal_return(env_id: str) -> float:
+    """Best achievable episodic return of a known env (CartPole-v1 500, Acrobot-v1 0)."""
+    if env_id not in OPTIMAL_RETURN:
+        raise KeyError(f"no known optimal return for {env_id}; set optimal_return in the params")
+    return OPTIMAL_RETURN[env_id]
+
+
+def solved_threshold(env_id: str) -> float | None:
+    """The last-100-episode mean at which gymnasium counts the env solved, if known."""
+    return SOLVED_THRESHOLD.get(env_id)
+
+
+def check_env_id(env_id: str) -> str | None:
+    """None if ``env_id`` is a registered env with discrete actions and a box observation."""
+    if env_id not in gym.registry:
+        close = [k for k in OPTIMAL_RETURN]
+        return f"{env_id!r} is not a registered gymnasium env; the study uses {', '.join(close)}"
+    env = gym.make(env_id, disable_env_checker=True)
+    try:
+        if not isinstance(env.action_space, gym.spaces.Discrete):
+            return f"{env_id!r} has {type(env.action_space).__name__} actions; only Discrete is allowed"
+        space = env.observation_space
+        if not isinstance(space, gym.spaces.Box) or len(space.shape) != 1:
+            return f"{env_id!r} has a non-vector observation space; a 1-D Box is required"
+    finally:
+        env.close()
+    if env_id not in OPTIMAL_RETURN:
+        return None  # allowed, but optimal_return must then be given explicitly (checked later)
+    return None
+
+
+class SeededEnv:
+    """One env for one seed: seeded at its first reset only (unless ``reseed_every_episode``).
+
+    ``reset() -> obs[obs_dim]``; ``step(a) -> (obs, reward, terminated, truncated)``, where
+    truncated means the ``max_steps`` cap was hit and the episode did not terminate.
+    """
+
+    def __init__(self, env_id: str, seed: int, max_steps: int,
+                 reseed_every_episode: bool = False) -> None:
+        self._env = gym.make(env_id, disable_env_checker=True).unwrapped
+        self.seed = seed
+        self.max_steps = max_steps
+        self.reseed_every_episode = reseed_every_episode
+        self._first = True
+        self._t = 0
+        self.obs_dim = int(self._env.observation_space.shape[0])
+        self.n_actions = int(self._env.action_space.n)
+
+    def reset(self) -> np.ndarray:
+        if self._first or self.reseed_every_episode:
+            obs, _ = self._env.reset(seed=self.seed)
+            if self._first:
+                self._env.action_space.seed(self.seed)
+            self._first = False
+        else:
+            obs, _ = self._env.reset()
+        self._t = 0
+        return np.asarray(obs, dtype=np.float32)
+
+    def step(self, action: int) -> tuple[np.ndarray, float, bool, bool]:
+        obs, reward, terminated, _, _ = self._env.step(int(action))
+        self._t += 1
+        truncated = (not terminated) and self._t >= self.max_steps
+        return np.asarray(obs, dtype=np.float32), float(reward), bool(terminated), truncated
+
+    def close(self) -> None:
+        self._env.close()
+
+
+def make_envs(env_id: str, seeds: tuple[int, ...] | list[int], max_steps: int,
+              reseed_every_episode: bool = False) -> list[SeededEnv]:
+    """One :class:`SeededEnv` per seed."""
+    return [SeededEnv(env_id, s, max_steps, reseed_every_episode) for s in seeds]

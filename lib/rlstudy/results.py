@@ -1,0 +1,132 @@
+"""A run's results and its files: returns.csv and meta.json, written atomically. No torch here."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+__all__ = ["RunResult", "RETURN_COLUMNS", "save_run", "load_run", "is_done", "provenance",
+           "git_commit", "package_versions", "atomic_write_text"]
+
+RETURN_COLUMNS = ["seed", "episode", "return", "length"]
+PACKAGES = ["rlstudy", "torch", "gymnasium", "numpy", "pandas", "matplotlib", "seaborn",
+            "papermill", "nbconvert", "weasyprint"]
+
+
+@dataclass
+class RunResult:
+    """What :func:`rlstudy.train` returns.
+
+    ``returns``: one row per (seed, episode): seed, episode, return, length, terminated.
+    ``evaluation``: one row per (seed, eval episode) when ``eval_episodes > 0``, else None.
+    """
+
+    config: Any  # the Config that was trained
+    returns: pd.DataFrame
+    wall_time_s: float
+    device: str
+    seed_steps: int  # env steps summed over seeds
+    evaluation: pd.DataFrame | None = None
+    extras: dict[str, Any] = field(default_factory=dict)
+
+
+def git_commit(cwd: str | Path | None = None) -> str | None:
+    """The current commit hash (with '-dirty' when the tree has changes), or None."""
+    try:
+        run = lambda *a: subprocess.run(["git", *a], cwd=cwd, capture_output=True, text=True,  # noqa: E731
+                                        timeout=10, check=True).stdout.strip()
+        sha = run("rev-parse", "HEAD")
+        dirty = run("status", "--porcelain", "--untracked-files=no")
+        return sha + ("-dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+def package_versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for name in PACKAGES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            pass
+    return out
+
+
+def provenance() -> dict[str, Any]:
+    """Commit, versions, machine and time of day, for meta.json."""
+    return {
+        "git_commit": git_commit(Path(__file__).resolve().parent),
+        "versions": package_versions(),
+        "machine": {"platform": platform.platform(), "processor": platform.machine(),
+                    "cpus": os.cpu_count()},
+        "finished_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+    }
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to a temp file beside ``path``, then rename it into place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def save_run(result: RunResult, out_dir: str | Path, config: dict[str, Any],
+             config_hash: str, extra_meta: dict[str, Any] | None = None) -> Path:
+    """Write returns.csv (and evaluation.csv) then meta.json into ``out_dir``.
+
+    meta.json is written last and atomically: a directory without it is not a finished run.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "meta.json").unlink(missing_ok=True)
+    atomic_write_text(out / "returns.csv", result.returns.to_csv(index=False))
+    if result.evaluation is not None:
+        atomic_write_text(out / "evaluation.csv", result.evaluation.to_csv(index=False))
+    meta = {
+        "config": config,
+        "config_hash": config_hash,
+        "seeds": list(config.get("seeds", [])),
+        "wall_time_s": round(result.wall_time_s, 3),
+        "device": result.device,
+        "seed_steps": result.seed_steps,
+        **provenance(),
+        **(extra_meta or {}),
+    }
+    atomic_write_text(out / "meta.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
+    return out
+
+
+def is_done(run_dir: str | Path) -> bool:
+    """A run is finished exactly when its meta.json is in place."""
+    return (Path(run_dir) / "meta.json").is_file()
+
+
+def load_run(run_dir: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
+    """(returns DataFrame, meta dict) of a finished run directory."""
+    d = Path(run_dir)
+    if not is_done(d):
+        raise FileNotFoundError(f"{d}: not a finished run (no meta.json)")
+    meta = json.loads((d / "meta.json").read_text())
+    returns = pd.read_csv(d / "returns.csv")
+    return returns, meta
+
+
+def remove_tree(path: str | Path) -> None:
+    shutil.rmtree(path, ignore_errors=True)
