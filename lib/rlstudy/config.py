@@ -55,6 +55,7 @@ class _Common:
     row: int | None = None  # the row of that table (1-based)
     figure: int | None = None  # the seed report's figure this run draws
     label: str | None = None  # a short name for plots and tables
+    results_from: str | None = None  # sweep: take these seeds from that params file's run instead
 
 
 @dataclass(frozen=True)
@@ -267,7 +268,8 @@ def config_to_dict(cfg: Config) -> dict[str, Any]:
     return out
 
 
-_NON_TRAINING = {"seeds", "published_regret", "table", "row", "figure", "label", "device"}
+_NON_TRAINING = {"seeds", "published_regret", "table", "row", "figure", "label", "device",
+                 "results_from"}
 
 
 def config_hash(cfg: Config) -> str:
