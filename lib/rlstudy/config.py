@@ -228,7 +228,14 @@ def make_config(raw: dict[str, Any], source: str = "<config>") -> Config:
         raise _fail(source, "env", problem)
     _check_ranges(source, values)
     if values["optimal_return"] is None:
-        values["optimal_return"] = optimal_return(values["env"])
+        try:
+            values["optimal_return"] = optimal_return(values["env"])
+        except KeyError:
+            raise _fail(
+                source, "optimal_return",
+                f"missing: no known optimal return for {values['env']!r}; set optimal_return "
+                "(the best episodic return) in the params file",
+            ) from None
     return cls(**values)
 
 
