@@ -1,7 +1,649 @@
-"""placeholder: filled in by its own issue."""
+"""``python -m rlstudy sweep``: every params file through its notebook, cached and parallel.
 
+Layout. ``params/<algorithm>/<env>/<name>.yaml`` runs through ``notebooks/<algorithm>.ipynb``
+into ``reports/runs/<algorithm>/<env>/<name>/`` (profile ``full``) or
+``reports/profiles/<profile>/runs/<algorithm>/<env>/<name>/`` (any other profile), which
+then holds run.ipynb (the executed notebook), run.log (papermill's output), returns.csv,
+meta.json and curve.png. ``params/profiles/`` holds the profiles, not runs.
+
+Notebook parameters. The sweep calls papermill with ``-p params_file PATH`` plus a YAML of
+the other notebook parameters (``-y``): ``out_dir``, ``threads``, ``run_meta`` and the
+profile's budget overrides (``episodes``, ``seeds``; ``eval_episodes`` goes in as a config
+field). In the notebook, :func:`notebook_config` builds the config: every name papermill
+injected that is not one of :data:`NOTEBOOK_PARAMETERS` is a config field, so
+``papermill ... -f params/dqn/cartpole/x.yaml`` (a whole params file as parameters) works
+as well, and a misspelt parameter fails with the library's one-line ConfigError instead of
+papermill's mere warning.
+
+Cache. A run is up to date when its meta.json exists and records the same
+``inputs_hash``: a SHA-256 over the content of
+
+- the params file (its parsed YAML, so comments and layout do not count),
+- the profile's overrides,
+- the notebook's cells (type and source; not outputs or metadata),
+- the library: every ``*.py`` under ``lib/rlstudy`` except the modules that cannot change a
+  run's numbers or files — ``report.py``, ``bench.py``, ``cli.py``, ``__main__.py`` and this
+  module (whose notebook helper only forwards to ``load_config``), so that editing the
+  report or the sweep's scheduling does not invalidate finished runs,
+- ``environment.txt`` (the pinned dependency versions).
+
+Only file contents and paths relative to the project enter the hash (no mtimes, no
+absolute paths), so a fresh clone with committed results re-runs nothing. A run derived
+with ``results_from`` (it takes its seeds' rows from another params file's run instead of
+training) hashes its own params file, the profile and its source run's ``inputs_hash``.
+
+Atomicity. A run is done exactly when meta.json is in place (``save_run`` writes it last,
+by rename). The sweep removes a run's meta.json before starting it and after any failure,
+so a run killed mid-way is simply redone by the next call.
+
+Scheduling. ``--jobs`` papermill processes at a time, each with one torch thread
+(OMP_NUM_THREADS=1 and ``threads: 1``), the most expensive runs first (estimated from
+algorithm, env, episodes and seeds); a derived run waits for its source.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import hashlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
+
+import yaml
+
+from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config, make_config
+
+__all__ = ["NOTEBOOK_PARAMETERS", "BUDGET_FIELDS", "notebook_config", "injected_fields",
+           "load_profile", "library_digest", "notebook_digest", "params_digest", "plan",
+           "run_sweep", "add_parser", "Run"]
+
+#: The parameters cell of notebooks/dqn.ipynb and notebooks/reinforce.ipynb; any other
+#: injected name is a config field.
+NOTEBOOK_PARAMETERS = ("params_file", "episodes", "seeds", "out_dir", "threads", "progress",
+                       "run_meta")
+#: The only fields a profile may override.
+BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
+#: Library modules left out of the inputs hash (they cannot change a run's results).
+HASH_EXCLUDED = frozenset({"report.py", "bench.py", "cli.py", "__main__.py", "sweep.py"})
+FULL_PROFILE = "full"
+
+# Rough cost model for longest-first scheduling: seed-steps per episode and relative cost
+# of one seed-step (a DQN step carries a gradient step; REINFORCE one update per episode).
+_EPISODE_LENGTH = {"CartPole-v1": 200.0, "Acrobot-v1": 200.0}
+_STEP_COST = {"dqn": 1.0, "reinforce": 0.05}
+
+
+# --------------------------------------------------------------------------- notebooks
+
+
+def injected_fields(namespace: Mapping[str, Any], before: set[str]) -> dict[str, Any]:
+    """Names defined after ``before`` was taken that are not notebook parameters.
+
+    ``before`` is ``set(globals())`` at the end of the notebook's imports cell, so what is
+    left is what papermill injected beyond the parameters cell: config fields (or typos).
+    """
+    return {k: v for k, v in namespace.items()
+            if k not in before and k not in NOTEBOOK_PARAMETERS and not k.startswith("_")}
+
+
+def _check_controls(p: Mapping[str, Any]) -> None:
+    def bad(name: str, expected: str) -> ConfigError:
+        return ConfigError(f"notebook parameter '{name}': expected {expected}, got {p[name]!r}")
+
+    if p["params_file"] is not None and not isinstance(p["params_file"], str):
+        raise bad("params_file", "a path string or None")
+    if not isinstance(p["out_dir"], str) or not p["out_dir"]:
+        raise bad("out_dir", "a directory path string")
+    t = p["threads"]
+    if t is not None and (isinstance(t, bool) or not isinstance(t, int) or t < 1):
+        raise bad("threads", "an integer >= 1 or None")
+    if not isinstance(p["progress"], bool):
+        raise bad("progress", "true or false")
+    if not isinstance(p["run_meta"], dict):
+        raise bad("run_meta", "a mapping")
+
+
+def notebook_config(namespace: Mapping[str, Any], before: set[str], algorithm: str) -> Config:
+    """The config a parameterised notebook runs, from its globals after papermill's injection.
+
+    ``params_file`` is read with the injected config fields and the ``episodes``/``seeds``
+    overrides (None: keep the file's) on top. When the injected fields name an
+    ``algorithm`` they are a whole params file (``papermill -f params/....yaml``) and
+    ``params_file`` is not read. Raises ConfigError (one line) on any unknown or invalid
+    parameter, or on a params file for the other notebook.
+    """
+    p = {name: namespace.get(name) for name in NOTEBOOK_PARAMETERS}
+    _check_controls(p)
+    fields = injected_fields(namespace, before)
+    overrides = {k: p[k] for k in ("episodes", "seeds") if p[k] is not None}
+    if "algorithm" in fields or p["params_file"] is None:
+        source = "<notebook parameters>"
+        cfg = make_config({**fields, **overrides}, source)
+    else:
+        source = p["params_file"]
+        cfg = load_config(p["params_file"], **fields, **overrides)
+    if cfg.algorithm != algorithm:
+        raise ConfigError(f"{source}: field 'algorithm': {cfg.algorithm!r} runs in "
+                          f"notebooks/{cfg.algorithm}.ipynb, not in the {algorithm} notebook")
+    return cfg
+
+
+# --------------------------------------------------------------------------- hashing
+
+
+def _sha(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _canonical(obj: Any) -> bytes:
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str).encode()
+
+
+def library_digest(package_dir: str | Path | None = None) -> str:
+    """SHA-256 over the library's ``*.py`` files (relative path + content, LF line ends),
+    leaving out :data:`HASH_EXCLUDED` at the package's top level."""
+    root = Path(package_dir) if package_dir else Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py"), key=lambda q: q.relative_to(root).as_posix()):
+        rel = path.relative_to(root).as_posix()
+        if rel in HASH_EXCLUDED or "__pycache__" in rel:
+            continue
+        h.update(rel.encode() + b"\0" + path.read_bytes().replace(b"\r\n", b"\n") + b"\0")
+    return h.hexdigest()
+
+
+def notebook_digest(path: str | Path) -> str:
+    """SHA-256 over a notebook's cells (type and source only)."""
+    nb = json.loads(Path(path).read_text())
+    cells = [(c.get("cell_type"), "".join(c.get("source", "")) if isinstance(c.get("source"), list)
+              else c.get("source", "")) for c in nb.get("cells", [])]
+    return _sha(_canonical(cells))
+
+
+def params_digest(path: str | Path) -> str:
+    """SHA-256 of a params file's parsed YAML (its raw bytes if it does not parse)."""
+    data = Path(path).read_bytes()
+    try:
+        return _sha(_canonical(yaml.safe_load(data)))
+    except yaml.YAMLError:
+        return _sha(data)
+
+
+def _file_digest(path: Path) -> str:
+    return _sha(path.read_bytes().replace(b"\r\n", b"\n")) if path.is_file() else "missing"
+
+
+# --------------------------------------------------------------------------- profiles
+
+
+def _profile_error(source: str, message: str) -> ConfigError:
+    return ConfigError(f"{source}: {message}")
+
+
+def load_profile(spec: str, params_root: str | Path = "params") -> tuple[str, dict[str, Any]]:
+    """(name, budget overrides) of a profile given by name (params/profiles/NAME.yaml) or path.
+
+    A profile may only set :data:`BUDGET_FIELDS`; anything else is a ConfigError.
+    """
+    profiles = Path(params_root) / "profiles"
+    if spec.endswith((".yaml", ".yml")) or os.sep in spec or "/" in spec:
+        path = Path(spec)
+    else:
+        path = profiles / f"{spec}.yaml"
+    if not path.is_file():
+        have = ", ".join(sorted(q.stem for q in profiles.glob("*.yaml"))) or "none"
+        raise ConfigError(f"no such profile {spec!r} ({path}); profiles in {profiles}: {have}")
+    source = str(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        raise _profile_error(source, f"malformed YAML: {getattr(err, 'problem', err)}") from None
+    raw = {} if raw is None else raw
+    if not isinstance(raw, dict):
+        raise _profile_error(source, f"expected a mapping, got {type(raw).__name__}")
+    for key, value in raw.items():
+        if key not in BUDGET_FIELDS:
+            raise _profile_error(source, f"field '{key}': a profile may only override budget "
+                                         f"fields ({', '.join(BUDGET_FIELDS)})")
+        if key == "seeds":
+            ok = (isinstance(value, list) and value and len(set(value)) == len(value) and
+                  all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value))
+            if not ok:
+                raise _profile_error(source, f"field 'seeds': expected a list of distinct "
+                                             f"integers >= 0, got {value!r}")
+        else:
+            lo = 1 if key == "episodes" else 0
+            if isinstance(value, bool) or not isinstance(value, int) or value < lo:
+                raise _profile_error(source, f"field '{key}': expected an integer >= {lo}, "
+                                             f"got {value!r}")
+    return path.stem, dict(raw)
+
+
+# --------------------------------------------------------------------------- planning
+
+
+@dataclass(eq=False)
+class Run:
+    """One params file of the sweep and where its results go."""
+
+    name: str  # e.g. "dqn/cartpole/type1-softmax-t1-lr1e-4" (relative to the params root)
+    params: Path
+    notebook: Path
+    out_dir: Path
+    cfg: Config | None = None  # None when the file does not load (the notebook reports why)
+    error: str | None = None  # why it does not load
+    source: Run | None = None  # results_from: the run whose seeds this one takes
+    source_error: str | None = None  # a results_from that cannot be honoured
+    inputs: dict[str, str] = field(default_factory=dict)
+    inputs_hash: str = ""
+    cost: float = 0.0
+
+    @property
+    def derived(self) -> bool:
+        return self.cfg is not None and self.cfg.results_from is not None
+
+    @property
+    def log(self) -> Path:
+        return self.out_dir / "run.log"
+
+    @property
+    def executed(self) -> Path:
+        return self.out_dir / "run.ipynb"
+
+
+def _estimate_cost(cfg: Config | None) -> float:
+    if cfg is None:
+        return 0.0
+    return (cfg.episodes * _EPISODE_LENGTH.get(cfg.env, 200.0) * len(cfg.seeds) ** 0.8 *
+            _STEP_COST.get(cfg.algorithm, 1.0))
+
+
+def _rel(path: Path, root: Path) -> str:
+    try:
+        return path.resolve().relative_to(root.resolve()).as_posix()
+    except ValueError:
+        return str(path.resolve())
+
+
+def out_dir_for(name: str, profile: str, reports_root: Path) -> Path:
+    if profile == FULL_PROFILE:
+        return reports_root / "runs" / name
+    return reports_root / "profiles" / profile / "runs" / name
+
+
+def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
+         overrides: dict[str, Any], root: Path) -> list[Run]:
+    """Every params file under ``params_root`` (but profiles/) as a Run, with its hash."""
+    lib = library_digest()
+    env = _file_digest(root / "environment.txt")
+    prof = _sha(_canonical(overrides))
+    runs: list[Run] = []
+    for path in sorted(params_root.rglob("*.yaml")):
+        rel = path.relative_to(params_root)
+        if rel.parts[0] == "profiles":
+            continue
+        name = rel.with_suffix("").as_posix()
+        run = Run(name=name, params=path, notebook=notebooks / f"{rel.parts[0]}.ipynb",
+                  out_dir=out_dir_for(name, profile, reports_root))
+        try:
+            run.cfg = load_config(path, **overrides)
+        except ConfigError as err:
+            run.error = str(err)
+        run.cost = _estimate_cost(run.cfg)
+        runs.append(run)
+    by_path = {r.params.resolve(): r for r in runs}
+    for run in runs:
+        if run.derived:
+            target = Path(run.cfg.results_from)
+            target = target if target.is_absolute() else root / target
+            src = by_path.get(target.resolve())
+            run.source, run.source_error = src, _check_source(run, src, target)
+        nb = _file_digest(run.notebook) if not run.notebook.is_file() else \
+            notebook_digest(run.notebook)
+        run.inputs = {"params": params_digest(run.params), "profile": prof}
+        if not run.derived:
+            run.inputs.update(notebook=nb, library=lib, environment=env)
+    for run in runs:  # sources first: a derived run's hash includes its source's
+        if not run.derived:
+            run.inputs_hash = _sha(_canonical(run.inputs))
+    for run in runs:
+        if run.derived:
+            run.inputs["source"] = run.source.inputs_hash if run.source else "missing"
+            run.inputs_hash = _sha(_canonical(run.inputs))
+    return runs
+
+
+def _check_source(run: Run, src: Run | None, target: Path) -> str | None:
+    what = f"results_from {run.cfg.results_from!r}"
+    if src is None:
+        return f"{what}: not a params file of this sweep ({target})"
+    if src.cfg is None:
+        return f"{what}: that params file does not load"
+    if src.derived:
+        return f"{what}: that run is itself derived; point at the run that trains"
+    if config_hash(src.cfg) != config_hash(run.cfg):
+        return (f"{what}: its training fields differ from this file's (config_hash "
+                f"{config_hash(src.cfg)} != {config_hash(run.cfg)})")
+    missing = sorted(set(run.cfg.seeds) - set(src.cfg.seeds))
+    if missing:
+        return f"{what}: it does not train seeds {missing}"
+    return None
+
+
+def _select(runs: list[Run], only: str | None, params_root: Path, root: Path) -> list[Run]:
+    if not only:
+        return list(runs)
+    chosen = []
+    for r in runs:
+        names = (r.name, r.name + ".yaml", _rel(r.params, root), r.params.name, r.params.stem)
+        if any(fnmatch.fnmatch(n, only) for n in names):
+            chosen.append(r)
+    for r in list(chosen):  # a derived run needs its source (skipped if up to date)
+        if r.source is not None and r.source not in chosen:
+            chosen.append(r.source)
+    return chosen
+
+
+def up_to_date(run: Run) -> bool:
+    meta = run.out_dir / "meta.json"
+    if not meta.is_file():
+        return False
+    try:
+        return json.loads(meta.read_text()).get("inputs_hash") == run.inputs_hash
+    except (OSError, ValueError):
+        return False
+
+
+# --------------------------------------------------------------------------- execution
+
+
+@dataclass
+class Outcome:
+    run: Run
+    ok: bool
+    wall_s: float
+    message: str = ""
+
+
+def _summary(run: Run) -> str:
+    """'regret m ± s' from a finished run's files."""
+    from rlstudy.metrics import mean_std, regret
+    from rlstudy.results import load_run
+
+    try:
+        returns, meta = load_run(run.out_dir)
+        m, s = mean_std(regret(returns, float(meta["config"]["optimal_return"])))
+        return f"regret {m:,.1f} ± {s:,.1f} ({returns['seed'].nunique()} seeds)"
+    except Exception as err:  # a summary must never fail the sweep
+        return f"(no summary: {err})"
+
+
+def _run_meta(run: Run, profile: str, root: Path) -> dict[str, Any]:
+    return {"inputs_hash": run.inputs_hash, "inputs": run.inputs, "profile": profile,
+            "params_file": _rel(run.params, root), "notebook": _rel(run.notebook, root)}
+
+
+def _papermill_command(run: Run, profile: str, overrides: dict[str, Any], root: Path
+                       ) -> list[str]:
+    params: dict[str, Any] = {"out_dir": _rel(run.out_dir, root), "threads": 1,
+                              "progress": True, "run_meta": _run_meta(run, profile, root)}
+    params.update(overrides)  # episodes, seeds (notebook parameters), eval_episodes (a field)
+    return [sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(root),
+            "--no-progress-bar", _rel(run.notebook, root), _rel(run.executed, root),
+            "-p", "params_file", _rel(run.params, root), "-y", yaml.safe_dump(params)]
+
+
+def _derive(run: Run, profile: str, root: Path) -> None:
+    """Write a results_from run: its seeds' rows of the source run, and a meta.json saying so."""
+    from rlstudy.results import RunResult, load_run, save_run
+
+    returns, src_meta = load_run(run.source.out_dir)
+    mine = returns[returns["seed"].isin(run.cfg.seeds)].reset_index(drop=True)
+    result = RunResult(config=run.cfg, returns=mine, wall_time_s=0.0,
+                       device=str(src_meta.get("device", "cpu")),
+                       seed_steps=int(mine["length"].sum()))
+    extra = {**_run_meta(run, profile, root),
+             "results_from": {"params_file": _rel(run.source.params, root),
+                              "run_dir": _rel(run.source.out_dir, root),
+                              "inputs_hash": src_meta.get("inputs_hash"),
+                              "seeds": list(src_meta.get("seeds", [])),
+                              "wall_time_s": src_meta.get("wall_time_s")}}
+    _derived_curve(run, mine)
+    save_run(result, run.out_dir, config_to_dict(run.cfg), config_hash(run.cfg), extra)
+
+
+def _derived_curve(run: Run, returns: Any) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from rlstudy.plots import plot_learning_curves
+
+    ax = plot_learning_curves({run.cfg.label or run.name: returns}, title=run.name,
+                              optimal=run.cfg.optimal_return)
+    run.out_dir.mkdir(parents=True, exist_ok=True)
+    ax.figure.savefig(run.out_dir / "curve.png", dpi=110, bbox_inches="tight")
+    plt.close(ax.figure)
+
+
+def _log_error(run: Run, text: str) -> None:
+    run.out_dir.mkdir(parents=True, exist_ok=True)
+    run.log.write_text(text.rstrip() + "\n")
+
+
+def _error_line(log: Path) -> str:
+    """The most telling line of a failed run's log (the exception, e.g. ConfigError: ...)."""
+    try:
+        lines = [ln.strip() for ln in log.read_text(errors="replace").splitlines() if ln.strip()]
+    except OSError:
+        return ""
+    for ln in reversed(lines):
+        if "ConfigError" in ln:
+            return ln[ln.index("ConfigError"):]
+    for ln in reversed(lines):
+        if "Error" in ln and not ln.startswith("File "):
+            return ln
+    return lines[-1] if lines else ""
+
+
+def _kill(proc: subprocess.Popen[bytes]) -> None:
+    """End a papermill process we started and its kernel (its own process group)."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            return
+        try:
+            proc.wait(timeout=5)
+            return
+        except subprocess.TimeoutExpired:
+            continue
+
+
+def _fmt_line(status: str, run: Run, wall: float, detail: str) -> str:
+    return f"{status:<7} {run.name:<48} {wall:>8.1f} s  {detail}"
+
+
+def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any], root: Path,
+            out: Any = sys.stdout) -> list[Outcome]:
+    """Run ``todo`` (``jobs`` notebooks at a time, most expensive first); one line per run."""
+    queue = sorted(todo, key=lambda r: (-r.cost, r.name))
+    running: dict[Run, tuple[subprocess.Popen[bytes], float, Any]] = {}
+    outcomes: dict[Run, Outcome] = {}
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+           "PYTHONUNBUFFERED": "1"}
+
+    def finish(o: Outcome) -> None:
+        outcomes[o.run] = o
+        if o.ok:
+            print(_fmt_line("done", o.run, o.wall_s, o.message or _summary(o.run)), file=out,
+                  flush=True)
+        else:
+            (o.run.out_dir / "meta.json").unlink(missing_ok=True)
+            print(_fmt_line("FAILED", o.run, o.wall_s, o.message), file=out, flush=True)
+
+    def start(run: Run) -> None:
+        run.out_dir.mkdir(parents=True, exist_ok=True)
+        (run.out_dir / "meta.json").unlink(missing_ok=True)
+        if not run.notebook.is_file():
+            _log_error(run, f"no notebook {run.notebook} for params folder {run.name.split('/')[0]}")
+            finish(Outcome(run, False, 0.0, f"no notebook {run.notebook}"))
+            return
+        log = run.log.open("wb")
+        proc = subprocess.Popen(_papermill_command(run, profile, overrides, root), cwd=root,
+                                stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                env=env, start_new_session=True)
+        running[run] = (proc, time.perf_counter(), log)
+
+    def derive(run: Run) -> None:
+        t = time.perf_counter()
+        src = outcomes.get(run.source) if run.source else None
+        if run.source_error or (src is not None and not src.ok):
+            why = run.source_error or f"source run {run.source.name} failed"
+            _log_error(run, why)
+            finish(Outcome(run, False, 0.0, why))
+            return
+        try:
+            run.out_dir.mkdir(parents=True, exist_ok=True)
+            (run.out_dir / "meta.json").unlink(missing_ok=True)
+            _derive(run, profile, root)
+            run.log.write_text(f"seeds {list(run.cfg.seeds)} taken from "
+                               f"{run.source.out_dir}\n")
+        except Exception as err:
+            _log_error(run, f"{type(err).__name__}: {err}")
+            finish(Outcome(run, False, time.perf_counter() - t, f"{type(err).__name__}: {err}"))
+            return
+        finish(Outcome(run, True, time.perf_counter() - t,
+                       f"{_summary(run)}, from {run.source.name}"))
+
+    old_term = signal.getsignal(signal.SIGTERM)
+
+    def on_term(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    in_main = _is_main_thread()
+    if in_main:
+        signal.signal(signal.SIGTERM, on_term)
+    try:
+        while queue or running:
+            for run in list(queue):
+                if run.derived:
+                    waiting = run.source is not None and (run.source in running or
+                                                          run.source in queue)
+                    if not waiting:
+                        queue.remove(run)
+                        derive(run)
+                elif len(running) < jobs:
+                    queue.remove(run)
+                    start(run)
+            for run, (proc, t0, log) in list(running.items()):
+                rc = proc.poll()
+                if rc is None:
+                    continue
+                log.close()
+                del running[run]
+                wall = time.perf_counter() - t0
+                if rc == 0 and up_to_date(run):
+                    finish(Outcome(run, True, wall))
+                else:
+                    why = _error_line(run.log) or f"papermill exited with {rc}"
+                    finish(Outcome(run, False, wall, why))
+            if running:
+                time.sleep(0.2)
+    except KeyboardInterrupt:
+        for run, (proc, _, log) in running.items():
+            _kill(proc)
+            log.close()
+            (run.out_dir / "meta.json").unlink(missing_ok=True)
+        raise
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, old_term)
+    return [outcomes[r] for r in todo if r in outcomes]
+
+
+def _is_main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = None,
+              force: bool = False, root: str | Path = ".", params_root: str | Path = "params",
+              reports_root: str | Path = "reports", notebooks: str | Path = "notebooks",
+              dry_run: bool = False, out: Any = sys.stdout) -> int:
+    """The sweep; returns the exit code (0: every selected run done, 1: some failed)."""
+    root = Path(root).resolve()
+    under = lambda p: Path(p) if Path(p).is_absolute() else root / p  # noqa: E731
+    params_root, reports_root, notebooks = under(params_root), under(reports_root), under(notebooks)
+    if jobs < 1:
+        raise ConfigError(f"--jobs {jobs}: must be >= 1")
+    pname, overrides = load_profile(profile, params_root)
+    runs = plan(params_root, reports_root, notebooks, pname, overrides, root)
+    selected = _select(runs, only, params_root, root)
+    if not selected:
+        print(f"no params file under {params_root} matches {only!r}", file=out)
+        return 1
+    todo = [r for r in selected if force or not up_to_date(r)]
+    print(f"sweep: profile {pname} {overrides or '(as written)'}, {len(selected)} runs: "
+          f"{len(selected) - len(todo)} up to date, {len(todo)} to run, {jobs} at a time",
+          file=out, flush=True)
+    if dry_run:
+        for r in sorted(todo, key=lambda r: (-r.cost, r.name)):
+            print(f"  would run {r.name} -> {_rel(r.out_dir, root)}", file=out)
+        return 0
+    t = time.perf_counter()
+    outcomes = execute(todo, jobs, pname, overrides, root, out)
+    failed = [o for o in outcomes if not o.ok]
+    print(f"total: {len(outcomes) - len(failed)} done, {len(failed)} failed, "
+          f"{len(selected) - len(todo)} up to date, {time.perf_counter() - t:.1f} s",
+          file=out, flush=True)
+    if failed:
+        print(f"{len(failed)} failed run(s):", file=out)
+        for o in failed:
+            nb = o.run.executed if o.run.executed.is_file() else "(none)"
+            print(f"  {o.run.name}: {o.message}\n    log {_rel(o.run.log, root)}\n"
+                  f"    notebook {nb if nb == '(none)' else _rel(nb, root)}", file=out)
+        return 1
+    return 0
+
+
+def _cmd(args: argparse.Namespace) -> int:
+    if args.executor != "local":
+        print(f"error: executor {args.executor!r} is not supported yet; use --executor local",
+              file=sys.stderr)
+        return 2
+    return run_sweep(profile=args.profile, jobs=args.jobs, only=args.only, force=args.force,
+                     root=args.root, params_root=args.params_root,
+                     reports_root=args.reports_root, notebooks=args.notebooks,
+                     dry_run=args.dry_run)
 
 
 def add_parser(sub: Any) -> None:
-    return None
+    p = sub.add_parser("sweep", help="run every params file through its notebook (cached, "
+                                     "parallel)", description=__doc__.split("\n\n")[0],
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--profile", default=FULL_PROFILE,
+                   help="profile name in params/profiles/ or a path to a profile YAML "
+                        "(default full)")
+    p.add_argument("--jobs", type=int, default=2, help="notebooks at a time (default 2)")
+    p.add_argument("--only", help="glob over run names, e.g. 'dqn/acrobot/*' or '*softmax*'")
+    p.add_argument("--force", action="store_true", help="re-run even up-to-date runs")
+    p.add_argument("--executor", default="local", choices=["local", "ray"],
+                   help="where runs execute (only local is supported)")
+    p.add_argument("--address", help="Ray address (for --executor ray; not supported yet)")
+    p.add_argument("--root", default=".", help="project root: papermill's cwd (default .)")
+    p.add_argument("--params-root", default="params", help="params tree (default params)")
+    p.add_argument("--reports-root", default="reports", help="results tree (default reports)")
+    p.add_argument("--notebooks", default="notebooks", help="notebook folder (default notebooks)")
+    p.add_argument("--dry-run", action="store_true", help="list what would run and stop")
+    p.set_defaults(func=_cmd)

@@ -1,0 +1,13 @@
+# Table 1, row 2 of the seed report: Dueling DQN type 1 (mean aggregation) on CartPole-v1
+algorithm: dqn
+env: CartPole-v1
+aggregation: mean
+policy: softmax
+temperature: 1.0
+learning_rate: 1.0e-3
+episodes: 500
+seeds: [0, 1, 2, 3, 4]
+table: 1
+row: 2
+published_regret: 166871.2
+label: "Type 1, softmax tau=1, lr=1e-3"

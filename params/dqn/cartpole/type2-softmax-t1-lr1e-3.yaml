@@ -1,0 +1,13 @@
+# Table 2, row 2 of the seed report: Dueling DQN type 2 (max aggregation) on CartPole-v1
+algorithm: dqn
+env: CartPole-v1
+aggregation: max
+policy: softmax
+temperature: 1.0
+learning_rate: 1.0e-3
+episodes: 500
+seeds: [0, 1, 2, 3, 4]
+table: 2
+row: 2
+published_regret: 202587.2
+label: "Type 2, softmax tau=1, lr=1e-3"

@@ -1,0 +1,2 @@
+# The full profile: every params file as written (no overrides).
+{}

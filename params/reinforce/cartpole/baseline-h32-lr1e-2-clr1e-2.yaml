@@ -1,0 +1,14 @@
+# Table 6, row 4 of the seed report: REINFORCE with a learned baseline (critic 16 hidden) on CartPole-v1, 1000 episodes
+algorithm: reinforce
+env: CartPole-v1
+baseline: true
+policy_hidden: 32
+critic_hidden: 16
+learning_rate: 1.0e-2
+critic_learning_rate: 1.0e-2
+episodes: 1000
+seeds: [0, 1, 2, 3, 4]
+table: 6
+row: 4
+published_regret: 114714.8
+label: "with baseline, 32 hidden, lr=1e-2, critic lr=1e-2"
