@@ -27,24 +27,27 @@ def measure(algorithm: str, n_seeds: int, env: str = "CartPole-v1", seconds: flo
         raw = dict(algorithm="reinforce", env=env, episodes=200, seeds=seeds, baseline=True,
                    learning_rate=1.0e-2, critic_learning_rate=5.0e-3, device=device)
     cfg = make_config(raw, "<bench>")
-    t = time.perf_counter()
+    train(make_config({**raw, "episodes": 2, "seeds": [0]}, "<warm-up>"))  # lazy imports
+    t, c = time.perf_counter(), time.process_time()
     result = train(cfg)
-    wall = time.perf_counter() - t
-    return {"seed_steps": result.seed_steps, "wall_s": wall,
-            "seed_steps_per_s": result.seed_steps / wall}
+    wall, cpu = time.perf_counter() - t, time.process_time() - c
+    return {"seed_steps": result.seed_steps, "wall_s": wall, "cpu_s": cpu,
+            "seed_steps_per_s": result.seed_steps / wall,
+            "seed_steps_per_cpu_s": result.seed_steps / cpu}
 
 
 def _cmd(args: argparse.Namespace) -> int:
     cases = [("dqn", 1), ("dqn", 5), ("dqn", 10), ("reinforce", 5)]
     targets = {("dqn", 10): 1800.0, ("reinforce", 5): 30000.0}
-    print(f"{'case':<18}{'seed-steps':>12}{'wall s':>9}{'seed-steps/s':>15}  target")
+    print(f"{'case':<18}{'seed-steps':>12}{'wall s':>9}{'seed-steps/s':>15}{'per CPU s':>12}  target")
     for algo, n in cases:
         r = measure(algo, n, device=args.device)
         target = targets.get((algo, n))
         verdict = "" if target is None else (f">= {target:,.0f} " +
                                              ("met" if r["seed_steps_per_s"] >= target else "MISSED"))
         print(f"{algo + ' x' + str(n) + ' seeds':<18}{r['seed_steps']:>12,}{r['wall_s']:>9.1f}"
-              f"{r['seed_steps_per_s']:>15,.0f}  {verdict}", flush=True)
+              f"{r['seed_steps_per_s']:>15,.0f}{r['seed_steps_per_cpu_s']:>12,.0f}  {verdict}",
+              flush=True)
     return 0
 
 

@@ -49,7 +49,15 @@ class ReplayBuffer:
     def sample(self, rngs: Sequence[np.random.Generator], batch_size: int
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(obs[S,B,d], action[S,B], reward[S,B], next_obs[S,B,d], terminated[S,B])."""
-        idx = self.sample_indices(rngs, batch_size)
+        return self.gather(self.sample_indices(rngs, batch_size))
+
+    def indices_from_uniforms(self, u: np.ndarray) -> np.ndarray:
+        """Map uniforms u[S, B] in [0, 1) to filled-slot indices [S, B]."""
+        return np.minimum((u * self.size).astype(np.int64), self.size - 1)
+
+    def gather(self, idx: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The transitions at slot indices idx[S, B], seed by seed."""
         rows = np.arange(idx.shape[0])[:, None]
         return (self.obs[rows, idx], self.action[rows, idx], self.reward[rows, idx],
                 self.next_obs[rows, idx], self.terminated[rows, idx])

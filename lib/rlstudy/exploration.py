@@ -6,7 +6,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["softmax_probs", "epsilon_schedule", "select_actions", "seed_generators"]
+__all__ = ["softmax_probs", "epsilon_schedule", "select_actions", "actions_from_uniforms",
+           "seed_generators", "UniformStream"]
 
 
 def seed_generators(seeds: Sequence[int], stream: int) -> list[np.random.Generator]:
@@ -40,8 +41,17 @@ def select_actions(q: np.ndarray, policy: str, param: np.ndarray,
     Each seed draws exactly two uniforms from its own Generator per call, so a seed's
     actions do not depend on which other seeds share the stack.
     """
+    return actions_from_uniforms(q, policy, param, np.stack([rng.random(2) for rng in rngs]))
+
+
+def actions_from_uniforms(q: np.ndarray, policy: str, param: np.ndarray | float,
+                          u: np.ndarray) -> np.ndarray:
+    """One action per row from two uniforms per row: q[S, A], u[S, 2] -> actions[S].
+
+    softmax: inverse-CDF sample of softmax(q / param) with u[:, 0]; epsilon_greedy: explore
+    when u[:, 0] < param, then take action floor(u[:, 1] * A), else argmax (first on ties).
+    """
     n_actions = q.shape[-1]
-    u = np.stack([rng.random(2) for rng in rngs])  # [S, 2]
     if policy == "softmax":
         cdf = np.cumsum(softmax_probs(q, param), axis=-1)
         actions = (u[:, :1] >= cdf[:, :-1]).sum(axis=-1)
@@ -52,3 +62,33 @@ def select_actions(q: np.ndarray, policy: str, param: np.ndarray,
     else:
         raise ValueError(f"unknown policy {policy!r}")
     return actions.astype(np.int64)
+
+
+class UniformStream:
+    """Per-seed streams of uniforms in [0, 1), drawn in blocks, consumed in order.
+
+    Row k reads seed k's Generator exactly as ``rng.random(n)`` calls would, whatever the
+    block size and whichever other rows are read, so the numbers a seed sees depend on
+    (seed, stream) only. ``take(rows, n) -> u[len(rows), n]``.
+    """
+
+    def __init__(self, seeds: Sequence[int], stream: int, block: int = 8192) -> None:
+        self.rngs = seed_generators(seeds, stream)
+        self.block = block
+        self.buf = np.stack([rng.random(block) for rng in self.rngs])  # [S, block]
+        self.pos = np.zeros(len(self.rngs), np.int64)
+
+    def take(self, rows: np.ndarray, n: int) -> np.ndarray:
+        rows = np.asarray(rows, np.int64)
+        need = np.nonzero(self.pos[rows] + n > self.block)[0]
+        for r in rows[need]:
+            rest = self.buf[r, self.pos[r]:]
+            fresh = self.rngs[r].random(self.block - rest.size)
+            self.buf[r] = np.concatenate([rest, fresh])
+            self.pos[r] = 0
+        if n > self.block:
+            raise ValueError(f"cannot take {n} uniforms at once from blocks of {self.block}")
+        cols = self.pos[rows, None] + np.arange(n)
+        out = self.buf[rows[:, None], cols]
+        self.pos[rows] += n
+        return out

@@ -135,14 +135,26 @@ class DuelingStack(Stack):
                                 aggregation_scope=net.aggregation_scope,
                                 value_hidden=net.value_hidden.out_features)
 
+    def heads(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """The value and advantage output layers as one block-diagonal layer.
+
+        weight[S, value_hidden + advantage_hidden, 1 + n_actions], bias[S, 1, 1 + n_actions]:
+        one matmul instead of two, and no slicing of the wide hidden activations.
+        """
+        p = self.params
+        wv, wa = p["value.w"], p["advantage.w"]
+        top = torch.cat([wv, wv.new_zeros(wv.shape[0], wv.shape[1], wa.shape[2])], dim=2)
+        bottom = torch.cat([wa.new_zeros(wa.shape[0], wa.shape[1], 1), wa], dim=2)
+        return torch.cat([top, bottom], dim=1), torch.cat([p["value.b"], p["advantage.b"]], dim=2)
+
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         """obs[S, B, obs_dim] -> q[S, B, n_actions]."""
         p = self.params
-        h = torch.relu(_linear(obs, p["shared.w"], p["shared.b"]))
-        s = torch.relu(_linear(h, p["streams.w"], p["streams.b"]))
-        v = _linear(s[..., : self.value_hidden], p["value.w"], p["value.b"])
-        a = _linear(s[..., self.value_hidden:], p["advantage.w"], p["advantage.b"])
-        return aggregate(v, a, self.aggregation, self.scope)  # type: ignore[arg-type]
+        h = torch.relu_(_linear(obs, p["shared.w"], p["shared.b"]))
+        s = torch.relu_(_linear(h, p["streams.w"], p["streams.b"]))
+        w, b = self.heads()
+        out = _linear(s, w, b)
+        return aggregate(out[..., :1], out[..., 1:], self.aggregation, self.scope)  # type: ignore[arg-type]
 
 
 class _TwoStreams:

@@ -20,7 +20,8 @@ from rlstudy.agents.reinforce import ReinforceAgent
 from rlstudy.buffers import EpisodeBuffer, ReplayBuffer
 from rlstudy.config import Config, DQNConfig, ReinforceConfig
 from rlstudy.envs import SeededEnv, make_envs
-from rlstudy.exploration import epsilon_schedule, seed_generators, select_actions
+from rlstudy.exploration import (UniformStream, actions_from_uniforms, epsilon_schedule,
+                                 seed_generators, select_actions)
 from rlstudy.results import RunResult
 
 __all__ = ["train", "resolve_device", "ACTION_STREAM", "REPLAY_STREAM", "EVAL_STREAM"]
@@ -80,8 +81,8 @@ def _train_dqn(cfg: DQNConfig, device: torch.device, progress: Any
     obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
     agent = DQNAgent(cfg, obs_dim, n_actions, device)
     buffer = ReplayBuffer(len(seeds), cfg.buffer_size, obs_dim)
-    act_rngs = seed_generators(seeds, ACTION_STREAM)
-    replay_rngs = seed_generators(seeds, REPLAY_STREAM)
+    act_u = UniformStream(seeds, ACTION_STREAM)
+    replay_u = UniformStream(seeds, REPLAY_STREAM)
     eps = epsilon_schedule(cfg.epsilon, cfg.epsilon_min, cfg.epsilon_decay, cfg.episodes)
     active = list(range(len(seeds)))  # stack position -> index into seeds
     obs = np.stack([env.reset() for env in envs])
@@ -100,7 +101,7 @@ def _train_dqn(cfg: DQNConfig, device: torch.device, progress: Any
                 param = np.full(len(active), cfg.temperature)
             else:
                 param = eps[episode[a_idx]]
-            actions = select_actions(q, cfg.policy, param, [act_rngs[i] for i in active])
+            actions = actions_from_uniforms(q, cfg.policy, param, act_u.take(a_idx, 2))
             next_obs = np.empty_like(obs)
             reward = np.empty(len(active), np.float32)
             term = np.empty(len(active), np.float32)
@@ -111,7 +112,8 @@ def _train_dqn(cfg: DQNConfig, device: torch.device, progress: Any
             steps += len(active)
             buffer.add(obs, actions, reward, next_obs, term)
             if len(buffer) > cfg.batch_size:
-                batch = buffer.sample([replay_rngs[i] for i in active], cfg.batch_size)
+                u = replay_u.take(a_idx, cfg.batch_size)
+                batch = buffer.gather(buffer.indices_from_uniforms(u))
                 agent.update(*batch, episode=episode[a_idx])
             ep_return[a_idx] += reward
             ep_len[a_idx] += 1
@@ -154,8 +156,7 @@ def _train_reinforce(cfg: ReinforceConfig, device: torch.device, progress: Any
     obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
     agent = ReinforceAgent(cfg, obs_dim, n_actions, device)
     buf = EpisodeBuffer(n, cfg.max_steps, obs_dim)
-    act_rngs = seed_generators(seeds, ACTION_STREAM)
-    ones = np.ones(n)
+    act_u = UniformStream(seeds, ACTION_STREAM)
     records: list[Any] = []
     steps = 0
     bar = _progress(progress, cfg.episodes * n, f"reinforce {cfg.env}")
@@ -163,12 +164,11 @@ def _train_reinforce(cfg: ReinforceConfig, device: torch.device, progress: Any
         for episode in range(cfg.episodes):
             for k, env in enumerate(envs):
                 buf.start(k, env.reset())
+            actor = agent.actor()  # the policy is fixed within an episode
             alive = np.arange(n)
             t = 0
             while alive.size:
-                logits = agent.logits(buf.obs[alive, t], alive)
-                actions = select_actions(logits, "softmax", ones[: alive.size],
-                                         [act_rngs[k] for k in alive])
+                actions = actor.sample(buf.obs[alive, t], alive, act_u.take(alive, 1)[:, 0])
                 still = []
                 for j, k in enumerate(alive):
                     o, r, te, tr = envs[k].step(actions[j])

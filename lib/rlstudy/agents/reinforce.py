@@ -66,16 +66,9 @@ class ReinforceAgent:
         """Seed k's policy as an ordinary module."""
         return self.policy.load_into(k, self.new_policy())  # type: ignore[return-value]
 
-    @torch.no_grad()
-    def logits(self, obs: np.ndarray, index: np.ndarray | None = None) -> np.ndarray:
-        """obs[n, obs_dim] for the seeds at ``index`` (all if None) -> logits[n, n_actions]."""
-        x = torch.from_numpy(obs).to(self.device).unsqueeze(1)
-        p = self.policy.params
-        if index is not None and len(index) != self.policy.size:
-            i = torch.from_numpy(index).to(self.device)
-            p = {n: t[i] for n, t in p.items()}
-        h = torch.relu(torch.baddbmm(p["hidden.b"], x, p["hidden.w"]))
-        return torch.baddbmm(p["out.b"], h, p["out.w"]).squeeze(1).cpu().numpy()
+    def actor(self) -> NumpyPolicy:
+        """A numpy snapshot of the current policies, for acting within one episode."""
+        return NumpyPolicy({n: p.detach().cpu().numpy().copy() for n, p in self.policy.params.items()})
 
     def update(self, episodes: EpisodeBuffer) -> dict[str, np.ndarray]:
         """One policy step (and one critic step) per seed on its finished episode.
@@ -122,6 +115,27 @@ class ReinforceAgent:
             out["critic_loss"] = critic_loss.detach().cpu().numpy()
         out["actor_loss"] = actor_loss.detach().cpu().numpy()
         return out
+
+
+class NumpyPolicy:
+    """Stacked policy weights as numpy arrays: cheap per-step acting without autograd."""
+
+    def __init__(self, params: dict[str, np.ndarray]) -> None:
+        self.w1, self.b1 = params["hidden.w"], params["hidden.b"]  # [S, d, h], [S, 1, h]
+        self.w2, self.b2 = params["out.w"], params["out.b"]  # [S, h, A], [S, 1, A]
+
+    def logits(self, obs: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """obs[n, d] for the seeds at stack rows ``rows`` -> logits[n, A]."""
+        x = obs[:, None, :]
+        h = np.maximum(np.matmul(x, self.w1[rows]) + self.b1[rows], 0.0)
+        return (np.matmul(h, self.w2[rows]) + self.b2[rows])[:, 0]
+
+    def sample(self, obs: np.ndarray, rows: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Sample a ~ softmax(logits) by inverse CDF with one uniform per row: u[n] -> a[n]."""
+        z = self.logits(obs, rows).astype(np.float64)
+        e = np.exp(z - z.max(axis=-1, keepdims=True))
+        cdf = np.cumsum(e, axis=-1)
+        return (u[:, None] * cdf[:, -1:] >= cdf[:, :-1]).sum(axis=-1).astype(np.int64)
 
 
 class _Pair(torch.nn.Module):
