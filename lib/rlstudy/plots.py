@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from collections.abc import Mapping
 
 import matplotlib.pyplot as plt
@@ -11,7 +12,7 @@ import seaborn as sns
 
 from rlstudy.metrics import returns_matrix
 
-__all__ = ["plot_learning_curves"]
+__all__ = ["plot_learning_curves", "render_math"]
 
 
 def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
@@ -45,3 +46,16 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
         ax.set_title(title)
     ax.legend(loc="best", frameon=False)
     return ax
+
+
+def render_math(tex: str, fontsize: float = 15, dpi: int = 150) -> bytes:
+    """A PNG of one equation drawn with matplotlib's mathtext (no LaTeX, no MathJax):
+    ``tex`` is the math without the surrounding ``$``. Returns the PNG's bytes."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(0.01, 0.01))
+    fig.text(0, 0, f"${tex}$", fontsize=fontsize)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", pad_inches=0.04,
+                facecolor="white")
+    return buf.getvalue()
