@@ -3,20 +3,22 @@
 A stack holds, per layer, ``weight[S, in, out]`` and ``bias[S, 1, out]``; inputs are
 ``x[S, B, in]``. Seed k's slice is exactly seed k's ordinary module from :mod:`rlstudy.nets`,
 and :meth:`Stack.to_module` hands it back as one. Adam is elementwise, so one Adam over
-the stack is S independent Adams (:func:`make_adam`, :func:`select_adam`).
+the stack is S independent Adams (:class:`StackedAdam`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 import torch
+import torch.optim.adam as torch_adam
 from torch import nn
 
 from rlstudy.nets import DuelingQNetwork, aggregate
 
 __all__ = ["Stack", "DuelingStack", "PolicyStack", "ValueStack", "build_seeded",
-           "make_adam", "select_adam"]
+           "StackedAdam", "make_adam"]
 
 
 def build_seeded(seed: int, factory: Callable[[], nn.Module]) -> nn.Module:
@@ -42,7 +44,7 @@ class Stack:
 
     # -- construction ------------------------------------------------------------------
     @staticmethod
-    def _layers(module: nn.Module) -> dict[str, nn.Linear]:
+    def _layers(module: nn.Module) -> dict[str, Any]:
         raise NotImplementedError
 
     @classmethod
@@ -67,7 +69,7 @@ class Stack:
             for layer, lin in self._layers(module).items():
                 w = self.params[f"{layer}.w"][k].T
                 b = self.params[f"{layer}.b"][k, 0]
-                if isinstance(lin, _TwoStreams):
+                if isinstance(lin, (_TwoStreams, _Heads)):
                     lin.copy_(w, b)
                 else:
                     lin.weight.copy_(w)
@@ -109,10 +111,15 @@ class Stack:
 
 
 class DuelingStack(Stack):
-    """S dueling Q-networks; the value and advantage hidden layers are one 2-stream matmul."""
+    """S dueling Q-networks, laid out for few, large matmuls.
 
-    names = ("shared.w", "shared.b", "streams.w", "streams.b",
-             "value.w", "value.b", "advantage.w", "advantage.b")
+    ``streams``: the value and advantage hidden layers as one layer (outputs concatenated);
+    ``heads``: the value and advantage output layers as one block-diagonal layer,
+    weight[S, value_hidden + advantage_hidden, 1 + n_actions] whose off-diagonal blocks
+    are zero and stay zero (their gradient is masked; Adam then never moves them).
+    """
+
+    names = ("shared.w", "shared.b", "streams.w", "streams.b", "heads.w", "heads.b")
 
     def __init__(self, params: dict[str, torch.Tensor], aggregation: str = "mean",
                  aggregation_scope: str = "state", value_hidden: int = 256) -> None:
@@ -121,12 +128,15 @@ class DuelingStack(Stack):
         self.aggregation = aggregation
         self.scope = aggregation_scope
         self.value_hidden = value_hidden
+        mask = torch.zeros_like(self.params["heads.w"][:1])
+        mask[:, :value_hidden, :1] = 1.0
+        mask[:, value_hidden:, 1:] = 1.0
+        self.heads_mask = mask  # [1, value_hidden + advantage_hidden, 1 + n_actions]
 
     @staticmethod
-    def _layers(module: nn.Module) -> dict[str, nn.Linear]:
+    def _layers(module: nn.Module) -> dict[str, Any]:
         assert isinstance(module, DuelingQNetwork)
-        return {"shared": module.shared, "streams": _TwoStreams(module),
-                "value": module.value, "advantage": module.advantage}
+        return {"shared": module.shared, "streams": _TwoStreams(module), "heads": _Heads(module)}
 
     @classmethod
     def from_networks(cls, nets: Sequence[DuelingQNetwork], device: torch.device) -> DuelingStack:
@@ -135,36 +145,30 @@ class DuelingStack(Stack):
                                 aggregation_scope=net.aggregation_scope,
                                 value_hidden=net.value_hidden.out_features)
 
-    def heads(self) -> tuple[torch.Tensor, torch.Tensor]:
-        """The value and advantage output layers as one block-diagonal layer.
-
-        weight[S, value_hidden + advantage_hidden, 1 + n_actions], bias[S, 1, 1 + n_actions]:
-        one matmul instead of two, and no slicing of the wide hidden activations.
-        """
-        p = self.params
-        wv, wa = p["value.w"], p["advantage.w"]
-        top = torch.cat([wv, wv.new_zeros(wv.shape[0], wv.shape[1], wa.shape[2])], dim=2)
-        bottom = torch.cat([wa.new_zeros(wa.shape[0], wa.shape[1], 1), wa], dim=2)
-        return torch.cat([top, bottom], dim=1), torch.cat([p["value.b"], p["advantage.b"]], dim=2)
+    def mask_gradients(self) -> None:
+        """Zero the gradient of the heads' off-diagonal blocks (call after backward)."""
+        grad = self.params["heads.w"].grad
+        if grad is not None:
+            grad.mul_(self.heads_mask)
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
         """obs[S, B, obs_dim] -> q[S, B, n_actions]."""
         p = self.params
         h = torch.relu_(_linear(obs, p["shared.w"], p["shared.b"]))
         s = torch.relu_(_linear(h, p["streams.w"], p["streams.b"]))
-        w, b = self.heads()
-        out = _linear(s, w, b)
+        out = _linear(s, p["heads.w"], p["heads.b"])  # [S, B, 1 + n_actions]
         return aggregate(out[..., :1], out[..., 1:], self.aggregation, self.scope)  # type: ignore[arg-type]
 
 
 class _TwoStreams:
-    """The value_hidden and advantage_hidden layers seen as one Linear (out = concat)."""
+    """A dueling net's value_hidden and advantage_hidden layers seen as one Linear."""
 
     def __init__(self, net: DuelingQNetwork) -> None:
         self.net = net
 
     @property
     def weight(self) -> torch.Tensor:
+        """[value_hidden + advantage_hidden, shared_hidden]"""
         return torch.cat([self.net.value_hidden.weight, self.net.advantage_hidden.weight])
 
     @property
@@ -172,12 +176,37 @@ class _TwoStreams:
         return torch.cat([self.net.value_hidden.bias, self.net.advantage_hidden.bias])
 
     def copy_(self, weight: torch.Tensor, bias: torch.Tensor) -> None:
-        """weight[out_v + out_a, in], bias[out_v + out_a] -> the two layers."""
         nv = self.net.value_hidden.out_features
         self.net.value_hidden.weight.copy_(weight[:nv])
         self.net.advantage_hidden.weight.copy_(weight[nv:])
         self.net.value_hidden.bias.copy_(bias[:nv])
         self.net.advantage_hidden.bias.copy_(bias[nv:])
+
+
+class _Heads:
+    """A dueling net's value and advantage output layers seen as one block-diagonal Linear."""
+
+    def __init__(self, net: DuelingQNetwork) -> None:
+        self.net = net
+
+    @property
+    def weight(self) -> torch.Tensor:
+        """[1 + n_actions, value_hidden + advantage_hidden], zero off the diagonal blocks."""
+        v, a = self.net.value.weight, self.net.advantage.weight
+        top = torch.cat([v, v.new_zeros(1, a.shape[1])], dim=1)
+        bottom = torch.cat([a.new_zeros(a.shape[0], v.shape[1]), a], dim=1)
+        return torch.cat([top, bottom])
+
+    @property
+    def bias(self) -> torch.Tensor:
+        return torch.cat([self.net.value.bias, self.net.advantage.bias])
+
+    def copy_(self, weight: torch.Tensor, bias: torch.Tensor) -> None:
+        nv = self.net.value.in_features
+        self.net.value.weight.copy_(weight[:1, :nv])
+        self.net.advantage.weight.copy_(weight[1:, nv:])
+        self.net.value.bias.copy_(bias[:1])
+        self.net.advantage.bias.copy_(bias[1:])
 
 
 class _TwoLayerStack(Stack):
@@ -209,24 +238,47 @@ class ValueStack(_TwoLayerStack):
         return self.mlp(obs).squeeze(-1)
 
 
-def make_adam(params: list[nn.Parameter], lr: float) -> torch.optim.Adam:
-    """One Adam over stacked parameters (fused where the device supports it)."""
-    return torch.optim.Adam(params, lr=lr, fused=True)
+class StackedAdam:
+    """Adam over stacked parameters: elementwise, so it is S independent Adams.
+
+    A thin wrapper of torch's functional (fused) Adam without the Optimizer machinery, so
+    its state can be sliced when seeds leave the stack (:meth:`select`). Every parameter
+    gets a gradient at every step, so all share one step count.
+    """
+
+    def __init__(self, params: list[nn.Parameter], lr: float,
+                 betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-8) -> None:
+        self.params = params
+        self.lr, self.betas, self.eps = lr, betas, eps
+        self.exp_avg = [torch.zeros_like(p) for p in params]
+        self.exp_avg_sq = [torch.zeros_like(p) for p in params]
+        self.steps = [torch.zeros((), dtype=torch.float32, device=p.device) for p in params]
+
+    @property
+    def step_count(self) -> int:
+        return int(self.steps[0].item()) if self.steps else 0
+
+    def zero_grad(self) -> None:
+        for p in self.params:
+            p.grad = None
+
+    @torch.no_grad()
+    def step(self) -> None:
+        """One Adam step on every parameter from its ``.grad`` (all must have one)."""
+        torch_adam.adam(
+            self.params, [p.grad for p in self.params], self.exp_avg, self.exp_avg_sq, [],
+            self.steps, fused=True, amsgrad=False, beta1=self.betas[0], beta2=self.betas[1],
+            lr=self.lr, weight_decay=0.0, eps=self.eps, maximize=False)
+
+    def select(self, params: list[nn.Parameter], index: torch.Tensor) -> StackedAdam:
+        """A new Adam for ``params`` (the seeds at ``index``), carrying their state."""
+        new = StackedAdam(params, self.lr, self.betas, self.eps)
+        new.exp_avg = [m[index].clone() for m in self.exp_avg]
+        new.exp_avg_sq = [v[index].clone() for v in self.exp_avg_sq]
+        new.steps = [t.clone() for t in self.steps]
+        return new
 
 
-def select_adam(old: torch.optim.Adam, old_params: list[nn.Parameter],
-                new_params: list[nn.Parameter], index: torch.Tensor) -> torch.optim.Adam:
-    """A new Adam for ``new_params`` (= ``old_params[:][index]``) carrying the sliced state."""
-    lr = old.param_groups[0]["lr"]
-    new = make_adam(new_params, lr)
-    for p_old, p_new in zip(old_params, new_params):
-        state = old.state.get(p_old)
-        if not state:
-            continue
-        new.state[p_new] = {
-            "step": state["step"].clone(),
-            "exp_avg": state["exp_avg"][index].clone(),
-            "exp_avg_sq": state["exp_avg_sq"][index].clone(),
-        }
-    return new
-
+def make_adam(params: list[nn.Parameter], lr: float) -> StackedAdam:
+    """One Adam over stacked parameters."""
+    return StackedAdam(params, lr)

@@ -7,7 +7,7 @@ import torch
 
 from rlstudy.config import DQNConfig
 from rlstudy.nets import DuelingQNetwork
-from rlstudy.stacked import DuelingStack, build_seeded, make_adam, select_adam
+from rlstudy.stacked import DuelingStack, build_seeded, make_adam
 
 __all__ = ["DQNAgent", "td_targets"]
 
@@ -70,8 +70,9 @@ class DQNAgent:
                            torch.from_numpy(terminated).to(dev), self.cfg.gamma)
         q = self.online.forward(obs_t).gather(-1, act_t.unsqueeze(-1)).squeeze(-1)
         loss = (q - y).square().mean(dim=1)  # [S]
-        self.optimizer.zero_grad(set_to_none=True)
+        self.optimizer.zero_grad()
         loss.sum().backward()
+        self.online.mask_gradients()
         self.optimizer.step()
         self.gradient_steps += 1
         self.sync_target(episode)
@@ -100,7 +101,6 @@ class DQNAgent:
     def select(self, index: np.ndarray) -> None:
         """Keep only the seeds at stack positions ``index`` (drops finished seeds)."""
         idx = torch.from_numpy(np.asarray(index, np.int64)).to(self.device)
-        old_params = self.online.parameters()
         self.online = self.online.select(idx)
         self.target = self.target.select(idx)
-        self.optimizer = select_adam(self.optimizer, old_params, self.online.parameters(), idx)
+        self.optimizer = self.optimizer.select(self.online.parameters(), idx)

@@ -103,10 +103,10 @@ class ReinforceAgent:
         if c.normalize:
             weight = standardize(weight, mask)
         actor_loss = -(logp * weight * mask).sum(dim=1)  # [S]
-        self.policy_optimizer.zero_grad(set_to_none=True)
+        self.policy_optimizer.zero_grad()
         total = actor_loss.sum()
         if critic_loss is not None:
-            self.critic_optimizer.zero_grad(set_to_none=True)
+            self.critic_optimizer.zero_grad()
             total = total + critic_loss.sum()
         total.backward()
         self.policy_optimizer.step()
