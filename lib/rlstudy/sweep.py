@@ -91,7 +91,8 @@ def injected_fields(namespace: Mapping[str, Any], before: set[str]) -> dict[str,
     left is what papermill injected beyond the parameters cell: config fields (or typos).
     """
     return {k: v for k, v in namespace.items()
-            if k not in before and k not in NOTEBOOK_PARAMETERS and not k.startswith("_")}
+            if k not in before and k not in NOTEBOOK_PARAMETERS and not k.startswith("_")
+            and not k.startswith("PAPERMILL_")}  # papermill --inject-paths
 
 
 def _check_controls(p: Mapping[str, Any]) -> None:

@@ -1,0 +1,139 @@
+"""notebooks/: committed without outputs; dqn/reinforce run under papermill on tiny budgets."""
+
+from __future__ import annotations
+
+import ast
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+from rlstudy.sweep import NOTEBOOK_PARAMETERS
+
+from conftest import papermill_command
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+RUN_NOTEBOOKS = {"dqn": "params/dqn/cartpole/type1-softmax-t1-lr1e-4.yaml",
+                 "reinforce": "params/reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2.yaml"}
+
+
+def _cells(path: Path) -> list[dict]:
+    return json.loads(path.read_text())["cells"]
+
+
+def _source(cell: dict) -> str:
+    src = cell.get("source", "")
+    return "".join(src) if isinstance(src, list) else src
+
+
+def test_there_are_notebooks():
+    names = {p.stem for p in NOTEBOOKS}
+    assert {"dqn", "reinforce"} <= names
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_committed_without_outputs(path: Path):
+    for i, cell in enumerate(_cells(path)):
+        if cell["cell_type"] == "code":
+            assert cell.get("outputs") == [], f"{path.name} cell {i} has outputs; strip them"
+            assert cell.get("execution_count") is None, f"{path.name} cell {i} has a count"
+
+
+@pytest.mark.parametrize("algo", sorted(RUN_NOTEBOOKS))
+def test_imports_then_parameters_cell(algo: str):
+    code = [c for c in _cells(ROOT / "notebooks" / f"{algo}.ipynb") if c["cell_type"] == "code"]
+    assert all(isinstance(n, (ast.Import, ast.ImportFrom, ast.Assign))
+               for n in ast.parse(_source(code[0])).body), "first code cell: imports only"
+    params = code[1]
+    assert "parameters" in params["metadata"].get("tags", [])
+    tree = ast.parse(_source(params))
+    assert all(isinstance(n, ast.AnnAssign) for n in tree.body), "annotated defaults only"
+    names = tuple(n.target.id for n in tree.body)
+    assert names == NOTEBOOK_PARAMETERS
+    default = ast.literal_eval(tree.body[0].value)
+    assert (ROOT / default).is_file() and f"params/{algo}/" in default
+    text = "".join(_source(c) for c in code)
+    assert "class " not in text and "for " not in text.replace("for seed", ""), "thin notebook"
+
+
+def _check_run(out: Path, seeds: list[int], episodes: int, algorithm: str) -> dict:
+    returns = pd.read_csv(out / "returns.csv")
+    assert list(returns.columns[:5]) == ["seed", "episode", "return", "length", "terminated"]
+    assert len(returns) == len(seeds) * episodes
+    assert sorted(returns.groupby(["seed", "episode"]).size().index) == \
+        [(s, e) for s in seeds for e in range(episodes)]
+    meta = json.loads((out / "meta.json").read_text())
+    for key in ("config", "config_hash", "seeds", "wall_time_s", "seed_steps", "device",
+                "params_file", "versions", "git_commit"):
+        assert key in meta, key
+    assert meta["seeds"] == seeds and meta["config"]["episodes"] == episodes
+    assert meta["config"]["algorithm"] == algorithm
+    assert meta["seed_steps"] == int(returns["length"].sum())
+    assert (out / "curve.png").stat().st_size > 1000
+    return meta
+
+
+WHOLE_FILE = "params/reinforce/cartpole/nobaseline-h32-lr5e-3.yaml"
+BAD = {
+    "misspelt": (["-p", "episods", "3"],
+                 "field 'episods': unknown field for algorithm 'dqn'; did you mean 'episodes'?"),
+    "invalid": (["-p", "episodes", "2", "-p", "learning_rate", "fast"], "field 'learning_rate'"),
+    "wrong-notebook": (["-p", "params_file", WHOLE_FILE], "runs in notebooks/reinforce.ipynb"),
+}
+
+
+@pytest.fixture(scope="module")
+def executed(tmp_path_factory, papermill_many) -> dict:
+    """Every papermill run of this module, started at once: {key: (process, out_dir)}."""
+    base = tmp_path_factory.mktemp("notebooks")
+    commands, outs = {}, {}
+    for algo, params in RUN_NOTEBOOKS.items():
+        out = outs[algo] = base / algo
+        extra = yaml.safe_dump({"episodes": 3, "seeds": [0, 2], "out_dir": str(out),
+                                "run_meta": {"inputs_hash": "abc"}})
+        commands[algo] = papermill_command(ROOT / "notebooks" / f"{algo}.ipynb", out / "run.ipynb",
+                                           "-p", "params_file", params, "-y", extra)
+    out = outs["whole"] = base / "whole"
+    commands["whole"] = papermill_command(
+        ROOT / "notebooks" / "reinforce.ipynb", out / "run.ipynb", "-f", WHOLE_FILE,
+        "-y", yaml.safe_dump({"episodes": 2, "seeds": [1], "out_dir": str(out)}))
+    for key, (args, _) in BAD.items():
+        out = outs[key] = base / key
+        commands[key] = papermill_command(ROOT / "notebooks" / "dqn.ipynb", out / "run.ipynb",
+                                          "-p", "out_dir", str(out), *args)
+    procs = papermill_many(commands)
+    return {k: (procs[k], outs[k]) for k in commands}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("algo", sorted(RUN_NOTEBOOKS))
+def test_notebook_runs_under_papermill(algo: str, executed):
+    proc, out = executed[algo]
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    meta = _check_run(out, [0, 2], 3, algo)
+    assert meta["params_file"] == RUN_NOTEBOOKS[algo] and meta["inputs_hash"] == "abc"
+    run = json.loads((out / "run.ipynb").read_text())
+    assert any(c.get("outputs") for c in run["cells"] if c["cell_type"] == "code")
+
+
+@pytest.mark.slow
+def test_whole_params_file_as_parameters(executed):
+    """papermill -f params/....yaml: the file's keys are the config; -p/-y override them."""
+    proc, out = executed["whole"]
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    meta = _check_run(out, [1], 2, "reinforce")
+    assert meta["config"]["policy_hidden"] == 32 and meta["config"]["table"] == 5
+    assert meta["config"]["learning_rate"] == 5.0e-3 and meta["config"]["baseline"] is False
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("key", sorted(BAD))
+def test_bad_parameter_fails_with_config_error(key: str, executed):
+    proc, out = executed[key]
+    message = BAD[key][1]
+    assert proc.returncode != 0
+    assert "ConfigError" in proc.stderr and message in proc.stderr, proc.stderr[-3000:]
+    assert not (out / "meta.json").exists()
