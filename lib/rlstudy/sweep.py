@@ -475,8 +475,9 @@ def _fmt_line(status: str, run: Run, wall: float, detail: str) -> str:
 
 
 def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any], root: Path,
-            out: Any = sys.stdout) -> list[Outcome]:
+            out: Any = None) -> list[Outcome]:
     """Run ``todo`` (``jobs`` notebooks at a time, most expensive first); one line per run."""
+    out = out or sys.stdout
     queue = sorted(todo, key=lambda r: (-r.cost, r.name))
     running: dict[Run, tuple[subprocess.Popen[bytes], float, Any]] = {}
     outcomes: dict[Run, Outcome] = {}
@@ -581,8 +582,9 @@ def _is_main_thread() -> bool:
 def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = None,
               force: bool = False, root: str | Path = ".", params_root: str | Path = "params",
               reports_root: str | Path = "reports", notebooks: str | Path = "notebooks",
-              dry_run: bool = False, out: Any = sys.stdout) -> int:
+              dry_run: bool = False, out: Any = None) -> int:
     """The sweep; returns the exit code (0: every selected run done, 1: some failed)."""
+    out = out or sys.stdout
     root = Path(root).resolve()
     under = lambda p: Path(p) if Path(p).is_absolute() else root / p  # noqa: E731
     params_root, reports_root, notebooks = under(params_root), under(reports_root), under(notebooks)

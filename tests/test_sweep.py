@@ -1,0 +1,203 @@
+"""The sweep: profiles, content hashes, planning, and cached parallel papermill runs."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from rlstudy.cli import main
+from rlstudy.config import ConfigError
+from rlstudy.sweep import (FULL_PROFILE, library_digest, load_profile, notebook_digest,
+                           out_dir_for, params_digest, plan)
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = ROOT / "notebooks"
+
+DQN = """# a tiny DQN run
+algorithm: dqn
+env: CartPole-v1
+learning_rate: 1.0e-3
+seeds: [0, 1]
+label: "tiny dqn"
+"""
+REINFORCE = """algorithm: reinforce
+env: CartPole-v1
+baseline: true
+learning_rate: 1.0e-2
+seeds: [0, 1]
+"""
+DERIVED = DQN.replace("seeds: [0, 1]", "seeds: [1]").replace(
+    'label: "tiny dqn"', 'label: "derived"\nresults_from: params/dqn/cartpole/a.yaml')
+
+
+def _tree(tmp_path: Path, files: dict[str, str], profile: str = "episodes: 2\n") -> Path:
+    for rel, text in files.items():
+        p = tmp_path / "params" / rel
+        p.parent.mkdir(parents=True, exist_ok=True)
+        p.write_text(text)
+    (tmp_path / "params" / "profiles").mkdir(parents=True, exist_ok=True)
+    (tmp_path / "params" / "profiles" / "tiny.yaml").write_text(profile)
+    shutil.copy(ROOT / "environment.txt", tmp_path / "environment.txt")
+    return tmp_path
+
+
+def _sweep(tmp: Path, capsys, *args: str) -> tuple[int, str]:
+    rc = main(["sweep", "--root", str(tmp), "--notebooks", str(NOTEBOOKS), "--profile", "tiny",
+               *args])
+    return rc, capsys.readouterr().out
+
+
+def _ran(out: str) -> list[str]:
+    return sorted(ln.split()[1] for ln in out.splitlines() if ln.startswith(("done", "FAILED")))
+
+
+# ---------------------------------------------------------------- fast: no notebook runs
+
+
+def test_profiles_by_name_or_path(tmp_path: Path):
+    _tree(tmp_path, {}, "episodes: 3\nseeds: [0, 1]\n")
+    assert load_profile("tiny", tmp_path / "params") == ("tiny", {"episodes": 3, "seeds": [0, 1]})
+    assert load_profile(str(tmp_path / "params/profiles/tiny.yaml"))[0] == "tiny"
+    with pytest.raises(ConfigError, match="no such profile 'huge'"):
+        load_profile("huge", tmp_path / "params")
+    for text, match in [("gamma: 0.5\n", "'gamma': a profile may only override budget"),
+                        ("seeds: []\n", "'seeds'"), ("episodes: 0\n", "'episodes'"),
+                        ("- 1\n", "expected a mapping")]:
+        (tmp_path / "bad.yaml").write_text(text)
+        with pytest.raises(ConfigError, match=match):
+            load_profile(str(tmp_path / "bad.yaml"))
+
+
+def test_out_dirs_mirror_the_params_tree(tmp_path: Path):
+    name = "dqn/cartpole/type1-softmax-t1-lr1e-4"
+    assert out_dir_for(name, FULL_PROFILE, tmp_path) == tmp_path / "runs" / name
+    assert out_dir_for(name, "smoke", tmp_path) == tmp_path / "profiles/smoke/runs" / name
+
+
+def test_library_digest_is_content_only(tmp_path: Path):
+    lib = ROOT / "lib" / "rlstudy"
+    a, b = tmp_path / "a" / "rlstudy", tmp_path / "elsewhere" / "b"
+    for d in (a, b):
+        shutil.copytree(lib, d, ignore=shutil.ignore_patterns("__pycache__"))
+    assert library_digest(a) == library_digest(b) == library_digest(lib)
+    (a / "report.py").write_text("# the report changed\n")  # excluded: cannot change a run
+    assert library_digest(a) == library_digest(b)
+    (a / "metrics.py").write_text((a / "metrics.py").read_text() + "\n# changed\n")
+    assert library_digest(a) != library_digest(b)
+
+
+def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):
+    nb = json.loads((NOTEBOOKS / "dqn.ipynb").read_text())
+    nb["metadata"]["papermill"] = {"duration": 1.0}
+    nb["cells"][1]["outputs"] = [{"output_type": "stream", "name": "stdout", "text": "x"}]
+    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    nb["cells"][3]["source"] = "cfg = None"
+    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "a.yaml").write_text(DQN)
+    (tmp_path / "b.yaml").write_text("# another comment\n" + DQN.replace(": ", ":  "))
+    assert params_digest(tmp_path / "a.yaml") == params_digest(tmp_path / "b.yaml")
+    (tmp_path / "b.yaml").write_text(DQN.replace("1.0e-3", "2.0e-3"))
+    assert params_digest(tmp_path / "a.yaml") != params_digest(tmp_path / "b.yaml")
+
+
+def test_plan_of_the_real_tree_is_longest_first():
+    runs = plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE, {}, ROOT)
+    assert len(runs) == 29 and all(r.cfg is not None and r.error is None for r in runs)
+    assert all(r.source_error is None for r in runs)
+    derived = {r.name: r.source.name for r in runs if r.derived}
+    assert derived == {"dqn/acrobot/type1-softmax-t1-lr1e-3": "dqn/acrobot/fig4-type1-softmax-t1-lr1e-3",
+                       "dqn/acrobot/type2-softmax-t1-lr1e-3": "dqn/acrobot/fig4-type2-softmax-t1-lr1e-3"}
+    order = [r.name for r in sorted(runs, key=lambda r: -r.cost) if not r.derived]
+    assert order[:2] == sorted(n for n in order if "fig4" in n)
+    kinds = ["/".join(n.split("/")[:2]) for n in order]  # 14 DQN rows train (2 derive)
+    assert kinds == ["dqn/acrobot"] * 6 + ["dqn/cartpole"] * 8 + kinds[14:]
+    assert all(k.startswith("reinforce/") for k in kinds[14:]) and len(kinds) == 27
+    assert len({r.inputs_hash for r in runs}) == 29
+
+
+def test_dry_run_only_and_force(tmp_path: Path, capsys):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "reinforce/cartpole/b.yaml": REINFORCE})
+    rc, out = _sweep(tmp, capsys, "--dry-run", "--only", "reinforce/*")
+    assert rc == 0 and "1 runs" in out and "would run reinforce/cartpole/b" in out
+    assert "profiles/tiny/runs/reinforce/cartpole/b" in out and "dqn" not in out.split("\n", 1)[1]
+    rc, out = _sweep(tmp, capsys, "--only", "nothing*")
+    assert rc == 1
+
+
+def test_executor_ray_is_refused(tmp_path: Path, capsys):
+    assert main(["sweep", "--executor", "ray", "--address", "127.0.0.1:6379"]) == 2
+    assert "not supported" in capsys.readouterr().err
+
+
+def test_a_mismatched_results_from_is_an_error(tmp_path: Path):
+    bad = DERIVED.replace("1.0e-3", "5.0e-4")
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "dqn/cartpole/c.yaml": bad})
+    runs = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
+                                    {"episodes": 2}, tmp)}
+    assert "training fields differ" in runs["dqn/cartpole/c"].source_error
+
+
+# ---------------------------------------------------------------- slow: real papermill runs
+
+
+@pytest.mark.slow
+def test_cache_lifecycle(tmp_path: Path, capsys):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "reinforce/cartpole/b.yaml": REINFORCE,
+                           "dqn/cartpole/c.yaml": DERIVED})
+    runs = tmp / "reports" / "profiles" / "tiny" / "runs"
+    rc, out = _sweep(tmp, capsys, "--jobs", "2")
+    assert rc == 0, out
+    assert _ran(out) == ["dqn/cartpole/a", "dqn/cartpole/c", "reinforce/cartpole/b"]
+    assert "regret" in out and "total: 3 done, 0 failed" in out
+    for name in ("dqn/cartpole/a", "reinforce/cartpole/b"):
+        for f in ("run.ipynb", "run.log", "returns.csv", "meta.json", "curve.png"):
+            assert (runs / name / f).is_file(), (name, f)
+    a = pd.read_csv(runs / "dqn/cartpole/a/returns.csv")
+    c = pd.read_csv(runs / "dqn/cartpole/c/returns.csv")
+    assert len(a) == 4 and sorted(c["seed"].unique()) == [1]
+    pd.testing.assert_frame_equal(c, a[a["seed"] == 1].reset_index(drop=True))
+    meta_c = json.loads((runs / "dqn/cartpole/c/meta.json").read_text())
+    meta_a = json.loads((runs / "dqn/cartpole/a/meta.json").read_text())
+    assert meta_c["results_from"]["params_file"] == "params/dqn/cartpole/a.yaml"
+    assert meta_c["results_from"]["inputs_hash"] == meta_a["inputs_hash"]
+    assert meta_c["seeds"] == [1] and meta_a["profile"] == "tiny"
+    assert meta_a["params_file"] == "params/dqn/cartpole/a.yaml"
+
+    stamps = {p: p.stat().st_mtime_ns for p in runs.rglob("meta.json")}
+    rc, out = _sweep(tmp, capsys)  # nothing changed: nothing runs
+    assert rc == 0 and _ran(out) == [] and "3 up to date, 0 to run" in out
+    assert stamps == {p: p.stat().st_mtime_ns for p in runs.rglob("meta.json")}
+
+    b = tmp / "params/reinforce/cartpole/b.yaml"  # a changed params file: only that run
+    b.write_text(b.read_text().replace("1.0e-2", "5.0e-3"))
+    (runs / "dqn/cartpole/a/meta.json").unlink()  # a run killed before meta.json: redone
+    (runs / "dqn/cartpole/a/returns.csv").write_text("half a file")
+    rc, out = _sweep(tmp, capsys)
+    assert rc == 0, out
+    assert _ran(out) == ["dqn/cartpole/a", "reinforce/cartpole/b"]
+    pd.testing.assert_frame_equal(pd.read_csv(runs / "dqn/cartpole/a/returns.csv"), a)
+
+
+@pytest.mark.slow
+def test_a_bad_params_file_fails_alone(tmp_path: Path, capsys):
+    tmp = _tree(tmp_path, {"reinforce/cartpole/b.yaml": REINFORCE,
+                           "dqn/cartpole/bad.yaml": DQN.replace("learning_rate", "learning_rat")})
+    rc, out = _sweep(tmp, capsys)
+    assert rc != 0
+    assert _ran(out) == ["dqn/cartpole/bad", "reinforce/cartpole/b"]
+    assert "total: 1 done, 1 failed" in out
+    bad = tmp / "reports/profiles/tiny/runs/dqn/cartpole/bad"
+    log = (bad / "run.log").read_text()
+    assert "ConfigError" in log and "field 'learning_rat': unknown field" in log
+    assert not (bad / "meta.json").exists()
+    tail = out.split("failed run(s):", 1)[1]
+    assert "dqn/cartpole/bad: ConfigError" in tail
+    assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.log" in tail
+    assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.ipynb" in tail
+    assert (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").is_file()
