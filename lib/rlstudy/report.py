@@ -37,7 +37,7 @@ __all__ = ["TableSpec", "FigureSpec", "SEED_TABLES", "SEED_FIGURES", "SECTIONS",
            "format_table", "figure_runs", "figure_curves", "missing_runs", "method_settings",
            "equations", "timing_table", "provenance_table", "check_claims", "claims_table",
            "self_contained_html", "external_refs", "html_table", "caption_html",
-           "missing_html", "claims_html", "claims_summary", "method_text", "figure_caption",
+           "missing_html", "claims_html", "equation_html", "claims_summary", "method_text", "figure_caption",
            "figure_label", "build_report", "add_parser", "PRINT_CSS"]
 
 log = logging.getLogger(__name__)
@@ -645,10 +645,27 @@ def claims_html(claims: list[C.Claim]) -> str:
 
 
 def claims_summary(claims: list[C.Claim]) -> pd.DataFrame:
-    """Counts of verdicts per section."""
+    """Counts of verdicts per section: section, supported, not supported, undecided."""
     t = claims_table(claims)
-    return (t.groupby(["section", "verdict"], sort=False).size().unstack(fill_value=0)
-            .reset_index())
+    out = pd.DataFrame({"section": list(dict.fromkeys(t["section"]))})
+    for v in ("supported", "not supported", "undecided"):
+        out[v] = [int(((t["section"] == s) & (t["verdict"] == v)).sum()) for s in out["section"]]
+    return out
+
+
+def equation_html(name: str, tex: str, scale: float = 0.5) -> str:
+    """One equation as an embedded PNG (matplotlib mathtext) with its name; ``scale``
+    maps the PNG's pixels (drawn at 200 dpi) to CSS pixels, so all equations share a size."""
+    import base64
+    import struct
+
+    from rlstudy.plots import render_math
+
+    png = render_math(tex, fontsize=13, dpi=200)
+    width = struct.unpack(">I", png[16:20])[0]
+    data = base64.b64encode(png).decode()
+    return (f'<p class="equation"><b>{html.escape(name)}</b>:<br><img alt="{html.escape(tex)}" '
+            f'src="data:image/png;base64,{data}" style="width:{width * scale:.0f}px"></p>')
 
 
 def method_text(store: RunStore, algorithm: str) -> str:
@@ -676,7 +693,8 @@ def method_text(store: RunStore, algorithm: str) -> str:
 
 PRINT_CSS = """
 <style id="rlstudy-print">
-  body { max-width: 60em; margin: 0 auto; }
+  body { max-width: 72em; margin: 0 auto; }
+  table.rl-table td { white-space: nowrap; }
   table.rl-table { border-collapse: collapse; font-size: 0.85em; margin: 0.3em 0 1em 0; }
   table.rl-table th, table.rl-table td { border: 1px solid #bbb; padding: 2px 6px;
     text-align: left; vertical-align: top; }
@@ -692,8 +710,8 @@ PRINT_CSS = """
     body { font-size: 9pt; max-width: none; }
     .jp-Cell, .jp-OutputArea-output { overflow: visible !important; }
     table.rl-table { font-size: 7pt; width: 100%; table-layout: auto; }
-    table.rl-table th, table.rl-table td { padding: 1px 3px; word-break: normal;
-      overflow-wrap: anywhere; }
+    table.rl-table th, table.rl-table td { padding: 1px 3px; word-break: normal; }
+    table.rl-table th { white-space: normal; }
     img { max-width: 100% !important; height: auto; break-inside: avoid; }
     h1, h2, h3 { break-after: avoid; }
     .jp-OutputArea-output pre { white-space: pre-wrap; }
@@ -770,6 +788,8 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
         if refs:
             raise RuntimeError(f"report HTML still loads external resources: {refs[:5]}")
         tmp["html"].write_text(html, encoding="utf-8")
+        for t in tmp.values():
+            t.chmod(0o644)
         if pdf:
             import weasyprint
 

@@ -1,0 +1,157 @@
+"""Report: runs -> tables, figures, claims; and the smoke report built end to end."""
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from rlstudy import report as R
+from rlstudy.metrics import regret
+
+sys.path.insert(0, str(Path(__file__).parent))
+from report_fixtures import ROWS, write_all_runs, write_run  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def runs_root(tmp_path_factory) -> Path:
+    return write_all_runs(tmp_path_factory.mktemp("runs") / "runs")
+
+
+@pytest.fixture(scope="module")
+def store(runs_root) -> R.RunStore:
+    return R.load_runs(runs_root)
+
+
+def test_profile_paths():
+    assert R.profile_paths("full") == (Path("reports/runs"), Path("reports"))
+    assert R.profile_paths("smoke") == (Path("reports/profiles/smoke/runs"),
+                                        Path("reports/profiles/smoke"))
+
+
+def test_every_table_row_and_figure_found(store):
+    assert len(store.runs) == len(ROWS)
+    for t, spec in R.SEED_TABLES.items():
+        rows = R.table_rows(store, t)
+        assert list(rows["row"]) == list(range(1, spec.n_rows + 1))
+        shown = R.format_table(rows, t)
+        assert "Published regret" in shown.columns and len(shown) == spec.n_rows
+    for f in R.SEED_FIGURES:
+        assert len(R.figure_curves(store, f)) == 2
+    assert R.figure_runs(store, 4)["n_seeds"].tolist() == [10, 10]
+    assert R.missing_runs(store).empty
+
+
+def test_regret_numbers_come_from_the_returns(store):
+    rid = "dqn/cartpole/type1_row1"
+    by_hand = (500.0 - store.returns[rid]["return"]).groupby(store.returns[rid]["seed"]).sum()
+    row = R.table_rows(store, 1).iloc[0]
+    assert row["regret_mean"] == pytest.approx(by_hand.mean())
+    assert row["regret_std"] == pytest.approx(by_hand.std(ddof=1))
+    assert row["regret_per_episode_mean"] == pytest.approx(by_hand.mean() / 60)
+    assert row["published_per_episode"] == pytest.approx(160185.8 / 60)
+
+
+def test_missing_runs_are_listed(tmp_path, runs_root):
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    shutil.rmtree(root / "dqn/cartpole/type2_row1")
+    params = tmp_path / "params"
+    (params / "dqn/cartpole").mkdir(parents=True)
+    (params / "dqn/cartpole/type2_row1.yaml").write_text("algorithm: dqn\n")
+    (params / "dqn/cartpole/type1_row1.yaml").write_text("algorithm: dqn\n")
+    store = R.load_runs(root)
+    missing = R.missing_runs(store, params)
+    assert set(missing["what"]) == {"Table 2, row 1", "Figure 2",
+                                    "params/dqn/cartpole/type2_row1.yaml"}
+    claims = R.check_claims(store)
+    assert any(c.verdict is None and "Figure 2" in c.sentence for c in claims)
+    assert "3 item(s) missing" in R.missing_html(missing)
+
+
+def test_figure_falls_back_to_the_seed_rows(tmp_path):
+    for name, agg, table in [("a", "mean", 1), ("b", "max", 2)]:
+        write_run(tmp_path / "dqn/cartpole" / name,
+                  dict(algorithm="dqn", env="CartPole-v1", aggregation=agg, episodes=20,
+                       table=table, row=1))
+    store = R.load_runs(tmp_path)
+    assert list(R.figure_curves(store, 2)) == ["type 1 (mean)", "type 2 (max)"]
+
+
+def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float):
+    for name, agg, table, speed in [("t1", "mean", 1, type1_speed), ("t2", "max", 2, type2_speed)]:
+        write_run(tmp_path / "dqn/cartpole" / name,
+                  dict(algorithm="dqn", env="CartPole-v1", aggregation=agg, episodes=200,
+                       table=table, row=1, figure=2), speed=speed, noise=0.02, seed=1)
+    store = R.load_runs(tmp_path)
+    claims = [c for c in R.check_claims(store) if c.text.startswith("Type 1 has lower regret")
+              and "Figure 2" in c.text]
+    return store, claims[0]
+
+
+def test_claim_verdict_follows_the_data(tmp_path):
+    store, good = _fig2_claim(tmp_path / "a", 2.0, 1.0)
+    _, bad = _fig2_claim(tmp_path / "b", 1.0, 2.0)
+    assert good.verdict is True and bad.verdict is False
+    t1 = regret(store.returns["dqn/cartpole/t1"], 500.0).mean()
+    assert f"{t1:,.1f}" in good.sentence
+
+
+def test_self_contained_html_drops_scripts_and_cdn_links():
+    page = ('<html><head><script src="https://cdn.example/mathjax.js"></script>'
+            '<link rel="stylesheet" href="https://cdn.example/x.css"><script>var a=1;</script>'
+            '</head><body><a href="https://example.org">ok</a></body></html>')
+    assert R.external_refs(page) == ["https://cdn.example/mathjax.js", "https://cdn.example/x.css"]
+    clean = R.self_contained_html(page)
+    assert "<script" not in clean and R.external_refs(clean) == []
+    assert "@page" in clean
+
+
+def pdf_pages(pdf: bytes) -> int:
+    """Count /Type /Page objects, inflating compressed object streams (no PDF library)."""
+    text = pdf
+    for m in re.finditer(rb"stream\r?\n(.*?)endstream", pdf, re.S):
+        try:
+            text += zlib.decompress(m.group(1))
+        except zlib.error:
+            pass
+    return len(re.findall(rb"/Type\s*/Page(?![a-zA-Z])", text))
+
+
+@pytest.mark.slow
+def test_smoke_report_builds(tmp_path, runs_root):
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "rlstudy", "report", "--profile", "smoke", "--runs-root",
+           str(runs_root), "--out-dir", str(out), "--params-dir", ""]
+    done = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-3000:]
+    html = (out / "report.html").read_text()
+    for t in range(1, 9):
+        assert f"<b>Table {t}:</b>" in html
+    for f in range(2, 7):
+        assert f"<b>Figure {f}:</b>" in html
+    assert "All runs are present" in html
+    assert len(re.findall(r'<img[^>]+src="data:image/png;base64,', html)) >= 5 + 4
+    assert "<script" not in html and R.external_refs(html) == []
+    assert "Traceback" not in html
+    assert 'data-mime-type="application/vnd.jupyter.stderr"' not in html  # no warnings
+    pdf = (out / "report.pdf").read_bytes()
+    assert pdf.startswith(b"%PDF") and pdf_pages(pdf) >= 1
+    nb = json.loads((out / "report.ipynb").read_text())
+    assert nb["metadata"]["papermill"]["parameters"]["profile"] == "smoke"
+    assert not list(out.glob(".tmp-*"))
+
+
+def test_cli_registers_report():
+    from rlstudy.cli import build_parser
+
+    args = build_parser().parse_args(["report", "--profile", "smoke"])
+    assert args.profile == "smoke" and callable(args.func)
+    assert np.isfinite(R.convergence_window(4))
