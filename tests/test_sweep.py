@@ -111,8 +111,8 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert len(runs) == 29 and all(r.cfg is not None and r.error is None for r in runs)
     assert all(r.source_error is None for r in runs)
     derived = {r.name: r.source.name for r in runs if r.derived}
-    assert derived == {"dqn/acrobot/type1-softmax-t1-lr1e-3": "dqn/acrobot/fig4-type1-softmax-t1-lr1e-3",
-                       "dqn/acrobot/type2-softmax-t1-lr1e-3": "dqn/acrobot/fig4-type2-softmax-t1-lr1e-3"}
+    assert derived == {f"dqn/acrobot/type{t}-softmax-t1-lr1e-3":
+                       f"dqn/acrobot/fig4-type{t}-softmax-t1-lr1e-3" for t in (1, 2)}
     order = [r.name for r in sorted(runs, key=lambda r: -r.cost) if not r.derived]
     assert order[:2] == sorted(n for n in order if "fig4" in n)
     kinds = ["/".join(n.split("/")[:2]) for n in order]  # 14 DQN rows train (2 derive)

@@ -59,7 +59,8 @@ from typing import Any
 
 import yaml
 
-from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config, make_config
+from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, load_config,
+                            make_config)
 
 __all__ = ["NOTEBOOK_PARAMETERS", "BUDGET_FIELDS", "notebook_config", "injected_fields",
            "load_profile", "library_digest", "notebook_digest", "params_digest", "plan",
@@ -497,7 +498,8 @@ def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any],
         run.out_dir.mkdir(parents=True, exist_ok=True)
         (run.out_dir / "meta.json").unlink(missing_ok=True)
         if not run.notebook.is_file():
-            _log_error(run, f"no notebook {run.notebook} for params folder {run.name.split('/')[0]}")
+            folder = run.name.split("/")[0]
+            _log_error(run, f"no notebook {run.notebook} for params folder {folder}")
             finish(Outcome(run, False, 0.0, f"no notebook {run.notebook}"))
             return
         log = run.log.open("wb")
