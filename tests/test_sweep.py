@@ -85,8 +85,12 @@ def test_library_digest_is_content_only(tmp_path: Path):
         shutil.copytree(lib, d, ignore=shutil.ignore_patterns("__pycache__"))
     assert library_digest(a) == library_digest(b) == library_digest(lib)
     (a / "report.py").write_text("# the report changed\n")  # excluded: cannot change a run
+    (a / "plots.py").write_text("# the plots changed\n")
     assert library_digest(a) == library_digest(b)
-    (a / "metrics.py").write_text((a / "metrics.py").read_text() + "\n# changed\n")
+    (a / "train.py").write_text((a / "train.py").read_text() + "\n# changed\n")
+    assert library_digest(a) != library_digest(b)
+    (b / "train.py").write_text((a / "train.py").read_text())
+    (b / "agents" / "dqn.py").write_text((b / "agents" / "dqn.py").read_text() + "\n")
     assert library_digest(a) != library_digest(b)
 
 

@@ -21,10 +21,9 @@ Cache. A run is up to date when its meta.json exists and records the same
 - the params file (its parsed YAML, so comments and layout do not count),
 - the profile's overrides,
 - the notebook's cells (type and source; not outputs or metadata),
-- the library: every ``*.py`` under ``lib/rlstudy`` except the modules that cannot change a
-  run's numbers or files — ``report.py``, ``bench.py``, ``cli.py``, ``__main__.py`` and this
-  module (whose notebook helper only forwards to ``load_config``), so that editing the
-  report or the sweep's scheduling does not invalidate finished runs,
+- the library's training modules (:data:`HASHED_MODULES`: config, envs, nets, stacked,
+  buffers, exploration, agents, train, results), so that editing the report, the plots,
+  the metrics or the sweep's scheduling does not invalidate finished runs,
 - ``environment.txt`` (the pinned dependency versions).
 
 Only file contents and paths relative to the project enter the hash (no mtimes, no
@@ -72,8 +71,11 @@ NOTEBOOK_PARAMETERS = ("params_file", "episodes", "seeds", "out_dir", "threads",
                        "run_meta")
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
-#: Library modules left out of the inputs hash (they cannot change a run's results).
-HASH_EXCLUDED = frozenset({"report.py", "bench.py", "cli.py", "__main__.py", "sweep.py"})
+#: The library modules a run's numbers and files come from: only these enter the inputs
+#: hash, so editing the report, claims, plots, metrics, the CLI or the sweep itself does not
+#: invalidate finished runs (curve.png is a preview; the report draws from returns.csv).
+HASHED_MODULES = ("config.py", "envs.py", "nets.py", "stacked.py", "buffers.py",
+                  "exploration.py", "train.py", "results.py", "agents/")
 FULL_PROFILE = "full"
 
 # Rough cost model for longest-first scheduling: seed-steps per episode and relative cost
@@ -150,13 +152,14 @@ def _canonical(obj: Any) -> bytes:
 
 
 def library_digest(package_dir: str | Path | None = None) -> str:
-    """SHA-256 over the library's ``*.py`` files (relative path + content, LF line ends),
-    leaving out :data:`HASH_EXCLUDED` at the package's top level."""
+    """SHA-256 over the library's training modules, :data:`HASHED_MODULES` (relative path +
+    content, LF line ends)."""
     root = Path(package_dir) if package_dir else Path(__file__).resolve().parent
     h = hashlib.sha256()
     for path in sorted(root.rglob("*.py"), key=lambda q: q.relative_to(root).as_posix()):
         rel = path.relative_to(root).as_posix()
-        if rel in HASH_EXCLUDED or "__pycache__" in rel:
+        if "__pycache__" in rel or not any(
+                rel == m or (m.endswith("/") and rel.startswith(m)) for m in HASHED_MODULES):
             continue
         h.update(rel.encode() + b"\0" + path.read_bytes().replace(b"\r\n", b"\n") + b"\0")
     return h.hexdigest()
