@@ -671,6 +671,8 @@ def equation_html(name: str, tex: str, scale: float = 0.5) -> str:
 def method_text(store: RunStore, algorithm: str) -> str:
     """One paragraph describing the architecture, with every number read from the configs."""
     st = method_settings(store, algorithm).set_index("field")["value"]
+    if st.empty:
+        return f"No finished {algorithm} runs yet: the architecture is read from their configs."
     g = st.get
     if algorithm == "dqn":
         return (f"A shared layer of {g('shared_hidden', '?')} ReLU units feeds a value stream of "
