@@ -8,4 +8,4 @@ learning_rate: 1.0e-3
 episodes: 1000
 seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 figure: 4
-label: "Type 1, softmax tau=1, lr=1e-3, 10 seeds"
+label: "Type 1, softmax tau=1, lr=1e-3"
