@@ -1,0 +1,210 @@
+"""rlstudy.stacked: seed k's slice of a stack is exactly seed k's ordinary module."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from rlstudy.nets import DuelingQNetwork, PolicyNetwork, ValueNetwork
+from rlstudy.stacked import (
+    DuelingStack,
+    PolicyStack,
+    ValueStack,
+    build_seeded,
+    make_adam,
+)
+
+CPU = torch.device("cpu")
+OBS_DIM, N_ACTIONS, S, B = 4, 3, 3, 6
+
+
+def duelings(aggregation: str = "mean", scope: str = "state") -> list[DuelingQNetwork]:
+    return [build_seeded(s, lambda: DuelingQNetwork(OBS_DIM, N_ACTIONS, aggregation, 8, 16, 12,
+                                                    scope)) for s in range(S)]
+
+
+def policies() -> list[PolicyNetwork]:
+    return [build_seeded(s, lambda: PolicyNetwork(OBS_DIM, N_ACTIONS, 8)) for s in range(S)]
+
+
+def values() -> list[ValueNetwork]:
+    return [build_seeded(s, lambda: ValueNetwork(OBS_DIM, 5)) for s in range(S)]
+
+
+def obs_stack() -> torch.Tensor:
+    return torch.randn(S, B, OBS_DIM, generator=torch.Generator().manual_seed(0))
+
+
+def make_stack(kind: str):
+    if kind.startswith("dueling"):
+        mods = duelings(kind.split("-")[1])
+        return mods, DuelingStack.from_networks(mods, CPU)
+    if kind == "policy":
+        mods = policies()
+        return mods, PolicyStack.from_modules(mods, CPU)
+    mods = values()
+    return mods, ValueStack.from_modules(mods, CPU)
+
+
+KINDS = ["dueling-mean", "dueling-max", "policy", "value"]
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_stack_forward_slice_equals_the_module(kind):
+    mods, stack = make_stack(kind)
+    x = obs_stack()
+    with torch.no_grad():
+        out = stack.forward(x)
+        for k, m in enumerate(mods):
+            torch.testing.assert_close(out[k], m(x[k]), atol=1e-6, rtol=1e-6)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_load_into_round_trip_is_exact(kind):
+    mods, stack = make_stack(kind)
+    for k, m in enumerate(mods):
+        fresh = type(m)(*_ctor_args(m))
+        stack.load_into(k, fresh)
+        for (name, p), q in zip(m.named_parameters(), fresh.parameters()):
+            assert torch.equal(p, q), (k, name)
+
+
+def _ctor_args(m):
+    if isinstance(m, DuelingQNetwork):
+        return (OBS_DIM, N_ACTIONS, m.aggregation, 8, 16, 12, m.aggregation_scope)
+    if isinstance(m, PolicyNetwork):
+        return (OBS_DIM, N_ACTIONS, 8)
+    return (OBS_DIM, 5)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_from_modules_of_load_into_gives_the_same_stack(kind):
+    mods, stack = make_stack(kind)
+    again = type(stack).from_modules(
+        [stack.load_into(k, type(m)(*_ctor_args(m))) for k, m in enumerate(mods)], CPU,
+        **stack.hyper)
+    for name in stack.names:
+        assert torch.equal(again.params[name], stack.params[name]), name
+
+
+def test_dueling_stack_keeps_aggregation_and_scope():
+    stack = DuelingStack.from_networks(duelings("max", "batch"), CPU)
+    assert stack.aggregation == "max" and stack.scope == "batch"
+    assert stack.size == S
+
+
+def test_seeds_in_a_stack_do_not_interact():
+    """Changing seed 0's inputs leaves seed 1's outputs unchanged."""
+    _, stack = make_stack("dueling-mean")
+    x = obs_stack()
+    y = x.clone()
+    y[0] = 100.0
+    with torch.no_grad():
+        torch.testing.assert_close(stack.forward(y)[1:], stack.forward(x)[1:], atol=0, rtol=0)
+
+
+def test_build_seeded_is_reproducible_and_leaves_global_rng_alone():
+    torch.manual_seed(123)
+    before = torch.random.get_rng_state()
+    a = build_seeded(5, lambda: torch.nn.Linear(3, 2))
+    assert torch.equal(torch.random.get_rng_state(), before)
+    b = build_seeded(5, lambda: torch.nn.Linear(3, 2))
+    c = build_seeded(6, lambda: torch.nn.Linear(3, 2))
+    assert torch.equal(a.weight, b.weight)
+    assert not torch.equal(a.weight, c.weight)
+
+
+def test_select_and_clone_copy():
+    _, stack = make_stack("policy")
+    sub = stack.select(torch.tensor([2, 0]))
+    assert sub.size == 2
+    assert torch.equal(sub.params["hidden.w"][0], stack.params["hidden.w"][2])
+    assert torch.equal(sub.params["hidden.w"][1], stack.params["hidden.w"][0])
+    twin = stack.clone()
+    with torch.no_grad():
+        twin.params["out.b"].add_(1.0)
+    assert not torch.equal(twin.params["out.b"], stack.params["out.b"])  # its own parameters
+
+
+def test_copy_from_and_polyak_from():
+    _, a = make_stack("value")
+    b = a.clone()
+    with torch.no_grad():
+        for p in b.params.values():
+            p.add_(1.0)
+    old = {n: p.detach().clone() for n, p in a.params.items()}
+    a.polyak_from(b, 0.25)
+    for n, p in a.params.items():
+        torch.testing.assert_close(p, 0.25 * b.params[n] + 0.75 * old[n])
+    a.copy_from(b)
+    for n, p in a.params.items():
+        assert torch.equal(p, b.params[n])
+
+
+def test_one_adam_over_a_stack_is_independent_adams():
+    """Seed 1's step in a stack of 3 equals its step in a stack of 1 with the same grads."""
+    _, stack = make_stack("policy")
+    solo = stack.select(torch.tensor([1]))
+    opt, opt_solo = make_adam(stack.parameters(), 0.1), make_adam(solo.parameters(), 0.1)
+    g = torch.Generator().manual_seed(0)
+    for _ in range(3):
+        grads = {n: torch.randn(p.shape, generator=g) for n, p in stack.params.items()}
+        grads["out.b"][0] *= 1000.0  # a huge gradient on seed 0 must not reach seed 1
+        for n, p in stack.params.items():
+            p.grad = grads[n].clone()
+            solo.params[n].grad = grads[n][1:2].clone()
+        opt.step()
+        opt_solo.step()
+    for n in stack.names:
+        torch.testing.assert_close(stack.params[n][1:2], solo.params[n], atol=1e-6, rtol=1e-6)
+
+
+def test_adam_select_continues_each_kept_seed_exactly():
+    """Slicing the optimiser when seeds leave the stack keeps the kept seeds' Adam state."""
+    _, stack = make_stack("value")
+    opt = make_adam(stack.parameters(), 0.1)
+    g = torch.Generator().manual_seed(1)
+    grads = [{n: torch.randn(p.shape, generator=g) for n, p in stack.params.items()}
+             for _ in range(4)]
+    for step in range(2):
+        for n, p in stack.params.items():
+            p.grad = grads[step][n].clone()
+        opt.step()
+    idx = torch.tensor([2, 0])
+    sub = stack.select(idx)
+    sub_opt = opt.select(sub.parameters(), idx)
+    fresh = stack.select(idx)  # the same seeds with a fresh Adam: must end elsewhere
+    fresh_opt = make_adam(fresh.parameters(), 0.1)
+    for step in range(2, 4):
+        for n, p in stack.params.items():
+            p.grad = grads[step][n].clone()
+            sub.params[n].grad = grads[step][n][idx].clone()
+            fresh.params[n].grad = grads[step][n][idx].clone()
+        opt.step()
+        sub_opt.step()
+        fresh_opt.step()
+    assert (fresh.params["hidden.w"] - stack.params["hidden.w"].detach()[idx]).abs().max() > 1e-3
+    for n in stack.names:
+        # fused Adam rounds an element by its position in the tensor, hence the 1e-7 slack
+        torch.testing.assert_close(sub.params[n], stack.params[n].detach()[idx], atol=1e-7,
+                                   rtol=1e-6)
+
+
+def test_dueling_heads_off_diagonal_blocks_stay_zero_under_training():
+    mods, stack = make_stack("dueling-mean")
+    opt = make_adam(stack.parameters(), 0.05)
+    x = obs_stack()
+    for _ in range(5):
+        opt.zero_grad()
+        stack.forward(x).square().sum().backward()
+        stack.mask_gradients()
+        opt.step()
+    w = stack.params["heads.w"].detach()  # [S, value_hidden + advantage_hidden, 1 + A]
+    assert torch.count_nonzero(w[:, :16, 1:]) == 0 and torch.count_nonzero(w[:, 16:, :1]) == 0
+    # and the trained stack still hands out ordinary modules that compute the same Q
+    with torch.no_grad():
+        out = stack.forward(x)
+        for k, m in enumerate(mods):
+            m2 = stack.load_into(k, type(m)(*_ctor_args(m)))
+            torch.testing.assert_close(out[k], m2(x[k]), atol=1e-5, rtol=1e-5)
+            assert not torch.equal(m2.shared.weight, m.shared.weight)  # training moved it
