@@ -21,9 +21,10 @@ Cache. A run is up to date when its meta.json exists and records the same
 - the params file (its parsed YAML, so comments and layout do not count),
 - the profile's overrides,
 - the notebook's cells (type and source; not outputs or metadata),
-- the library's training modules (:data:`HASHED_MODULES`: config, envs, nets, stacked,
-  buffers, exploration, agents, train, results), so that editing the report, the plots,
-  the metrics or the sweep's scheduling does not invalidate finished runs,
+- the resolved config (every field, defaults included),
+- the library's training modules (:data:`HASHED_MODULES`: envs, nets, stacked, buffers,
+  exploration, agents, train), so that editing the report, the plots, the metrics, the
+  config's messages or the sweep's scheduling does not invalidate finished runs,
 - ``environment.txt`` (the pinned dependency versions).
 
 Only file contents and paths relative to the project enter the hash (no mtimes, no
@@ -74,8 +75,10 @@ BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
 #: The library modules a run's numbers and files come from: only these enter the inputs
 #: hash, so editing the report, claims, plots, metrics, the CLI or the sweep itself does not
 #: invalidate finished runs (curve.png is a preview; the report draws from returns.csv).
-HASHED_MODULES = ("config.py", "envs.py", "nets.py", "stacked.py", "buffers.py",
-                  "exploration.py", "train.py", "results.py", "agents/")
+#: config.py is not among them: the resolved config itself (every field, defaults included)
+#: enters the hash instead, so a clearer error message does not invalidate a run.
+HASHED_MODULES = ("envs.py", "nets.py", "stacked.py", "buffers.py", "exploration.py",
+                  "train.py", "agents/")
 FULL_PROFILE = "full"
 
 # Rough cost model for longest-first scheduling: seed-steps per episode and relative cost
@@ -313,7 +316,8 @@ def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
             run.source, run.source_error = src, _check_source(run, src, target)
         nb = _file_digest(run.notebook) if not run.notebook.is_file() else \
             notebook_digest(run.notebook)
-        run.inputs = {"params": params_digest(run.params), "profile": prof}
+        run.inputs = {"params": params_digest(run.params), "profile": prof,
+                      "config": _sha(_canonical(config_to_dict(run.cfg))) if run.cfg else None}
         if not run.derived:
             run.inputs.update(notebook=nb, library=lib, environment=env)
     for run in runs:  # sources first: a derived run's hash includes its source's
