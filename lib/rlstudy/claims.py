@@ -174,10 +174,10 @@ def lower_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray
     verdict = wa < wb
     sa = float(ma.std(ddof=1)) if ma.size > 1 else 0.0
     sb = float(mb.std(ddof=1)) if mb.size > 1 else 0.0
-    if ma.size > 1 and mb.size > 1 and (sa > 0 or sb > 0):
-        p = float(stats.levene(ma, mb).pvalue)
-    else:
-        p = math.nan
+    p = math.nan
+    if ma.size > 2 and mb.size > 2 and (sa > 0 or sb > 0):
+        with np.errstate(divide="ignore", invalid="ignore"):  # degenerate groups give nan
+            p = float(stats.levene(ma, mb).pvalue)
     evidence = "clear" if np.isfinite(p) and p < ALPHA and (sa < sb) == verdict else "thin"
     ratio = wb / wa if wa > 0 else math.inf
     sentence = (f"Mean across-seed std of the return (the band's half-width): {label_a} {_fmt(wa)}"
