@@ -205,3 +205,14 @@ def test_a_bad_params_file_fails_alone(tmp_path: Path, capsys):
     assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.log" in tail
     assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.ipynb" in tail
     assert (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").is_file()
+
+
+def test_a_profile_without_overrides_trains_the_file_as_written(tmp_path: Path, capsys):
+    """The notebooks' quick defaults (30 episodes, seeds [0, 1]) must never leak into a run."""
+    as_written = REINFORCE.replace("seeds: [0, 1]", "seeds: [2]\nepisodes: 3")
+    tmp = _tree(tmp_path, {"reinforce/cartpole/w.yaml": as_written}, profile="{}\n")
+    rc, out = _sweep(tmp, capsys)
+    assert rc == 0, out
+    returns = pd.read_csv(tmp / "reports/profiles/tiny/runs/reinforce/cartpole/w/returns.csv")
+    assert sorted(returns["seed"].unique()) == [2]
+    assert sorted(returns["episode"].unique()) == [0, 1, 2]

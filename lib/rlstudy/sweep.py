@@ -402,8 +402,10 @@ def _run_meta(run: Run, profile: str, root: Path) -> dict[str, Any]:
 
 def _papermill_command(run: Run, profile: str, overrides: dict[str, Any], root: Path
                        ) -> list[str]:
+    # episodes/seeds None: keep the params file's values, not the notebook's quick defaults
     params: dict[str, Any] = {"out_dir": _rel(run.out_dir, root), "threads": 1,
-                              "progress": True, "run_meta": _run_meta(run, profile, root)}
+                              "progress": True, "run_meta": _run_meta(run, profile, root),
+                              "episodes": None, "seeds": None}
     params.update(overrides)  # episodes, seeds (notebook parameters), eval_episodes (a field)
     return [sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(root),
             "--no-progress-bar", _rel(run.notebook, root), _rel(run.executed, root),
@@ -563,8 +565,12 @@ def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any],
                 log.close()
                 del running[run]
                 wall = time.perf_counter() - t0
-                if rc == 0 and up_to_date(run):
+                trained = _trained_config_mismatch(run) if rc == 0 and up_to_date(run) else None
+                if rc == 0 and up_to_date(run) and trained is None:
                     finish(Outcome(run, True, wall))
+                elif trained is not None:
+                    _log_error(run, trained)
+                    finish(Outcome(run, False, wall, trained))
                 else:
                     why = _error_line(run.log) or f"papermill exited with {rc}"
                     finish(Outcome(run, False, wall, why))
@@ -580,6 +586,17 @@ def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any],
         if in_main:
             signal.signal(signal.SIGTERM, old_term)
     return [outcomes[r] for r in todo if r in outcomes]
+
+
+def _trained_config_mismatch(run: Run) -> str | None:
+    """None if the notebook trained exactly the config the sweep planned, else why not."""
+    trained = json.loads((run.out_dir / "meta.json").read_text()).get("config", {})
+    planned = config_to_dict(run.cfg)
+    diff = sorted(k for k in planned if k != "device" and trained.get(k) != planned[k])
+    if not diff:
+        return None
+    shown = ", ".join(f"{k}={trained.get(k)!r} (planned {planned[k]!r})" for k in diff[:3])
+    return f"the notebook trained another config than planned: {shown}"
 
 
 def _is_main_thread() -> bool:
