@@ -107,7 +107,7 @@ def test_config_error_is_a_value_error_exported_at_top_level():
 @pytest.mark.parametrize(("text", "field", "allowed"), [b[1:] for b in BAD[::4]],
                          ids=[b[0] for b in BAD[::4]])
 def test_cli_run_bad_params_exits_2_with_the_one_line(tmp_path, capsys, text, field, allowed):
-    """``python -m rlstudy run FILE`` is ``sys.exit(main())``; the subprocess form is in test_cli."""
+    """``python -m rlstudy run FILE`` is ``sys.exit(main())``; test_cli runs the subprocess."""
     path = write(tmp_path, text)
     with pytest.raises(ConfigError) as info:
         load_config(path)

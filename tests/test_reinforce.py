@@ -111,9 +111,11 @@ def test_numpy_actor_matches_the_policy_network():
 
 
 def test_numpy_actor_samples_by_inverse_cdf():
-    zeros = {"hidden.w": np.zeros((1, 2, 3), np.float32), "hidden.b": np.zeros((1, 1, 3), np.float32),
+    zeros = {"hidden.w": np.zeros((1, 2, 3), np.float32),
+             "hidden.b": np.zeros((1, 1, 3), np.float32),
              "out.w": np.zeros((1, 3, 4), np.float32),
-             "out.b": np.log(np.array([[[1.0, 1.0, 2.0, 4.0]]], np.float32))}  # probs 1/8 1/8 2/8 4/8
+             # probs 1/8 1/8 2/8 4/8
+             "out.b": np.log(np.array([[[1.0, 1.0, 2.0, 4.0]]], np.float32))}
     pol = NumpyPolicy(zeros)
     obs = np.zeros((5, 2), np.float32)
     a = pol.sample(obs, np.zeros(5, np.int64), np.array([0.0, 0.13, 0.26, 0.49, 0.51]))
@@ -208,3 +210,17 @@ def test_policy_gradient_raises_the_probability_of_rewarded_actions():
     for _ in range(3):
         ag.update(buf)
     assert (p0() > before).all()
+
+
+def test_a_seeds_update_does_not_depend_on_the_other_seeds_episode_length():
+    """Seed 0 plays the same episode in both stacks; only seed 1's episode length differs.
+    Seed 0's new weights must be identical: a seed's update is a function of its own episode."""
+    short, long_ = fixed_episodes(lengths=(7, 3)), fixed_episodes(lengths=(7, 12))
+    np.testing.assert_array_equal(short.obs[0], long_.obs[0])
+    a, b = agent(), agent()
+    for _ in range(3):
+        a.update(short)
+        b.update(long_)
+    for stack_a, stack_b in ((a.policy, b.policy), (a.critic, b.critic)):
+        for n in stack_a.names:
+            assert torch.equal(stack_a.params[n][0], stack_b.params[n][0]), n

@@ -208,3 +208,30 @@ def test_dueling_heads_off_diagonal_blocks_stay_zero_under_training():
             m2 = stack.load_into(k, type(m)(*_ctor_args(m)))
             torch.testing.assert_close(out[k], m2(x[k]), atol=1e-5, rtol=1e-5)
             assert not torch.equal(m2.shared.weight, m.shared.weight)  # training moved it
+
+
+def test_adam_step_of_a_seed_is_bit_identical_whatever_the_stack_size():
+    """Seed 3 stepped alone or at position 3 of 5 must end bit-identical (the design: a seed's
+    curve is a function of (config, seed) alone). 20 weights per seed: not a multiple of the
+    CPU's vector width, so the seed's elements fall in different vector/tail positions."""
+    g = torch.Generator().manual_seed(0)
+    start = torch.randn(5, 4, 5, generator=g)
+    grads = [torch.randn(5, 4, 5, generator=g) for _ in range(120)]
+    full, alone = torch.nn.Parameter(start.clone()), torch.nn.Parameter(start[3:4].clone())
+    opt_full, opt_alone = make_adam([full], 0.01), make_adam([alone], 0.01)
+    for step, grad in enumerate(grads):
+        full.grad, alone.grad = grad.clone(), grad[3:4].clone()
+        opt_full.step()
+        opt_alone.step()
+        assert torch.equal(full.detach()[3:4], alone.detach()), f"differs after step {step + 1}"
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_stack_forward_of_a_seed_is_bit_identical_whatever_the_stack_size(kind):
+    """Seed 2 alone (a stack of 1) and inside a stack of 3 must compute the same bits, on a
+    REINFORCE-sized batch (an episode of up to 500 steps), or long runs drift apart."""
+    mods, stack = make_stack(kind)
+    x = torch.randn(S, 100, OBS_DIM, generator=torch.Generator().manual_seed(3))
+    alone = stack.select(torch.tensor([2]))
+    with torch.no_grad():
+        assert torch.equal(stack.forward(x)[2], alone.forward(x[2:3])[0])

@@ -1,0 +1,92 @@
+"""The command line, run as a user would: ``python -m rlstudy ...`` in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from rlstudy.cli import build_parser, parse_seeds
+
+TINY = """# a tiny DQN run for the CLI test
+algorithm: dqn
+env: CartPole-v1
+episodes: 50
+seeds: [0, 1, 2]
+shared_hidden: 8
+value_hidden: 16
+advantage_hidden: 16
+batch_size: 8
+device: cpu
+"""
+
+
+def rlstudy(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    env = {**os.environ, "OMP_NUM_THREADS": "1"}
+    return subprocess.run([sys.executable, "-m", "rlstudy", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=120)
+
+
+def test_help_lists_every_command(tmp_path):
+    proc = rlstudy("--help", cwd=tmp_path)
+    assert proc.returncode == 0
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    assert "run" in sub.choices
+    for name in sub.choices:
+        assert f"    {name} " in proc.stdout, name
+
+
+def test_run_writes_the_runs_files(tmp_path):
+    params = tmp_path / "tiny.yaml"
+    params.write_text(TINY)
+    out = tmp_path / "out"
+    proc = rlstudy("run", str(params), "--episodes", "3", "--seeds", "0,1", "--out", str(out),
+                   "--quiet", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "regret" in proc.stdout
+    df = pd.read_csv(out / "returns.csv")
+    assert len(df) == 6 and sorted(set(df["seed"])) == [0, 1]
+    assert sorted(set(df["episode"])) == [0, 1, 2]
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["config"]["episodes"] == 3 and meta["seeds"] == [0, 1]
+    assert meta["params_file"] == str(params)
+
+
+@pytest.mark.parametrize(("line", "field"), [
+    ("learning_rate: 1e-4", "learning_rate"),
+    ("learning_rat: 1.0e-3", "learning_rat"),
+])
+def test_bad_params_exit_2_with_one_line(tmp_path, line, field):
+    params = tmp_path / "bad.yaml"
+    params.write_text(TINY + line + "\n")
+    proc = rlstudy("run", str(params), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert proc.returncode == 2
+    assert proc.stdout == ""
+    lines = proc.stderr.splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert str(params) in lines[0] and f"'{field}'" in lines[0]
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_params_file_exits_2(tmp_path):
+    proc = rlstudy("run", "nope.yaml", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert proc.stderr.splitlines() == ["error: nope.yaml: no such params file"]
+
+
+@pytest.mark.parametrize(("text", "seeds"), [
+    ("0,1,2", [0, 1, 2]), ("0-4", [0, 1, 2, 3, 4]), ("3", [3]), ("0-1, 5", [0, 1, 5]),
+])
+def test_parse_seeds(text, seeds):
+    assert parse_seeds(text) == seeds
+
+
+def test_bad_seeds_flag_is_a_usage_error():
+    with pytest.raises(SystemExit) as info:
+        build_parser().parse_args(["run", "x.yaml", "--seeds", "a,b"])
+    assert info.value.code == 2
