@@ -29,7 +29,14 @@ def build_seeded(seed: int, factory: Callable[[], nn.Module]) -> nn.Module:
 
 
 def _linear(x: torch.Tensor, w: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    """x[S, B, in] @ w[S, in, out] + b[S, 1, out] -> [S, B, out]."""
+    """x[S, B, in] @ w[S, in, out] + b[S, 1, out] -> [S, B, out].
+
+    A one-output layer is a product and a sum per row: CPU batched matmul with one output
+    column rounds differently with the stack size, which would make a seed's values depend
+    on which other seeds share its stack.
+    """
+    if w.shape[-1] == 1:
+        return (x * w.transpose(1, 2)).sum(dim=-1, keepdim=True) + b
     return torch.baddbmm(b, x, w)
 
 
@@ -238,20 +245,34 @@ class ValueStack(_TwoLayerStack):
         return self.mlp(obs).squeeze(-1)
 
 
+#: Adam steps a parameter exactly alike whatever the stack size only if every seed's slice
+#: is a whole number of vector lanes: torch's fused CPU kernel rounds its scalar tail
+#: differently from its vector body. 16 floats covers AVX-512 and AVX2.
+ALIGN = 16
+
+
 class StackedAdam:
     """Adam over stacked parameters: elementwise, so it is S independent Adams.
 
-    A thin wrapper of torch's functional (fused) Adam without the Optimizer machinery, so
-    its state can be sliced when seeds leave the stack (:meth:`select`). Every parameter
-    gets a gradient at every step, so all share one step count.
+    A thin wrapper of torch's functional fused Adam without the Optimizer machinery, so its
+    state can be sliced when seeds leave the stack (:meth:`select`). A parameter whose
+    per-seed size is not a multiple of :data:`ALIGN` is stepped through a zero-padded copy,
+    so a seed's update is bit-identical alone or in any stack. All parameters share one
+    step count (each gets a gradient at every step).
     """
 
     def __init__(self, params: list[nn.Parameter], lr: float,
                  betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-8) -> None:
         self.params = params
         self.lr, self.betas, self.eps = lr, betas, eps
-        self.exp_avg = [torch.zeros_like(p) for p in params]
-        self.exp_avg_sq = [torch.zeros_like(p) for p in params]
+        self.sizes = [p[0].numel() if p.shape[0] else 0 for p in params]  # per seed
+        self.padded = [n % ALIGN != 0 for n in self.sizes]
+        self.work = [p.new_zeros(p.shape[0], -(-n // ALIGN) * ALIGN) if pad else p
+                     for p, n, pad in zip(params, self.sizes, self.padded)]  # [S, n_pad]
+        self.work_grad = [w.new_zeros(w.shape) if pad else None
+                          for w, pad in zip(self.work, self.padded)]
+        self.exp_avg = [torch.zeros_like(w) for w in self.work]
+        self.exp_avg_sq = [torch.zeros_like(w) for w in self.work]
         self.steps = [torch.zeros((), dtype=torch.float32, device=p.device) for p in params]
 
     @property
@@ -265,10 +286,22 @@ class StackedAdam:
     @torch.no_grad()
     def step(self) -> None:
         """One Adam step on every parameter from its ``.grad`` (all must have one)."""
+        grads = []
+        for p, n, pad, w, wg in zip(self.params, self.sizes, self.padded, self.work,
+                                    self.work_grad):
+            if pad:
+                w[:, :n].copy_(p.reshape(p.shape[0], n))
+                wg[:, :n].copy_(p.grad.reshape(p.shape[0], n))  # type: ignore[union-attr]
+                grads.append(wg)
+            else:
+                grads.append(p.grad)
         torch_adam.adam(
-            self.params, [p.grad for p in self.params], self.exp_avg, self.exp_avg_sq, [],
-            self.steps, fused=True, amsgrad=False, beta1=self.betas[0], beta2=self.betas[1],
-            lr=self.lr, weight_decay=0.0, eps=self.eps, maximize=False)
+            self.work, grads, self.exp_avg, self.exp_avg_sq, [], self.steps, fused=True,
+            amsgrad=False, beta1=self.betas[0], beta2=self.betas[1], lr=self.lr,
+            weight_decay=0.0, eps=self.eps, maximize=False)
+        for p, n, pad, w in zip(self.params, self.sizes, self.padded, self.work):
+            if pad:
+                p.copy_(w[:, :n].reshape(p.shape))
 
     def select(self, params: list[nn.Parameter], index: torch.Tensor) -> StackedAdam:
         """A new Adam for ``params`` (the seeds at ``index``), carrying their state."""

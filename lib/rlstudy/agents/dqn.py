@@ -49,9 +49,13 @@ class DQNAgent:
 
     @torch.no_grad()
     def q_values(self, obs: np.ndarray) -> np.ndarray:
-        """obs[S, obs_dim] -> q[S, n_actions]."""
-        x = torch.from_numpy(obs).to(self.device).unsqueeze(1)
-        return self.online.forward(x).squeeze(1).cpu().numpy()
+        """obs[S, obs_dim] -> q[S, n_actions].
+
+        Each observation goes in as two identical rows: a one-row batched matmul rounds
+        differently with the stack size (it takes another CPU kernel), two rows do not.
+        """
+        x = torch.from_numpy(obs).to(self.device).unsqueeze(1).expand(-1, 2, -1).contiguous()
+        return self.online.forward(x)[:, 0].cpu().numpy()
 
     def update(self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray,
                next_obs: np.ndarray, terminated: np.ndarray,

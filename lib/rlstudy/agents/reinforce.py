@@ -76,7 +76,9 @@ class ReinforceAgent:
         Returns per-seed diagnostics: actor_loss[S] and, with a baseline, critic_loss[S].
         """
         c, dev = self.cfg, self.device
-        T = int(episodes.length.max())
+        # pad to max_steps, not to the longest episode in the stack: the sums' rounding
+        # must not depend on the other seeds' episode lengths
+        T = episodes.action.shape[1]
         obs = torch.from_numpy(episodes.obs[:, : T + 1]).to(dev)
         action = torch.from_numpy(episodes.action[:, :T]).to(dev)
         reward_np = episodes.reward[:, :T]
