@@ -36,7 +36,8 @@ __all__ = ["TableSpec", "FigureSpec", "SEED_TABLES", "SEED_FIGURES", "SECTIONS",
            "profile_paths", "convergence_window", "discover_runs", "load_runs", "variant_label", "table_rows",
            "format_table", "figure_runs", "figure_curves", "missing_runs", "method_settings",
            "equations", "timing_table", "provenance_table", "check_claims", "claims_table",
-           "self_contained_html", "external_refs", "html_table", "caption_html",
+           "self_contained_html", "external_refs", "html_table", "caption_html", "tables_html",
+           "figure_plot",
            "missing_html", "claims_html", "equation_html", "claims_summary", "method_text", "figure_caption",
            "figure_label", "build_report", "add_parser", "PRINT_CSS"]
 
@@ -618,6 +619,38 @@ def caption_html(text: str) -> str:
     """'Table N: ...' / 'Figure N: ...' as a caption paragraph, the label in bold."""
     head, _, rest = text.partition(":")
     return f'<p class="caption"><b>{html.escape(head)}:</b>{html.escape(rest)}</p>'
+
+
+def tables_html(store: RunStore, tables: Iterable[int]) -> str:
+    """Each seed table's caption and our rows beside the published ones, as HTML."""
+    parts = []
+    for t in tables:
+        rows, spec = table_rows(store, t), SEED_TABLES[t]
+        parts.append(caption_html(f"Table {t}: {spec.caption} ({spec.algorithm}, {spec.variant}). "
+                                  "Our regret is mean ± std over seeds; the seed's published "
+                                  "regret is beside it."))
+        parts.append("<p class='missing'>No runs for this table.</p>" if rows.empty
+                     else html_table(format_table(rows, t)))
+    return "".join(parts)
+
+
+def figure_plot(store: RunStore, figure: int, env: str) -> tuple[Any, str]:
+    """(a matplotlib Figure of the seed figure's curves or None when it has no runs, its
+    caption as HTML). The dotted line is the env's solved threshold."""
+    import matplotlib.pyplot as plt
+
+    from rlstudy.plots import plot_learning_curves
+
+    threshold = solved_threshold(env)
+    caption = caption_html(figure_caption(store, figure)
+                           + f" Dotted line: the solved threshold ({threshold:g}).")
+    curves = figure_curves(store, figure)
+    if not curves:
+        return None, "<p class='missing'>No runs for this figure.</p>" + caption
+    fig, ax = plt.subplots(figsize=(7.5, 3.9))
+    plot_learning_curves(curves, ax=ax, optimal=threshold)
+    ax.legend(loc="lower right", frameon=True, fontsize=8)
+    return fig, caption
 
 
 def missing_html(missing: pd.DataFrame) -> str:
