@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import platform
-import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass, field
@@ -129,7 +128,3 @@ def load_run(run_dir: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     meta = json.loads((d / "meta.json").read_text())
     returns = pd.read_csv(d / "returns.csv")
     return returns, meta
-
-
-def remove_tree(path: str | Path) -> None:
-    shutil.rmtree(path, ignore_errors=True)
