@@ -32,8 +32,11 @@ test: setup ## run the test suite
 runs: setup ## run every params file through its notebook (PROFILE=full|smoke JOBS=2 ONLY=glob FORCE=1)
 	$(PY) -m rlstudy sweep --profile $(PROFILE) --jobs $(JOBS) $(if $(ONLY),--only '$(ONLY)') $(if $(FORCE),--force) --executor $(EXECUTOR) $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS))
 
-report: runs ## run what is stale, then build the report as HTML and PDF (PROFILE=full|smoke)
-	$(PY) -m rlstudy report --profile $(PROFILE)
+report: setup ## run what is stale, then build the report as HTML and PDF (PROFILE=full|smoke)
+	@status=0; $(MAKE) --no-print-directory runs || status=$$?; \
+	$(PY) -m rlstudy report --profile $(PROFILE) || exit $$?; \
+	if [ $$status -ne 0 ]; then echo "report built, but some runs failed (listed above)"; fi; \
+	exit $$status
 
 lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel
 	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=.

@@ -92,13 +92,17 @@ def test_softmax_beats_epsilon_follows_data():
 
 
 def test_best_row_relation():
+    """Ranked by total regret (the seed's measure); per episode only named beside it."""
     rows = pd.DataFrame({"row": [1, 2], "learning_rate": [1e-2, 1e-2],
                          "critic_learning_rate": [1e-2, 5e-3],
-                         "regret_per_episode_mean": [10.0, 5.0]})
-    assert C.best_row_relation("s", "t", rows, "lower").verdict is True
+                         "regret_mean": [10.0, 5.0], "regret_per_episode_mean": [1.0, 2.0]})
+    claim = C.best_row_relation("s", "t", rows, "lower")
+    assert claim.verdict is True and "the best is row 1 (1 per episode)" in claim.sentence
     assert C.best_row_relation("s", "t", rows, "equal").verdict is False
-    rows["regret_per_episode_mean"] = [5.0, 10.0]
+    rows["regret_mean"] = [5.0, 10.0]
     assert C.best_row_relation("s", "t", rows, "equal").verdict is True
+    by_episode = C.best_row_relation("s", "t", rows, "equal", score="regret_per_episode_mean")
+    assert by_episode.verdict is True
 
 
 def test_short_rows_lowest_regret_per_episode():

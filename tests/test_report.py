@@ -56,7 +56,9 @@ def test_regret_numbers_come_from_the_returns(store):
     assert row["regret_mean"] == pytest.approx(by_hand.mean())
     assert row["regret_std"] == pytest.approx(by_hand.std(ddof=1))
     assert row["regret_per_episode_mean"] == pytest.approx(by_hand.mean() / 60)
-    assert row["published_per_episode"] == pytest.approx(160185.8 / 60)
+    # the seed's regret over the seed's budget (500 episodes), whatever ours was
+    assert row["published_per_episode"] == pytest.approx(160185.8 / 500)
+    assert R.seed_episodes(6, 5) == 500 and R.seed_episodes(6, 4) == 1000
 
 
 def test_missing_runs_are_listed(tmp_path, runs_root):
@@ -155,3 +157,29 @@ def test_cli_registers_report():
     args = build_parser().parse_args(["report", "--profile", "smoke"])
     assert args.profile == "smoke" and callable(args.func)
     assert np.isfinite(R.convergence_window(4))
+
+
+def test_stray_and_broken_run_folders_are_left_out(tmp_path, runs_root):
+    """A notebook's scratch run or a renamed params file's old folder must not take a table
+    row; an unreadable folder must not stop the report."""
+    import json
+    import shutil
+
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    real = root / "dqn/cartpole/type1_row1"
+    stray = root / "scratch/dqn"
+    shutil.copytree(real, stray)
+    meta = json.loads((stray / "meta.json").read_text())
+    meta["params_file"] = "params/dqn/cartpole/type1_row1.yaml"
+    (stray / "meta.json").write_text(json.dumps(meta))
+    broken = root / "dqn/cartpole/broken"
+    broken.mkdir()
+    (broken / "meta.json").write_text("{}")
+    (broken / "returns.csv").write_text("seed,episode,return,length\n0,0,1.0,1\n")
+    store = R.load_runs(root)
+    assert "scratch/dqn" in store.skipped and "dqn/cartpole/broken" in store.skipped
+    assert "scratch/dqn" not in store.runs.index
+    assert R.table_rows(store, 1).iloc[0]["run_id"] == "dqn/cartpole/type1_row1"
+    listed = R.missing_runs(store)["what"].tolist()
+    assert "run folder scratch/dqn" in listed and "run folder dqn/cartpole/broken" in listed

@@ -280,10 +280,11 @@ def softmax_beats_epsilon(section: str, text: str, rows: pd.DataFrame) -> Claim:
 
 
 def best_row_relation(section: str, text: str, rows: pd.DataFrame, relation: str,
-                      score: str = "regret_per_episode_mean") -> Claim:
-    """Claim about the lowest-``score`` row: its critic learning rate is 'lower' than /
-    'equal' to its policy learning rate. ``rows``: columns row, learning_rate,
-    critic_learning_rate and ``score``."""
+                      score: str = "regret_mean") -> Claim:
+    """Claim about the lowest-``score`` row (by default total regret, the seed's measure):
+    its critic learning rate is 'lower' than / 'equal' to its policy learning rate.
+    ``rows``: columns row, learning_rate, critic_learning_rate and ``score`` (and, if
+    present, regret_per_episode_mean, whose best row is named beside it)."""
     if rows.empty:
         return Claim(section, text, None, "No rows to compare.", {})
     best = rows.loc[rows[score].idxmin()]
@@ -294,6 +295,11 @@ def best_row_relation(section: str, text: str, rows: pd.DataFrame, relation: str
     sentence = (f"The row with the lowest {name} is row {int(best['row'])} "
                 f"({_fmt(float(best[score]))}); its critic learning rate {clr:g} is {rel} its "
                 f"policy learning rate {lr:g}.")
+    other = "regret_per_episode_mean"
+    if score != other and other in rows:
+        alt = rows.loc[rows[other].idxmin()]
+        sentence += (f" By regret per episode (rows ran for different numbers of episodes) the "
+                     f"best is row {int(alt['row'])} ({_fmt(float(alt[other]))} per episode).")
     return Claim(section, text, bool(verdict), sentence,
                  {"best row": int(best["row"]), "learning_rate": lr, "critic_learning_rate": clr},
                  "")

@@ -12,6 +12,7 @@ import argparse
 import html
 import json
 import logging
+import math
 import os
 import re
 import subprocess
@@ -19,7 +20,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
@@ -95,6 +96,19 @@ SEED_FIGURES: dict[int, FigureSpec] = {
                   "variants on Acrobot-v1, REINFORCE", ((7, 2), (8, 4))),
 }
 
+def seed_episodes(table: int, row: int) -> int:
+    """Episodes the seed ran for one of its table rows: DQN CartPole 500, DQN Acrobot 1000;
+    REINFORCE 500 for the last row of each table, 1000 for the others."""
+    spec = SEED_TABLES[table]
+    if spec.algorithm == "dqn":
+        return 500 if spec.env == "CartPole-v1" else 1000
+    return 500 if row == spec.n_rows else 1000
+
+
+#: The seed's own "solved" criterion on the mean of the last 100 episodes (its CartPole
+#: text uses 195, the old CartPole-v0 bar); gymnasium's (475 / -100) is reported beside it.
+SEED_SOLVED: dict[str, float] = {"CartPole-v1": 195.0, "Acrobot-v1": -100.0}
+
 # the seed's order: (section title, algorithm, env, tables, figures)
 SECTIONS: list[tuple[str, str, str, tuple[int, ...], tuple[int, ...]]] = [
     ("Dueling DQN on CartPole-v1", "dqn", "CartPole-v1", (1, 2), (2,)),
@@ -145,6 +159,7 @@ class RunStore:
     runs: pd.DataFrame
     returns: dict[str, pd.DataFrame]
     meta: dict[str, dict[str, Any]]
+    skipped: dict[str, str] = field(default_factory=dict)  # run folder -> why it was left out
 
     def matrix(self, run_id: str) -> np.ndarray:
         """Returns of one run as [seeds, episodes]."""
@@ -160,28 +175,64 @@ _RUN_FIELDS = ["algorithm", "env", "table", "row", "figure", "label", "episodes"
                "critic_learning_rate", "optimal_return", "published_regret"]
 
 
+def _stray(run_id: str, meta: dict[str, Any]) -> str | None:
+    """Why a run folder is not the run of its params file (None if it is): a scratch run of
+    a notebook, or a folder left behind by a renamed params file."""
+    params_file = meta.get("params_file")
+    if not params_file or params_file == "synthetic":
+        return None
+    expected = Path(params_file).with_suffix("").as_posix()
+    expected = expected[len("params/"):] if expected.startswith("params/") else expected
+    if expected != run_id:
+        return f"it was trained from {params_file}, whose run folder is {expected}"
+    return None
+
+
 def load_runs(runs_root: str | Path) -> RunStore:
-    """Read every finished run under ``runs_root`` into a :class:`RunStore`."""
+    """Read every finished run under ``runs_root`` into a :class:`RunStore`.
+
+    A folder that is not the run of its params file, or that cannot be read, is left out
+    with a warning and listed in ``RunStore.skipped``.
+    """
     root = Path(runs_root)
-    rows, returns, metas = [], {}, {}
+    rows, returns, metas, skipped = [], {}, {}, {}
     for d in discover_runs(root):
         run_id = d.relative_to(root).as_posix()
-        ret, meta = load_run(d)
-        cfg = meta.get("config", {})
-        optimal = cfg.get("optimal_return")
-        r = regret(ret, optimal)
-        rpe = regret_per_episode(ret, optimal)
+        try:
+            ret, meta = load_run(d)
+            cfg = meta["config"]
+            optimal = cfg["optimal_return"]
+            r = regret(ret, optimal)
+            rpe = regret_per_episode(ret, optimal)
+        except (OSError, ValueError, KeyError, TypeError) as err:
+            skipped[run_id] = f"unreadable ({type(err).__name__}: {err})"
+            log.warning("skipping run %s: %s", run_id, skipped[run_id])
+            continue
+        why = _stray(run_id, meta)
+        if why:
+            skipped[run_id] = why
+            log.warning("skipping run %s: %s", run_id, why)
+            continue
         rm, rs = mean_std(r)
         pm, ps = mean_std(rpe)
         row = {"run_id": run_id, "path": str(d), "name": d.name}
         row.update({k: cfg.get(k) for k in _RUN_FIELDS})
         n_ep = int(ret.groupby("seed")["episode"].count().max())
+        source = meta.get("results_from") or {}
+        wall = meta.get("wall_time_s")
+        per_seed_episode = (float(wall) / (ret["seed"].nunique() * n_ep) if wall else None)
+        if source.get("wall_time_s"):  # seeds taken from a wider run: time them there
+            n_src = len(source.get("seeds") or []) or ret["seed"].nunique()
+            per_seed_episode = float(source["wall_time_s"]) / (n_src * n_ep)
         row.update({
             "variant": variant_label(cfg), "variant_key": _variant_key(cfg),
             "n_seeds": int(ret["seed"].nunique()), "episodes_run": n_ep,
             "regret_mean": rm, "regret_std": rs,
             "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
-            "wall_time_s": meta.get("wall_time_s"), "seed_steps": meta.get("seed_steps"),
+            "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
+            "time_per_seed_episode_s": per_seed_episode,
+            "results_from": (Path(source["params_file"]).stem if source.get("params_file")
+                             else None),
             "device": meta.get("device"), "git_commit": meta.get("git_commit"),
             "finished_at": meta.get("finished_at"), "config_hash": meta.get("config_hash"),
         })
@@ -192,9 +243,10 @@ def load_runs(runs_root: str | Path) -> RunStore:
                                        "variant_key", "n_seeds", "episodes_run", "regret_mean",
                                        "regret_std", "regret_per_episode_mean",
                                        "regret_per_episode_std", "wall_time_s", "seed_steps",
+                                       "time_per_seed_episode_s", "results_from",
                                        "device", "git_commit", "finished_at", "config_hash"])
     runs.index = pd.Index(runs["run_id"].to_numpy(), name=None)
-    return RunStore(root, runs, returns, metas)
+    return RunStore(root, runs, returns, metas, skipped)
 
 
 # --------------------------------------------------------------------------- tables
@@ -219,7 +271,8 @@ def table_rows(store: RunStore, table: int) -> pd.DataFrame:
     t = _table_runs(store, table).copy()
     if t.empty:
         return t
-    t["published_per_episode"] = t["published_regret"] / t["episodes"]
+    t["published_per_episode"] = t["published_regret"] / [
+        seed_episodes(table, int(r)) for r in t["row"]]
     return t.reset_index(drop=True)
 
 
@@ -313,7 +366,8 @@ def figure_caption(store: RunStore, figure: int) -> str:
 
 def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.DataFrame:
     """What the report lacks: table rows with no run, figures with fewer than two curves,
-    and params files (params/<algo>/<env>/<name>.yaml) without a finished run."""
+    params files (params/<algo>/<env>/<name>.yaml) without a finished run, and run folders
+    left out (stray or unreadable)."""
     out = []
     runs = store.runs
     for t, spec in SEED_TABLES.items():
@@ -336,6 +390,8 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
             if not (run_dir / "meta.json").is_file():
                 out.append({"what": f"params/{rel.as_posix()}",
                             "detail": f"no finished run in {run_dir}"})
+    for run_id, why in store.skipped.items():
+        out.append({"what": f"run folder {run_id}", "detail": f"left out: {why}"})
     return pd.DataFrame(out, columns=["what", "detail"])
 
 
@@ -416,9 +472,12 @@ def timing_table(store: RunStore) -> pd.DataFrame:
                   for t, w in zip(r["table"], r["row"])],
         "figure": [str(int(f)) if f == f and f is not None else "–" for f in r["figure"]],
         "seeds": r["n_seeds"], "episodes": r["episodes_run"], "device": r["device"],
-        "wall time (min)": (r["wall_time_s"].astype(float) / 60).round(2),
+        "wall time (min)": [f"from {src}" if src else f"{w / 60:.2f}"
+                            for w, src in zip(r["wall_time_s"].astype(float), r["results_from"])],
         "seed-steps": r["seed_steps"],
-        "seed-steps/s": (r["seed_steps"].astype(float) / r["wall_time_s"].astype(float)).round(0),
+        "seed-steps/s": [None if src or not w else round(n / w)
+                         for n, w, src in zip(r["seed_steps"].astype(float),
+                                              r["wall_time_s"].astype(float), r["results_from"])],
     }).reset_index(drop=True)
 
 
@@ -471,7 +530,9 @@ def _seed_regrets(store: RunStore, run_id: str) -> np.ndarray:
 
 
 def _per_seed_episode_time(row: pd.Series) -> float:
-    return float(row["wall_time_s"]) / (int(row["n_seeds"]) * int(row["episodes_run"]))
+    """Wall seconds per (seed, episode); a run derived from a wider one is timed there."""
+    t = row["time_per_seed_episode_s"]
+    return float(t) if t is not None and t == t else math.nan
 
 
 def convergence_window(episodes: int) -> int:
@@ -483,7 +544,7 @@ def check_claims(store: RunStore) -> list[C.Claim]:
     """Every inference of the seed (sections 1.3 and 2.3), checked against ``store``."""
     out: list[C.Claim] = []
     for title, algo, env, tables, figures in SECTIONS:
-        thr = solved_threshold(env)
+        thr, gym = SEED_SOLVED[env], solved_threshold(env)  # the seed's criterion, gymnasium's
         fig = figures[0]
         pair = _fig_pair(store, fig)
         win = convergence_window(min(int(p["episodes_run"]) for p in pair)) if pair else 100
@@ -511,13 +572,12 @@ def check_claims(store: RunStore) -> list[C.Claim]:
                        if pair else C.missing_claim(title, text, miss))
             text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
             out.append(_rowwise_regret(store, title, text, t_a, t_b, la, lb))
-            text = (f"Both types solve {env} (gymnasium threshold {thr:g} on the mean of the last "
-                    f"100 episodes" + ("; the seed used 195" if env == "CartPole-v1" else "")
-                    + ").")
+            text = (f"Both types solve {env} (the seed's criterion: mean of the last 100 "
+                    f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
             if pair:
                 out.append(C.solved(title, text, {la: store.matrix(pair[0].name),
                                                    lb: store.matrix(pair[1].name)}, thr,
-                                    also=195.0 if env == "CartPole-v1" else None))
+                                    also=gym if gym != thr else None))
             else:
                 out.append(C.missing_claim(title, text, miss))
             text = "Both types take about the same wall time."
@@ -559,10 +619,11 @@ def check_claims(store: RunStore) -> list[C.Claim]:
             out.append(C.lower_regret(title, text, _seed_regrets(store, pair[1].name),
                                       _seed_regrets(store, pair[0].name), lb, la)
                        if pair else C.missing_claim(title, text, miss))
-            text = (f"Both variants solve {env} (threshold {thr:g} on the mean of the last 100 "
-                    f"episodes).")
+            text = (f"Both variants solve {env} (the seed's criterion: mean of the last 100 "
+                    f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
             out.append(C.solved(title, text, {la: store.matrix(pair[0].name),
-                                              lb: store.matrix(pair[1].name)}, thr)
+                                              lb: store.matrix(pair[1].name)}, thr,
+                               also=gym if gym != thr else None)
                        if pair else C.missing_claim(title, text, miss))
             text = "The baseline variant takes longer to train (it also trains a critic)."
             out.append(C.wall_time_relation(title, text, _per_seed_episode_time(pair[1]),
