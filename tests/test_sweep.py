@@ -216,3 +216,16 @@ def test_a_profile_without_overrides_trains_the_file_as_written(tmp_path: Path, 
     returns = pd.read_csv(tmp / "reports/profiles/tiny/runs/reinforce/cartpole/w/returns.csv")
     assert sorted(returns["seed"].unique()) == [2]
     assert sorted(returns["episode"].unique()) == [0, 1, 2]
+
+
+def test_a_second_sweep_of_the_same_profile_is_refused(tmp_path: Path, capsys):
+    import fcntl
+
+    tmp = _tree(tmp_path, {"reinforce/cartpole/b.yaml": REINFORCE})
+    lock = tmp / "reports" / ".sweep-tiny.lock"
+    lock.parent.mkdir(parents=True)
+    with open(lock, "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)  # as if another sweep were running
+        rc, out = _sweep(tmp, capsys)
+    assert rc == 2 and "another sweep of profile tiny is running" in out
+    assert not (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").exists()

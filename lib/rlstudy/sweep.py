@@ -44,6 +44,8 @@ algorithm, env, episodes and seeds); a derived run waits for its source.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import fcntl
 import fnmatch
 import hashlib
 import json
@@ -52,7 +54,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -631,7 +633,12 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
             print(f"  would run {r.name} -> {_rel(r.out_dir, root)}", file=out)
         return 0
     t = time.perf_counter()
-    outcomes = execute(todo, jobs, pname, overrides, root, out)
+    with _sweep_lock(reports_root, pname) as held:
+        if not held:
+            print(f"error: another sweep of profile {pname} is running on {reports_root}; "
+                  "wait for it to finish", file=out)
+            return 2
+        outcomes = execute(todo, jobs, pname, overrides, root, out)
     failed = [o for o in outcomes if not o.ok]
     print(f"total: {len(outcomes) - len(failed)} done, {len(failed)} failed, "
           f"{len(selected) - len(todo)} up to date, {time.perf_counter() - t:.1f} s",
@@ -644,6 +651,23 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
                   f"    notebook {nb if nb == '(none)' else _rel(nb, root)}", file=out)
         return 1
     return 0
+
+
+@contextlib.contextmanager
+def _sweep_lock(reports_root: Path, profile: str) -> Iterator[bool]:
+    """An exclusive, non-blocking lock per (reports root, profile): two sweeps at once
+    would both rewrite the same run folders. Yields False when another sweep holds it."""
+    reports_root.mkdir(parents=True, exist_ok=True)
+    with open(reports_root / f".sweep-{profile}.lock", "w") as fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            yield False
+            return
+        try:
+            yield True
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
 
 
 def _cmd(args: argparse.Namespace) -> int:
