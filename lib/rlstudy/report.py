@@ -805,6 +805,9 @@ PRINT_CSS = """
   @media print {
     body { font-size: 9pt; max-width: none; }
     .jp-Cell, .jp-OutputArea-output { overflow: visible !important; }
+    .jp-Cell, .jp-Cell-outputWrapper, .jp-OutputArea, .jp-OutputArea-child,
+    .jp-OutputArea-output { break-inside: auto !important; page-break-inside: auto !important; }
+    ol.claims li { break-inside: avoid; }
     table.rl-table { font-size: 7pt; width: 100%; table-layout: auto; }
     table.rl-table th, table.rl-table td { padding: 1px 3px; word-break: normal; }
     table.rl-table th { white-space: normal; }
