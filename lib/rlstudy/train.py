@@ -8,7 +8,9 @@ stacked update. Either way seed k's computation depends on (config, seed k) only
 
 from __future__ import annotations
 
+import contextlib
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -24,7 +26,7 @@ from rlstudy.exploration import (UniformStream, actions_from_uniforms, epsilon_s
                                  seed_generators, select_actions)
 from rlstudy.results import RunResult
 
-__all__ = ["train", "resolve_device", "ACTION_STREAM", "REPLAY_STREAM", "EVAL_STREAM"]
+__all__ = ["train", "resolve_device", "flush_denormals", "ACTION_STREAM", "REPLAY_STREAM", "EVAL_STREAM"]
 
 ACTION_STREAM, REPLAY_STREAM, EVAL_STREAM = 1, 2, 3
 EVAL_SEED_OFFSET = 1_000_003  # evaluation envs are seeded apart from training
@@ -37,6 +39,21 @@ def resolve_device(device: str) -> torch.device:
     if device == "cuda" and not torch.cuda.is_available():
         raise RuntimeError("device 'cuda' was asked for but torch sees no GPU")
     return torch.device(device)
+
+
+@contextlib.contextmanager
+def flush_denormals() -> Iterator[None]:
+    """Treat subnormal floats as zero on the CPU while training, then restore the default.
+
+    Adam's moments of weights whose gradients vanish (dead ReLU units, the zero blocks of
+    the dueling heads) decay into the subnormal range, where each operation is ~30x slower:
+    without this a long DQN run spends most of its time in Adam.
+    """
+    torch.set_flush_denormal(True)
+    try:
+        yield
+    finally:
+        torch.set_flush_denormal(False)
 
 
 def _progress(progress: Any, total: int, desc: str) -> Any:
@@ -62,14 +79,15 @@ def train(cfg: Config, progress: Any = False) -> RunResult:
     """
     device = resolve_device(cfg.device)
     start = time.perf_counter()
-    if isinstance(cfg, DQNConfig):
-        records, steps, policies = _train_dqn(cfg, device, progress)
-    elif isinstance(cfg, ReinforceConfig):
-        records, steps, policies = _train_reinforce(cfg, device, progress)
-    else:  # pragma: no cover - load_config only makes the two
-        raise TypeError(f"unknown config type {type(cfg).__name__}")
-    wall = time.perf_counter() - start
-    evaluation = _evaluate(cfg, policies) if cfg.eval_episodes > 0 else None
+    with flush_denormals():
+        if isinstance(cfg, DQNConfig):
+            records, steps, policies = _train_dqn(cfg, device, progress)
+        elif isinstance(cfg, ReinforceConfig):
+            records, steps, policies = _train_reinforce(cfg, device, progress)
+        else:  # pragma: no cover - load_config only makes the two
+            raise TypeError(f"unknown config type {type(cfg).__name__}")
+        wall = time.perf_counter() - start
+        evaluation = _evaluate(cfg, policies) if cfg.eval_episodes > 0 else None
     return RunResult(config=cfg, returns=_frame(records), wall_time_s=wall, device=str(device),
                      seed_steps=steps, evaluation=evaluation)
 
