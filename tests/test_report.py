@@ -183,3 +183,9 @@ def test_stray_and_broken_run_folders_are_left_out(tmp_path, runs_root):
     assert R.table_rows(store, 1).iloc[0]["run_id"] == "dqn/cartpole/type1_row1"
     listed = R.missing_runs(store)["what"].tolist()
     assert "run folder scratch/dqn" in listed and "run folder dqn/cartpole/broken" in listed
+
+
+def test_timing_table_times_derived_runs_by_their_source(store):
+    t = R.timing_table(store).set_index("run")
+    assert all(not str(v).startswith("from") for v in t["wall time (min)"])
+    assert (t["seed-steps/s"].astype(float) > 0).all()

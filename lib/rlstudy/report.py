@@ -472,10 +472,10 @@ def timing_table(store: RunStore) -> pd.DataFrame:
                   for t, w in zip(r["table"], r["row"])],
         "figure": [str(int(f)) if f == f and f is not None else "–" for f in r["figure"]],
         "seeds": r["n_seeds"], "episodes": r["episodes_run"], "device": r["device"],
-        "wall time (min)": [f"from {src}" if src else f"{w / 60:.2f}"
+        "wall time (min)": [f"from {src}" if isinstance(src, str) else f"{w / 60:.2f}"
                             for w, src in zip(r["wall_time_s"].astype(float), r["results_from"])],
         "seed-steps": r["seed_steps"],
-        "seed-steps/s": [None if src or not w else round(n / w)
+        "seed-steps/s": [None if isinstance(src, str) or not w else round(n / w)
                          for n, w, src in zip(r["seed_steps"].astype(float),
                                               r["wall_time_s"].astype(float), r["results_from"])],
     }).reset_index(drop=True)
