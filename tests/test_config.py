@@ -137,6 +137,7 @@ def test_defaults_and_known_optimal_returns(tmp_path):
     assert (cfg.target_update, cfg.target_update_every, cfg.polyak_tau) == ("hard", 20, 0.01)
     assert (cfg.shared_hidden, cfg.value_hidden, cfg.advantage_hidden) == (64, 256, 256)
     assert cfg.aggregation_scope == "state" and cfg.target_sync == "steps"
+    assert cfg.eval_episodes == 10  # every run evaluates its final agents by default
     acro = load_config(write(tmp_path, "algorithm: reinforce\nenv: Acrobot-v1\n", "a.yaml"))
     assert isinstance(acro, ReinforceConfig)
     assert acro.optimal_return == 0.0

@@ -7,12 +7,18 @@ from pathlib import Path
 
 import pytest
 
-from rlstudy.config import ConfigError, config_hash, load_config
+from rlstudy.config import ConfigError, config_hash, config_to_dict, load_config
 from rlstudy.sweep import BUDGET_FIELDS, load_profile
 
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS = ROOT / "params"
-FILES = sorted(p for p in PARAMS.rglob("*.yaml") if p.parent.name != "profiles")
+ALL = sorted(p for p in PARAMS.rglob("*.yaml") if p.parent.name != "profiles")
+FILES = [p for p in ALL if p.relative_to(PARAMS).parts[0] != "ablations"]  # the seed's rows
+ABLATIONS = [p for p in ALL if p not in FILES]
+# what each ablation folder changes from the run it is compared with
+ABLATION_FIELDS = {"aggregation-scope": {"aggregation_scope"}, "target-sync": {"target_sync"},
+                   "critic": {"critic_trained", "baseline"}, "reset-seed": {"reset_seed_every_episode"},
+                   "reinforce-choices": {"critic_target", "normalize"}}
 ROWS = {1: 4, 2: 4, 3: 3, 4: 3, 5: 2, 6: 5, 7: 2, 8: 4}  # rows per table in the seed
 FIGURES = {2: {(1, 1), (2, 1)}, 3: {(3, 1), (4, 1)}, 5: {(5, 2), (6, 5)}, 6: {(7, 2), (8, 4)}}
 # a few published regrets, transcribed independently of the params files
@@ -62,6 +68,8 @@ def test_episodes_follow_the_seed():
     for c in _cfgs().values():
         if c.algorithm == "dqn":
             assert c.episodes == (500 if c.env == "CartPole-v1" else 1000)
+        elif c.table is None:  # Figures 5-6 draw the tables' last rows
+            assert c.episodes == 500
         else:
             assert c.episodes == (500 if c.row == ROWS[c.table] else 1000)
 
@@ -81,11 +89,28 @@ def test_figures():
 def test_results_from_points_at_a_matching_run():
     cfgs = _cfgs()
     derived = {p: c for p, c in cfgs.items() if c.results_from}
-    assert {(c.table, c.row) for c in derived.values()} == {(3, 1), (4, 1)}
+    # Tables 3-4's softmax rows from Figure 4's 10 seeds; Figures 5-6's rows from 20 seeds
+    assert {(c.table, c.row) for c in derived.values()} == {(3, 1), (4, 1), (5, 2), (6, 5),
+                                                            (7, 2), (8, 4)}
     for c in derived.values():
         src = load_config(ROOT / c.results_from)
-        assert src.figure == 4 and src.results_from is None
+        assert src.results_from is None and src.table is None
+        assert len(src.seeds) == (10 if c.algorithm == "dqn" else 20)
         assert config_hash(src) == config_hash(c) and set(c.seeds) <= set(src.seeds)
+
+
+@pytest.mark.parametrize("path", ABLATIONS, ids=_rel)
+def test_an_ablation_changes_only_its_fields_from_the_run_it_names(path: Path):
+    text = path.read_text()
+    m = re.match(r"# Ablation: .+; compare with (params/\S+\.yaml)\n", text)
+    assert m, "the first line names the run it is compared with"
+    cfg, base = load_config(path), load_config(ROOT / m[1])
+    display = {"label", "table", "row", "figure", "published_regret"}
+    changed = {k for k, v in config_to_dict(cfg).items()
+               if config_to_dict(base).get(k) != v} - display
+    assert changed and changed <= ABLATION_FIELDS[_rel(path).split("/")[1]]
+    assert cfg.table is None and cfg.figure is None and cfg.results_from is None
+    assert cfg.label and cfg.label != base.label
 
 
 _DQN = re.compile(r"type(?P<type>[12])-(?:softmax-t(?P<tau>[\d.]+)|egreedy-e(?P<eps>[\d.]+))"
@@ -96,7 +121,7 @@ _RF = re.compile(r"(?P<base>no)?baseline-h(?P<h>\d+)-lr(?P<lr>[\de-]+)(?:-clr(?P
 @pytest.mark.parametrize("path", FILES, ids=_rel)
 def test_name_says_the_row(path: Path):
     cfg = load_config(path)
-    stem = path.stem.removeprefix("fig4-")
+    stem = re.sub(r"^fig[456]-", "", path.stem)
     if cfg.algorithm == "dqn":
         m = _DQN.match(stem)
         assert m, stem
@@ -116,11 +141,16 @@ def test_name_says_the_row(path: Path):
         assert cfg.baseline is (m["base"] is None)
         assert cfg.policy_hidden == int(m["h"]) and cfg.learning_rate == float(m["lr"])
         assert cfg.critic_hidden == 16
+        fig_run = path.stem.startswith("fig")  # the 20-seed runs behind Figures 5-6
         if cfg.baseline:
             assert cfg.critic_learning_rate == float(m["clr"])
-            assert cfg.table == (6 if cfg.env == "CartPole-v1" else 8)
+            assert cfg.table == (None if fig_run else 6 if cfg.env == "CartPole-v1" else 8)
         else:
-            assert m["clr"] is None and cfg.table == (5 if cfg.env == "CartPole-v1" else 7)
+            assert m["clr"] is None
+            assert cfg.table == (None if fig_run else 5 if cfg.env == "CartPole-v1" else 7)
+        if fig_run:
+            assert cfg.seeds == tuple(range(20))
+
 
 
 def test_profiles():
@@ -131,7 +161,7 @@ def test_profiles():
     assert smoke["seeds"] == [0, 1] and smoke["episodes"] <= 10
     for path in (PARAMS / "profiles").glob("*.yaml"):
         load_profile(str(path), PARAMS)
-    for p in FILES:  # every file still loads under the smoke budget
+    for p in ALL:  # every file still loads under the smoke budget
         load_config(p, **smoke)
 
 

@@ -111,18 +111,27 @@ def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):
 
 
 def test_plan_of_the_real_tree_is_longest_first():
-    runs = plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE, {}, ROOT)
-    assert len(runs) == 29 and all(r.cfg is not None and r.error is None for r in runs)
-    assert all(r.source_error is None for r in runs)
+    everything = plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE, {}, ROOT)
+    assert all(r.cfg is not None and r.error is None for r in everything)
+    assert all(r.source_error is None for r in everything)
+    assert len({r.inputs_hash for r in everything}) == len(everything)
+    runs = [r for r in everything if not r.name.startswith("ablations/")]
+    assert len(runs) == 33  # 27 table rows, Figure 4's two 10-seed and Figures 5-6's four 20-seed runs
     derived = {r.name: r.source.name for r in runs if r.derived}
-    assert derived == {f"dqn/acrobot/type{t}-softmax-t1-lr1e-3":
-                       f"dqn/acrobot/fig4-type{t}-softmax-t1-lr1e-3" for t in (1, 2)}
+    assert derived == {
+        **{f"dqn/acrobot/type{t}-softmax-t1-lr1e-3": f"dqn/acrobot/fig4-type{t}-softmax-t1-lr1e-3"
+           for t in (1, 2)},
+        "reinforce/cartpole/nobaseline-h32-lr5e-3": "reinforce/cartpole/fig5-nobaseline-h32-lr5e-3",
+        "reinforce/cartpole/baseline-h32-lr1e-2-clr5e-3":
+            "reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3",
+        "reinforce/acrobot/nobaseline-h32-lr5e-3": "reinforce/acrobot/fig6-nobaseline-h32-lr5e-3",
+        "reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2":
+            "reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2"}
     order = [r.name for r in sorted(runs, key=lambda r: -r.cost) if not r.derived]
     assert order[:2] == sorted(n for n in order if "fig4" in n)
-    kinds = ["/".join(n.split("/")[:2]) for n in order]  # 14 DQN rows train (2 derive)
-    assert kinds == ["dqn/acrobot"] * 6 + ["dqn/cartpole"] * 8 + kinds[14:]
+    kinds = ["/".join(n.split("/")[:2]) for n in order]  # 12 DQN rows train (2 derive)
+    assert kinds == ["dqn/acrobot"] * 2 + ["dqn/cartpole"] * 8 + ["dqn/acrobot"] * 4 + kinds[14:]
     assert all(k.startswith("reinforce/") for k in kinds[14:]) and len(kinds) == 27
-    assert len({r.inputs_hash for r in runs}) == 29
 
 
 def test_dry_run_only_and_force(tmp_path: Path, capsys):

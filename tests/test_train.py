@@ -30,9 +30,9 @@ def one_torch_thread():
 
 TINY_DQN = dict(algorithm="dqn", env="CartPole-v1", device="cpu", shared_hidden=16,
                 value_hidden=32, advantage_hidden=32, batch_size=16, buffer_size=1000,
-                learning_rate=1.0e-3, target_update_every=5)
+                learning_rate=1.0e-3, target_update_every=5, eval_episodes=0)
 TINY_REINFORCE = dict(algorithm="reinforce", env="CartPole-v1", device="cpu", baseline=True,
-                      learning_rate=5.0e-3)
+                      learning_rate=5.0e-3, eval_episodes=0)
 
 
 def cfg(base: dict, **fields):

@@ -49,7 +49,7 @@ class _Common:
     device: Literal["auto", "cpu", "cuda"] = "auto"  # auto: cuda when available
     optimal_return: float | None = None  # best episodic return; None: the env's known value
     reset_seed_every_episode: bool = False  # the seed's bug 5: reset(seed=seed) every episode
-    eval_episodes: int = 0  # greedy evaluation episodes per seed after training
+    eval_episodes: int = 10  # evaluation episodes per seed after training (0: none)
     published_regret: float | None = None  # the seed report's regret for this row
     table: int | None = None  # the seed report's table this row reproduces
     row: int | None = None  # the row of that table (1-based)

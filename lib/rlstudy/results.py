@@ -16,7 +16,7 @@ from typing import Any
 import pandas as pd
 
 __all__ = ["RunResult", "RETURN_COLUMNS", "save_run", "load_run", "is_done", "provenance",
-           "git_commit", "package_versions", "atomic_write_text"]
+           "git_commit", "package_versions", "atomic_write_text", "load_evaluation"]
 
 RETURN_COLUMNS = ["seed", "episode", "return", "length"]
 PACKAGES = ["rlstudy", "torch", "gymnasium", "numpy", "pandas", "matplotlib", "seaborn",
@@ -101,6 +101,8 @@ def save_run(result: RunResult, out_dir: str | Path, config: dict[str, Any],
     atomic_write_text(out / "returns.csv", result.returns.to_csv(index=False))
     if result.evaluation is not None:
         atomic_write_text(out / "evaluation.csv", result.evaluation.to_csv(index=False))
+    else:
+        (out / "evaluation.csv").unlink(missing_ok=True)  # a stale one from an earlier run
     meta = {
         "config": config,
         "config_hash": config_hash,
@@ -128,3 +130,9 @@ def load_run(run_dir: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
     meta = json.loads((d / "meta.json").read_text())
     returns = pd.read_csv(d / "returns.csv")
     return returns, meta
+
+
+def load_evaluation(run_dir: str | Path) -> pd.DataFrame | None:
+    """A finished run's evaluation.csv (seed, eval_episode, return, length), or None if it has none."""
+    path = Path(run_dir) / "evaluation.csv"
+    return pd.read_csv(path) if is_done(run_dir) and path.is_file() else None

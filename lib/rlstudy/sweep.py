@@ -1,7 +1,7 @@
 """``python -m rlstudy sweep``: every params file through its notebook, cached and parallel.
 
 Layout. ``params/<algorithm>/<env>/<name>.yaml`` runs through ``notebooks/<algorithm>.ipynb``
-into ``reports/runs/<algorithm>/<env>/<name>/`` (profile ``full``) or
+(the notebook of the file's ``algorithm``, so ``params/ablations/...`` files work alike) into ``reports/runs/<algorithm>/<env>/<name>/`` (profile ``full``) or
 ``reports/profiles/<profile>/runs/<algorithm>/<env>/<name>/`` (any other profile), which
 then holds run.ipynb (the executed notebook), run.log (papermill's output), returns.csv,
 meta.json and curve.png. ``params/profiles/`` holds the profiles, not runs.
@@ -83,10 +83,11 @@ HASHED_MODULES = ("envs.py", "nets.py", "stacked.py", "buffers.py", "exploration
                   "train.py", "agents/")
 FULL_PROFILE = "full"
 
-# Rough cost model for longest-first scheduling: seed-steps per episode and relative cost
-# of one seed-step (a DQN step carries a gradient step; REINFORCE one update per episode).
-_EPISODE_LENGTH = {"CartPole-v1": 200.0, "Acrobot-v1": 200.0}
-_STEP_COST = {"dqn": 1.0, "reinforce": 0.05}
+# Rough cost model for longest-first scheduling: seconds per episode of a one-seed stack on
+# one core, fitted to the full profile's wall times (2-core Xeon); S seeds cost S**0.8 times
+# as much (the stack amortises per-step overhead).
+_SECONDS_PER_EPISODE = {("dqn", "CartPole-v1"): 0.35, ("dqn", "Acrobot-v1"): 0.14,
+                        ("reinforce", "CartPole-v1"): 0.03, ("reinforce", "Acrobot-v1"): 0.04}
 
 
 # --------------------------------------------------------------------------- notebooks
@@ -272,8 +273,8 @@ class Run:
 def _estimate_cost(cfg: Config | None) -> float:
     if cfg is None:
         return 0.0
-    return (cfg.episodes * _EPISODE_LENGTH.get(cfg.env, 200.0) * len(cfg.seeds) ** 0.8 *
-            _STEP_COST.get(cfg.algorithm, 1.0))
+    per_episode = _SECONDS_PER_EPISODE.get((cfg.algorithm, cfg.env), 0.3)
+    return cfg.episodes * len(cfg.seeds) ** 0.8 * per_episode
 
 
 def _rel(path: Path, root: Path) -> str:
@@ -305,6 +306,7 @@ def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
                   out_dir=out_dir_for(name, profile, reports_root))
         try:
             run.cfg = load_config(path, **overrides)
+            run.notebook = notebooks / f"{run.cfg.algorithm}.ipynb"
         except ConfigError as err:
             run.error = str(err)
         run.cost = _estimate_cost(run.cfg)
@@ -416,13 +418,16 @@ def _papermill_command(run: Run, profile: str, overrides: dict[str, Any], root: 
 
 def _derive(run: Run, profile: str, root: Path) -> None:
     """Write a results_from run: its seeds' rows of the source run, and a meta.json saying so."""
-    from rlstudy.results import RunResult, load_run, save_run
+    from rlstudy.results import RunResult, load_evaluation, load_run, save_run
 
     returns, src_meta = load_run(run.source.out_dir)
     mine = returns[returns["seed"].isin(run.cfg.seeds)].reset_index(drop=True)
+    evaluation = load_evaluation(run.source.out_dir)
+    if evaluation is not None:
+        evaluation = evaluation[evaluation["seed"].isin(run.cfg.seeds)].reset_index(drop=True)
     result = RunResult(config=run.cfg, returns=mine, wall_time_s=0.0,
                        device=str(src_meta.get("device", "cpu")),
-                       seed_steps=int(mine["length"].sum()))
+                       seed_steps=int(mine["length"].sum()), evaluation=evaluation)
     extra = {**_run_meta(run, profile, root),
              "results_from": {"params_file": _rel(run.source.params, root),
                               "run_dir": _rel(run.source.out_dir, root),

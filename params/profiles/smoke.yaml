@@ -2,3 +2,4 @@
 # minutes; results go to reports/profiles/smoke/ and never overwrite the full profile's.
 episodes: 4
 seeds: [0, 1]
+eval_episodes: 2

@@ -13,3 +13,4 @@ row: 4
 figure: 6
 published_regret: 67496.4
 label: "with baseline, 32 hidden, lr=1e-2, critic lr=1e-2"
+results_from: "params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml"

@@ -11,3 +11,4 @@ row: 2
 figure: 6
 published_regret: 92454.6
 label: "without baseline, 32 hidden, lr=5e-3"
+results_from: "params/reinforce/acrobot/fig6-nobaseline-h32-lr5e-3.yaml"

@@ -13,3 +13,4 @@ row: 5
 figure: 5
 published_regret: 65617.4
 label: "with baseline, 32 hidden, lr=1e-2, critic lr=5e-3"
+results_from: "params/reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3.yaml"

@@ -11,3 +11,4 @@ row: 2
 figure: 5
 published_regret: 96623.0
 label: "without baseline, 32 hidden, lr=5e-3"
+results_from: "params/reinforce/cartpole/fig5-nobaseline-h32-lr5e-3.yaml"

@@ -1,0 +1,11 @@
+# Ablation: Figure 6's baseline run without any baseline, at the same policy step size; compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
+algorithm: reinforce
+env: Acrobot-v1
+policy_hidden: 32
+critic_hidden: 16
+learning_rate: 1.0e-2
+critic_learning_rate: 1.0e-2
+episodes: 500
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19]
+baseline: false
+label: "no baseline, same step size"

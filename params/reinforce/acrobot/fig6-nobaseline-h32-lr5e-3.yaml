@@ -1,0 +1,10 @@
+# Figure 6 of the seed report with 20 seeds: REINFORCE without baseline on Acrobot-v1, as in nobaseline-h32-lr5e-3.yaml
+# (seeds 0-4 also serve that table row)
+algorithm: reinforce
+env: Acrobot-v1
+baseline: false
+policy_hidden: 32
+learning_rate: 5.0e-3
+episodes: 500
+label: "without baseline, 32 hidden, lr=5e-3"
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19]
