@@ -13,7 +13,9 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.config import config_hash, config_to_dict, make_config
+from rlstudy.config import config_hash, config_to_dict, load_config, make_config
+
+PARAMS = Path(__file__).resolve().parents[1] / "params"
 
 SM = dict(policy="softmax", temperature=1.0)
 
@@ -87,12 +89,19 @@ def fake_returns(env: str, seeds: list[int], episodes: int, speed: float, noise:
 
 def write_run(run_dir: Path, raw: dict[str, Any], speed: float = 1.0, noise: float = 0.05,
               seed: int = 0, wall_time_s: float = 10.0) -> Path:
-    """Write returns.csv and meta.json of one synthetic run into ``run_dir``."""
+    """Write returns.csv, evaluation.csv (when the config evaluates) and meta.json of one
+    synthetic run into ``run_dir``."""
     cfg = make_config(raw, str(run_dir))
     rng = np.random.default_rng(seed)
     ret = fake_returns(cfg.env, list(cfg.seeds), cfg.episodes, speed, noise, rng)
     run_dir.mkdir(parents=True, exist_ok=True)
     ret.to_csv(run_dir / "returns.csv", index=False)
+    if cfg.eval_episodes > 0:  # evaluation: the last training return per seed, plus noise
+        last = ret.groupby("seed")["return"].last()
+        ev = [(s, e, float(last[s] + rng.normal(0, 5)), 100) for s in cfg.seeds
+              for e in range(cfg.eval_episodes)]
+        pd.DataFrame(ev, columns=["seed", "eval_episode", "return", "length"]).to_csv(
+            run_dir / "evaluation.csv", index=False)
     meta = {"config": config_to_dict(cfg), "config_hash": config_hash(cfg),
             "seeds": list(cfg.seeds), "wall_time_s": wall_time_s, "device": "cpu",
             "seed_steps": int(ret["length"].sum()), "git_commit": "0" * 40,
@@ -101,6 +110,30 @@ def write_run(run_dir: Path, raw: dict[str, Any], speed: float = 1.0, noise: flo
             "finished_at": "2024-01-01T00:00:00+00:00", "params_file": "synthetic"}
     (run_dir / "meta.json").write_text(json.dumps(meta, indent=2))
     return run_dir
+
+
+def write_params_run(root: Path, run_id: str, episodes: int, seeds: list[int],
+                     speed: float = 1.0, noise: float = 0.05, seed: int = 0) -> Path:
+    """A synthetic run of a real params file (params/<run_id>.yaml) on a small budget."""
+    cfg = load_config(PARAMS / f"{run_id}.yaml", episodes=episodes, seeds=seeds,
+                      eval_episodes=3)
+    raw = dict(config_to_dict(cfg), table=None, row=None, figure=None, results_from=None,
+               published_regret=None)  # not a table row: the synthetic ROWS are
+    return write_run(root / run_id, raw, speed, noise, seed)
+
+
+def write_extra_runs(root: Path) -> Path:
+    """Synthetic runs for the report's sections beyond the seed: every run an ablation
+    reads and Figures 5-6's 20-seed runs (8 seeds here), from their real params files."""
+    from rlstudy.ablations import ablation_runs
+
+    extra = sorted(ablation_runs() | {p.relative_to(PARAMS).with_suffix("").as_posix()
+                                      for p in PARAMS.glob("reinforce/*/fig[56]-*.yaml")})
+    for k, run_id in enumerate(extra):
+        n = 8 if "reinforce" in run_id or "ablations/critic" in run_id else 5
+        write_params_run(root, run_id, 60, list(range(n)), speed=1.0 + 0.1 * (k % 3),
+                         seed=100 + k)
+    return root
 
 
 def write_all_runs(root: Path, skip: set[str] = frozenset()) -> Path:

@@ -20,11 +20,16 @@ def curves(level: float, noise: float, seeds: int = 5, episodes: int = 200,
 
 def test_compare_means_by_hand():
     c = C.compare_means([1.0, 2.0, 3.0], [2.0, 3.0, 4.0])
-    assert c.diff == pytest.approx(-1.0)
+    assert c.diff.estimate == pytest.approx(-1.0) and c.diff.low < 0 < c.diff.high
     assert c.std_a == pytest.approx(1.0) and c.pooled_std == pytest.approx(1.0)
-    assert 0.2 < c.p_value < 0.5 and c.evidence == "thin"
-    assert C.compare_means([1, 1.1, 0.9], [10, 10.1, 9.9]).evidence == "clear"
-    assert np.isnan(C.compare_means([1.0], [2.0]).p_value)
+    assert c.poi.estimate == pytest.approx(7 / 9)  # 1<2,3,4; 2<3,4; 3<4; ties 2=2, 3=3 half
+    assert 0.2 < c.p_value < 0.5 and c.evidence == "not resolved with 3 seeds"
+    far = C.compare_means([1, 1.1, 0.9], [10, 10.1, 9.9])
+    assert far.evidence == "resolved" and far.poi.estimate == 1.0 and far.diff.high < 0
+    one = C.compare_means([1.0], [2.0])
+    assert np.isnan(one.p_value) and not one.resolved  # one seed a side resolves nothing
+    assert C.compare_means([1.0] * 5, [2.0] * 20).evidence == "resolved"
+    assert C.compare_means([1.0, 3.0], [2.0] * 20).evidence == "not resolved with 2 vs 20 seeds"
 
 
 @pytest.mark.parametrize("flip", [False, True])
@@ -34,15 +39,16 @@ def test_lower_regret_follows_data(flip):
         a, b = b, a
     claim = C.lower_regret("s", "a beats b", a, b, "a", "b")
     assert claim.verdict is (not flip)
-    assert claim.evidence == "clear"
+    assert claim.evidence == "resolved"
     assert "100.0" in claim.sentence and "200.0" in claim.sentence
+    assert "95% bootstrap CI" in claim.sentence and "P(a lower)" in claim.sentence
 
 
 def test_thin_evidence_is_said():
     claim = C.lower_regret("s", "t", [100.0, 300, 50, 250, 150], [160.0, 120, 310, 90, 200],
                            "a", "b")
-    assert claim.evidence == "thin" and "thin evidence" in claim.sentence
-    assert "pooled std" in claim.sentence
+    assert claim.evidence == "not resolved with 5 seeds"
+    assert "not resolved with 5 seeds" in claim.sentence and "Welch p" in claim.sentence
 
 
 @pytest.mark.parametrize("flip", [False, True])
@@ -52,6 +58,9 @@ def test_lower_variance_follows_data(flip):
     claim = C.lower_variance("s", "baseline lowers variance", a, b, "with", "without")
     assert claim.verdict is (not flip)
     assert claim.numbers["band with"] < claim.numbers["band without"] or flip
+    assert claim.evidence == "resolved"  # 5 vs 80 across-seed std
+    same = C.lower_variance("s", "t", curves(-100, 40.0), curves(-100, 41.0), "a", "b")
+    assert same.evidence == "not resolved with 5 seeds"
 
 
 def test_similar_variance():
@@ -74,9 +83,13 @@ def test_converges_sooner_undecided_when_never_reached():
 
 
 def test_solved():
-    assert C.solved("s", "t", {"a": curves(-80, 1.0), "b": curves(-90, 1.0)}, -100.0).verdict
+    ok = C.solved("s", "t", {"a": curves(-80, 1.0), "b": curves(-90, 1.0)}, -100.0)
+    assert ok.verdict and ok.evidence == "resolved" and "IQM" in ok.sentence
     claim = C.solved("s", "t", {"a": curves(-80, 1.0), "b": curves(-150, 1.0)}, -100.0)
     assert claim.verdict is False and "-150" in claim.sentence
+    spread = np.array([-150.0, -50, -120, -80, -100])[:, None] * np.ones((1, 20))  # mean -100
+    near = C.solved("s", "t", {"a": spread}, -100.0, window=5)
+    assert near.evidence == "not resolved with 5 seeds"
 
 
 def _dqn_rows(soft: list[float], eps: list[float]) -> pd.DataFrame:
@@ -88,7 +101,17 @@ def _dqn_rows(soft: list[float], eps: list[float]) -> pd.DataFrame:
 def test_softmax_beats_epsilon_follows_data():
     assert C.softmax_beats_epsilon("s", "t", _dqn_rows([1, 2], [3, 4])).verdict is True
     claim = C.softmax_beats_epsilon("s", "t", _dqn_rows([3, 4], [1, 2]))
-    assert claim.verdict is False and "0/4" in claim.sentence
+    assert claim.verdict is False and "0/4" in claim.sentence and claim.evidence == ""
+
+
+def test_softmax_beats_epsilon_counts_resolved_pairs():
+    rows = _dqn_rows([1, 2], [3, 4])
+    rows["seed_regrets"] = [np.array([1.0, 1.1, 0.9]), np.array([2.0, 2.1, 1.9]),
+                            np.array([3.0, 3.1, 2.9]), np.array([4.0, 0.0, 8.0])]
+    claim = C.softmax_beats_epsilon("s", "t", rows)
+    assert claim.numbers["resolved pairs"] == 2  # the spread-out epsilon row resolves nothing
+    assert "2 of 4 pairwise differences are resolved" in claim.sentence
+    assert claim.evidence == "not resolved with 3 seeds"
 
 
 def test_best_row_relation():

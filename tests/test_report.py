@@ -11,18 +11,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from html import escape as html_escape
+
+from rlstudy import ablations as A
 from rlstudy import report as R
 from rlstudy.metrics import regret
 
 sys.path.insert(0, str(Path(__file__).parent))
-from report_fixtures import ROWS, write_all_runs, write_run  # noqa: E402
+from report_fixtures import ROWS, write_all_runs, write_extra_runs, write_run  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def runs_root(tmp_path_factory) -> Path:
-    return write_all_runs(tmp_path_factory.mktemp("runs") / "runs")
+    return write_extra_runs(write_all_runs(tmp_path_factory.mktemp("runs") / "runs"))
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +40,7 @@ def test_profile_paths():
 
 
 def test_every_table_row_and_figure_found(store):
-    assert len(store.runs) == len(ROWS)
+    assert store.runs["table"].notna().sum() == len(ROWS) - 2  # Figure 4's runs have no table
     for t, spec in R.SEED_TABLES.items():
         rows = R.table_rows(store, t)
         assert list(rows["row"]) == list(range(1, spec.n_rows + 1))
@@ -140,6 +143,11 @@ def test_smoke_report_builds(tmp_path, runs_root):
     for f in range(2, 7):
         assert f"<b>Figure {f}:</b>" in html
     assert "All runs are present" in html
+    for i, ab in enumerate(A.ABLATIONS, start=1):  # the section beyond the seed
+        assert f"9.{i} {ab.title}" in html.replace("&#x27;", "'") and f"<b>Table 9.{i}:</b>" in html
+    assert "cannot be decided yet" not in html and "missing:" not in html
+    assert "Figure 5 with 8 seeds" in html and "Figure 6 with 8 seeds" in html
+    assert "evaluation return [95% CI]" in html and "not resolved with" in html
     assert len(re.findall(r'<img[^>]+src="data:image/png;base64,', html)) >= 5 + 4
     assert "<script" not in html and R.external_refs(html) == []
     assert "Traceback" not in html

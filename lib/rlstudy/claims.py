@@ -6,9 +6,10 @@ follows from the numbers (True: our data agree, False: they disagree, None: the 
 cannot decide, e.g. runs are missing), the numbers that decide it, and a sentence built
 from those numbers. No verdict or number is ever typed in by hand.
 
-Evidence is judged simply (a later issue adds bootstrap intervals): two groups of seeds
-differ *clearly* when Welch's t-test gives p < 0.05, otherwise the evidence is *thin*;
-the sentence then gives the difference of means beside the pooled std over seeds.
+Every statistical comparison states a 95% stratified-bootstrap interval
+(:mod:`rlstudy.stats`): a difference is *resolved* when its interval excludes no
+difference, and otherwise the claim says "not resolved with N seeds". Differences of
+means also give the probability of improvement and Welch's p-value beside the interval.
 """
 
 from __future__ import annotations
@@ -20,18 +21,20 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from rlstudy.metrics import first_solved_episode, rolling_mean
+from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, iqm_ci, mean_ci,
+                           poi_ci, welch_p_value)
 
 __all__ = ["Claim", "Comparison", "compare_means", "lower_regret", "similar_variance",
            "lower_variance", "converges_sooner", "solved", "softmax_beats_epsilon",
            "best_row_relation", "short_rows_lowest_regret_per_episode",
            "smoother_with_more_seeds", "wall_time_relation", "missing_claim",
-           "band_width", "roughness", "ALPHA"]
+           "band_width", "band_difference", "roughness", "evidence_text", "interval_text",
+           "bounds_text", "fmt_number", "MATRIX_BOOT"]
 
-ALPHA = 0.05  # significance level for "clear" vs "thin" evidence
 SIMILAR_RATIO = 1.5  # two spreads are "about the same" when their ratio is below this
+MATRIX_BOOT = 1000  # resamples for statistics of whole return matrices (memory: B x S x E)
 
 
 @dataclass
@@ -41,18 +44,39 @@ class Claim:
     section: str  # e.g. "Dueling DQN · CartPole-v1"
     text: str  # the seed's statement, paraphrased
     verdict: bool | None  # True: our data agree; False: they do not; None: cannot decide
-    sentence: str  # the finding, with the numbers that decide it
+    sentence: str  # the finding, with the numbers (and intervals) that decide it
     numbers: dict[str, Any] = field(default_factory=dict)
-    evidence: str = ""  # "clear", "thin" or "" (not a statistical comparison)
+    evidence: str = ""  # "resolved", "not resolved with N seeds", or "" (no interval)
 
     @property
     def verdict_text(self) -> str:
         return {True: "supported", False: "not supported", None: "undecided"}[self.verdict]
 
 
+def _seeds(n_a: int, n_b: int) -> str:
+    return f"{n_a}" if n_a == n_b else f"{n_a} vs {n_b}"
+
+
+def evidence_text(resolved: bool, n_a: int, n_b: int | None = None) -> str:
+    """'resolved' or 'not resolved with N seeds' (N: seeds per side)."""
+    n_b = n_a if n_b is None else n_b
+    return "resolved" if resolved else f"not resolved with {_seeds(n_a, n_b)} seeds"
+
+
+def interval_text(ci: Interval, fmt: Any = None) -> str:
+    """'12.3 [10.1, 14.2]' with the report's number format."""
+    return ci.format(fmt or fmt_number)
+
+
+def bounds_text(ci: Interval) -> str:
+    """'[10.1, 14.2]': the interval alone."""
+    return f"[{fmt_number(ci.low)}, {fmt_number(ci.high)}]"
+
+
 @dataclass
 class Comparison:
-    """Two groups of per-seed values compared: a - b, pooled std and Welch's p-value."""
+    """Two groups of per-seed values compared: a - b with its interval, P(a < b) with its
+    interval, the pooled std and Welch's p-value."""
 
     mean_a: float
     mean_b: float
@@ -60,28 +84,30 @@ class Comparison:
     std_b: float
     n_a: int
     n_b: int
-    diff: float  # mean_a - mean_b
+    diff: Interval  # mean_a - mean_b
+    poi: Interval  # P(a's value < b's value): for regret, the probability a improves on b
     pooled_std: float
     p_value: float  # Welch's two-sided t-test; nan with fewer than 2 seeds a side
 
     @property
-    def clear(self) -> bool:
-        return bool(np.isfinite(self.p_value) and self.p_value < ALPHA)
+    def resolved(self) -> bool:
+        """The difference's interval excludes 0 (with at least 2 seeds a side)."""
+        return self.n_a > 1 and self.n_b > 1 and self.diff.excludes(0.0)
 
     @property
     def evidence(self) -> str:
-        return "clear" if self.clear else "thin"
+        return evidence_text(self.resolved, self.n_a, self.n_b)
 
-    def describe(self, unit: str = "") -> str:
-        """'difference 12.3 = 0.4 pooled std (Welch p = 0.61, 5 vs 5 seeds): thin evidence'."""
-        ratio = abs(self.diff) / self.pooled_std if self.pooled_std > 0 else math.inf
+    def describe(self, label_a: str = "a", label_b: str = "b") -> str:
+        """'difference a − b −12.3 [−20.1, −4.2] (95% bootstrap CI); P(a lower) 0.88
+        [0.60, 1.00]; Welch p = 0.03; 5 seeds: resolved'."""
         p = "n/a" if not np.isfinite(self.p_value) else f"{self.p_value:.2g}"
-        return (f"difference {_fmt(abs(self.diff))}{unit} = {ratio:.2f} pooled std "
-                f"(pooled std {_fmt(self.pooled_std)}; Welch p = {p}; {self.n_a} vs {self.n_b} "
-                f"seeds): {self.evidence} evidence")
+        return (f"difference {label_a} − {label_b} {interval_text(self.diff)} (95% bootstrap "
+                f"CI); P({label_a} lower) {self.poi.format('{:.2f}'.format)}; Welch p = {p}; "
+                f"{_seeds(self.n_a, self.n_b)} seeds: {self.evidence}")
 
 
-def _fmt(x: float) -> str:
+def fmt_number(x: float) -> str:
     """Numbers as the report prints them: thousands separators, 1 decimal (3 if small)."""
     if x is None or not np.isfinite(x):
         return "n/a"
@@ -96,14 +122,8 @@ def compare_means(a: Sequence[float], b: Sequence[float]) -> Comparison:
     sb = float(b.std(ddof=1)) if b.size > 1 else 0.0
     dof = a.size + b.size - 2
     pooled = math.sqrt(((a.size - 1) * sa**2 + (b.size - 1) * sb**2) / dof) if dof > 0 else 0.0
-    if a.size > 1 and b.size > 1 and (sa > 0 or sb > 0):
-        p = float(stats.ttest_ind(a, b, equal_var=False).pvalue)
-    elif a.size > 1 and b.size > 1:
-        p = 0.0 if a.mean() != b.mean() else 1.0
-    else:
-        p = math.nan
     return Comparison(float(a.mean()), float(b.mean()), sa, sb, a.size, b.size,
-                      float(a.mean() - b.mean()), pooled, p)
+                      difference_ci(a, b), poi_ci(a, b), pooled, welch_p_value(a, b))
 
 
 def missing_claim(section: str, text: str, what: str) -> Claim:
@@ -117,9 +137,9 @@ def lower_regret(section: str, text: str, a: Sequence[float], b: Sequence[float]
     c = compare_means(a, b)
     verdict = c.mean_a < c.mean_b
     lower, higher = (label_a, label_b) if verdict else (label_b, label_a)
-    sentence = (f"{lower} has the lower mean regret: {label_a} {_fmt(c.mean_a)} ± {_fmt(c.std_a)}"
-                f" vs {label_b} {_fmt(c.mean_b)} ± {_fmt(c.std_b)} (mean ± std over seeds); "
-                f"{c.describe()}.")
+    sentence = (f"{lower} has the lower mean regret: {label_a} {fmt_number(c.mean_a)} ± {fmt_number(c.std_a)}"
+                f" vs {label_b} {fmt_number(c.mean_b)} ± {fmt_number(c.std_b)} (mean ± std over seeds); "
+                f"{c.describe(label_a, label_b)}.")
     if not verdict:
         sentence += f" So {higher} is not lower here."
     return Claim(section, text, verdict, sentence, _numbers(c, label_a, label_b), c.evidence)
@@ -128,7 +148,9 @@ def lower_regret(section: str, text: str, a: Sequence[float], b: Sequence[float]
 def _numbers(c: Comparison, label_a: str, label_b: str) -> dict[str, Any]:
     return {f"mean {label_a}": c.mean_a, f"std {label_a}": c.std_a,
             f"mean {label_b}": c.mean_b, f"std {label_b}": c.std_b,
-            "difference": c.diff, "pooled std": c.pooled_std, "Welch p": c.p_value}
+            "difference": c.diff.estimate, "difference low": c.diff.low,
+            "difference high": c.diff.high, "P(a lower)": c.poi.estimate,
+            "pooled std": c.pooled_std, "Welch p": c.p_value}
 
 
 def band_width(matrix: np.ndarray) -> float:
@@ -139,10 +161,27 @@ def band_width(matrix: np.ndarray) -> float:
     return float(m.std(axis=0, ddof=1).mean())
 
 
-def _spread(matrix: np.ndarray) -> tuple[float, np.ndarray]:
-    """(band width, per-seed mean return [S]) of a return matrix [S, E]."""
-    m = np.asarray(matrix, np.float64)
-    return band_width(m), m.mean(axis=1)
+def _bands(x: np.ndarray) -> np.ndarray:
+    """Resampled return matrices [B, S, E] -> band width per resample [B]."""
+    return x.std(axis=1, ddof=1).mean(axis=-1)
+
+
+def band_difference(mat_a: np.ndarray, mat_b: np.ndarray) -> Interval | None:
+    """band(a) - band(b) with its interval (seeds resampled), None with < 2 seeds a side."""
+    if len(mat_a) < 2 or len(mat_b) < 2:
+        return None
+    return bootstrap([mat_a, mat_b], lambda x, y: _bands(x) - _bands(y), n_boot=MATRIX_BOOT)
+
+
+def _band_sentence(label_a: str, label_b: str, wa: float, wb: float, ci: Interval | None,
+                   n_a: int, n_b: int) -> tuple[str, str]:
+    """(sentence part, evidence) for a band-width comparison."""
+    resolved = ci is not None and ci.excludes(0.0)
+    ev = evidence_text(resolved, n_a, n_b)
+    interval = f" {interval_text(ci)}" if ci is not None else ""
+    return (f"mean across-seed std of the return (the band's half-width): {label_a} {fmt_number(wa)}, "
+            f"{label_b} {fmt_number(wb)}; difference {label_a} − {label_b}{interval or ' n/a'} "
+            f"(95% bootstrap CI over seeds; {_seeds(n_a, n_b)} seeds: {ev})"), ev
 
 
 def similar_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray,
@@ -152,42 +191,40 @@ def similar_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarr
     The spread is the mean over episodes of the across-seed std of the return, i.e. the
     average half-width of the plotted ±1 std band. mat_*: [S, E].
     """
-    wa, _ = _spread(mat_a)
-    wb, _ = _spread(mat_b)
+    mat_a, mat_b = np.asarray(mat_a, np.float64), np.asarray(mat_b, np.float64)
+    wa, wb = band_width(mat_a), band_width(mat_b)
     ratio = max(wa, wb) / min(wa, wb) if min(wa, wb) > 0 else math.inf
     verdict = ratio < SIMILAR_RATIO
     wider = label_a if wa > wb else label_b
-    sentence = (f"Mean across-seed std of the return: {label_a} {_fmt(wa)}, {label_b} {_fmt(wb)}; "
-                f"{wider} is {ratio:.2f}× wider"
+    part, ev = _band_sentence(label_a, label_b, wa, wb, band_difference(mat_a, mat_b),
+                              len(mat_a), len(mat_b))
+    sentence = (part[0].upper() + part[1:] + f". {wider} is {ratio:.2f}× wider"
                 + (f" (below {SIMILAR_RATIO}×: about the same)." if verdict
                    else f" (at least {SIMILAR_RATIO}×: not the same)."))
     return Claim(section, text, verdict, sentence,
-                 {f"band {label_a}": wa, f"band {label_b}": wb, "ratio": ratio}, "")
+                 {f"band {label_a}": wa, f"band {label_b}": wb, "ratio": ratio}, ev)
 
 
 def lower_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray,
                    label_a: str, label_b: str) -> Claim:
-    """Claim 'a varies less across seeds than b': band width of the curves, and the std of
-    per-seed mean returns with Levene's test for thin vs clear evidence. mat_*: [S, E]."""
-    wa, ma = _spread(mat_a)
-    wb, mb = _spread(mat_b)
+    """Claim 'a varies less across seeds than b': the width of the curves' ±1 std band,
+    with a bootstrap interval for the difference, and the std over seeds of each seed's
+    mean return beside it. mat_*: [S, E]."""
+    mat_a, mat_b = np.asarray(mat_a, np.float64), np.asarray(mat_b, np.float64)
+    wa, wb = band_width(mat_a), band_width(mat_b)
     verdict = wa < wb
+    ma, mb = mat_a.mean(axis=1), mat_b.mean(axis=1)
     sa = float(ma.std(ddof=1)) if ma.size > 1 else 0.0
     sb = float(mb.std(ddof=1)) if mb.size > 1 else 0.0
-    p = math.nan
-    if ma.size > 2 and mb.size > 2 and (sa > 0 or sb > 0):
-        with np.errstate(divide="ignore", invalid="ignore"):  # degenerate groups give nan
-            p = float(stats.levene(ma, mb).pvalue)
-    evidence = "clear" if np.isfinite(p) and p < ALPHA and (sa < sb) == verdict else "thin"
-    ratio = wb / wa if wa > 0 else math.inf
-    sentence = (f"Mean across-seed std of the return (the band's half-width): {label_a} {_fmt(wa)}"
-                f" vs {label_b} {_fmt(wb)} ({label_b} / {label_a} = {ratio:.2f}); std over seeds "
-                f"of each seed's mean return: {_fmt(sa)} vs {_fmt(sb)} (Levene p = "
-                f"{'n/a' if not np.isfinite(p) else f'{p:.2g}'}, {ma.size} vs {mb.size} seeds): "
-                f"{evidence} evidence.")
-    return Claim(section, text, verdict, sentence,
-                 {f"band {label_a}": wa, f"band {label_b}": wb, f"seed-mean std {label_a}": sa,
-                  f"seed-mean std {label_b}": sb, "Levene p": p}, evidence)
+    ci = band_difference(mat_a, mat_b)
+    part, ev = _band_sentence(label_a, label_b, wa, wb, ci, ma.size, mb.size)
+    sentence = (part[0].upper() + part[1:] + f". Std over seeds of each seed's mean return: "
+                f"{label_a} {fmt_number(sa)}, {label_b} {fmt_number(sb)}.")
+    nums = {f"band {label_a}": wa, f"band {label_b}": wb, f"seed-mean std {label_a}": sa,
+            f"seed-mean std {label_b}": sb}
+    if ci is not None:
+        nums.update({"band difference low": ci.low, "band difference high": ci.high})
+    return Claim(section, text, verdict, sentence, nums, ev)
 
 
 def _solved_episodes(matrix: np.ndarray, threshold: float, window: int) -> np.ndarray:
@@ -201,7 +238,8 @@ def converges_sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarr
                      label_a: str, label_b: str, threshold: float, window: int = 100) -> Claim:
     """Claim 'a converges sooner than b': the median over seeds of the first episode at which
     the trailing ``window``-episode mean return reaches ``threshold`` (never: infinity).
-    mat_*: [S, E]. Undecided when no seed of either reaches it."""
+    mat_*: [S, E]. Undecided when no seed of either reaches it. The interval is for the
+    difference of medians, a seed that never reaches it counted at the run's length."""
     ea = _solved_episodes(mat_a, threshold, window)
     eb = _solved_episodes(mat_b, threshold, window)
     ma, mb = float(np.median(ea)), float(np.median(eb))
@@ -219,64 +257,111 @@ def converges_sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarr
                      f"this way ({label_a}: {mat_a.shape[1]} episodes, {label_b}: "
                      f"{mat_b.shape[1]} episodes).", nums)
     verdict = ma < mb
+    ca = np.where(np.isfinite(ea), ea, np.asarray(mat_a).shape[1])
+    cb = np.where(np.isfinite(eb), eb, np.asarray(mat_b).shape[1])
+    ci = bootstrap([ca, cb], lambda x, y: np.median(x, axis=1) - np.median(y, axis=1))
+    ev = evidence_text(ca.size > 1 and cb.size > 1 and ci.excludes(0.0), ca.size, cb.size)
     sentence = (f"Median over seeds of the first episode with {crit}: {label_a} {ep(ma)}, "
-                f"{label_b} {ep(mb)} (seeds reaching it: {reached}).")
+                f"{label_b} {ep(mb)} (seeds reaching it: {reached}); difference of medians "
+                f"{label_a} − {label_b} {interval_text(ci)} episodes (95% bootstrap CI, never "
+                f"counted as the run's length; {_seeds(ca.size, cb.size)} seeds: {ev}).")
     if ma == mb:
         sentence += " A tie: not sooner."
-    return Claim(section, text, verdict, sentence, nums, "")
+    return Claim(section, text, verdict, sentence, nums, ev)
 
 
 def solved(section: str, text: str, matrices: Mapping[str, np.ndarray], threshold: float,
            window: int = 100, also: float | None = None) -> Claim:
     """Claim 'every variant solves the env': the last ``window`` episodes' mean return
     (mean over seeds) reaches ``threshold`` for every variant. matrices: label -> [S, E].
-    ``also``: a second threshold to report beside it (e.g. the seed's 195 for CartPole)."""
-    parts, ok, nums = [], True, {"threshold": threshold}
+    ``also``: a second threshold to report beside it (e.g. the seed's 195 for CartPole).
+    Each variant's mean gets a bootstrap interval, and the IQM of those final returns is
+    given beside it; resolved when every interval lies on one side of the threshold."""
+    parts, ok, nums, resolved, sizes = [], True, {"threshold": threshold}, True, []
     window = min([window] + [np.asarray(m).shape[1] for m in matrices.values()])
     for label, m in matrices.items():
         m = np.asarray(m, np.float64)
-        last = float(m[:, -window:].mean())
+        final = final_returns(m, window)
+        ci, q = mean_ci(final.mean(axis=1)), iqm_ci(final)
+        last = ci.estimate
         ever = int((first_solved_episode(m, threshold, window) >= 0).sum())
         ok &= last >= threshold
+        resolved &= m.shape[0] > 1 and ci.excludes(threshold)
+        sizes.append(m.shape[0])
         nums[f"last-{window} mean {label}"] = last
+        nums[f"last-{window} IQM {label}"] = q.estimate
         nums[f"seeds ever solved {label}"] = ever
         extra = ""
         if also is not None:
             extra = f", {'≥' if last >= also else '<'} {also:g}"
-        parts.append(f"{label} {_fmt(last)} ({'≥' if last >= threshold else '<'} {threshold:g}"
-                     f"{extra}; {ever}/{m.shape[0]} seeds reach {threshold:g} over some "
-                     f"{window} episodes)")
-    sentence = (f"Mean return over the last {window} episodes, mean over seeds: "
-                + "; ".join(parts) + ".")
-    return Claim(section, text, bool(ok), sentence, nums, "")
+        parts.append(f"{label} {interval_text(ci)} ({'≥' if last >= threshold else '<'} "
+                     f"{threshold:g}{extra}; IQM {interval_text(q)}; {ever}/{m.shape[0]} seeds "
+                     f"reach {threshold:g} over some {window} episodes)")
+    ev = evidence_text(bool(resolved), min(sizes), max(sizes)) if sizes else ""
+    sentence = (f"Mean return over the last {window} episodes, mean over seeds with its 95% "
+                f"bootstrap CI: " + "; ".join(parts) + f". {ev.capitalize()}.")
+    return Claim(section, text, bool(ok), sentence, nums, ev)
+
+
+def _regrets(row: pd.Series) -> np.ndarray | None:
+    """A table row's per-seed regrets (column seed_regrets), if the rows carry them."""
+    v = row.get("seed_regrets") if hasattr(row, "get") else None
+    return None if v is None or (isinstance(v, float) and math.isnan(v)) else np.asarray(v, float)
 
 
 def softmax_beats_epsilon(section: str, text: str, rows: pd.DataFrame) -> Claim:
     """Claim 'softmax has lower regret than epsilon-greedy in general'.
 
-    ``rows``: one row per table row with columns table, policy, regret_mean. Within each
-    table, every (softmax row, epsilon-greedy row) pair is compared; the verdict is True
-    when softmax wins more than half of the pairs over all tables.
+    ``rows``: one row per table row with columns table, policy, regret_mean (and, for
+    intervals, seed_regrets: the per-seed regrets). Within each table, every (softmax row,
+    epsilon-greedy row) pair is compared; the verdict is True when softmax wins more than
+    half of the pairs over all tables; a pair is resolved when its difference's interval
+    excludes 0.
     """
-    wins = total = 0
+    wins = total = resolved = 0
     parts = []
+    has_seeds = "seed_regrets" in rows
     for table, g in rows.groupby("table", sort=True):
-        soft = g.loc[g["policy"] == "softmax", "regret_mean"].to_numpy()
-        eps = g.loc[g["policy"] == "epsilon_greedy", "regret_mean"].to_numpy()
+        soft_rows = g[g["policy"] == "softmax"]
+        eps_rows = g[g["policy"] == "epsilon_greedy"]
+        soft = soft_rows["regret_mean"].to_numpy()
+        eps = eps_rows["regret_mean"].to_numpy()
         w = int((soft[:, None] < eps[None, :]).sum())
         n = soft.size * eps.size
         wins += w
         total += n
+        if has_seeds:
+            for _, sr in soft_rows.iterrows():
+                for _, er in eps_rows.iterrows():
+                    resolved += compare_means(_regrets(sr), _regrets(er)).resolved
         best = "softmax" if soft.size and (not eps.size or soft.min() < eps.min()) else \
             "epsilon-greedy"
         parts.append(f"Table {int(table)}: softmax lower in {w}/{n} pairs, mean regret softmax "
-                     f"{_fmt(soft.mean() if soft.size else math.nan)} vs epsilon-greedy "
-                     f"{_fmt(eps.mean() if eps.size else math.nan)}, best row {best}")
+                     f"{fmt_number(soft.mean() if soft.size else math.nan)} vs epsilon-greedy "
+                     f"{fmt_number(eps.mean() if eps.size else math.nan)}, best row {best}")
     if total == 0:
         return Claim(section, text, None, "No softmax/epsilon-greedy pairs to compare.", {})
     verdict = wins * 2 > total
     sentence = "; ".join(parts) + f". Overall softmax wins {wins}/{total} pairs."
-    return Claim(section, text, verdict, sentence, {"wins": wins, "pairs": total}, "")
+    evidence = ""
+    if has_seeds:
+        sentence += (f" {resolved} of {total} pairwise differences are resolved (95% bootstrap "
+                     f"CI of the difference of mean regrets excludes 0).")
+        n = int(rows["seed_regrets"].map(len).min())
+        evidence = evidence_text(resolved * 2 > total, n)
+    return Claim(section, text, verdict, sentence,
+                 {"wins": wins, "pairs": total, "resolved pairs": resolved}, evidence)
+
+
+def _lead(best: pd.Series, other: pd.Series, scale_best: float = 1.0,
+          scale_other: float = 1.0) -> tuple[str, str]:
+    """(', ahead of row k by d [lo, hi] (...)', evidence) for two rows with seed_regrets."""
+    a, b = _regrets(best), _regrets(other)
+    if a is None or b is None:
+        return "", ""
+    c = compare_means(b / scale_other, a / scale_best)  # the runner-up minus the best
+    return (f"; its lead over the runner-up, row {int(other['row'])}: {interval_text(c.diff)} "
+            f"(95% bootstrap CI; {_seeds(c.n_a, c.n_b)} seeds: {c.evidence})", c.evidence)
 
 
 def best_row_relation(section: str, text: str, rows: pd.DataFrame, relation: str,
@@ -284,45 +369,64 @@ def best_row_relation(section: str, text: str, rows: pd.DataFrame, relation: str
     """Claim about the lowest-``score`` row (by default total regret, the seed's measure):
     its critic learning rate is 'lower' than / 'equal' to its policy learning rate.
     ``rows``: columns row, learning_rate, critic_learning_rate and ``score`` (and, if
-    present, regret_per_episode_mean, whose best row is named beside it)."""
+    present, regret_per_episode_mean, whose best row is named beside it, and seed_regrets,
+    for the interval of the best row's lead over the runner-up)."""
     if rows.empty:
         return Claim(section, text, None, "No rows to compare.", {})
-    best = rows.loc[rows[score].idxmin()]
+    ranked = rows.sort_values(score)
+    best = ranked.iloc[0]
     lr, clr = float(best["learning_rate"]), float(best["critic_learning_rate"])
     verdict = {"lower": clr < lr, "equal": math.isclose(clr, lr), "higher": clr > lr}[relation]
     rel = "lower than" if clr < lr else ("equal to" if math.isclose(clr, lr) else "higher than")
     name = "regret per episode" if "per_episode" in score else "regret"
+    lead, evidence = "", ""
+    if len(ranked) > 1 and "seed_regrets" in rows:
+        per = "per_episode" in score
+        lead, evidence = _lead(best, ranked.iloc[1],
+                               float(best["episodes"]) if per else 1.0,
+                               float(ranked.iloc[1]["episodes"]) if per else 1.0)
     sentence = (f"The row with the lowest {name} is row {int(best['row'])} "
-                f"({_fmt(float(best[score]))}); its critic learning rate {clr:g} is {rel} its "
-                f"policy learning rate {lr:g}.")
+                f"({fmt_number(float(best[score]))}){lead}; its critic learning rate {clr:g} is {rel} "
+                f"its policy learning rate {lr:g}.")
     other = "regret_per_episode_mean"
     if score != other and other in rows:
         alt = rows.loc[rows[other].idxmin()]
         sentence += (f" By regret per episode (rows ran for different numbers of episodes) the "
-                     f"best is row {int(alt['row'])} ({_fmt(float(alt[other]))} per episode).")
+                     f"best is row {int(alt['row'])} ({fmt_number(float(alt[other]))} per episode).")
     return Claim(section, text, bool(verdict), sentence,
                  {"best row": int(best["row"]), "learning_rate": lr, "critic_learning_rate": clr},
-                 "")
+                 evidence)
 
 
 def short_rows_lowest_regret_per_episode(section: str, text: str, rows: pd.DataFrame) -> Claim:
     """Claim 'the rows the seed ran for fewer episodes (they converged fast) are the best':
     within each table, the row(s) with the fewest episodes have the lowest regret per
-    episode. ``rows``: columns table, row, episodes, regret_per_episode_mean."""
-    ok, parts = True, []
+    episode. ``rows``: columns table, row, episodes, regret_per_episode_mean (and
+    seed_regrets, for the interval of each table's best-short minus best-long difference)."""
+    ok, parts, all_resolved, sizes = True, [], True, []
     for table, g in rows.groupby("table", sort=True):
         if g["episodes"].nunique() < 2:
             parts.append(f"Table {int(table)}: every row has {int(g['episodes'].iloc[0])} episodes")
             continue
         short = g[g["episodes"] == g["episodes"].min()]
         long = g[g["episodes"] > g["episodes"].min()]
-        best_short = float(short["regret_per_episode_mean"].min())
-        best_long = float(long["regret_per_episode_mean"].min())
+        bs = short.loc[short["regret_per_episode_mean"].idxmin()]
+        bl = long.loc[long["regret_per_episode_mean"].idxmin()]
+        best_short, best_long = float(bs["regret_per_episode_mean"]), float(bl["regret_per_episode_mean"])
         ok &= best_short < best_long
-        parts.append(f"Table {int(table)}: best {int(short['episodes'].iloc[0])}-episode row "
-                     f"{_fmt(best_short)} per episode vs best longer row {_fmt(best_long)}")
-    verdict: bool | None = bool(ok) if any("best" in p for p in parts) else None
-    return Claim(section, text, verdict, "; ".join(parts) + ".", {}, "")
+        part = (f"Table {int(table)}: best {int(short['episodes'].iloc[0])}-episode row "
+                f"{fmt_number(best_short)} per episode vs best longer row {fmt_number(best_long)}")
+        a, b = _regrets(bs), _regrets(bl)
+        if a is not None and b is not None:
+            c = compare_means(a / float(bs["episodes"]), b / float(bl["episodes"]))
+            all_resolved &= c.resolved
+            sizes += [c.n_a, c.n_b]
+            part += f" (difference {interval_text(c.diff)}: {c.evidence})"
+        parts.append(part)
+    decided = any("best" in p for p in parts)
+    verdict: bool | None = bool(ok) if decided else None
+    evidence = evidence_text(all_resolved, min(sizes), max(sizes)) if sizes else ""
+    return Claim(section, text, verdict, "; ".join(parts) + ".", {}, evidence)
 
 
 def roughness(matrix: np.ndarray) -> float:
@@ -331,24 +435,37 @@ def roughness(matrix: np.ndarray) -> float:
     return float(np.abs(np.diff(mean)).mean()) if mean.size > 1 else 0.0
 
 
+def _roughness_batched(x: np.ndarray) -> np.ndarray:
+    """[B, S, E] -> [B]: roughness of each resample's mean curve."""
+    return np.abs(np.diff(x.mean(axis=1), axis=-1)).mean(axis=-1)
+
+
 def smoother_with_more_seeds(section: str, text: str, few: Mapping[str, np.ndarray],
                              many: Mapping[str, np.ndarray]) -> Claim:
     """Claim 'averaging over more seeds gives a smoother mean curve': for each label in both
-    maps, the roughness of the mean curve with more seeds is lower. maps: label -> [S, E]."""
+    maps, the roughness of the mean curve with more seeds is lower. maps: label -> [S, E].
+    Each difference gets an interval with both runs' seeds resampled."""
     labels = [k for k in few if k in many]
     if not labels:
         return Claim(section, text, None, "No variant has both a few-seed and a many-seed run.", {})
-    ok, parts, nums = True, [], {}
+    ok, parts, nums, resolved = True, [], {}, True
     for k in labels:
-        rf, rm = roughness(few[k]), roughness(many[k])
+        f, m = np.asarray(few[k], np.float64), np.asarray(many[k], np.float64)
+        rf, rm = roughness(f), roughness(m)
+        ci = bootstrap([m, f], lambda x, y: _roughness_batched(x) - _roughness_batched(y),
+                       n_boot=MATRIX_BOOT)
         ok &= rm < rf
-        nums[f"roughness {k} ({few[k].shape[0]} seeds)"] = rf
-        nums[f"roughness {k} ({many[k].shape[0]} seeds)"] = rm
-        parts.append(f"{k}: {_fmt(rf)} with {few[k].shape[0]} seeds vs {_fmt(rm)} with "
-                     f"{many[k].shape[0]} seeds")
+        resolved &= ci.excludes(0.0)
+        nums[f"roughness {k} ({f.shape[0]} seeds)"] = rf
+        nums[f"roughness {k} ({m.shape[0]} seeds)"] = rm
+        parts.append(f"{k}: {fmt_number(rf)} with {f.shape[0]} seeds vs {fmt_number(rm)} with "
+                     f"{m.shape[0]} seeds (difference {interval_text(ci)})")
+    n_few = min(np.asarray(few[k]).shape[0] for k in labels)
+    n_many = min(np.asarray(many[k]).shape[0] for k in labels)
+    ev = evidence_text(bool(resolved), n_few, n_many)
     sentence = ("Mean absolute episode-to-episode change of the mean curve: " + "; ".join(parts)
-                + ".")
-    return Claim(section, text, bool(ok), sentence, nums, "")
+                + f" (95% bootstrap CIs over seeds: {ev}).")
+    return Claim(section, text, bool(ok), sentence, nums, ev)
 
 
 def wall_time_relation(section: str, text: str, time_a: float, time_b: float, label_a: str,
@@ -360,7 +477,8 @@ def wall_time_relation(section: str, text: str, time_a: float, time_b: float, la
     else:
         verdict = max(ratio, 1 / ratio if ratio > 0 else math.inf) < SIMILAR_RATIO
     sentence = (f"Wall time per seed and episode: {label_a} {time_a * 1000:,.1f} ms, {label_b} "
-                f"{time_b * 1000:,.1f} ms ({label_a} / {label_b} = {ratio:.2f}).")
+                f"{time_b * 1000:,.1f} ms ({label_a} / {label_b} = {ratio:.2f}; one measured "
+                f"run each, so no interval).")
     return Claim(section, text, bool(verdict), sentence,
                  {f"s per seed-episode {label_a}": time_a, f"s per seed-episode {label_b}": time_b,
                   "ratio": ratio}, "")

@@ -31,14 +31,15 @@ import pandas as pd
 from rlstudy import claims as C
 from rlstudy.envs import solved_threshold
 from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
-from rlstudy.results import load_run, package_versions
+from rlstudy.results import load_evaluation, load_run, package_versions
+from rlstudy.stats import final_returns, mean_ci
 
 __all__ = ["TableSpec", "FigureSpec", "SEED_TABLES", "SEED_FIGURES", "SECTIONS", "RunStore",
            "profile_paths", "convergence_window", "discover_runs", "load_runs", "variant_label", "table_rows",
            "format_table", "figure_runs", "figure_curves", "missing_runs", "method_settings",
            "equations", "timing_table", "provenance_table", "check_claims", "claims_table",
            "self_contained_html", "external_refs", "html_table", "caption_html", "tables_html",
-           "figure_plot",
+           "figure_plot", "section_html", "bullets_html", "many_seed_runs", "many_seed_plot", "evaluation_table",
            "missing_html", "claims_html", "equation_html", "claims_summary", "method_text", "figure_caption",
            "figure_label", "build_report", "add_parser", "PRINT_CSS"]
 
@@ -160,6 +161,7 @@ class RunStore:
     returns: dict[str, pd.DataFrame]
     meta: dict[str, dict[str, Any]]
     skipped: dict[str, str] = field(default_factory=dict)  # run folder -> why it was left out
+    evaluation: dict[str, pd.DataFrame] = field(default_factory=dict)  # run_id -> evaluation.csv
 
     def matrix(self, run_id: str) -> np.ndarray:
         """Returns of one run as [seeds, episodes]."""
@@ -195,11 +197,12 @@ def load_runs(runs_root: str | Path) -> RunStore:
     with a warning and listed in ``RunStore.skipped``.
     """
     root = Path(runs_root)
-    rows, returns, metas, skipped = [], {}, {}, {}
+    rows, returns, metas, skipped, evaluations = [], {}, {}, {}, {}
     for d in discover_runs(root):
         run_id = d.relative_to(root).as_posix()
         try:
             ret, meta = load_run(d)
+            ev = load_evaluation(d)
             cfg = meta["config"]
             optimal = cfg["optimal_return"]
             r = regret(ret, optimal)
@@ -227,7 +230,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
         row.update({
             "variant": variant_label(cfg), "variant_key": _variant_key(cfg),
             "n_seeds": int(ret["seed"].nunique()), "episodes_run": n_ep,
-            "regret_mean": rm, "regret_std": rs,
+            "regret_mean": rm, "regret_std": rs, "seed_regrets": r.to_numpy(),
             "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
             "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
             "time_per_seed_episode_s": per_seed_episode,
@@ -239,14 +242,16 @@ def load_runs(runs_root: str | Path) -> RunStore:
         rows.append(row)
         returns[run_id] = ret
         metas[run_id] = meta
+        if ev is not None:
+            evaluations[run_id] = ev
     runs = pd.DataFrame(rows, columns=["run_id", "path", "name", *_RUN_FIELDS, "variant",
                                        "variant_key", "n_seeds", "episodes_run", "regret_mean",
-                                       "regret_std", "regret_per_episode_mean",
+                                       "regret_std", "seed_regrets", "regret_per_episode_mean",
                                        "regret_per_episode_std", "wall_time_s", "seed_steps",
                                        "time_per_seed_episode_s", "results_from",
                                        "device", "git_commit", "finished_at", "config_hash"])
     runs.index = pd.Index(runs["run_id"].to_numpy(), name=None)
-    return RunStore(root, runs, returns, metas, skipped)
+    return RunStore(root, runs, returns, metas, skipped, evaluations)
 
 
 # --------------------------------------------------------------------------- tables
@@ -291,6 +296,7 @@ def _pm(m: float, s: float, digits: int = 1) -> str:
     return f"{m:,.{digits}f} ± {s:,.{digits}f}"
 
 
+
 def format_table(rows: pd.DataFrame, table: int) -> pd.DataFrame:
     """The display form of :func:`table_rows`: strings, the seed's columns first."""
     spec = SEED_TABLES[table]
@@ -313,6 +319,7 @@ def format_table(rows: pd.DataFrame, table: int) -> pd.DataFrame:
     out["Seeds"] = rows["n_seeds"].astype(int)
     out["Our regret (mean ± std)"] = [_pm(m, s) for m, s in
                                       zip(rows["regret_mean"], rows["regret_std"])]
+    out["95% CI of the mean"] = [C.bounds_text(mean_ci(r)) for r in rows["seed_regrets"]]
     out["Our regret / episode"] = [_pm(m, s, 2) for m, s in zip(
         rows["regret_per_episode_mean"], rows["regret_per_episode_std"])]
     out["Published regret"] = [f"{v:,.1f}" if v == v and v is not None else "–"
@@ -625,6 +632,16 @@ def check_claims(store: RunStore) -> list[C.Claim]:
                                               lb: store.matrix(pair[1].name)}, thr,
                                also=gym if gym != thr else None)
                        if pair else C.missing_claim(title, text, miss))
+            many = many_seed_runs(store, fig)
+            m0, m1 = many[many["variant_key"] == 0], many[many["variant_key"] == 1]
+            n = int(many["n_seeds"].min()) if not many.empty else 0
+            text = f"The baseline lowers the variance across seeds (Figure {fig}, {n} seeds)."
+            if not m0.empty and not m1.empty:
+                a, b = m1.index[0], m0.index[0]
+                out.append(C.lower_variance(title, text, store.matrix(a), store.matrix(b), lb, la))
+                text = f"The baseline variant has lower regret (Figure {fig}, {n} seeds)."
+                out.append(C.lower_regret(title, text, _seed_regrets(store, a),
+                                          _seed_regrets(store, b), lb, la))
             text = "The baseline variant takes longer to train (it also trains a critic)."
             out.append(C.wall_time_relation(title, text, _per_seed_episode_time(pair[1]),
                                             _per_seed_episode_time(pair[0]), lb, la, "longer")
@@ -640,22 +657,22 @@ def _rowwise_regret(store: RunStore, title: str, text: str, t_a: int, t_b: int, 
     common = sorted(set(ra.index) & set(rb.index))
     if not common:
         return C.missing_claim(title, text, f"Tables {t_a} and {t_b} share no rows")
-    parts, wins, clear = [], 0, 0
+    parts, wins, resolved, n = [], 0, 0, []
     for r in common:
         c = C.compare_means(_seed_regrets(store, ra.loc[r, "run_id"]),
                             _seed_regrets(store, rb.loc[r, "run_id"]))
-        wins += c.diff < 0
-        clear += c.clear
-        parts.append(f"row {int(r)}: {C._fmt(c.mean_a)} vs {C._fmt(c.mean_b)} "
-                     f"({abs(c.diff) / c.pooled_std if c.pooled_std else float('inf'):.2f} "
-                     f"pooled std, {c.evidence})")
+        wins += c.diff.estimate < 0
+        resolved += c.resolved
+        n += [c.n_a, c.n_b]
+        parts.append(f"row {int(r)}: {C.fmt_number(c.mean_a)} vs {C.fmt_number(c.mean_b)}, difference "
+                     f"{C.interval_text(c.diff)} ({c.evidence})")
     verdict = wins * 2 > len(common)
     sentence = (f"{la} has the lower mean regret in {wins} of {len(common)} matched rows ("
-                + "; ".join(parts) + f"); {clear} of {len(common)} differences are clear "
-                f"(Welch p < {C.ALPHA}).")
+                + "; ".join(parts) + f"); {resolved} of {len(common)} differences are resolved "
+                f"(95% bootstrap CI excludes 0).")
     return C.Claim(title, text, verdict, sentence, {"wins": wins, "rows": len(common),
-                                                    "clear": clear},
-                   "clear" if clear * 2 > len(common) else "thin")
+                                                    "resolved": resolved},
+                   C.evidence_text(resolved * 2 > len(common), min(n), max(n)))
 
 
 def claims_table(claims: list[C.Claim]) -> pd.DataFrame:
@@ -695,23 +712,89 @@ def tables_html(store: RunStore, tables: Iterable[int]) -> str:
     return "".join(parts)
 
 
-def figure_plot(store: RunStore, figure: int, env: str) -> tuple[Any, str]:
-    """(a matplotlib Figure of the seed figure's curves or None when it has no runs, its
-    caption as HTML). The dotted line is the env's solved threshold."""
+def _curves_plot(curves: dict[str, pd.DataFrame], env: str) -> Any:
+    """A matplotlib Figure of learning curves with the env's solved threshold dotted."""
     import matplotlib.pyplot as plt
 
     from rlstudy.plots import plot_learning_curves
 
-    threshold = solved_threshold(env)
+    fig, ax = plt.subplots(figsize=(7.5, 3.9))
+    plot_learning_curves(curves, ax=ax, optimal=solved_threshold(env))
+    ax.legend(loc="lower right", frameon=True, fontsize=8)
+    return fig
+
+
+def figure_plot(store: RunStore, figure: int, env: str) -> tuple[Any, str]:
+    """(a matplotlib Figure of the seed figure's curves or None when it has no runs, its
+    caption as HTML). The dotted line is the env's solved threshold."""
     caption = caption_html(figure_caption(store, figure)
-                           + f" Dotted line: the solved threshold ({threshold:g}).")
+                           + f" Dotted line: the solved threshold ({solved_threshold(env):g}).")
     curves = figure_curves(store, figure)
     if not curves:
         return None, "<p class='missing'>No runs for this figure.</p>" + caption
-    fig, ax = plt.subplots(figsize=(7.5, 3.9))
-    plot_learning_curves(curves, ax=ax, optimal=threshold)
-    ax.legend(loc="lower right", frameon=True, fontsize=8)
-    return fig, caption
+    return _curves_plot(curves, env), caption
+
+
+def many_seed_runs(store: RunStore, figure: int) -> pd.DataFrame:
+    """The wider runs behind a figure (params named fig<N>-…, not themselves in a figure or
+    table), e.g. Figures 5-6's 20-seed runs; ordered without baseline / type 1 first."""
+    r = store.runs
+    pick = r[r["name"].str.startswith(f"fig{figure}-") & r["figure"].isna() & r["table"].isna()]
+    return pick.sort_values(["variant_key", "run_id"])
+
+
+def many_seed_plot(store: RunStore, figure: int, env: str) -> tuple[Any, str]:
+    """(Figure, caption HTML) of :func:`many_seed_runs`; (None, a notice) without them."""
+    runs = many_seed_runs(store, figure)
+    if runs.empty:
+        return None, f"<p class='missing'>No many-seed runs for Figure {figure}.</p>"
+    seeds = " / ".join(str(int(n)) for n in sorted(set(runs["n_seeds"])))
+    curves = {figure_label(row): store.returns[i] for i, row in runs.iterrows()}
+    caption = caption_html(f"Figure {figure} with {seeds} seeds: {SEED_FIGURES[figure].caption};"
+                           f" the same configurations as Figure {figure} (its seeds 0–4 are "
+                           f"these runs' first five), shaded band ±1 std across seeds.")
+    return _curves_plot(curves, env), caption
+
+
+def evaluation_table(store: RunStore) -> pd.DataFrame:
+    """Greedy evaluation of the trained agents, one row per run with evaluation.csv (but
+    the ablations, which have their own tables): evaluation return mean over seeds [95%
+    CI] beside the training return over the last 100 episodes [95% CI]."""
+    rows = []
+    r = store.runs[~store.runs["run_id"].str.startswith("ablations/")]
+    r = r.sort_values(["algorithm", "env", "table", "row", "figure", "run_id"], na_position="last")
+    for run_id, row in r.iterrows():
+        ev = store.evaluation.get(run_id)
+        if ev is None or ev.empty:
+            continue
+        cfg = store.config(run_id)
+        how = ("greedy" if cfg.get("algorithm") == "dqn"
+               else "sampled policy" if cfg.get("eval_sample") else "policy's mode")
+        per_seed = ev.groupby("seed")["return"].mean().to_numpy()
+        train = final_returns(store.matrix(run_id), 100).mean(axis=1)
+        rows.append({
+            "run": run_id,
+            "table": (f"{int(row['table'])}.{int(row['row'])}" if row["table"] == row["table"]
+                      and row["table"] is not None else "–"),
+            "seeds": int(row["n_seeds"]), "episodes per seed": int(ev.groupby("seed").size().max()),
+            "acting": how,
+            "evaluation return [95% CI]": C.interval_text(mean_ci(per_seed)),
+            "training, last 100 episodes [95% CI]": C.interval_text(mean_ci(train)),
+        })
+    return pd.DataFrame(rows, columns=["run", "table", "seeds", "episodes per seed", "acting",
+                                       "evaluation return [95% CI]",
+                                       "training, last 100 episodes [95% CI]"])
+
+
+def section_html(heading: str, text: str = "", level: int = 3) -> str:
+    """A heading and a paragraph, escaped."""
+    para = f"<p>{html.escape(text)}</p>" if text else ""
+    return f"<h{level}>{html.escape(heading)}</h{level}>{para}"
+
+
+def bullets_html(items: Iterable[str]) -> str:
+    """An escaped bullet list."""
+    return "<ul>" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + "</ul>"
 
 
 def missing_html(missing: pd.DataFrame) -> str:
@@ -731,7 +814,7 @@ def claims_html(claims: list[C.Claim]) -> str:
     items = []
     for c in claims:
         cls = "verdict-" + c.verdict_text.replace(" ", "-")
-        ev = f" ({c.evidence} evidence)" if c.evidence else ""
+        ev = f" ({c.evidence})" if c.evidence else ""
         items.append(f'<li><p><i>Seed: {html.escape(c.text)}</i><br><span class="{cls}">'
                      f"{c.verdict_text.capitalize()}</span>{html.escape(ev)}. "
                      f"{html.escape(c.sentence)}</p></li>")

@@ -1,0 +1,131 @@
+"""rlstudy.ablations: the specs point at real params files, and each generated sentence
+follows the data (opposite data, opposite answer)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from rlstudy import ablations as A
+from rlstudy.config import load_config
+
+PARAMS = Path(__file__).resolve().parents[1] / "params"
+RNG = np.random.default_rng(0)
+OPTIMAL = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
+
+
+class FakeStore:
+    """What the ablations read of a RunStore, from return matrices [S, E] per run id."""
+
+    def __init__(self, mats: dict[str, tuple[str, np.ndarray]]) -> None:
+        self._m = {k: m for k, (_, m) in mats.items()}
+        self.returns = {k: pd.DataFrame([(s, e, float(m[s, e])) for s in range(m.shape[0])
+                                         for e in range(m.shape[1])],
+                                        columns=["seed", "episode", "return"])
+                        for k, (_, m) in mats.items()}
+        regrets = [(OPTIMAL[env] - m).sum(axis=1) for env, m in mats.values()]
+        self.runs = pd.DataFrame({"seed_regrets": regrets}, index=list(mats))
+        self.evaluation: dict[str, pd.DataFrame] = {}
+
+    def matrix(self, run: str) -> np.ndarray:
+        return self._m[run]
+
+
+def flat(level: float, noise: float = 1.0, seeds: int = 6, episodes: int = 120) -> np.ndarray:
+    return level + noise * RNG.standard_normal((seeds, episodes))
+
+
+def ablation(key: str) -> A.Ablation:
+    return next(a for a in A.ABLATIONS if a.key == key)
+
+
+def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] | None = None,
+              drop: str | None = None) -> FakeStore:
+    """Every run of ``ab`` flat at levels[label] (by variant label), both envs alike."""
+    mats = {}
+    for g in ab.groups:
+        for v in g.variants:
+            if v.run != drop:
+                shift = 0.0 if g.env == "CartPole-v1" else -500.0
+                mats[v.run] = (g.env, flat(levels[v.label] + shift, (noise or {}).get(v.label, 1.0)))
+    return FakeStore(mats)
+
+
+def test_every_run_of_an_ablation_has_its_params_file():
+    for ab in A.ABLATIONS:
+        assert len(ab.groups) == 2 and {g.env for g in ab.groups} == {"CartPole-v1", "Acrobot-v1"}
+        for g in ab.groups:
+            assert not g.variants[0].run.startswith("ablations/")  # the default: a main run
+            mine = [v for v in g.variants if v.run.startswith(f"ablations/{ab.key}/")]
+            assert mine and all(v in mine or not v.run.startswith("ablations/")
+                                for v in g.variants)
+            for v in g.variants:
+                assert load_config(PARAMS / f"{v.run}.yaml").env == g.env
+
+
+@pytest.mark.parametrize("flip", [False, True])
+def test_type_sentence_says_whether_the_head_changes_the_answer(flip):
+    ab = ablation("aggregation-scope")
+    # per state: type 1 clearly lower regret (higher return); batch-wide: as per state, or flipped
+    levels = {"type 1, per state": 400, "type 2, per state": 300,
+              "type 1, batch-wide": 300 if flip else 400, "type 2, batch-wide": 400 if flip else 300}
+    sentences = A.ablation_sentences(store_for(ab, levels), ab)
+    assert len(sentences) == 2
+    for s in sentences:
+        assert ("changes the answer" in s) is flip and ("does not change" in s) is (not flip)
+        assert "(type 1 is lower)" in s
+
+
+def test_variance_sentence_follows_the_spread():
+    ab = ablation("critic")
+    levels = {"trained critic": 450, "frozen critic (the seed's)": 450, "no baseline": 450}
+    quiet = A.ablation_sentences(store_for(ab, levels, {"trained critic": 1.0,
+                                                       "frozen critic (the seed's)": 60.0,
+                                                       "no baseline": 60.0}), ab)
+    assert all("trained critic the band width minus no baseline's" in s for s in quiet)
+    assert all("(lower)" in s and "changes the answer" in s for s in quiet)
+    same = A.ablation_sentences(store_for(ab, levels, {"trained critic": 1.0,
+                                                      "frozen critic (the seed's)": 1.0,
+                                                      "no baseline": 60.0}), ab)
+    assert all("gives the same answer" in s for s in same)
+
+
+def test_gap_sentence_finds_the_variant_at_the_published_regret():
+    ab = ablation("reinforce-choices")
+    # 120 episodes: CartPole regret = 120 * (500 - level); the seed's 65,617 ~ level -46.8
+    at_pub = 500 - 65617.4 / 120
+    levels = {"TD(0) critic, standardised": 300, "TD(0) critic, raw": 250,
+              "Monte-Carlo critic, standardised": at_pub, "Monte-Carlo critic, raw": 200}
+    s = A.ablation_sentences(store_for(ab, levels), ab)[0]
+    assert "lies inside the interval of Monte-Carlo critic, standardised" in s
+    assert "our default (TD(0) critic, standardised) has the lowest mean regret" in s
+    levels["Monte-Carlo critic, standardised"] = 350  # better than the default, far from the seed
+    s = A.ablation_sentences(store_for(ab, levels), ab)[0]
+    assert "no variant's interval holds" in s and "the defaults should use it" in s
+
+
+def test_solved_sentence_and_missing_runs():
+    ab = ablation("target-sync")
+    levels = {"every 20 gradient steps": 480, "every update of every 20th episode": 100}
+    s = A.ablation_sentences(store_for(ab, levels), ab)
+    assert "changes whether" in s[0] and "(not solved)" in s[0] and "(solved" in s[0]
+    gone = ab.groups[0].variants[1].run
+    s = A.ablation_sentences(store_for(ab, levels, drop=gone), ab)
+    assert s[0].startswith("CartPole-v1: cannot be decided yet") and gone in s[0]
+
+
+def test_table_and_figure():
+    ab = ablation("aggregation-scope")
+    store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
+                           "type 1, batch-wide": 300, "type 2, batch-wide": 400})
+    t = A.ablation_table(store, ab)
+    assert len(t) == 8 and list(t["effect vs default [95% CI]"])[0] == "– (default)"
+    assert t["resolved"].tolist()[1] == "resolved"  # type 2 per state: 100 return x 120 episodes
+    fig = A.ablation_figure(store, ab)
+    assert len(fig.axes) == 2
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)

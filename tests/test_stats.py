@@ -1,0 +1,95 @@
+"""rlstudy.stats on inputs whose answers can be worked out by hand."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy import stats as sp_stats
+
+from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, iqm, iqm_ci,
+                           mean_ci, poi_ci, probability_of_improvement, std_difference_ci,
+                           welch_p_value)
+
+
+def test_iqm_is_the_mean_of_the_middle_half():
+    assert iqm(np.array([1, 2, 3, 4, 100, 200, 300, 400])) == pytest.approx(76.75)  # 3,4,100,200
+    assert iqm(np.array([[1, 9, 5, 7], [0, 0, 0, 4]]), axis=1).tolist() == [6.0, 0.0]
+
+
+def test_final_returns_takes_each_seeds_last_window():
+    m = np.arange(12).reshape(2, 6)
+    assert final_returns(m, 2).tolist() == [[4, 5], [10, 11]]
+    assert final_returns(m, 100).shape == (2, 6)
+
+
+def test_mean_ci_of_two_seeds_is_the_whole_range():
+    # resampled means of [0, 10]: 0 (1/4), 5 (1/2), 10 (1/4): the central 95% spans 0..10
+    ci = mean_ci([0.0, 10.0])
+    assert (ci.estimate, ci.low, ci.high) == (5.0, 0.0, 10.0)
+    assert mean_ci([3.0, 3.0, 3.0]) == Interval(3.0, 3.0, 3.0)
+
+
+def test_mean_ci_matches_the_normal_approximation_for_many_seeds():
+    x = np.arange(100.0)  # mean 49.5, standard error 29.01 / 10
+    ci = mean_ci(x, n_boot=20000)
+    half = 1.96 * x.std(ddof=1) / 10
+    assert ci.estimate == 49.5
+    assert ci.low == pytest.approx(49.5 - half, abs=0.8) and ci.high == pytest.approx(49.5 + half, abs=0.8)
+
+
+def test_iqm_ci_keeps_a_seeds_episodes_together():
+    final = np.array([[1.0, 2, 3, 4], [5, 6, 7, 8]])
+    ci = iqm_ci(final)
+    assert ci.estimate == pytest.approx(4.5)  # 1..8 trimmed to 3..6
+    # resamples: seed 0 twice (IQM 2.5), seed 1 twice (6.5) or one of each (4.5)
+    assert (ci.low, ci.high) == (2.5, 6.5)
+
+
+def test_difference_and_std_difference():
+    assert difference_ci([10.0, 10.0], [0.0, 0.0]) == Interval(10.0, 10.0, 10.0)
+    d = difference_ci([0.0, 10.0], [0.0, 0.0])
+    assert (d.estimate, d.low, d.high) == (5.0, 0.0, 10.0) and not d.excludes(0.0)
+    s = std_difference_ci([1.0, 1.0, 1.0], [0.0, 2.0, 4.0])
+    assert s.estimate == pytest.approx(0.0 - 2.0) and s.high <= 0.0
+    with pytest.raises(ValueError, match="at least 2 seeds"):
+        std_difference_ci([1.0], [1.0, 2.0])
+
+
+@pytest.mark.parametrize(("a", "b", "p"), [
+    ([1, 2], [3, 4], 1.0), ([3, 4], [1, 2], 0.0), ([1, 3], [2, 2], 0.5), ([1], [1], 0.5),
+    ([1, 2, 3], [2], 0.5), ([1, 2, 5], [3, 4], 4 / 6)])
+def test_probability_of_improvement_counts_pairs(a, b, p):
+    assert probability_of_improvement(a, b) == pytest.approx(p)
+
+
+def test_poi_ci():
+    assert poi_ci([1.0, 2.0], [3.0, 4.0]) == Interval(1.0, 1.0, 1.0)
+    ci = poi_ci([1.0, 3.0], [2.0, 2.0])  # resamples give 0, 0.5 or 1
+    assert ci.estimate == 0.5 and (ci.low, ci.high) == (0.0, 1.0) and not ci.excludes(0.5)
+
+
+def test_welch_p_value_by_the_formula():
+    a, b = np.array([1.0, 2, 3, 4, 5]), np.array([2.0, 4, 6, 8, 10])
+    va, vb = a.var(ddof=1) / 5, b.var(ddof=1) / 5  # 0.5, 2.0
+    t = (a.mean() - b.mean()) / math.sqrt(va + vb)
+    df = (va + vb) ** 2 / (va**2 / 4 + vb**2 / 4)  # Welch-Satterthwaite: 5.88
+    assert welch_p_value(a, b) == pytest.approx(2 * sp_stats.t.sf(abs(t), df))
+    assert welch_p_value([1.0], [1.0, 2.0]) != welch_p_value([1.0], [1.0, 2.0])  # nan
+    assert welch_p_value([2.0, 2.0], [2.0, 2.0]) == 1.0
+    assert welch_p_value([2.0, 2.0], [3.0, 3.0]) == 0.0
+
+
+def test_bootstrap_is_seeded_and_checks_its_input():
+    x = np.random.default_rng(1).normal(size=7)
+    assert mean_ci(x, seed=3) == mean_ci(x, seed=3)
+    assert mean_ci(x, seed=3) != mean_ci(x, seed=4)
+    with pytest.raises(ValueError, match="at least one seed"):
+        bootstrap([np.array([])], lambda g: g.mean(axis=1))
+
+
+def test_interval_excludes_and_format():
+    ci = Interval(1.0, 0.5, 2.0)
+    assert ci.excludes(0.0) and ci.excludes(2.5) and not ci.excludes(1.0)
+    assert ci.format() == "1.0 [0.5, 2.0]"
