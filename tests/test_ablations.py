@@ -122,8 +122,8 @@ def test_table_and_figure():
     store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
                            "type 1, batch-wide": 300, "type 2, batch-wide": 400})
     t = A.ablation_table(store, ab)
-    assert len(t) == 8 and list(t["effect vs default [95% CI]"])[0] == "– (default)"
-    assert t["resolved"].tolist()[1] == "resolved"  # type 2 per state: 100 return x 120 episodes
+    assert len(t) == 8 and list(t["effect [95% CI]"])[0] == "default"
+    assert t["resolved"].tolist()[1] == "yes"  # type 2 per state: 100 less return x 120 episodes
     fig = A.ablation_figure(store, ab)
     assert len(fig.axes) == 2
     import matplotlib.pyplot as plt

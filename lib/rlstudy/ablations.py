@@ -146,32 +146,35 @@ def _eval(store: Any, run: str) -> Interval | None:
 
 
 def ablation_table(store: Any, ablation: Ablation) -> pd.DataFrame:
-    """One row per (env, variant) with a finished run: seeds, regret mean ± std and its CI,
-    the effect against the env's default (variant − default) with its CI, P(variant's
-    regret lower), Welch p, IQM of the last 100 returns and the evaluation return."""
+    """One row per (env, variant): seeds, regret mean ± std and its CI, the effect against
+    the env's default (variant − default) with its CI, P(variant's regret lower), Welch p,
+    whether the effect is resolved, the IQM of the last 100 returns and the evaluation
+    return (each with its CI); a missing run's row says so."""
     rows = []
+    whole = "{:,.0f}".format
     for g in ablation.groups:
         ref = g.variants[0]
         for v in g.variants:
             if not _have(store, v.run):
                 rows.append({"env": g.env, "variant": v.label, "seeds": 0,
-                             "regret (mean ± std)": f"missing: {v.run}"})
+                             "regret mean ± std": f"missing: {v.run}"})
                 continue
             r = _regrets(store, v.run)
+            ci = mean_ci(r)
             row = {"env": g.env, "variant": v.label, "seeds": r.size,
-                   "regret (mean ± std)": f"{r.mean():,.0f} ± {r.std(ddof=1) if r.size > 1 else 0:,.0f}",
-                   "95% CI": C.bounds_text(mean_ci(r))}
+                   "regret mean ± std": f"{r.mean():,.0f} ± {r.std(ddof=1) if r.size > 1 else 0:,.0f}",
+                   "95% CI": f"[{ci.low:,.0f}, {ci.high:,.0f}]"}
             if v is not ref and _have(store, ref.run):
                 c = C.compare_means(r, _regrets(store, ref.run))
-                row.update({"effect vs default [95% CI]": C.interval_text(c.diff),
-                            "P(lower regret)": f"{c.poi.estimate:.2f}",
-                            "Welch p": f"{c.p_value:.2g}", "resolved": c.evidence})
+                row.update({"effect [95% CI]": C.interval_text(c.diff, whole),
+                            "P(lower)": f"{c.poi.estimate:.2f}", "Welch p": f"{c.p_value:.2g}",
+                            "resolved": "yes" if c.resolved else "no"})
             else:
-                row.update({"effect vs default [95% CI]": "– (default)", "P(lower regret)": "–",
-                            "Welch p": "–", "resolved": "–"})
+                row.update({"effect [95% CI]": "default", "P(lower)": "–", "Welch p": "–",
+                            "resolved": "–"})
             row["final IQM [95% CI]"] = C.interval_text(iqm_ci(_final(store, v.run)))
             ev = _eval(store, v.run)
-            row["evaluation return [95% CI]"] = C.interval_text(ev) if ev else "–"
+            row["evaluation [95% CI]"] = C.interval_text(ev) if ev else "–"
             rows.append(row)
     return pd.DataFrame(rows).fillna("–")
 

@@ -688,9 +688,11 @@ def claims_table(claims: list[C.Claim]) -> pd.DataFrame:
 
 # --------------------------------------------------------------------------- display helpers
 
-def html_table(df: pd.DataFrame) -> str:
-    """A plain, print-friendly HTML table (escaped, no index)."""
-    return df.to_html(index=False, classes="rl-table", border=0, escape=True, na_rep="–")
+def html_table(df: pd.DataFrame, wrap: bool = False) -> str:
+    """A plain, print-friendly HTML table (escaped, no index); ``wrap``: cells may wrap
+    at spaces in print (for wide tables)."""
+    classes = "rl-table rl-wrap" if wrap else "rl-table"
+    return df.to_html(index=False, classes=classes, border=0, escape=True, na_rep="–")
 
 
 def caption_html(text: str) -> str:
@@ -893,7 +895,7 @@ PRINT_CSS = """
     ol.claims li { break-inside: avoid; }
     table.rl-table { font-size: 7pt; width: 100%; table-layout: auto; }
     table.rl-table th, table.rl-table td { padding: 1px 3px; word-break: normal; }
-    table.rl-table th { white-space: normal; }
+    table.rl-table th, table.rl-wrap td { white-space: normal; }
     img { max-width: 100% !important; height: auto; break-inside: avoid; }
     h1, h2, h3 { break-after: avoid; }
     .jp-OutputArea-output pre { white-space: pre-wrap; }
