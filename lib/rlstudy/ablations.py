@@ -266,7 +266,8 @@ def _solved_sentence(store: Any, g: Group) -> str:
     s_ref, ci_ref = _solved_status(store, ref.run, g.env)
     s_var, ci_var = _solved_status(store, var.run, g.env)
     thr = _SEED_SOLVED[g.env]
-    return (f"{_effects(store, g)}. Mean return over the last {FINAL_WINDOW} episodes: "
+    window = min(FINAL_WINDOW, store.matrix(ref.run).shape[1])
+    return (f"{_effects(store, g)}. Mean return over the last {window} episodes: "
             f"{C.interval_text(ci_var)} with the seed's choice ({s_var}), {C.interval_text(ci_ref)} "
             f"with ours ({s_ref}; the seed's criterion ≥ {thr:g}), so the defect "
             f"{'does not change' if s_ref == s_var else 'changes'} whether the seed's "

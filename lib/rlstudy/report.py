@@ -420,11 +420,17 @@ _REINFORCE_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per
                        ("normalize", "weights standardised per episode")]
 
 
+def _study_runs(store: RunStore) -> list[str]:
+    """Run ids of the study itself: every run but the ablations (which change its settings)."""
+    return [i for i in store.runs.index if not str(i).startswith("ablations/")]
+
+
 def method_settings(store: RunStore, algorithm: str) -> pd.DataFrame:
-    """The settings of every run of ``algorithm``, as read from the configs: one row per
-    setting with its value(s) over runs (several values are listed, with run counts)."""
+    """The settings of every run of ``algorithm`` (but the ablations), as read from the
+    configs: one row per setting with its value(s) over runs (several values are listed,
+    with run counts)."""
     fields = _DQN_SETTINGS if algorithm == "dqn" else _REINFORCE_SETTINGS
-    cfgs = [store.config(i) for i in store.runs.index if store.config(i).get("algorithm") ==
+    cfgs = [store.config(i) for i in _study_runs(store) if store.config(i).get("algorithm") ==
             algorithm]
     if algorithm == "reinforce":
         with_b = [c for c in cfgs if c.get("baseline")]
@@ -457,7 +463,7 @@ def equations(store: RunStore, algorithm: str) -> list[tuple[str, str]]:
     """(name, mathtext) of the update/aggregation equation of every variant present in the
     runs of ``algorithm`` (aggregation for DQN, baseline for REINFORCE), in the seed's order."""
     key = "aggregation" if algorithm == "dqn" else "baseline"
-    present = {store.config(i).get(key) for i in store.runs.index
+    present = {store.config(i).get(key) for i in _study_runs(store)
                if store.config(i).get("algorithm") == algorithm}
     order = ["mean", "max"] if algorithm == "dqn" else [False, True]
     return [_EQUATIONS[(algorithm, v)] for v in order if v in present]
