@@ -4,6 +4,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
+RAY_STAMP := $(VENV)/.installed-ray
 PROFILE ?= full
 JOBS ?= 2
 ONLY ?=
@@ -12,10 +13,10 @@ EXECUTOR ?= local
 RAY_ADDRESS ?=
 
 .DEFAULT_GOAL := help
-.PHONY: help setup test runs report lab bench clean
+.PHONY: help setup setup-ray test runs report lab bench clean
 
 help: ## show this list of targets
-	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-8s %s\n", $$1, $$2}'
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
 
 $(STAMP): environment.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -26,10 +27,16 @@ $(STAMP): environment.txt pyproject.toml
 
 setup: $(STAMP) ## create .venv and install environment.txt and the package (only when they changed)
 
+$(RAY_STAMP): $(STAMP) environment-ray.txt
+	$(PY) -m pip install -q -r environment-ray.txt -c environment.txt
+	touch $(RAY_STAMP)
+
+setup-ray: $(RAY_STAMP) ## add Ray (environment-ray.txt) to .venv, for make runs EXECUTOR=ray (driver and workers)
+
 test: setup ## run the test suite
 	$(PY) -m pytest -q
 
-runs: setup ## run every params file through its notebook (PROFILE=full|smoke JOBS=2 ONLY=glob FORCE=1)
+runs: setup ## run every params file through its notebook (PROFILE=full|smoke JOBS=2 ONLY=glob FORCE=1 EXECUTOR=local|ray RAY_ADDRESS=host:port)
 	$(PY) -m rlstudy sweep --profile $(PROFILE) --jobs $(JOBS) $(if $(ONLY),--only '$(ONLY)') $(if $(FORCE),--force) --executor $(EXECUTOR) $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS))
 
 report: setup ## run what is stale, then build the report as HTML and PDF (PROFILE=full|smoke)

@@ -143,11 +143,6 @@ def test_dry_run_only_and_force(tmp_path: Path, capsys):
     assert rc == 1
 
 
-def test_executor_ray_is_refused(tmp_path: Path, capsys):
-    assert main(["sweep", "--executor", "ray", "--address", "127.0.0.1:6379"]) == 2
-    assert "not supported" in capsys.readouterr().err
-
-
 def test_a_mismatched_results_from_is_an_error(tmp_path: Path):
     bad = DERIVED.replace("1.0e-3", "5.0e-4")
     tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "dqn/cartpole/c.yaml": bad})

@@ -38,7 +38,9 @@ so a run killed mid-way is simply redone by the next call.
 
 Scheduling. ``--jobs`` papermill processes at a time, each with one torch thread
 (OMP_NUM_THREADS=1 and ``threads: 1``), the most expensive runs first (estimated from
-algorithm, env, episodes and seeds); a derived run waits for its source.
+algorithm, env, episodes and seeds); a derived run waits for its source. ``--executor ray``
+runs the same notebooks as Ray tasks instead (:mod:`rlstudy.ray_executor`); the books above
+(order, cache, meta.json, progress lines, failures) are :func:`execute`'s, whichever runs them.
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import yaml
 
@@ -66,7 +68,8 @@ from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, lo
 
 __all__ = ["NOTEBOOK_PARAMETERS", "BUDGET_FIELDS", "notebook_config", "injected_fields",
            "load_profile", "library_digest", "notebook_digest", "params_digest", "plan",
-           "run_sweep", "add_parser", "Run"]
+           "run_sweep", "add_parser", "Run", "PapermillJob", "papermill_job", "papermill_env",
+           "Ended", "Executor", "LocalExecutor", "execute"]
 
 #: The parameters cell of notebooks/dqn.ipynb and notebooks/reinforce.ipynb; any other
 #: injected name is a config field.
@@ -404,16 +407,40 @@ def _run_meta(run: Run, profile: str, root: Path) -> dict[str, Any]:
             "params_file": _rel(run.params, root), "notebook": _rel(run.notebook, root)}
 
 
-def _papermill_command(run: Run, profile: str, overrides: dict[str, Any], root: Path
-                       ) -> list[str]:
+@dataclass(frozen=True)
+class PapermillJob:
+    """One run's papermill call: paths relative to papermill's working directory (absolute
+    where they lie outside it) and the notebook parameters other than ``out_dir``."""
+
+    notebook: str
+    params: str
+    out_dir: str
+    parameters: dict[str, Any]
+
+    def command(self, cwd: str | Path, python: str = sys.executable) -> list[str]:
+        """``python -m papermill ...`` run in ``cwd``: run.ipynb goes into ``out_dir``."""
+        parameters = {"out_dir": self.out_dir, **self.parameters}
+        return [python, "-m", "papermill", "-k", "python3", "--cwd", str(cwd),
+                "--no-progress-bar", self.notebook, f"{self.out_dir}/run.ipynb",
+                "-p", "params_file", self.params, "-y", yaml.safe_dump(parameters)]
+
+
+def papermill_job(run: Run, profile: str, overrides: dict[str, Any], root: Path
+                  ) -> PapermillJob:
+    """The papermill call of ``run`` with ``root`` as papermill's working directory."""
     # episodes/seeds None: keep the params file's values, not the notebook's quick defaults
-    params: dict[str, Any] = {"out_dir": _rel(run.out_dir, root), "threads": 1,
-                              "progress": True, "run_meta": _run_meta(run, profile, root),
+    params: dict[str, Any] = {"threads": 1, "progress": True,
+                              "run_meta": _run_meta(run, profile, root),
                               "episodes": None, "seeds": None}
     params.update(overrides)  # episodes, seeds (notebook parameters), eval_episodes (a field)
-    return [sys.executable, "-m", "papermill", "-k", "python3", "--cwd", str(root),
-            "--no-progress-bar", _rel(run.notebook, root), _rel(run.executed, root),
-            "-p", "params_file", _rel(run.params, root), "-y", yaml.safe_dump(params)]
+    return PapermillJob(_rel(run.notebook, root), _rel(run.params, root),
+                        _rel(run.out_dir, root), params)
+
+
+def papermill_env() -> dict[str, str]:
+    """The environment of a papermill process: one thread per math library, unbuffered."""
+    return {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+            "PYTHONUNBUFFERED": "1"}
 
 
 def _derive(run: Run, profile: str, root: Path) -> None:
@@ -491,15 +518,86 @@ def _fmt_line(status: str, run: Run, wall: float, detail: str) -> str:
     return f"{status:<7} {run.name:<48} {wall:>8.1f} s  {detail}"
 
 
-def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any], root: Path,
-            out: Any = None) -> list[Outcome]:
-    """Run ``todo`` (``jobs`` notebooks at a time, most expensive first); one line per run."""
+@dataclass
+class Ended:
+    """A run whose notebook stopped: papermill's exit code (its files are in the run folder,
+    meta.json last) and its wall time."""
+
+    run: Run
+    returncode: int
+    wall_s: float
+
+
+class Executor(Protocol):
+    """Where a sweep's notebooks run. :func:`execute` keeps the books (order, derived runs,
+    meta.json, progress lines); an executor only starts, waits for and stops papermill."""
+
+    slots: int | None  # runs at a time (None: as many as it takes; it queues the rest)
+
+    def describe(self) -> str: ...  # for the sweep's header line, e.g. "2 at a time"
+
+    def open(self) -> None: ...  # before the first start
+
+    def start(self, run: Run, job: PapermillJob) -> None: ...
+
+    def wait(self, timeout: float) -> list[Ended]: ...  # runs that ended (blocks <= timeout)
+
+    def stop(self) -> None: ...  # end every run still going (interrupted)
+
+    def close(self) -> None: ...  # after the last run, or after stop
+
+
+class LocalExecutor:
+    """``jobs`` papermill processes at a time on this machine, each its own process group."""
+
+    def __init__(self, jobs: int, root: Path) -> None:
+        self.slots: int | None = jobs
+        self.root = root
+        self._running: dict[Run, tuple[subprocess.Popen[bytes], float, Any]] = {}
+
+    def describe(self) -> str:
+        return f"{self.slots} at a time"
+
+    def open(self) -> None:
+        pass
+
+    def start(self, run: Run, job: PapermillJob) -> None:
+        log = run.log.open("wb")
+        proc = subprocess.Popen(job.command(self.root), cwd=self.root, stdout=log,
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                env=papermill_env(), start_new_session=True)
+        self._running[run] = (proc, time.perf_counter(), log)
+
+    def wait(self, timeout: float) -> list[Ended]:
+        ended = []
+        for run, (proc, t0, log) in list(self._running.items()):
+            rc = proc.poll()
+            if rc is not None:
+                log.close()
+                del self._running[run]
+                ended.append(Ended(run, rc, time.perf_counter() - t0))
+        if not ended and self._running:
+            time.sleep(timeout)
+        return ended
+
+    def stop(self) -> None:
+        for proc, _, log in self._running.values():
+            _kill(proc)
+            log.close()
+        self._running.clear()
+
+    def close(self) -> None:
+        pass
+
+
+def execute(todo: list[Run], executor: Executor, profile: str, overrides: dict[str, Any],
+            root: Path, out: Any = None) -> list[Outcome]:
+    """Run ``todo`` on ``executor`` (most expensive first; a derived run on this machine once
+    its source is done); one line per run."""
     out = out or sys.stdout
     queue = sorted(todo, key=lambda r: (-r.cost, r.name))
-    running: dict[Run, tuple[subprocess.Popen[bytes], float, Any]] = {}
+    active: set[Run] = set()
     outcomes: dict[Run, Outcome] = {}
-    env = {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-           "PYTHONUNBUFFERED": "1"}
 
     def finish(o: Outcome) -> None:
         outcomes[o.run] = o
@@ -518,11 +616,20 @@ def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any],
             _log_error(run, f"no notebook {run.notebook} for params folder {folder}")
             finish(Outcome(run, False, 0.0, f"no notebook {run.notebook}"))
             return
-        log = run.log.open("wb")
-        proc = subprocess.Popen(_papermill_command(run, profile, overrides, root), cwd=root,
-                                stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                                env=env, start_new_session=True)
-        running[run] = (proc, time.perf_counter(), log)
+        executor.start(run, papermill_job(run, profile, overrides, root))
+        active.add(run)
+
+    def judge(e: Ended) -> None:
+        run, rc, wall = e.run, e.returncode, e.wall_s
+        trained = _trained_config_mismatch(run) if rc == 0 and up_to_date(run) else None
+        if rc == 0 and up_to_date(run) and trained is None:
+            finish(Outcome(run, True, wall))
+        elif trained is not None:
+            _log_error(run, trained)
+            finish(Outcome(run, False, wall, trained))
+        else:
+            why = _error_line(run.log) or f"papermill exited with {rc}"
+            finish(Outcome(run, False, wall, why))
 
     def derive(run: Run) -> None:
         t = time.perf_counter()
@@ -545,53 +652,43 @@ def execute(todo: list[Run], jobs: int, profile: str, overrides: dict[str, Any],
         finish(Outcome(run, True, time.perf_counter() - t,
                        f"{_summary(run)}, from {run.source.name}"))
 
-    old_term = signal.getsignal(signal.SIGTERM)
-
     def on_term(signum: int, frame: Any) -> None:
         raise KeyboardInterrupt
 
     in_main = _is_main_thread()
-    if in_main:
-        signal.signal(signal.SIGTERM, on_term)
+    old_term: Any = None
+    opened = False
     try:
-        while queue or running:
+        if any(not r.derived for r in queue):
+            opened = True
+            executor.open()
+        if in_main:  # after open: Ray installs a SIGTERM handler of its own
+            old_term = signal.getsignal(signal.SIGTERM)
+            signal.signal(signal.SIGTERM, on_term)
+        while queue or active:
             for run in list(queue):
                 if run.derived:
-                    waiting = run.source is not None and (run.source in running or
+                    waiting = run.source is not None and (run.source in active or
                                                           run.source in queue)
                     if not waiting:
                         queue.remove(run)
                         derive(run)
-                elif len(running) < jobs:
+                elif executor.slots is None or len(active) < executor.slots:
                     queue.remove(run)
                     start(run)
-            for run, (proc, t0, log) in list(running.items()):
-                rc = proc.poll()
-                if rc is None:
-                    continue
-                log.close()
-                del running[run]
-                wall = time.perf_counter() - t0
-                trained = _trained_config_mismatch(run) if rc == 0 and up_to_date(run) else None
-                if rc == 0 and up_to_date(run) and trained is None:
-                    finish(Outcome(run, True, wall))
-                elif trained is not None:
-                    _log_error(run, trained)
-                    finish(Outcome(run, False, wall, trained))
-                else:
-                    why = _error_line(run.log) or f"papermill exited with {rc}"
-                    finish(Outcome(run, False, wall, why))
-            if running:
-                time.sleep(0.2)
+            for e in executor.wait(0.2) if active else []:
+                active.discard(e.run)
+                judge(e)
     except KeyboardInterrupt:
-        for run, (proc, _, log) in running.items():
-            _kill(proc)
-            log.close()
+        executor.stop()
+        for run in active:
             (run.out_dir / "meta.json").unlink(missing_ok=True)
         raise
     finally:
-        if in_main:
+        if old_term is not None:
             signal.signal(signal.SIGTERM, old_term)
+        if opened:
+            executor.close()
     return [outcomes[r] for r in todo if r in outcomes]
 
 
@@ -615,14 +712,18 @@ def _is_main_thread() -> bool:
 def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = None,
               force: bool = False, root: str | Path = ".", params_root: str | Path = "params",
               reports_root: str | Path = "reports", notebooks: str | Path = "notebooks",
-              dry_run: bool = False, out: Any = None) -> int:
-    """The sweep; returns the exit code (0: every selected run done, 1: some failed)."""
+              dry_run: bool = False, out: Any = None, executor: Executor | None = None) -> int:
+    """The sweep; returns the exit code (0: every selected run done, 1: some failed).
+
+    ``executor`` runs the notebooks (default: ``jobs`` papermill processes on this machine).
+    """
     out = out or sys.stdout
     root = Path(root).resolve()
     under = lambda p: Path(p) if Path(p).is_absolute() else root / p  # noqa: E731
     params_root, reports_root, notebooks = under(params_root), under(reports_root), under(notebooks)
     if jobs < 1:
         raise ConfigError(f"--jobs {jobs}: must be >= 1")
+    executor = executor or LocalExecutor(jobs, root)
     pname, overrides = load_profile(profile, params_root)
     runs = plan(params_root, reports_root, notebooks, pname, overrides, root)
     selected = _select(runs, only, params_root, root)
@@ -631,7 +732,7 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
         return 1
     todo = [r for r in selected if force or not up_to_date(r)]
     print(f"sweep: profile {pname} {overrides or '(as written)'}, {len(selected)} runs: "
-          f"{len(selected) - len(todo)} up to date, {len(todo)} to run, {jobs} at a time",
+          f"{len(selected) - len(todo)} up to date, {len(todo)} to run, {executor.describe()}",
           file=out, flush=True)
     if dry_run:
         for r in sorted(todo, key=lambda r: (-r.cost, r.name)):
@@ -643,7 +744,7 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
             print(f"error: another sweep of profile {pname} is running on {reports_root}; "
                   "wait for it to finish", file=out)
             return 2
-        outcomes = execute(todo, jobs, pname, overrides, root, out)
+        outcomes = execute(todo, executor, pname, overrides, root, out)
     failed = [o for o in outcomes if not o.ok]
     print(f"total: {len(outcomes) - len(failed)} done, {len(failed)} failed, "
           f"{len(selected) - len(todo)} up to date, {time.perf_counter() - t:.1f} s",
@@ -676,14 +777,18 @@ def _sweep_lock(reports_root: Path, profile: str) -> Iterator[bool]:
 
 
 def _cmd(args: argparse.Namespace) -> int:
-    if args.executor != "local":
-        print(f"error: executor {args.executor!r} is not supported yet; use --executor local",
-              file=sys.stderr)
-        return 2
+    executor: Executor | None = None
+    if args.executor == "ray":
+        from rlstudy.ray_executor import RayExecutor, ray_missing
+
+        if (why := ray_missing()) is not None:
+            print(f"error: {why}", file=sys.stderr)
+            return 2
+        executor = RayExecutor(args.address, max_retries=args.max_retries)
     return run_sweep(profile=args.profile, jobs=args.jobs, only=args.only, force=args.force,
                      root=args.root, params_root=args.params_root,
                      reports_root=args.reports_root, notebooks=args.notebooks,
-                     dry_run=args.dry_run)
+                     dry_run=args.dry_run, executor=executor)
 
 
 def add_parser(sub: Any) -> None:
@@ -693,12 +798,17 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--profile", default=FULL_PROFILE,
                    help="profile name in params/profiles/ or a path to a profile YAML "
                         "(default full)")
-    p.add_argument("--jobs", type=int, default=2, help="notebooks at a time (default 2)")
+    p.add_argument("--jobs", type=int, default=2,
+                   help="notebooks at a time (default 2; --executor ray: the cluster decides)")
     p.add_argument("--only", help="glob over run names, e.g. 'dqn/acrobot/*' or '*softmax*'")
     p.add_argument("--force", action="store_true", help="re-run even up-to-date runs")
     p.add_argument("--executor", default="local", choices=["local", "ray"],
-                   help="where runs execute (only local is supported)")
-    p.add_argument("--address", help="Ray address (for --executor ray; not supported yet)")
+                   help="where runs execute: local papermill processes, or Ray tasks "
+                        "(make setup-ray)")
+    p.add_argument("--address", help="--executor ray: the cluster's address, e.g. HEAD:6379 "
+                                     "(default: RAY_ADDRESS, else start a local Ray)")
+    p.add_argument("--max-retries", type=int, default=3,
+                   help="--executor ray: times Ray reruns a run whose worker died (default 3)")
     p.add_argument("--root", default=".", help="project root: papermill's cwd (default .)")
     p.add_argument("--params-root", default="params", help="params tree (default params)")
     p.add_argument("--reports-root", default="reports", help="results tree (default reports)")
