@@ -66,8 +66,8 @@ ABLATIONS: tuple[Ablation, ...] = (
              "The seed's head subtracts the mean (type 1) or max (type 2) of the advantages over "
              "the whole batch, so a state's Q-values depend on the other states sampled with it "
              "(defect 1). Ours reduces over the actions of each state.", "type", (
-                 _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-3"),
-                    ("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-3"),
+                 _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
+                    ("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4"),
                     ("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch"),
                     ("type 2, batch-wide", f"{_A}/aggregation-scope/cartpole-type2-batch")),
                  _g("Acrobot-v1", ("type 1, per state", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
@@ -77,7 +77,7 @@ ABLATIONS: tuple[Ablation, ...] = (
     Ablation("target-sync", "Target network sync: every 20 steps or the seed's every 20th episode",
              "The seed's text copies the target every 20 steps; its listing copies it at every "
              "update of every 20th episode (defect 2). Type 1 runs with each.", "solved", (
-                 _g("CartPole-v1", ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-3"),
+                 _g("CartPole-v1", ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     ("every update of every 20th episode",
                      f"{_A}/target-sync/cartpole-type1-seed-episodes")),
                  _g("Acrobot-v1", ("every 20 gradient steps", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),

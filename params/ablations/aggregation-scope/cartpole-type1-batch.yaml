@@ -1,10 +1,10 @@
-# Ablation: Table 1 row 2 with the seed's dueling head: the mean over the whole batch (defect 1); compare with params/dqn/cartpole/type1-softmax-t1-lr1e-3.yaml
+# Ablation: Table 1 row 1 (Figure 2) with the seed's dueling head: the mean over the whole batch (defect 1); compare with params/dqn/cartpole/type1-softmax-t1-lr1e-4.yaml
 algorithm: dqn
 env: CartPole-v1
 aggregation: mean
 policy: softmax
 temperature: 1.0
-learning_rate: 1.0e-3
+learning_rate: 1.0e-4
 episodes: 500
 seeds: [0, 1, 2, 3, 4]
 aggregation_scope: batch
