@@ -13,29 +13,37 @@ from rlstudy import ablations as A
 from rlstudy.config import load_config
 
 PARAMS = Path(__file__).resolve().parents[1] / "params"
-RNG = np.random.default_rng(0)
 OPTIMAL = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
 
 
 class FakeStore:
     """What the ablations read of a RunStore, from return matrices [S, E] per run id."""
 
-    def __init__(self, mats: dict[str, tuple[str, np.ndarray]]) -> None:
+    def __init__(self, mats: dict[str, tuple[str, np.ndarray]],
+                 published: dict[str, float] | None = None) -> None:
         self._m = {k: m for k, (_, m) in mats.items()}
         self.returns = {k: pd.DataFrame([(s, e, float(m[s, e])) for s in range(m.shape[0])
                                          for e in range(m.shape[1])],
                                         columns=["seed", "episode", "return"])
                         for k, (_, m) in mats.items()}
         regrets = [(OPTIMAL[env] - m).sum(axis=1) for env, m in mats.values()]
-        self.runs = pd.DataFrame({"seed_regrets": regrets}, index=list(mats))
+        self.runs = pd.DataFrame({"seed_regrets": regrets,
+                                  "published_regret": [(published or {}).get(k) for k in mats],
+                                  "episodes": [m.shape[1] for _, m in mats.values()]},
+                                 index=list(mats))
         self.evaluation: dict[str, pd.DataFrame] = {}
 
     def matrix(self, run: str) -> np.ndarray:
         return self._m[run]
 
+    def seed_regrets(self, run: str) -> np.ndarray:
+        return np.asarray(self.runs.loc[run, "seed_regrets"], np.float64)
 
-def flat(level: float, noise: float = 1.0, seeds: int = 6, episodes: int = 120) -> np.ndarray:
-    return level + noise * RNG.standard_normal((seeds, episodes))
+
+def flat(level: float, noise: float = 1.0, seeds: int = 6, episodes: int = 120,
+         seed: int = 0) -> np.ndarray:
+    """[seeds, episodes] returns at ``level`` with Gaussian noise (seeded: order-free)."""
+    return level + noise * np.random.default_rng(seed).standard_normal((seeds, episodes))
 
 
 def ablation(key: str) -> A.Ablation:
@@ -45,13 +53,17 @@ def ablation(key: str) -> A.Ablation:
 def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] | None = None,
               drop: str | None = None) -> FakeStore:
     """Every run of ``ab`` flat at levels[label] (by variant label), both envs alike."""
-    mats = {}
+    mats, published = {}, {}
     for g in ab.groups:
-        for v in g.variants:
+        shift = 0.0 if g.env == "CartPole-v1" else -500.0
+        for k, v in enumerate(g.variants):
             if v.run != drop:
-                shift = 0.0 if g.env == "CartPole-v1" else -500.0
-                mats[v.run] = (g.env, flat(levels[v.label] + shift, (noise or {}).get(v.label, 1.0)))
-    return FakeStore(mats)
+                mats[v.run] = (g.env, flat(levels[v.label] + shift,
+                                           (noise or {}).get(v.label, 1.0), seed=k))
+        if g.published_row:  # the seed's row: 5 of the default's seeds, the seed's regret
+            mats[g.published_row] = (g.env, mats[g.variants[0].run][1][:5])
+            published[g.published_row] = levels.get("published", 0.0) * 120
+    return FakeStore(mats, published)
 
 
 def test_every_run_of_an_ablation_has_its_params_file():
@@ -76,7 +88,9 @@ def test_type_sentence_says_whether_the_head_changes_the_answer(flip):
     assert len(sentences) == 2
     for s in sentences:
         assert ("changes the answer" in s) is flip and ("does not change" in s) is (not flip)
-        assert "(type 1 is lower)" in s
+        assert "per state (type 1 is lower)" in s
+        assert ("batch-wide head (type 2 is lower)" in s) is flip
+        assert "type 2, batch-wide changes regret by" in s and "against type 2, per state" in s
 
 
 def test_variance_sentence_follows_the_spread():
@@ -95,12 +109,12 @@ def test_variance_sentence_follows_the_spread():
 
 def test_gap_sentence_finds_the_variant_at_the_published_regret():
     ab = ablation("reinforce-choices")
-    # 120 episodes: CartPole regret = 120 * (500 - level); the seed's 65,617 ~ level -46.8
-    at_pub = 500 - 65617.4 / 120
+    # the seed's published regret per episode is 290: CartPole at return 210 matches it
     levels = {"TD(0) critic, standardised": 300, "TD(0) critic, raw": 250,
-              "Monte-Carlo critic, standardised": at_pub, "Monte-Carlo critic, raw": 200}
+              "Monte-Carlo critic, standardised": 210, "Monte-Carlo critic, raw": 200,
+              "published": 290}
     s = A.ablation_sentences(store_for(ab, levels), ab)[0]
-    assert "lies inside the interval of Monte-Carlo critic, standardised" in s
+    assert "published 290.0 per episode lies inside the interval of Monte-Carlo critic, standardised" in s
     assert "our default (TD(0) critic, standardised) has the lowest mean regret" in s
     levels["Monte-Carlo critic, standardised"] = 350  # better than the default, far from the seed
     s = A.ablation_sentences(store_for(ab, levels), ab)[0]
@@ -122,10 +136,26 @@ def test_table_and_figure():
     store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
                            "type 1, batch-wide": 300, "type 2, batch-wide": 400})
     t = A.ablation_table(store, ab)
-    assert len(t) == 8 and list(t["effect [95% CI]"])[0] == "default"
-    assert t["resolved"].tolist()[1] == "yes"  # type 2 per state: 100 less return x 120 episodes
+    assert len(t) == 8 and t["against"].tolist()[:4] == ["reference", "reference",
+                                                         "type 1, per state", "type 2, per state"]
+    assert t["resolved"].tolist()[2:4] == ["yes", "yes"]  # 100 return x 120 episodes apart
+    gone = A.ablation_table(store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
+                                           "type 1, batch-wide": 300, "type 2, batch-wide": 400},
+                                      drop=ab.groups[0].variants[0].run), ab)
+    assert gone["regret mean ± std"].tolist()[0].startswith("missing:")
+    assert gone["effect [95% CI]"].tolist()[2] == "its run is missing"
     fig = A.ablation_figure(store, ab)
     assert len(fig.axes) == 2
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+
+
+def test_one_seed_resolves_nothing():
+    ab = ablation("aggregation-scope")
+    store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
+                           "type 1, batch-wide": 300, "type 2, batch-wide": 400})
+    store._m = {k: m[:1] for k, m in store._m.items()}  # keep one seed of every run
+    store.runs["seed_regrets"] = [np.asarray(r)[:1] for r in store.runs["seed_regrets"]]
+    s = A.ablation_sentences(store, ab)[0]
+    assert "type 1 is lower" not in s and "not resolved apart with 1 seeds" in s

@@ -109,9 +109,35 @@ def test_softmax_beats_epsilon_counts_resolved_pairs():
     rows["seed_regrets"] = [np.array([1.0, 1.1, 0.9]), np.array([2.0, 2.1, 1.9]),
                             np.array([3.0, 3.1, 2.9]), np.array([4.0, 0.0, 8.0])]
     claim = C.softmax_beats_epsilon("s", "t", rows)
-    assert claim.numbers["resolved pairs"] == 2  # the spread-out epsilon row resolves nothing
-    assert "2 of 4 pairwise differences are resolved" in claim.sentence
+    assert claim.numbers["resolved wins"] == 2  # the spread-out epsilon row resolves nothing
+    assert claim.numbers["resolved losses"] == 0
+    assert "2 pairs for softmax, 0 for epsilon-greedy, 2 not resolved" in claim.sentence
     assert claim.evidence == "not resolved with 3 seeds"
+
+
+def test_resolved_pairs_that_favour_the_other_side_do_not_support_a_claim():
+    # softmax wins 3 of 5 pairs by a hair, loses 2 clearly: supported, but not resolved
+    rows = pd.DataFrame([{"table": 1, "policy": "softmax", "regret_mean": m,
+                          "seed_regrets": np.array([m - 1, m, m + 1])}
+                         for m in (99.0, 99.5, 99.8, 200.0, 300.0)]
+                        + [{"table": 1, "policy": "epsilon_greedy", "regret_mean": 100.0,
+                            "seed_regrets": np.array([60.0, 100.0, 140.0])}])
+    claim = C.softmax_beats_epsilon("s", "t", rows)
+    assert claim.verdict is True and claim.numbers["resolved wins"] == 0
+    assert claim.numbers["resolved losses"] == 2 and claim.evidence.startswith("not resolved")
+
+
+def test_spread_claims_need_two_seeds_and_treat_no_spread_as_equal():
+    one, flat = curves(0, 5.0, seeds=1), np.zeros((4, 50))
+    assert C.lower_variance("s", "t", one, curves(0, 5.0), "a", "b").verdict is None
+    assert C.similar_variance("s", "t", curves(0, 5.0), one, "a", "b").verdict is None
+    same = C.similar_variance("s", "t", flat, flat, "a", "b")
+    assert same.verdict is True and same.numbers["ratio"] == 1.0
+
+
+def test_equal_means_are_said_so():
+    claim = C.lower_regret("s", "t", [1.0, 2.0], [2.0, 1.0], "a", "b")
+    assert claim.verdict is False and claim.sentence.startswith("The mean regrets are equal")
 
 
 def test_best_row_relation():
@@ -141,9 +167,17 @@ def test_short_rows_lowest_regret_per_episode():
 def test_smoother_with_more_seeds():
     few, many = curves(0, 50.0, seeds=2), curves(0, 50.0, seeds=40)
     assert C.roughness(many) < C.roughness(few)
-    assert C.smoother_with_more_seeds("s", "t", {"a": few}, {"a": many}).verdict is True
+    claim = C.smoother_with_more_seeds("s", "t", {"a": few}, {"a": many})
+    assert claim.verdict is True and claim.evidence == "resolved"
+    assert "2-seed subsets of the 40-seed run" in claim.sentence
     assert C.smoother_with_more_seeds("s", "t", {"a": many}, {"a": few}).verdict is False
     assert C.smoother_with_more_seeds("s", "t", {"a": few}, {"b": many}).verdict is None
+    # a quiet 5-seed run against a noisy 10-seed one: clearly not smoother with more seeds
+    quiet = C.smoother_with_more_seeds("s", "t", {"a": curves(0, 5.0)}, {"a": many[:10]})
+    assert quiet.verdict is False and quiet.evidence == "resolved"
+    # two runs alike: the 10-seed mean is smoother than some 5-seed means of it, not most
+    alike = C.smoother_with_more_seeds("s", "t", {"a": many[:5]}, {"a": many[5:10]})
+    assert alike.evidence == "not resolved with 5 seeds"
 
 
 def test_wall_time_relation():

@@ -23,6 +23,10 @@ from report_fixtures import ROWS, write_all_runs, write_extra_runs, write_run  #
 REPO = Path(__file__).resolve().parents[1]
 
 
+EXTRA = sorted(A.ablation_runs() | {p.relative_to(REPO / "params").with_suffix("").as_posix()
+                                   for p in (REPO / "params").glob("reinforce/*/fig[56]-*.yaml")})
+
+
 @pytest.fixture(scope="module")
 def runs_root(tmp_path_factory) -> Path:
     return write_extra_runs(write_all_runs(tmp_path_factory.mktemp("runs") / "runs"))
@@ -41,6 +45,7 @@ def test_profile_paths():
 
 def test_every_table_row_and_figure_found(store):
     assert store.runs["table"].notna().sum() == len(ROWS) - 2  # Figure 4's runs have no table
+    assert not store.skipped and len(store.runs) == len(ROWS) + len(EXTRA)
     for t, spec in R.SEED_TABLES.items():
         rows = R.table_rows(store, t)
         assert list(rows["row"]) == list(range(1, spec.n_rows + 1))

@@ -9,8 +9,7 @@ import pytest
 from scipy import stats as sp_stats
 
 from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, iqm, iqm_ci,
-                           mean_ci, poi_ci, probability_of_improvement, std_difference_ci,
-                           welch_p_value)
+                           mean_ci, poi_ci, probability_of_improvement, welch_p_value)
 
 
 def test_iqm_is_the_mean_of_the_middle_half():
@@ -47,14 +46,18 @@ def test_iqm_ci_keeps_a_seeds_episodes_together():
     assert (ci.low, ci.high) == (2.5, 6.5)
 
 
-def test_difference_and_std_difference():
+def test_iqm_pools_the_seeds_returns():
+    # pooled 0,0,0,1,2,3,4,100 -> middle 0,1,2,3 = 1.5 (per-seed IQMs: 0 and 2.5, mean 1.25)
+    assert iqm_ci(np.array([[0.0, 0, 0, 100], [1, 2, 3, 4]])).estimate == pytest.approx(1.5)
+
+
+def test_difference_ci():
     assert difference_ci([10.0, 10.0], [0.0, 0.0]) == Interval(10.0, 10.0, 10.0)
     d = difference_ci([0.0, 10.0], [0.0, 0.0])
     assert (d.estimate, d.low, d.high) == (5.0, 0.0, 10.0) and not d.excludes(0.0)
-    s = std_difference_ci([1.0, 1.0, 1.0], [0.0, 2.0, 4.0])
-    assert s.estimate == pytest.approx(0.0 - 2.0) and s.high <= 0.0
-    with pytest.raises(ValueError, match="at least 2 seeds"):
-        std_difference_ci([1.0], [1.0, 2.0])
+    # unequal groups: each side resampled on its own; one seed of b is a fixed point
+    u = difference_ci([0.0, 10.0, 20.0, 30.0], [5.0])
+    assert u.estimate == 10.0 and u.low >= -5.0 and u.high <= 25.0 and u.low < u.high
 
 
 @pytest.mark.parametrize(("a", "b", "p"), [
@@ -76,7 +79,7 @@ def test_welch_p_value_by_the_formula():
     t = (a.mean() - b.mean()) / math.sqrt(va + vb)
     df = (va + vb) ** 2 / (va**2 / 4 + vb**2 / 4)  # Welch-Satterthwaite: 5.88
     assert welch_p_value(a, b) == pytest.approx(2 * sp_stats.t.sf(abs(t), df))
-    assert welch_p_value([1.0], [1.0, 2.0]) != welch_p_value([1.0], [1.0, 2.0])  # nan
+    assert math.isnan(welch_p_value([1.0], [1.0, 2.0]))
     assert welch_p_value([2.0, 2.0], [2.0, 2.0]) == 1.0
     assert welch_p_value([2.0, 2.0], [3.0, 3.0]) == 0.0
 

@@ -18,20 +18,22 @@ import numpy as np
 import pandas as pd
 
 from rlstudy import claims as C
-from rlstudy.envs import solved_threshold
 from rlstudy.stats import Interval, final_returns, iqm_ci, mean_ci
 
 __all__ = ["Variant", "Group", "Ablation", "ABLATIONS", "ablation_table", "ablation_figure",
-           "ablation_sentences", "ablation_runs", "status", "FINAL_WINDOW"]
+           "ablation_sentences", "ablation_runs", "direction", "FINAL_WINDOW"]
 
 FINAL_WINDOW = 100  # episodes of "final performance"
-_SEED_SOLVED = {"CartPole-v1": 195.0, "Acrobot-v1": -100.0}  # the seed's own criterion
 
 
 @dataclass(frozen=True)
 class Variant:
+    """One run of an ablation: its label, its run id and what it is compared with."""
+
     label: str
-    run: str  # run id, e.g. "dqn/cartpole/type1-softmax-t1-lr1e-3"
+    run: str  # run id, e.g. "dqn/cartpole/type1-softmax-t1-lr1e-4"
+    against: str | None = ""  # label of the run it is compared with; "": the group's
+    #                           default (the first variant); None: a reference itself
 
 
 @dataclass(frozen=True)
@@ -40,11 +42,13 @@ class Group:
 
     env: str
     variants: tuple[Variant, ...]
-    published: float | None = None  # the seed's published regret for this config, if any
+    published_row: str | None = None  # run id of the seed's table row this config is
 
 
 @dataclass(frozen=True)
 class Ablation:
+    """One defect (or open choice) of the seed, compared on both envs."""
+
     key: str  # folder under params/ablations/
     title: str
     what: str  # what the seed did, and what we compare
@@ -52,14 +56,18 @@ class Ablation:
     groups: tuple[Group, ...]
 
 
-def _g(env: str, *pairs: tuple[str, str], published: float | None = None) -> Group:
-    return Group(env, tuple(Variant(label, run) for label, run in pairs), published)
+def _g(env: str, *variants: tuple[str, str] | Variant, published_row: str | None = None
+       ) -> Group:
+    return Group(env, tuple(v if isinstance(v, Variant) else Variant(*v) for v in variants),
+                 published_row)
 
 
 _A = "ablations"
 _DQN_CP, _DQN_AC = "dqn/cartpole", "dqn/acrobot"
 _RF_CP = "reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3"
 _RF_AC = "reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2"
+_ROW_CP = "reinforce/cartpole/baseline-h32-lr1e-2-clr5e-3"  # Table 6 row 5: seeds 0-4 of _RF_CP
+_ROW_AC = "reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2"  # Table 8 row 4: seeds 0-4 of _RF_AC
 
 ABLATIONS: tuple[Ablation, ...] = (
     Ablation("aggregation-scope", "The dueling head's aggregation: per state or over the batch",
@@ -67,13 +75,15 @@ ABLATIONS: tuple[Ablation, ...] = (
              "the whole batch, so a state's Q-values depend on the other states sampled with it "
              "(defect 1). Ours reduces over the actions of each state.", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
-                    ("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4"),
+                    Variant("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4", None),
                     ("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch"),
-                    ("type 2, batch-wide", f"{_A}/aggregation-scope/cartpole-type2-batch")),
+                    Variant("type 2, batch-wide", f"{_A}/aggregation-scope/cartpole-type2-batch",
+                            "type 2, per state")),
                  _g("Acrobot-v1", ("type 1, per state", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
-                    ("type 2, per state", f"{_DQN_AC}/type2-egreedy-e0.1-lr1e-3"),
+                    Variant("type 2, per state", f"{_DQN_AC}/type2-egreedy-e0.1-lr1e-3", None),
                     ("type 1, batch-wide", f"{_A}/aggregation-scope/acrobot-type1-batch"),
-                    ("type 2, batch-wide", f"{_A}/aggregation-scope/acrobot-type2-batch")))),
+                    Variant("type 2, batch-wide", f"{_A}/aggregation-scope/acrobot-type2-batch",
+                            "type 2, per state")))),
     Ablation("target-sync", "Target network sync: every 20 steps or the seed's every 20th episode",
              "The seed's text copies the target every 20 steps; its listing copies it at every "
              "update of every 20th episode (defect 2). Type 1 runs with each.", "solved", (
@@ -99,10 +109,10 @@ ABLATIONS: tuple[Ablation, ...] = (
              "the same state (defect 5). REINFORCE with baseline, Figures 5-6's configurations.", "gap", (
                  _g("CartPole-v1", ("seeded once", _RF_CP),
                     ("same seed every episode", f"{_A}/reset-seed/cartpole-baseline"),
-                    published=65617.4),
+                    published_row=_ROW_CP),
                  _g("Acrobot-v1", ("seeded once", _RF_AC),
                     ("same seed every episode", f"{_A}/reset-seed/acrobot-baseline"),
-                    published=67496.4))),
+                    published_row=_ROW_AC))),
     Ablation("reinforce-choices", "What the seed left open: the critic's target and normalisation",
              "The seed's text does not fix whether G − V is standardised per episode nor what "
              "the critic regresses on. Our default: TD(0) critic (as its text says), "
@@ -111,26 +121,24 @@ ABLATIONS: tuple[Ablation, ...] = (
                     ("TD(0) critic, raw", f"{_A}/reinforce-choices/cartpole-td0-raw"),
                     ("Monte-Carlo critic, standardised", f"{_A}/reinforce-choices/cartpole-mc-normalized"),
                     ("Monte-Carlo critic, raw", f"{_A}/reinforce-choices/cartpole-mc-raw"),
-                    published=65617.4),
+                    published_row=_ROW_CP),
                  _g("Acrobot-v1", ("TD(0) critic, standardised", _RF_AC),
                     ("TD(0) critic, raw", f"{_A}/reinforce-choices/acrobot-td0-raw"),
                     ("Monte-Carlo critic, standardised", f"{_A}/reinforce-choices/acrobot-mc-normalized"),
                     ("Monte-Carlo critic, raw", f"{_A}/reinforce-choices/acrobot-mc-raw"),
-                    published=67496.4))),
+                    published_row=_ROW_AC))),
 )
 
 
 def ablation_runs() -> set[str]:
-    """Every run id an ablation reads."""
-    return {v.run for a in ABLATIONS for g in a.groups for v in g.variants}
+    """Every run id an ablation reads (its variants and the seed's rows it quotes)."""
+    runs = {v.run for a in ABLATIONS for g in a.groups for v in g.variants}
+    return runs | {g.published_row for a in ABLATIONS for g in a.groups if g.published_row}
 
 
 def _have(store: Any, run: str) -> bool:
+    """Whether ``store`` (a report.RunStore) holds a finished run ``run``."""
     return run in store.returns
-
-
-def _regrets(store: Any, run: str) -> np.ndarray:
-    return np.asarray(store.runs.loc[run, "seed_regrets"], np.float64)
 
 
 def _final(store: Any, run: str) -> np.ndarray:
@@ -139,49 +147,65 @@ def _final(store: Any, run: str) -> np.ndarray:
 
 
 def _eval(store: Any, run: str) -> Interval | None:
+    """Mean evaluation return over seeds with its interval, None without evaluation.csv."""
     ev = store.evaluation.get(run)
     if ev is None or ev.empty:
         return None
     return mean_ci(ev.groupby("seed")["return"].mean().to_numpy())
 
 
+def _reference(g: Group, v: Variant) -> Variant | None:
+    """The variant ``v`` is compared with (None for the default and other references)."""
+    if v is g.variants[0] or v.against is None:
+        return None
+    label = v.against or g.variants[0].label
+    return next(r for r in g.variants if r.label == label)
+
+
 def ablation_table(store: Any, ablation: Ablation) -> pd.DataFrame:
     """One row per (env, variant): seeds, regret mean ± std and its CI, the effect against
-    the env's default (variant − default) with its CI, P(variant's regret lower), Welch p,
-    whether the effect is resolved, the IQM of the last 100 returns and the evaluation
-    return (each with its CI); a missing run's row says so."""
+    the run it is compared with (variant − that run) with its CI, P(variant's regret lower)
+    with its CI, Welch p, whether the effect is resolved, the IQM of the last 100 returns
+    and the evaluation return (each with its CI); a missing run's row says so."""
     rows = []
     whole = "{:,.0f}".format
     for g in ablation.groups:
-        ref = g.variants[0]
         for v in g.variants:
             if not _have(store, v.run):
                 rows.append({"env": g.env, "variant": v.label, "seeds": 0,
                              "regret mean ± std": f"missing: {v.run}"})
                 continue
-            r = _regrets(store, v.run)
+            r = store.seed_regrets(v.run)
             ci = mean_ci(r)
             row = {"env": g.env, "variant": v.label, "seeds": r.size,
                    "regret mean ± std": f"{r.mean():,.0f} ± {r.std(ddof=1) if r.size > 1 else 0:,.0f}",
                    "95% CI": f"[{ci.low:,.0f}, {ci.high:,.0f}]"}
-            if v is not ref and _have(store, ref.run):
-                c = C.compare_means(r, _regrets(store, ref.run))
-                row.update({"effect [95% CI]": C.interval_text(c.diff, whole),
-                            "P(lower)": f"{c.poi.estimate:.2f}", "Welch p": f"{c.p_value:.2g}",
-                            "resolved": "yes" if c.resolved else "no"})
+            ref = _reference(g, v)
+            if ref is None:
+                row.update({"against": "reference", "effect [95% CI]": "–"})
+            elif not _have(store, ref.run):
+                row.update({"against": ref.label, "effect [95% CI]": "its run is missing"})
             else:
-                row.update({"effect [95% CI]": "default", "P(lower)": "–", "Welch p": "–",
-                            "resolved": "–"})
+                c = C.compare_means(r, store.seed_regrets(ref.run))
+                row.update({"against": ref.label,
+                            "effect [95% CI]": C.interval_text(c.diff, whole),
+                            "P(lower) [95% CI]": c.poi.format("{:.2f}".format),
+                            "Welch p": f"{c.p_value:.2g}",
+                            "resolved": "yes" if c.resolved else "no"})
             row["final IQM [95% CI]"] = C.interval_text(iqm_ci(_final(store, v.run)))
             ev = _eval(store, v.run)
             row["evaluation [95% CI]"] = C.interval_text(ev) if ev else "–"
             rows.append(row)
-    return pd.DataFrame(rows).fillna("–")
+    columns = ["env", "variant", "seeds", "regret mean ± std", "95% CI", "against",
+               "effect [95% CI]", "P(lower) [95% CI]", "Welch p", "resolved",
+               "final IQM [95% CI]", "evaluation [95% CI]"]
+    return pd.DataFrame(rows, columns=columns).fillna("–")
 
 
 def ablation_figure(store: Any, ablation: Ablation) -> Any:
     """A matplotlib Figure: one panel per env, every variant's mean return ±1 std over
-    seeds (a 10-episode moving average), or None when no run is finished."""
+    seeds (a 10-episode moving average), or None when no run is finished. The dotted
+    line is the seed's solved criterion."""
     import matplotlib.pyplot as plt
 
     from rlstudy.plots import plot_learning_curves
@@ -194,22 +218,17 @@ def ablation_figure(store: Any, ablation: Ablation) -> Any:
     for ax, g in zip(axes[0], groups):
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
         plot_learning_curves(curves, ax=ax, title=g.env, smooth=10,
-                             optimal=solved_threshold(g.env))
+                             optimal=C.SEED_SOLVED[g.env])
         ax.legend(loc="lower right", fontsize=7, frameon=True)
     fig.tight_layout()
     return fig
 
 
-def status(ci: Interval, better_below: bool = True) -> str:
-    """'better' / 'worse' / 'unresolved' for a difference whose interval excludes 0 or not
-    (``better_below``: a negative difference is the better one, as for regret)."""
-    if not ci.excludes(0.0):
+def direction(c: C.Comparison) -> str:
+    """'better' / 'worse' (a resolved difference, lower regret better) or 'unresolved'."""
+    if not c.resolved:
         return "unresolved"
-    return "better" if (ci.high < 0) == better_below else "worse"
-
-
-def _missing(store: Any, g: Group) -> list[str]:
-    return [v.run for v in g.variants if not _have(store, v.run)]
+    return "better" if c.diff.high < 0 else "worse"
 
 
 def ablation_sentences(store: Any, ablation: Ablation) -> list[str]:
@@ -217,7 +236,7 @@ def ablation_sentences(store: Any, ablation: Ablation) -> list[str]:
     conclusion at stake, in one or two sentences generated from the numbers."""
     out = []
     for g in ablation.groups:
-        lost = _missing(store, g)
+        lost = [v.run for v in g.variants if not _have(store, v.run)]
         if lost:
             out.append(f"{g.env}: cannot be decided yet, missing run(s): {', '.join(lost)}.")
             continue
@@ -226,24 +245,30 @@ def ablation_sentences(store: Any, ablation: Ablation) -> list[str]:
 
 
 def _effects(store: Any, g: Group) -> str:
-    """'label: effect [CI] (resolved); …' of every variant against the default."""
-    ref = _regrets(store, g.variants[0].run)
+    """'label changes regret by effect [CI] against ref (resolved); …' for every compared
+    variant."""
     parts = []
-    for v in g.variants[1:]:
-        c = C.compare_means(_regrets(store, v.run), ref)
-        parts.append(f"{v.label} changes regret by {C.interval_text(c.diff)} ({c.evidence})")
+    for v in g.variants:
+        ref = _reference(g, v)
+        if ref is None:
+            continue
+        c = C.compare_means(store.seed_regrets(v.run), store.seed_regrets(ref.run))
+        parts.append(f"{v.label} changes regret by {C.interval_text(c.diff)} against {ref.label}"
+                     f" ({c.evidence})")
     return "; ".join(parts)
 
 
 def _type_sentence(store: Any, g: Group) -> str:
     """Does 'type 1 has lower regret than type 2' hold with each head?"""
-    (t1, t2, b1, b2) = g.variants
-    ours = C.compare_means(_regrets(store, t1.run), _regrets(store, t2.run))
-    seeds = C.compare_means(_regrets(store, b1.run), _regrets(store, b2.run))
+    t1, t2, b1, b2 = g.variants
+    ours = C.compare_means(store.seed_regrets(t1.run), store.seed_regrets(t2.run))
+    seeds = C.compare_means(store.seed_regrets(b1.run), store.seed_regrets(b2.run))
 
     def verdict(c: C.Comparison) -> str:
         return {"better": "type 1 is lower", "worse": "type 2 is lower",
-                "unresolved": "the types are not resolved apart"}[status(c.diff)]
+                "unresolved": f"the types are not resolved apart with "
+                              f"{C.evidence_text(False, c.n_a, c.n_b)[len('not resolved with '):]}"
+                }[direction(c)]
 
     same = verdict(ours) == verdict(seeds)
     return (f"{_effects(store, g)}. Type 1 − type 2 regret is {C.interval_text(seeds.diff)} "
@@ -254,10 +279,14 @@ def _type_sentence(store: Any, g: Group) -> str:
 
 
 def _solved_status(store: Any, run: str, env: str) -> tuple[str, Interval]:
-    ci = mean_ci(_final(store, run).mean(axis=1))
-    thr = _SEED_SOLVED[env]
-    state = "solved" if ci.low >= thr else "not solved" if ci.high < thr else "undecided"
-    return state, ci
+    """('solved' / 'not solved' / 'undecided', the last-100 mean return's interval): decided
+    when the interval lies on one side of the seed's criterion, with at least 2 seeds."""
+    per_seed = _final(store, run).mean(axis=1)
+    ci = mean_ci(per_seed)
+    thr = C.SEED_SOLVED[env]
+    if per_seed.size < 2 or not ci.excludes(thr):
+        return "undecided", ci
+    return ("solved" if ci.estimate >= thr else "not solved"), ci
 
 
 def _solved_sentence(store: Any, g: Group) -> str:
@@ -265,7 +294,7 @@ def _solved_sentence(store: Any, g: Group) -> str:
     ref, var = g.variants[0], g.variants[1]
     s_ref, ci_ref = _solved_status(store, ref.run, g.env)
     s_var, ci_var = _solved_status(store, var.run, g.env)
-    thr = _SEED_SOLVED[g.env]
+    thr = C.SEED_SOLVED[g.env]
     window = min(FINAL_WINDOW, store.matrix(ref.run).shape[1])
     return (f"{_effects(store, g)}. Mean return over the last {window} episodes: "
             f"{C.interval_text(ci_var)} with the seed's choice ({s_var}), {C.interval_text(ci_ref)} "
@@ -279,37 +308,28 @@ def _variance_sentence(store: Any, g: Group) -> str:
     trained, frozen, none = g.variants
     m = {v.run: store.matrix(v.run) for v in g.variants}
     parts, states = [], []
-    for v in (trained, frozen):
+    for v, name in ((trained, "trained critic"), (frozen, "frozen critic")):
         ci = C.band_difference(m[v.run], m[none.run])
-        st = "unresolved" if ci is None else status(ci)
+        st = ("unresolved" if ci is None or not ci.excludes(0.0)
+              else "better" if ci.high < 0 else "worse")
         states.append(st)
         word = {"better": "lower", "worse": "higher", "unresolved": "not resolved apart"}[st]
-        parts.append(f"with a {v.label.split(' (')[0]} the band width minus no baseline's is "
+        parts.append(f"with a {name} the band width minus no baseline's is "
                      f"{C.interval_text(ci) if ci else 'n/a'} ({word})")
     same = states[0] == states[1]
     return (f"{_effects(store, g)}. Across-seed spread of the return: " + "; ".join(parts)
-            + f". So the seed's frozen critic {'gives the same answer as' if same else 'changes the answer of'}"
-            f" the correct one to 'does the baseline lower the variance across seeds'.")
+            + f". So the seed's frozen critic "
+            f"{'gives the same answer as' if same else 'changes the answer of'} the trained "
+            f"one to 'does the baseline lower the variance across seeds'.")
 
 
 def _gap_sentence(store: Any, g: Group) -> str:
-    """Which variant, if any, explains the gap to the seed's published regret, and which
-    one the defaults should use."""
-    regrets = {v.label: _regrets(store, v.run) for v in g.variants}
-    cis = {k: mean_ci(r) for k, r in regrets.items()}
-    pub = g.published
-    inside = [k for k, ci in cis.items() if pub is not None and not ci.excludes(pub)]
-    best = min(regrets, key=lambda k: regrets[k].mean())
+    """Which variant, if any, explains the gap to the seed's published regret (compared
+    per episode), and which one the defaults should use."""
+    regrets = {v.label: store.seed_regrets(v.run) for v in g.variants}
     default = g.variants[0].label
+    best = min(regrets, key=lambda k: regrets[k].mean())
     c = C.compare_means(regrets[best], regrets[default])
-    closest = min(cis, key=lambda k: abs(cis[k].estimate - (pub or 0.0)))
-    if inside:
-        gap = (f"the seed's published {pub:,.0f} lies inside the interval of "
-               f"{', '.join(inside)}")
-    else:
-        gap = (f"no variant's interval holds the seed's published {pub:,.0f}; the closest is "
-               f"{closest} ({C.interval_text(cis[closest])}), so none of these choices explains "
-               f"the gap alone")
     if best == default:
         pick = f"our default ({default}) has the lowest mean regret and stays"
     elif c.resolved:
@@ -318,7 +338,22 @@ def _gap_sentence(store: Any, g: Group) -> str:
     else:
         pick = (f"{best} has the lowest mean regret but is not resolved against our default "
                 f"({C.interval_text(c.diff)}, {c.evidence}): the default stays")
-    return f"{_effects(store, g)}. Against the seed: {gap}; {pick}."
+    row = g.published_row
+    if row is None or not _have(store, row) or not store.runs.loc[row, "published_regret"]:
+        return f"{_effects(store, g)}. {pick[0].upper() + pick[1:]}."
+    pub = float(store.runs.loc[row, "published_regret"]) / float(store.runs.loc[row, "episodes"])
+    per_ep = {v.label: mean_ci(regrets[v.label] / store.matrix(v.run).shape[1])
+              for v in g.variants}
+    inside = [k for k, ci in per_ep.items() if not ci.excludes(pub)]
+    closest = min(per_ep, key=lambda k: abs(per_ep[k].estimate - pub))
+    if inside:
+        gap = (f"the seed's published {pub:,.1f} per episode lies inside the interval of "
+               f"{', '.join(inside)}")
+    else:
+        gap = (f"no variant's interval holds the seed's published {pub:,.1f} per episode; the "
+               f"closest is {closest} ({C.interval_text(per_ep[closest])} per episode), so "
+               f"none of these choices explains the gap alone")
+    return f"{_effects(store, g)}. Against the seed (regret per episode): {gap}; {pick}."
 
 
 _SENTENCE = {"type": _type_sentence, "solved": _solved_sentence, "variance": _variance_sentence,

@@ -31,8 +31,11 @@ __all__ = ["Claim", "Comparison", "compare_means", "lower_regret", "similar_vari
            "best_row_relation", "short_rows_lowest_regret_per_episode",
            "smoother_with_more_seeds", "wall_time_relation", "missing_claim",
            "band_width", "band_difference", "roughness", "evidence_text", "interval_text",
-           "bounds_text", "fmt_number", "MATRIX_BOOT"]
+           "bounds_text", "fmt_number", "MATRIX_BOOT", "SEED_SOLVED"]
 
+#: The seed's own "solved" criterion on the mean of the last 100 episodes (its CartPole
+#: text uses 195, the old CartPole-v0 bar); gymnasium's (475 / -100) is reported beside it.
+SEED_SOLVED: dict[str, float] = {"CartPole-v1": 195.0, "Acrobot-v1": -100.0}
 SIMILAR_RATIO = 1.5  # two spreads are "about the same" when their ratio is below this
 MATRIX_BOOT = 1000  # resamples for statistics of whole return matrices (memory: B x S x E)
 
@@ -137,11 +140,13 @@ def lower_regret(section: str, text: str, a: Sequence[float], b: Sequence[float]
     c = compare_means(a, b)
     verdict = c.mean_a < c.mean_b
     lower, higher = (label_a, label_b) if verdict else (label_b, label_a)
-    sentence = (f"{lower} has the lower mean regret: {label_a} {fmt_number(c.mean_a)} ± {fmt_number(c.std_a)}"
-                f" vs {label_b} {fmt_number(c.mean_b)} ± {fmt_number(c.std_b)} (mean ± std over seeds); "
+    head = ("The mean regrets are equal" if c.mean_a == c.mean_b
+            else f"{lower} has the lower mean regret")
+    sentence = (f"{head}: {label_a} {fmt_number(c.mean_a)} ± {fmt_number(c.std_a)} vs {label_b} "
+                f"{fmt_number(c.mean_b)} ± {fmt_number(c.std_b)} (mean ± std over seeds); "
                 f"{c.describe(label_a, label_b)}.")
     if not verdict:
-        sentence += f" So {higher} is not lower here."
+        sentence += f" So {label_a} is not lower here."
     return Claim(section, text, verdict, sentence, _numbers(c, label_a, label_b), c.evidence)
 
 
@@ -162,8 +167,13 @@ def band_width(matrix: np.ndarray) -> float:
 
 
 def _bands(x: np.ndarray) -> np.ndarray:
-    """Resampled return matrices [B, S, E] -> band width per resample [B]."""
-    return x.std(axis=1, ddof=1).mean(axis=-1)
+    """Resampled return matrices [B, S, E] -> band width per resample [B].
+
+    A resample repeats seeds, which shrinks its variance by (S-1)/S on average; the
+    factor sqrt(S/(S-1)) undoes that, so the interval is centred on the band itself.
+    """
+    n = x.shape[1]
+    return x.std(axis=1, ddof=1).mean(axis=-1) * math.sqrt(n / (n - 1))
 
 
 def band_difference(mat_a: np.ndarray, mat_b: np.ndarray) -> Interval | None:
@@ -192,8 +202,11 @@ def similar_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarr
     average half-width of the plotted ±1 std band. mat_*: [S, E].
     """
     mat_a, mat_b = np.asarray(mat_a, np.float64), np.asarray(mat_b, np.float64)
+    if len(mat_a) < 2 or len(mat_b) < 2:
+        return Claim(section, text, None, "A spread across seeds needs at least 2 seeds a side.")
     wa, wb = band_width(mat_a), band_width(mat_b)
-    ratio = max(wa, wb) / min(wa, wb) if min(wa, wb) > 0 else math.inf
+    ratio = (1.0 if max(wa, wb) == 0 else
+             max(wa, wb) / min(wa, wb) if min(wa, wb) > 0 else math.inf)
     verdict = ratio < SIMILAR_RATIO
     wider = label_a if wa > wb else label_b
     part, ev = _band_sentence(label_a, label_b, wa, wb, band_difference(mat_a, mat_b),
@@ -211,6 +224,8 @@ def lower_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray
     with a bootstrap interval for the difference, and the std over seeds of each seed's
     mean return beside it. mat_*: [S, E]."""
     mat_a, mat_b = np.asarray(mat_a, np.float64), np.asarray(mat_b, np.float64)
+    if len(mat_a) < 2 or len(mat_b) < 2:
+        return Claim(section, text, None, "A spread across seeds needs at least 2 seeds a side.")
     wa, wb = band_width(mat_a), band_width(mat_b)
     verdict = wa < wb
     ma, mb = mat_a.mean(axis=1), mat_b.mean(axis=1)
@@ -318,7 +333,7 @@ def softmax_beats_epsilon(section: str, text: str, rows: pd.DataFrame) -> Claim:
     half of the pairs over all tables; a pair is resolved when its difference's interval
     excludes 0.
     """
-    wins = total = resolved = 0
+    wins = total = resolved_wins = resolved_losses = 0
     parts = []
     has_seeds = "seed_regrets" in rows
     for table, g in rows.groupby("table", sort=True):
@@ -333,7 +348,9 @@ def softmax_beats_epsilon(section: str, text: str, rows: pd.DataFrame) -> Claim:
         if has_seeds:
             for _, sr in soft_rows.iterrows():
                 for _, er in eps_rows.iterrows():
-                    resolved += compare_means(_regrets(sr), _regrets(er)).resolved
+                    c = compare_means(_regrets(sr), _regrets(er))
+                    resolved_wins += c.resolved and c.diff.high < 0
+                    resolved_losses += c.resolved and c.diff.low > 0
         best = "softmax" if soft.size and (not eps.size or soft.min() < eps.min()) else \
             "epsilon-greedy"
         parts.append(f"Table {int(table)}: softmax lower in {w}/{n} pairs, mean regret softmax "
@@ -345,12 +362,14 @@ def softmax_beats_epsilon(section: str, text: str, rows: pd.DataFrame) -> Claim:
     sentence = "; ".join(parts) + f". Overall softmax wins {wins}/{total} pairs."
     evidence = ""
     if has_seeds:
-        sentence += (f" {resolved} of {total} pairwise differences are resolved (95% bootstrap "
-                     f"CI of the difference of mean regrets excludes 0).")
+        sentence += (f" Resolved (95% bootstrap CI of the difference of mean regrets excludes 0):"
+                     f" {resolved_wins} pairs for softmax, {resolved_losses} for epsilon-greedy, "
+                     f"{total - resolved_wins - resolved_losses} not resolved.")
         n = int(rows["seed_regrets"].map(len).min())
-        evidence = evidence_text(resolved * 2 > total, n)
+        evidence = evidence_text(2 * (resolved_wins if verdict else resolved_losses) > total, n)
     return Claim(section, text, verdict, sentence,
-                 {"wins": wins, "pairs": total, "resolved pairs": resolved}, evidence)
+                 {"wins": wins, "pairs": total, "resolved wins": resolved_wins,
+                  "resolved losses": resolved_losses}, evidence)
 
 
 def _lead(best: pd.Series, other: pd.Series, scale_best: float = 1.0,
@@ -403,7 +422,7 @@ def short_rows_lowest_regret_per_episode(section: str, text: str, rows: pd.DataF
     within each table, the row(s) with the fewest episodes have the lowest regret per
     episode. ``rows``: columns table, row, episodes, regret_per_episode_mean (and
     seed_regrets, for the interval of each table's best-short minus best-long difference)."""
-    ok, parts, all_resolved, sizes = True, [], True, []
+    ok, parts, all_resolved, sizes, decided = True, [], True, [], False
     for table, g in rows.groupby("table", sort=True):
         if g["episodes"].nunique() < 2:
             parts.append(f"Table {int(table)}: every row has {int(g['episodes'].iloc[0])} episodes")
@@ -414,6 +433,7 @@ def short_rows_lowest_regret_per_episode(section: str, text: str, rows: pd.DataF
         bl = long.loc[long["regret_per_episode_mean"].idxmin()]
         best_short, best_long = float(bs["regret_per_episode_mean"]), float(bl["regret_per_episode_mean"])
         ok &= best_short < best_long
+        decided = True
         part = (f"Table {int(table)}: best {int(short['episodes'].iloc[0])}-episode row "
                 f"{fmt_number(best_short)} per episode vs best longer row {fmt_number(best_long)}")
         a, b = _regrets(bs), _regrets(bl)
@@ -423,7 +443,6 @@ def short_rows_lowest_regret_per_episode(section: str, text: str, rows: pd.DataF
             sizes += [c.n_a, c.n_b]
             part += f" (difference {interval_text(c.diff)}: {c.evidence})"
         parts.append(part)
-    decided = any("best" in p for p in parts)
     verdict: bool | None = bool(ok) if decided else None
     evidence = evidence_text(all_resolved, min(sizes), max(sizes)) if sizes else ""
     return Claim(section, text, verdict, "; ".join(parts) + ".", {}, evidence)
@@ -435,16 +454,24 @@ def roughness(matrix: np.ndarray) -> float:
     return float(np.abs(np.diff(mean)).mean()) if mean.size > 1 else 0.0
 
 
-def _roughness_batched(x: np.ndarray) -> np.ndarray:
-    """[B, S, E] -> [B]: roughness of each resample's mean curve."""
-    return np.abs(np.diff(x.mean(axis=1), axis=-1)).mean(axis=-1)
+def _subset_roughness(matrix: np.ndarray, k: int, draws: int = MATRIX_BOOT,
+                      seed: int = 0) -> np.ndarray:
+    """Roughness of the mean curve of ``draws`` random k-seed subsets of matrix[S, E]
+    (seeds drawn without replacement): [draws]."""
+    rng = np.random.default_rng(seed)
+    idx = np.argsort(rng.random((draws, matrix.shape[0])), axis=1)[:, :k]
+    means = matrix[idx].mean(axis=1)  # [draws, E]
+    return np.abs(np.diff(means, axis=-1)).mean(axis=-1)
 
 
 def smoother_with_more_seeds(section: str, text: str, few: Mapping[str, np.ndarray],
                              many: Mapping[str, np.ndarray]) -> Claim:
     """Claim 'averaging over more seeds gives a smoother mean curve': for each label in both
     maps, the roughness of the mean curve with more seeds is lower. maps: label -> [S, E].
-    Each difference gets an interval with both runs' seeds resampled."""
+
+    Evidence: the many-seed run's k-seed subsets (k: the few-seed run's seeds, drawn
+    without replacement) show how rough a k-seed mean of the same runs is; resolved when
+    the smoother of the two runs is below the central 95% of them."""
     labels = [k for k in few if k in many]
     if not labels:
         return Claim(section, text, None, "No variant has both a few-seed and a many-seed run.", {})
@@ -452,19 +479,27 @@ def smoother_with_more_seeds(section: str, text: str, few: Mapping[str, np.ndarr
     for k in labels:
         f, m = np.asarray(few[k], np.float64), np.asarray(many[k], np.float64)
         rf, rm = roughness(f), roughness(m)
-        ci = bootstrap([m, f], lambda x, y: _roughness_batched(x) - _roughness_batched(y),
-                       n_boot=MATRIX_BOOT)
         ok &= rm < rf
-        resolved &= ci.excludes(0.0)
         nums[f"roughness {k} ({f.shape[0]} seeds)"] = rf
         nums[f"roughness {k} ({m.shape[0]} seeds)"] = rm
-        parts.append(f"{k}: {fmt_number(rf)} with {f.shape[0]} seeds vs {fmt_number(rm)} with "
-                     f"{m.shape[0]} seeds (difference {interval_text(ci)})")
+        part = (f"{k}: {fmt_number(rf)} with {f.shape[0]} seeds vs {fmt_number(rm)} with "
+                f"{m.shape[0]} seeds")
+        if f.shape[0] < m.shape[0]:
+            sub = _subset_roughness(m, f.shape[0])
+            lo, hi = np.quantile(sub, [0.025, 0.975])
+            # for: smoother than k-seed means of the same runs; against: the few-seed run is
+            # smoother than those k-seed means
+            resolved &= bool(rm < lo) if rm < rf else bool(rf < lo)
+            part += (f" ({f.shape[0]}-seed subsets of the {m.shape[0]}-seed run: "
+                     f"{fmt_number(float(np.median(sub)))} [{fmt_number(lo)}, {fmt_number(hi)}])")
+        else:
+            resolved = False
+        parts.append(part)
     n_few = min(np.asarray(few[k]).shape[0] for k in labels)
     n_many = min(np.asarray(many[k]).shape[0] for k in labels)
     ev = evidence_text(bool(resolved), n_few, n_many)
     sentence = ("Mean absolute episode-to-episode change of the mean curve: " + "; ".join(parts)
-                + f" (95% bootstrap CIs over seeds: {ev}).")
+                + f" (median and central 95% of {MATRIX_BOOT} random subsets: {ev}).")
     return Claim(section, text, bool(ok), sentence, nums, ev)
 
 

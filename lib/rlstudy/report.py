@@ -106,9 +106,7 @@ def seed_episodes(table: int, row: int) -> int:
     return 500 if row == spec.n_rows else 1000
 
 
-#: The seed's own "solved" criterion on the mean of the last 100 episodes (its CartPole
-#: text uses 195, the old CartPole-v0 bar); gymnasium's (475 / -100) is reported beside it.
-SEED_SOLVED: dict[str, float] = {"CartPole-v1": 195.0, "Acrobot-v1": -100.0}
+SEED_SOLVED = C.SEED_SOLVED  # the seed's own criterion (claims.py), gymnasium's beside it
 
 # the seed's order: (section title, algorithm, env, tables, figures)
 SECTIONS: list[tuple[str, str, str, tuple[int, ...], tuple[int, ...]]] = [
@@ -169,6 +167,10 @@ class RunStore:
 
     def config(self, run_id: str) -> dict[str, Any]:
         return self.meta[run_id]["config"]
+
+    def seed_regrets(self, run_id: str) -> np.ndarray:
+        """Per-seed regret of one run: [S], sorted by seed."""
+        return np.asarray(self.runs.loc[run_id, "seed_regrets"], np.float64)
 
 
 _RUN_FIELDS = ["algorithm", "env", "table", "row", "figure", "label", "episodes", "policy",
@@ -537,11 +539,6 @@ def _fig_pair(store: RunStore, figure: int) -> tuple[pd.Series, pd.Series] | Non
     return a.iloc[0], b.iloc[0]
 
 
-def _seed_regrets(store: RunStore, run_id: str) -> np.ndarray:
-    row = store.runs.loc[run_id]
-    return regret(store.returns[run_id], row["optimal_return"]).to_numpy()
-
-
 def _per_seed_episode_time(row: pd.Series) -> float:
     """Wall seconds per (seed, episode); a run derived from a wider one is timed there."""
     t = row["time_per_seed_episode_s"]
@@ -580,8 +577,8 @@ def check_claims(store: RunStore) -> list[C.Claim]:
                                               store.matrix(pair[1].name), la, lb, thr, win)
                            if pair else C.missing_claim(title, text, miss))
             text = f"Type 1 has lower regret than type 2 (Figure {fig} runs)."
-            out.append(C.lower_regret(title, text, _seed_regrets(store, pair[0].name),
-                                      _seed_regrets(store, pair[1].name), la, lb)
+            out.append(C.lower_regret(title, text, store.seed_regrets(pair[0].name),
+                                      store.seed_regrets(pair[1].name), la, lb)
                        if pair else C.missing_claim(title, text, miss))
             text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
             out.append(_rowwise_regret(store, title, text, t_a, t_b, la, lb))
@@ -629,8 +626,8 @@ def check_claims(store: RunStore) -> list[C.Claim]:
                                           store.matrix(pair[0].name), lb, la, thr, win)
                        if pair else C.missing_claim(title, text, miss))
             text = f"The baseline variant has lower regret (Figure {fig} runs)."
-            out.append(C.lower_regret(title, text, _seed_regrets(store, pair[1].name),
-                                      _seed_regrets(store, pair[0].name), lb, la)
+            out.append(C.lower_regret(title, text, store.seed_regrets(pair[1].name),
+                                      store.seed_regrets(pair[0].name), lb, la)
                        if pair else C.missing_claim(title, text, miss))
             text = (f"Both variants solve {env} (the seed's criterion: mean of the last 100 "
                     f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
@@ -646,8 +643,8 @@ def check_claims(store: RunStore) -> list[C.Claim]:
                 a, b = m1.index[0], m0.index[0]
                 out.append(C.lower_variance(title, text, store.matrix(a), store.matrix(b), lb, la))
                 text = f"The baseline variant has lower regret (Figure {fig}, {n} seeds)."
-                out.append(C.lower_regret(title, text, _seed_regrets(store, a),
-                                          _seed_regrets(store, b), lb, la))
+                out.append(C.lower_regret(title, text, store.seed_regrets(a),
+                                          store.seed_regrets(b), lb, la))
             text = "The baseline variant takes longer to train (it also trains a critic)."
             out.append(C.wall_time_relation(title, text, _per_seed_episode_time(pair[1]),
                                             _per_seed_episode_time(pair[0]), lb, la, "longer")
@@ -663,22 +660,23 @@ def _rowwise_regret(store: RunStore, title: str, text: str, t_a: int, t_b: int, 
     common = sorted(set(ra.index) & set(rb.index))
     if not common:
         return C.missing_claim(title, text, f"Tables {t_a} and {t_b} share no rows")
-    parts, wins, resolved, n = [], 0, 0, []
+    parts, wins, res_a, res_b, n = [], 0, 0, 0, []
     for r in common:
-        c = C.compare_means(_seed_regrets(store, ra.loc[r, "run_id"]),
-                            _seed_regrets(store, rb.loc[r, "run_id"]))
+        c = C.compare_means(store.seed_regrets(ra.loc[r, "run_id"]),
+                            store.seed_regrets(rb.loc[r, "run_id"]))
         wins += c.diff.estimate < 0
-        resolved += c.resolved
+        res_a += c.resolved and c.diff.high < 0
+        res_b += c.resolved and c.diff.low > 0
         n += [c.n_a, c.n_b]
-        parts.append(f"row {int(r)}: {C.fmt_number(c.mean_a)} vs {C.fmt_number(c.mean_b)}, difference "
-                     f"{C.interval_text(c.diff)} ({c.evidence})")
+        parts.append(f"row {int(r)}: {C.fmt_number(c.mean_a)} vs {C.fmt_number(c.mean_b)}, "
+                     f"difference {C.interval_text(c.diff)} ({c.evidence})")
     verdict = wins * 2 > len(common)
     sentence = (f"{la} has the lower mean regret in {wins} of {len(common)} matched rows ("
-                + "; ".join(parts) + f"); {resolved} of {len(common)} differences are resolved "
-                f"(95% bootstrap CI excludes 0).")
+                + "; ".join(parts) + f"); resolved (95% bootstrap CI excludes 0): {res_a} rows "
+                f"for {la}, {res_b} for {lb}.")
     return C.Claim(title, text, verdict, sentence, {"wins": wins, "rows": len(common),
-                                                    "resolved": resolved},
-                   C.evidence_text(resolved * 2 > len(common), min(n), max(n)))
+                                                    "resolved wins": res_a, "resolved losses": res_b},
+                   C.evidence_text(2 * (res_a if verdict else res_b) > len(common), min(n), max(n)))
 
 
 def claims_table(claims: list[C.Claim]) -> pd.DataFrame:

@@ -18,8 +18,8 @@ import numpy as np
 from scipy import stats as sp_stats
 
 __all__ = ["Interval", "bootstrap", "iqm", "final_returns", "mean_ci", "iqm_ci",
-           "difference_ci", "std_difference_ci", "probability_of_improvement", "poi_ci",
-           "welch_p_value", "N_BOOT", "CONFIDENCE"]
+           "difference_ci", "probability_of_improvement", "poi_ci", "welch_p_value", "N_BOOT",
+           "CONFIDENCE"]
 
 N_BOOT = 5000  # bootstrap resamples per interval
 CONFIDENCE = 0.95
@@ -79,34 +79,32 @@ def final_returns(matrix: np.ndarray, window: int = 100) -> np.ndarray:
 
 
 def _flat(x: np.ndarray) -> np.ndarray:
+    """[B, S, ...] -> [B, S * ...]."""
     return x.reshape(x.shape[0], -1)
 
 
-def mean_ci(values: Sequence[float] | np.ndarray, **kw: float) -> Interval:
+Values = Sequence[float] | np.ndarray
+
+
+def mean_ci(values: Values, n_boot: int = N_BOOT, confidence: float = CONFIDENCE,
+            seed: int = 0) -> Interval:
     """Mean over seeds with its interval: values[S] (e.g. per-seed regret)."""
-    return bootstrap([np.asarray(values)], lambda x: x.mean(axis=1), **kw)  # type: ignore[arg-type]
+    return bootstrap([np.asarray(values)], lambda x: x.mean(axis=1), n_boot, confidence, seed)
 
 
-def iqm_ci(final: np.ndarray, **kw: float) -> Interval:
+def iqm_ci(final: np.ndarray, n_boot: int = N_BOOT, confidence: float = CONFIDENCE,
+           seed: int = 0) -> Interval:
     """IQM of final performance: final[S, W] (each seed's last W returns) -> the IQM over
-    all S*W returns, seeds resampled (a seed's episodes stay together)."""
-    return bootstrap([np.asarray(final)], lambda x: iqm(_flat(x), axis=1), **kw)  # type: ignore[arg-type]
+    all S*W returns pooled, seeds resampled (a seed's episodes stay together)."""
+    return bootstrap([np.asarray(final)], lambda x: iqm(_flat(x), axis=1), n_boot, confidence,
+                     seed)
 
 
-def difference_ci(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray,
-                  **kw: float) -> Interval:
+def difference_ci(a: Values, b: Values, n_boot: int = N_BOOT, confidence: float = CONFIDENCE,
+                  seed: int = 0) -> Interval:
     """mean(a) - mean(b) with its interval; a[S_a], b[S_b] resampled independently."""
     return bootstrap([np.asarray(a), np.asarray(b)],
-                     lambda x, y: x.mean(axis=1) - y.mean(axis=1), **kw)  # type: ignore[arg-type]
-
-
-def std_difference_ci(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray,
-                      **kw: float) -> Interval:
-    """std(a) - std(b) over seeds (ddof 1) with its interval; needs >= 2 seeds a side."""
-    if len(a) < 2 or len(b) < 2:
-        raise ValueError("std_difference_ci: needs at least 2 seeds a side")
-    return bootstrap([np.asarray(a), np.asarray(b)],
-                     lambda x, y: x.std(axis=1, ddof=1) - y.std(axis=1, ddof=1), **kw)  # type: ignore[arg-type]
+                     lambda x, y: x.mean(axis=1) - y.mean(axis=1), n_boot, confidence, seed)
 
 
 def _poi(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -127,15 +125,15 @@ def probability_of_improvement(a: Sequence[float] | np.ndarray,
     return float(_poi(x, y)[0])
 
 
-def poi_ci(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray,
-           **kw: float) -> Interval:
+def poi_ci(a: Values, b: Values, n_boot: int = N_BOOT, confidence: float = CONFIDENCE,
+           seed: int = 0) -> Interval:
     """:func:`probability_of_improvement` with its interval (both sides resampled)."""
-    return bootstrap([np.asarray(a), np.asarray(b)], _poi, **kw)  # type: ignore[arg-type]
+    return bootstrap([np.asarray(a), np.asarray(b)], _poi, n_boot, confidence, seed)
 
 
 def welch_p_value(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> float:
-    """Two-sided Welch t-test p-value for mean(a) != mean(b); nan with < 2 seeds a side or
-    no spread at all."""
+    """Two-sided Welch t-test p-value for mean(a) != mean(b); nan with < 2 seeds a side;
+    with no spread on either side, 1.0 for equal means and 0.0 otherwise."""
     x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
     if x.size < 2 or y.size < 2:
         return math.nan
