@@ -12,7 +12,7 @@ the defect changes the seed's conclusion. No torch here.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 import pandas as pd
@@ -24,6 +24,18 @@ __all__ = ["Variant", "Group", "Ablation", "ABLATIONS", "ablation_table", "ablat
            "ablation_sentences", "ablation_runs", "direction", "FINAL_WINDOW"]
 
 FINAL_WINDOW = 100  # episodes of "final performance"
+
+
+class Store(Protocol):
+    """What the ablations read of a :class:`rlstudy.report.RunStore`."""
+
+    returns: dict[str, pd.DataFrame]
+    runs: pd.DataFrame
+    evaluation: dict[str, pd.DataFrame]
+
+    def matrix(self, run_id: str) -> np.ndarray: ...
+
+    def seed_regrets(self, run_id: str) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -136,17 +148,17 @@ def ablation_runs() -> set[str]:
     return runs | {g.published_row for a in ABLATIONS for g in a.groups if g.published_row}
 
 
-def _have(store: Any, run: str) -> bool:
+def _have(store: Store, run: str) -> bool:
     """Whether ``store`` (a report.RunStore) holds a finished run ``run``."""
     return run in store.returns
 
 
-def _final(store: Any, run: str) -> np.ndarray:
+def _final(store: Store, run: str) -> np.ndarray:
     """[S, W]: each seed's last FINAL_WINDOW returns."""
     return final_returns(store.matrix(run), FINAL_WINDOW)
 
 
-def _eval(store: Any, run: str) -> Interval | None:
+def _eval(store: Store, run: str) -> Interval | None:
     """Mean evaluation return over seeds with its interval, None without evaluation.csv."""
     ev = store.evaluation.get(run)
     if ev is None or ev.empty:
@@ -162,7 +174,7 @@ def _reference(g: Group, v: Variant) -> Variant | None:
     return next(r for r in g.variants if r.label == label)
 
 
-def ablation_table(store: Any, ablation: Ablation) -> pd.DataFrame:
+def ablation_table(store: Store, ablation: Ablation) -> pd.DataFrame:
     """One row per (env, variant): seeds, regret mean ± std and its CI, the effect against
     the run it is compared with (variant − that run) with its CI, P(variant's regret lower)
     with its CI, Welch p, whether the effect is resolved, the IQM of the last 100 returns
@@ -202,7 +214,7 @@ def ablation_table(store: Any, ablation: Ablation) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=columns).fillna("–")
 
 
-def ablation_figure(store: Any, ablation: Ablation) -> Any:
+def ablation_figure(store: Store, ablation: Ablation) -> Any:
     """A matplotlib Figure: one panel per env, every variant's mean return ±1 std over
     seeds (a 10-episode moving average), or None when no run is finished. The dotted
     line is the seed's solved criterion."""
@@ -231,7 +243,7 @@ def direction(c: C.Comparison) -> str:
     return "better" if c.diff.high < 0 else "worse"
 
 
-def ablation_sentences(store: Any, ablation: Ablation) -> list[str]:
+def ablation_sentences(store: Store, ablation: Ablation) -> list[str]:
     """Per env, the effect of the defect with its interval and whether it changes the seed's
     conclusion at stake, in one or two sentences generated from the numbers."""
     out = []
@@ -244,7 +256,7 @@ def ablation_sentences(store: Any, ablation: Ablation) -> list[str]:
     return out
 
 
-def _effects(store: Any, g: Group) -> str:
+def _effects(store: Store, g: Group) -> str:
     """'label changes regret by effect [CI] against ref (resolved); …' for every compared
     variant."""
     parts = []
@@ -258,7 +270,7 @@ def _effects(store: Any, g: Group) -> str:
     return "; ".join(parts)
 
 
-def _type_sentence(store: Any, g: Group) -> str:
+def _type_sentence(store: Store, g: Group) -> str:
     """Does 'type 1 has lower regret than type 2' hold with each head?"""
     t1, t2, b1, b2 = g.variants
     ours = C.compare_means(store.seed_regrets(t1.run), store.seed_regrets(t2.run))
@@ -278,7 +290,7 @@ def _type_sentence(store: Any, g: Group) -> str:
             f"'type 1 has lower regret than type 2' here.")
 
 
-def _solved_status(store: Any, run: str, env: str) -> tuple[str, Interval]:
+def _solved_status(store: Store, run: str, env: str) -> tuple[str, Interval]:
     """('solved' / 'not solved' / 'undecided', the last-100 mean return's interval): decided
     when the interval lies on one side of the seed's criterion, with at least 2 seeds."""
     per_seed = _final(store, run).mean(axis=1)
@@ -289,7 +301,7 @@ def _solved_status(store: Any, run: str, env: str) -> tuple[str, Interval]:
     return ("solved" if ci.estimate >= thr else "not solved"), ci
 
 
-def _solved_sentence(store: Any, g: Group) -> str:
+def _solved_sentence(store: Store, g: Group) -> str:
     """Does 'the agent solves the env (the seed's criterion)' hold with and without?"""
     ref, var = g.variants[0], g.variants[1]
     s_ref, ci_ref = _solved_status(store, ref.run, g.env)
@@ -303,7 +315,7 @@ def _solved_sentence(store: Any, g: Group) -> str:
             f"conclusion '{g.env} is solved' holds.")
 
 
-def _variance_sentence(store: Any, g: Group) -> str:
+def _variance_sentence(store: Store, g: Group) -> str:
     """Does 'the baseline lowers the variance across seeds' hold with each critic?"""
     trained, frozen, none = g.variants
     m = {v.run: store.matrix(v.run) for v in g.variants}
@@ -323,7 +335,7 @@ def _variance_sentence(store: Any, g: Group) -> str:
             f"one to 'does the baseline lower the variance across seeds'.")
 
 
-def _gap_sentence(store: Any, g: Group) -> str:
+def _gap_sentence(store: Store, g: Group) -> str:
     """Which variant, if any, explains the gap to the seed's published regret (compared
     per episode), and which one the defaults should use."""
     regrets = {v.label: store.seed_regrets(v.run) for v in g.variants}
