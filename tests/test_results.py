@@ -128,3 +128,27 @@ def test_package_versions():
     v = package_versions()
     assert v["python"].count(".") == 2
     assert "pandas" in v and "rlstudy" in v
+
+
+def test_git_commit_ignores_the_run_folders_a_sweep_rewrites(tmp_path):
+    import subprocess
+
+    from rlstudy.results import git_commit
+
+    def git(*a):
+        subprocess.run(["git", *a], cwd=tmp_path, check=True, capture_output=True)
+
+    git("init", "-q")
+    (tmp_path / "reports").mkdir()
+    (tmp_path / "reports" / "meta.json").write_text("{}")
+    (tmp_path / "code.py").write_text("x = 1\n")
+    (tmp_path / "lib").mkdir()
+    (tmp_path / "lib" / "m.py").write_text("")
+    git("add", ".")
+    git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "init")
+    assert not git_commit(tmp_path).endswith("-dirty")
+    (tmp_path / "reports" / "meta.json").write_text('{"new": 1}')
+    assert not git_commit(tmp_path).endswith("-dirty")
+    (tmp_path / "code.py").write_text("x = 2\n")
+    assert git_commit(tmp_path).endswith("-dirty")
+    assert git_commit(tmp_path / "lib").endswith("-dirty")  # asked from a subfolder (the package's)

@@ -41,12 +41,14 @@ class RunResult:
 
 
 def git_commit(cwd: str | Path | None = None) -> str | None:
-    """The current commit hash (with '-dirty' when the tree has changes), or None."""
+    """The current commit hash, with '-dirty' when tracked files outside reports/ have
+    changes (a sweep rewrites the committed run folders under reports/), or None."""
     try:
         run = lambda *a: subprocess.run(["git", *a], cwd=cwd, capture_output=True, text=True,  # noqa: E731
                                         timeout=10, check=True).stdout.strip()
         sha = run("rev-parse", "HEAD")
-        dirty = run("status", "--porcelain", "--untracked-files=no")
+        dirty = run("status", "--porcelain", "--untracked-files=no", "--", ":/",
+                    ":(top,exclude)reports")
         return sha + ("-dirty" if dirty else "")
     except (OSError, subprocess.SubprocessError):
         return None
