@@ -122,14 +122,19 @@ def write_params_run(root: Path, run_id: str, episodes: int, seeds: list[int],
     return write_run(root / run_id, raw, speed, noise, seed)
 
 
-def write_extra_runs(root: Path) -> Path:
-    """Synthetic runs for the report's sections beyond the seed: every run an ablation
-    reads and Figures 5-6's 20-seed runs (8 seeds here), from their real params files."""
+def extra_run_ids() -> list[str]:
+    """Run ids of the report's sections beyond the seed: every run an ablation reads and
+    Figures 5-6's 20-seed runs."""
     from rlstudy.ablations import ablation_runs
 
-    extra = sorted(ablation_runs() | {p.relative_to(PARAMS).with_suffix("").as_posix()
-                                      for p in PARAMS.glob("reinforce/*/fig[56]-*.yaml")})
-    for k, run_id in enumerate(extra):
+    return sorted(ablation_runs() | {p.relative_to(PARAMS).with_suffix("").as_posix()
+                                     for p in PARAMS.glob("reinforce/*/fig[56]-*.yaml")})
+
+
+def write_extra_runs(root: Path) -> Path:
+    """Synthetic runs of :func:`extra_run_ids` (8 seeds for REINFORCE and the critic
+    ablation, 5 otherwise), from their real params files."""
+    for k, run_id in enumerate(extra_run_ids()):
         n = 8 if "reinforce" in run_id or "ablations/critic" in run_id else 5
         write_params_run(root, run_id, 60, list(range(n)), speed=1.0 + 0.1 * (k % 3),
                          seed=100 + k)

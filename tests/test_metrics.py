@@ -101,3 +101,12 @@ def test_ground_floor_modules_do_not_import_torch(module):
     names = [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
     names += [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
     assert not [n for n in names if n.split(".")[0] == "torch"]
+
+
+def test_evaluation_means_by_hand():
+    from rlstudy.metrics import evaluation_means
+
+    ev = pd.DataFrame({"seed": [1, 1, 0, 0, 0], "eval_episode": [0, 1, 0, 1, 2],
+                       "return": [10.0, 20.0, 3.0, 6.0, 9.0], "length": [10, 20, 3, 6, 9]})
+    out = evaluation_means(ev)
+    assert out.index.tolist() == [0, 1] and out.tolist() == [6.0, 15.0]

@@ -18,13 +18,10 @@ from rlstudy import report as R
 from rlstudy.metrics import regret
 
 sys.path.insert(0, str(Path(__file__).parent))
-from report_fixtures import ROWS, write_all_runs, write_extra_runs, write_run  # noqa: E402
+from report_fixtures import (ROWS, extra_run_ids, write_all_runs, write_extra_runs,  # noqa: E402
+                             write_run)
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-EXTRA = sorted(A.ablation_runs() | {p.relative_to(REPO / "params").with_suffix("").as_posix()
-                                   for p in (REPO / "params").glob("reinforce/*/fig[56]-*.yaml")})
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +42,7 @@ def test_profile_paths():
 
 def test_every_table_row_and_figure_found(store):
     assert store.runs["table"].notna().sum() == len(ROWS) - 2  # Figure 4's runs have no table
-    assert not store.skipped and len(store.runs) == len(ROWS) + len(EXTRA)
+    assert not store.skipped and len(store.runs) == len(ROWS) + len(extra_run_ids())
     for t, spec in R.SEED_TABLES.items():
         rows = R.table_rows(store, t)
         assert list(rows["row"]) == list(range(1, spec.n_rows + 1))

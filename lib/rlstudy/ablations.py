@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from rlstudy import claims as C
+from rlstudy.metrics import evaluation_means
 from rlstudy.stats import Interval, final_returns, iqm_ci, mean_ci
 
 __all__ = ["Variant", "Group", "Ablation", "ABLATIONS", "ablation_table", "ablation_figure",
@@ -163,7 +164,7 @@ def _eval(store: Store, run: str) -> Interval | None:
     ev = store.evaluation.get(run)
     if ev is None or ev.empty:
         return None
-    return mean_ci(ev.groupby("seed")["return"].mean().to_numpy())
+    return mean_ci(evaluation_means(ev).to_numpy())
 
 
 def _reference(g: Group, v: Variant) -> Variant | None:

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["returns_matrix", "regret", "regret_per_episode", "mean_std",
-           "first_solved_episode", "rolling_mean"]
+           "first_solved_episode", "rolling_mean", "evaluation_means"]
 
 
 def returns_matrix(returns: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
@@ -30,6 +30,12 @@ def regret_per_episode(returns: pd.DataFrame, optimal: float) -> pd.Series:
     out = regret(returns, optimal) / n
     out.name = "regret_per_episode"
     return out
+
+
+def evaluation_means(evaluation: pd.DataFrame) -> pd.Series:
+    """Per-seed mean return over the evaluation episodes (evaluation.csv rows: seed,
+    eval_episode, return, length). A Series indexed by seed."""
+    return evaluation.groupby("seed")["return"].mean()
 
 
 def mean_std(values: pd.Series | np.ndarray) -> tuple[float, float]:

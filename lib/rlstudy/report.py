@@ -30,7 +30,7 @@ import pandas as pd
 
 from rlstudy import claims as C
 from rlstudy.envs import solved_threshold
-from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
+from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.results import load_evaluation, load_run, package_versions
 from rlstudy.stats import final_returns, mean_ci
 
@@ -296,7 +296,6 @@ def _num(x: Any) -> str:
 
 def _pm(m: float, s: float, digits: int = 1) -> str:
     return f"{m:,.{digits}f} ± {s:,.{digits}f}"
-
 
 
 def format_table(rows: pd.DataFrame, table: int) -> pd.DataFrame:
@@ -767,8 +766,7 @@ def evaluation_table(store: RunStore) -> pd.DataFrame:
     the ablations, which have their own tables): evaluation return mean over seeds [95%
     CI] beside the training return over the last 100 episodes [95% CI]."""
     rows = []
-    r = store.runs[~store.runs["run_id"].str.startswith("ablations/")]
-    r = r.sort_values(["algorithm", "env", "table", "row", "figure", "run_id"], na_position="last")
+    r = store.runs.loc[_study_runs(store)].sort_values(["algorithm", "env", "table", "row", "figure", "run_id"], na_position="last")
     for run_id, row in r.iterrows():
         ev = store.evaluation.get(run_id)
         if ev is None or ev.empty:
@@ -776,7 +774,7 @@ def evaluation_table(store: RunStore) -> pd.DataFrame:
         cfg = store.config(run_id)
         how = ("greedy" if cfg.get("algorithm") == "dqn"
                else "sampled policy" if cfg.get("eval_sample") else "policy's mode")
-        per_seed = ev.groupby("seed")["return"].mean().to_numpy()
+        per_seed = evaluation_means(ev).to_numpy()
         train = final_returns(store.matrix(run_id), 100).mean(axis=1)
         rows.append({
             "run": run_id,

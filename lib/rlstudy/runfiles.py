@@ -9,7 +9,7 @@ from typing import Any
 import pandas as pd
 
 from rlstudy.config import Config, config_hash, config_to_dict
-from rlstudy.metrics import mean_std, regret, regret_per_episode
+from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode
 from rlstudy.plots import plot_learning_curves
 from rlstudy.results import RunResult, save_run
 
@@ -42,7 +42,7 @@ def run_summary(result: RunResult, cfg: Config) -> tuple[str, pd.DataFrame]:
     m, s = mean_std(table["regret"])
     line = f"regret {m:,.1f} ± {s:,.1f} over {len(table)} seeds (published: {cfg.published_regret})"
     if result.evaluation is not None and len(result.evaluation):
-        per_seed = result.evaluation.groupby("seed")["return"].mean()
+        per_seed = evaluation_means(result.evaluation)
         table["evaluation return"] = per_seed
         em, es = mean_std(per_seed)
         line += f"; evaluation return {em:,.1f} ± {es:,.1f} ({cfg.eval_episodes} episodes per seed)"

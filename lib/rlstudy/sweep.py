@@ -1,7 +1,8 @@
 """``python -m rlstudy sweep``: every params file through its notebook, cached and parallel.
 
 Layout. ``params/<algorithm>/<env>/<name>.yaml`` runs through ``notebooks/<algorithm>.ipynb``
-(the notebook of the file's ``algorithm``, so ``params/ablations/...`` files work alike) into ``reports/runs/<algorithm>/<env>/<name>/`` (profile ``full``) or
+(the notebook of the file's ``algorithm``, so ``params/ablations/...`` files work alike)
+into ``reports/runs/<algorithm>/<env>/<name>/`` (profile ``full``) or
 ``reports/profiles/<profile>/runs/<algorithm>/<env>/<name>/`` (any other profile), which
 then holds run.ipynb (the executed notebook), run.log (papermill's output), returns.csv,
 meta.json and curve.png. ``params/profiles/`` holds the profiles, not runs.
@@ -621,8 +622,9 @@ def execute(todo: list[Run], executor: Executor, profile: str, overrides: dict[s
 
     def judge(e: Ended) -> None:
         run, rc, wall = e.run, e.returncode, e.wall_s
-        trained = _trained_config_mismatch(run) if rc == 0 and up_to_date(run) else None
-        if rc == 0 and up_to_date(run) and trained is None:
+        done = rc == 0 and up_to_date(run)
+        trained = _trained_config_mismatch(run) if done else None
+        if done and trained is None:
             finish(Outcome(run, True, wall))
         elif trained is not None:
             _log_error(run, trained)
