@@ -29,7 +29,7 @@ import pytest
 from rlstudy import ray_executor
 from rlstudy.cli import main
 from rlstudy.ray_executor import store_run_files
-from test_sweep import DERIVED, DQN, NOTEBOOKS, REINFORCE, _ran, _sweep, _tree
+from test_sweep import DERIVED, DQN, NOTEBOOKS, REINFORCE, _finished, _ran, _sweep, _tree
 
 needs_ray = pytest.mark.skipif(importlib.util.find_spec("ray") is None,
                                reason="Ray is not installed (make setup-ray)")
@@ -280,8 +280,8 @@ def test_a_killed_worker_leaves_its_run_not_done(tmp_path: Path, ray_folder: Pat
     assert rc == 1, out + err
     assert "as Ray tasks on a local Ray" in out
     assert "total: 1 done, 1 failed" in out
-    failed = [ln for ln in out.splitlines() if ln.startswith("FAILED")]
-    assert len(failed) == 1 and "dqn/cartpole/a" in failed[0] and "Worker" in failed[0], out
+    failed = [(name, rest) for status, name, rest in _finished(out) if status == "FAILED"]
+    assert len(failed) == 1 and failed[0][0] == "dqn/cartpole/a" and "Worker" in failed[0][1], out
     assert not (runs / "dqn/cartpole/a/meta.json").exists()
     assert (runs / "reinforce/cartpole/b/meta.json").is_file()
     assert "dqn/cartpole/a: ray: " in out.split("failed run(s):", 1)[1]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -51,8 +52,19 @@ def _sweep(tmp: Path, capsys, *args: str) -> tuple[int, str]:
     return rc, capsys.readouterr().out
 
 
+#: One finished run's line: status, run name, wall time. Searched, not anchored at the line's
+#: start: Ray's driver prints its own "(raylet) ..." messages from a thread, and one can land in
+#: front of a sweep line on the same line.
+FINISHED = re.compile(r"(done|FAILED) {2,}(\S+) +\d+(?:\.\d+)? s\b(.*)")
+
+
+def _finished(out: str) -> list[tuple[str, str, str]]:
+    """(status, run name, rest of the line) for every run the sweep reports as finished."""
+    return [m.groups() for m in FINISHED.finditer(out)]
+
+
 def _ran(out: str) -> list[str]:
-    return sorted(ln.split()[1] for ln in out.splitlines() if ln.startswith(("done", "FAILED")))
+    return sorted(name for _, name, _ in _finished(out))
 
 
 # ---------------------------------------------------------------- fast: no notebook runs
