@@ -48,7 +48,7 @@ report: setup ## run what is stale, then build the report as HTML and PDF (PROFI
 lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel
 	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=.
 
-bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds)
+bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds), and the DQN gradient step by stack size
 	$(PY) -m rlstudy bench
 
 clean: ## remove the venv and caches (never the committed reports)

@@ -6,7 +6,7 @@ import argparse
 import time
 from typing import Any
 
-__all__ = ["measure", "add_parser"]
+__all__ = ["measure", "update_ms", "add_parser"]
 
 
 def measure(algorithm: str, n_seeds: int, env: str = "CartPole-v1", seconds: float = 20.0,
@@ -36,6 +36,38 @@ def measure(algorithm: str, n_seeds: int, env: str = "CartPole-v1", seconds: flo
             "seed_steps_per_cpu_s": result.seed_steps / cpu}
 
 
+def update_ms(n_seeds: int, repeats: int = 5, steps: int = 100, device: str = "cpu") -> float:
+    """Milliseconds of one stacked DQN gradient step (all ``n_seeds`` seeds) on a fixed
+    CartPole-shaped batch: the best of ``repeats`` means over ``steps`` steps."""
+    import numpy as np
+    import torch
+
+    from rlstudy.agents.dqn import DQNAgent
+    from rlstudy.config import DQNConfig, make_config
+    from rlstudy.train import flush_denormals, resolve_device
+
+    torch.set_num_threads(1)
+    cfg = make_config(dict(algorithm="dqn", env="CartPole-v1", seeds=list(range(n_seeds)),
+                           device=device), "<bench>")
+    assert isinstance(cfg, DQNConfig)
+    agent = DQNAgent(cfg, 4, 2, resolve_device(device))
+    rng = np.random.default_rng(0)
+    shape = (n_seeds, cfg.batch_size)
+    batch = (rng.standard_normal((*shape, 4)).astype(np.float32), rng.integers(0, 2, shape),
+             np.ones(shape, np.float32), rng.standard_normal((*shape, 4)).astype(np.float32),
+             np.zeros(shape, np.float32))
+    best = float("inf")
+    with flush_denormals():
+        for _ in range(10):
+            agent.update(*batch)
+        for _ in range(repeats):
+            t = time.perf_counter()
+            for _ in range(steps):
+                agent.update(*batch)
+            best = min(best, (time.perf_counter() - t) / steps * 1e3)
+    return best
+
+
 def _cmd(args: argparse.Namespace) -> int:
     cases = [("dqn", 1), ("dqn", 5), ("dqn", 10), ("reinforce", 5)]
     targets = {("dqn", 10): 1800.0, ("reinforce", 5): 30000.0}
@@ -48,6 +80,10 @@ def _cmd(args: argparse.Namespace) -> int:
         print(f"{algo + ' x' + str(n) + ' seeds':<18}{r['seed_steps']:>12,}{r['wall_s']:>9.1f}"
               f"{r['seed_steps_per_s']:>15,.0f}{r['seed_steps_per_cpu_s']:>12,.0f}  {verdict}",
               flush=True)
+    print("\nDQN gradient step (one per seed, batch 64), by stack size:")
+    for n in (1, 5, 10, 20, 40):
+        ms = update_ms(n, device=args.device)
+        print(f"  {n:>2} seeds  {ms:6.2f} ms  {ms / n:5.3f} ms per seed", flush=True)
     return 0
 
 
