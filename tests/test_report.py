@@ -199,3 +199,12 @@ def test_timing_table_times_derived_runs_by_their_source(store):
     t = R.timing_table(store).set_index("run")
     assert all(not str(v).startswith("from") for v in t["wall time (min)"])
     assert (t["seed-steps/s"].astype(float) > 0).all()
+
+
+def test_elapsed_spans_first_start_to_last_finish():
+    metas = [{"finished_at": "2026-01-01T00:10:00+00:00", "wall_time_s": 600.0},  # 00:00-00:10
+             {"finished_at": "2026-01-01T00:25:00+00:00", "wall_time_s": 300.0},  # 00:20-00:25
+             {"finished_at": "2026-01-01T00:12:00+00:00", "wall_time_s": 0.0},  # derived run
+             {"wall_time_s": 5.0}]  # no timestamp: left out
+    assert R.elapsed_s(metas) == pytest.approx(25 * 60.0)
+    assert R.elapsed_s([{"wall_time_s": 1.0}]) is None

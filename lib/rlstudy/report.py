@@ -495,6 +495,18 @@ def timing_table(store: RunStore) -> pd.DataFrame:
     }).reset_index(drop=True)
 
 
+def elapsed_s(metas: Iterable[dict[str, Any]]) -> float | None:
+    """Seconds from the earliest run's start (its finish minus its training time) to the
+    latest run's finish; None without timestamps. Counts no notebook start-up, so it reads
+    a little under the sweep's own total."""
+    spans = [(datetime.fromisoformat(m["finished_at"]), float(m.get("wall_time_s") or 0.0))
+             for m in metas if m.get("finished_at")]
+    if not spans:
+        return None
+    start = min(t.timestamp() - w for t, w in spans)
+    return max(t.timestamp() for t, _ in spans) - start
+
+
 def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
     """Where the numbers come from: commits, versions, machines, dates, profile, total time."""
     metas = list(store.meta.values())
@@ -510,10 +522,14 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
             versions.setdefault(k, set()).add(str(v))
     finished = sorted(m.get("finished_at") for m in metas if m.get("finished_at"))
     total = float(np.nansum([m.get("wall_time_s") or 0.0 for m in metas]))
+    span = elapsed_s(metas)
     rows = [
         ("profile", profile),
         ("runs", str(len(metas))),
-        ("total wall time of the runs", f"{total / 60:,.1f} min ({total / 3600:,.2f} h)"),
+        ("training time summed over the runs (one core each)",
+         f"{total / 60:,.1f} min ({total / 3600:,.2f} h)"),
+        ("elapsed, first run's start to last run's finish",
+         "–" if span is None else f"{span / 60:,.1f} min (runs trained side by side)"),
         ("runs finished", f"{finished[0]} … {finished[-1]}" if finished else "–"),
         ("git commit of the runs", uniq(m.get("git_commit") for m in metas)),
         ("machine of the runs", uniq(m.get("machine") for m in metas)),
