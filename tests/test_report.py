@@ -208,3 +208,10 @@ def test_elapsed_spans_first_start_to_last_finish():
              {"wall_time_s": 5.0}]  # no timestamp: left out
     assert R.elapsed_s(metas) == pytest.approx(25 * 60.0)
     assert R.elapsed_s([{"wall_time_s": 1.0}]) is None
+
+
+def test_report_paths_are_shown_relative_to_the_working_directory(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert R._cwd_relative(tmp_path / "reports/runs") == "reports/runs"
+    outside = tmp_path.parent / "elsewhere"
+    assert R._cwd_relative(outside) == str(outside.resolve())

@@ -953,6 +953,16 @@ def _atomic_replace(tmp: Path, final: Path) -> None:
     os.replace(tmp, final)
 
 
+def _cwd_relative(path: Path) -> str:
+    """``path`` relative to the working directory when it lies below it (the notebook runs
+    there and prints it), else absolute: the report shows no machine-specific prefix."""
+    path = path.resolve()
+    try:
+        return path.relative_to(Path.cwd().resolve()).as_posix()
+    except ValueError:
+        return str(path)
+
+
 def build_report(profile: str = "full", runs_root: str | Path | None = None,
                  out_dir: str | Path | None = None, params_dir: str | Path | None = "params",
                  notebook: str | Path = "notebooks/report.ipynb", pdf: bool = True,
@@ -976,8 +986,8 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
     try:
         cmd = [sys.executable, "-m", "papermill", "-k", "python3", "--cwd", ".",
                "--no-progress-bar", "--execution-timeout", str(timeout_s), str(notebook),
-               str(tmp["ipynb"]), "-p", "runs_dir", str(runs_root), "-p", "profile", profile,
-               "-p", "params_dir", str(Path(params_dir).resolve()) if params_dir else ""]
+               str(tmp["ipynb"]), "-p", "runs_dir", _cwd_relative(runs_root), "-p", "profile",
+               profile, "-p", "params_dir", _cwd_relative(Path(params_dir)) if params_dir else ""]
         log.info("executing %s", notebook)
         subprocess.run(cmd, check=True)
         nb = nbformat.read(tmp["ipynb"], as_version=4)
