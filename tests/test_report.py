@@ -16,6 +16,7 @@ from html import escape as html_escape
 from rlstudy import ablations as A
 from rlstudy import report as R
 from rlstudy.metrics import regret
+from rlstudy.sweep import relative_path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from report_fixtures import (ROWS, extra_run_ids, write_all_runs, write_extra_runs,  # noqa: E402
@@ -212,6 +213,7 @@ def test_elapsed_spans_first_start_to_last_finish():
 
 def test_report_paths_are_shown_relative_to_the_working_directory(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    assert R._cwd_relative(tmp_path / "reports/runs") == "reports/runs"
+    cwd = Path.cwd()
+    assert relative_path(tmp_path / "reports/runs", cwd) == "reports/runs"
     outside = tmp_path.parent / "elsewhere"
-    assert R._cwd_relative(outside) == str(outside.resolve())
+    assert relative_path(outside, cwd) == str(outside.resolve())

@@ -33,6 +33,7 @@ from rlstudy.envs import solved_threshold
 from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.results import load_evaluation, load_run, package_versions
 from rlstudy.stats import final_returns, mean_ci
+from rlstudy.sweep import relative_path
 
 __all__ = ["TableSpec", "FigureSpec", "SEED_TABLES", "SEED_FIGURES", "SECTIONS", "RunStore",
            "profile_paths", "convergence_window", "discover_runs", "load_runs", "variant_label", "table_rows",
@@ -953,16 +954,6 @@ def _atomic_replace(tmp: Path, final: Path) -> None:
     os.replace(tmp, final)
 
 
-def _cwd_relative(path: Path) -> str:
-    """``path`` relative to the working directory when it lies below it (the notebook runs
-    there and prints it), else absolute: the report shows no machine-specific prefix."""
-    path = path.resolve()
-    try:
-        return path.relative_to(Path.cwd().resolve()).as_posix()
-    except ValueError:
-        return str(path)
-
-
 def build_report(profile: str = "full", runs_root: str | Path | None = None,
                  out_dir: str | Path | None = None, params_dir: str | Path | None = "params",
                  notebook: str | Path = "notebooks/report.ipynb", pdf: bool = True,
@@ -984,10 +975,12 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
     tmp = {k: Path(tempfile.mkstemp(prefix=".tmp-report-", suffix=f".{k}", dir=out_dir)[1])
            for k in paths}
     try:
+        cwd = Path.cwd()  # papermill runs the notebook there (--cwd .): paths shown below it
         cmd = [sys.executable, "-m", "papermill", "-k", "python3", "--cwd", ".",
                "--no-progress-bar", "--execution-timeout", str(timeout_s), str(notebook),
-               str(tmp["ipynb"]), "-p", "runs_dir", _cwd_relative(runs_root), "-p", "profile",
-               profile, "-p", "params_dir", _cwd_relative(Path(params_dir)) if params_dir else ""]
+               str(tmp["ipynb"]), "-p", "runs_dir", relative_path(runs_root, cwd),
+               "-p", "profile", profile,
+               "-p", "params_dir", relative_path(Path(params_dir), cwd) if params_dir else ""]
         log.info("executing %s", notebook)
         subprocess.run(cmd, check=True)
         nb = nbformat.read(tmp["ipynb"], as_version=4)

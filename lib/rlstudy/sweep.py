@@ -70,7 +70,7 @@ from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, lo
 __all__ = ["NOTEBOOK_PARAMETERS", "BUDGET_FIELDS", "notebook_config", "injected_fields",
            "load_profile", "library_digest", "notebook_digest", "params_digest", "plan",
            "run_sweep", "add_parser", "Run", "PapermillJob", "papermill_job", "papermill_env",
-           "Ended", "Executor", "LocalExecutor", "execute"]
+           "Ended", "Executor", "LocalExecutor", "execute", "relative_path"]
 
 #: The parameters cell of notebooks/dqn.ipynb and notebooks/reinforce.ipynb; any other
 #: injected name is a config field.
@@ -281,7 +281,8 @@ def _estimate_cost(cfg: Config | None) -> float:
     return cfg.episodes * len(cfg.seeds) ** 0.8 * per_episode
 
 
-def _rel(path: Path, root: Path) -> str:
+def relative_path(path: Path, root: Path) -> str:
+    """``path`` relative to ``root`` when it lies below it, else absolute (both resolved)."""
     try:
         return path.resolve().relative_to(root.resolve()).as_posix()
     except ValueError:
@@ -360,7 +361,8 @@ def _select(runs: list[Run], only: str | None, params_root: Path, root: Path) ->
         return list(runs)
     chosen = []
     for r in runs:
-        names = (r.name, r.name + ".yaml", _rel(r.params, root), r.params.name, r.params.stem)
+        names = (r.name, r.name + ".yaml", relative_path(r.params, root), r.params.name,
+                 r.params.stem)
         if any(fnmatch.fnmatch(n, only) for n in names):
             chosen.append(r)
     for r in list(chosen):  # a derived run needs its source (skipped if up to date)
@@ -405,7 +407,8 @@ def _summary(run: Run) -> str:
 
 def _run_meta(run: Run, profile: str, root: Path) -> dict[str, Any]:
     return {"inputs_hash": run.inputs_hash, "inputs": run.inputs, "profile": profile,
-            "params_file": _rel(run.params, root), "notebook": _rel(run.notebook, root)}
+            "params_file": relative_path(run.params, root),
+            "notebook": relative_path(run.notebook, root)}
 
 
 @dataclass(frozen=True)
@@ -434,8 +437,8 @@ def papermill_job(run: Run, profile: str, overrides: dict[str, Any], root: Path
                               "run_meta": _run_meta(run, profile, root),
                               "episodes": None, "seeds": None}
     params.update(overrides)  # episodes, seeds (notebook parameters), eval_episodes (a field)
-    return PapermillJob(_rel(run.notebook, root), _rel(run.params, root),
-                        _rel(run.out_dir, root), params)
+    return PapermillJob(relative_path(run.notebook, root), relative_path(run.params, root),
+                        relative_path(run.out_dir, root), params)
 
 
 def papermill_env() -> dict[str, str]:
@@ -457,8 +460,8 @@ def _derive(run: Run, profile: str, root: Path) -> None:
                        device=str(src_meta.get("device", "cpu")),
                        seed_steps=int(mine["length"].sum()), evaluation=evaluation)
     extra = {**_run_meta(run, profile, root),
-             "results_from": {"params_file": _rel(run.source.params, root),
-                              "run_dir": _rel(run.source.out_dir, root),
+             "results_from": {"params_file": relative_path(run.source.params, root),
+                              "run_dir": relative_path(run.source.out_dir, root),
                               "inputs_hash": src_meta.get("inputs_hash"),
                               "seeds": list(src_meta.get("seeds", [])),
                               "wall_time_s": src_meta.get("wall_time_s")}}
@@ -738,7 +741,7 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
           file=out, flush=True)
     if dry_run:
         for r in sorted(todo, key=lambda r: (-r.cost, r.name)):
-            print(f"  would run {r.name} -> {_rel(r.out_dir, root)}", file=out)
+            print(f"  would run {r.name} -> {relative_path(r.out_dir, root)}", file=out)
         return 0
     t = time.perf_counter()
     with _sweep_lock(reports_root, pname) as held:
@@ -755,8 +758,8 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
         print(f"{len(failed)} failed run(s):", file=out)
         for o in failed:
             nb = o.run.executed if o.run.executed.is_file() else "(none)"
-            print(f"  {o.run.name}: {o.message}\n    log {_rel(o.run.log, root)}\n"
-                  f"    notebook {nb if nb == '(none)' else _rel(nb, root)}", file=out)
+            print(f"  {o.run.name}: {o.message}\n    log {relative_path(o.run.log, root)}\n"
+                  f"    notebook {nb if nb == '(none)' else relative_path(nb, root)}", file=out)
         return 1
     return 0
 
