@@ -190,17 +190,28 @@ def test_adam_select_continues_each_kept_seed_exactly():
                                    rtol=1e-6)
 
 
-def test_dueling_heads_off_diagonal_blocks_stay_zero_under_training():
+def td_batch(seed: int = 0) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """obs[S, B, obs_dim], action[S, B], target[S, B] for a TD step."""
+    g = torch.Generator().manual_seed(seed)
+    return (torch.randn(S, B, OBS_DIM, generator=g),
+            torch.randint(0, N_ACTIONS, (S, B), generator=g), torch.randn(S, B, generator=g))
+
+
+@pytest.mark.parametrize("training", ["autograd", "td_gradients"])
+def test_dueling_heads_off_diagonal_blocks_stay_zero_under_training(training):
     mods, stack = make_stack("dueling-mean")
     opt = make_adam(stack.parameters(), 0.05)
-    x = obs_stack()
+    x, action, target = td_batch()
     for _ in range(5):
         opt.zero_grad()
-        stack.forward(x).square().sum().backward()
-        stack.mask_gradients()
+        if training == "autograd":
+            stack.forward(x).square().sum().backward()
+            stack.mask_gradients()
+        else:
+            stack.td_gradients(x, action, target)
         opt.step()
-    w = stack.params["heads.w"].detach()  # [S, value_hidden + advantage_hidden, 1 + A]
-    assert torch.count_nonzero(w[:, :16, 1:]) == 0 and torch.count_nonzero(w[:, 16:, :1]) == 0
+    w = stack.params["heads.w"].detach()  # [S, 1 + A, value_hidden + advantage_hidden]
+    assert torch.count_nonzero(w[:, 1:, :16]) == 0 and torch.count_nonzero(w[:, :1, 16:]) == 0
     # and the trained stack still hands out ordinary modules that compute the same Q
     with torch.no_grad():
         out = stack.forward(x)
@@ -235,3 +246,34 @@ def test_stack_forward_of_a_seed_is_bit_identical_whatever_the_stack_size(kind):
     alone = stack.select(torch.tensor([2]))
     with torch.no_grad():
         assert torch.equal(stack.forward(x)[2], alone.forward(x[2:3])[0])
+
+
+@pytest.mark.parametrize("aggregation", ["mean", "max"])
+@pytest.mark.parametrize("scope", ["state", "batch"])
+def test_td_gradients_equal_autograd_of_the_td_loss(aggregation, scope):
+    """The hand-written backward pass gives autograd's loss and (masked) gradients."""
+    stack = DuelingStack.from_networks(duelings(aggregation, scope), CPU)
+    x, action, target = td_batch()
+    q = stack.forward(x).gather(-1, action.unsqueeze(-1)).squeeze(-1)
+    loss = (q - target).square().mean(dim=1)
+    loss.sum().backward()
+    stack.mask_gradients()
+    expected = {n: p.grad.clone() for n, p in stack.params.items()}
+    for p in stack.parameters():
+        p.grad = None
+    got = stack.td_gradients(x, action, target)
+    torch.testing.assert_close(got, loss.detach(), atol=1e-6, rtol=1e-6)
+    for n, p in stack.params.items():
+        torch.testing.assert_close(p.grad, expected[n], atol=1e-6, rtol=1e-5, msg=n)
+    assert torch.count_nonzero(stack.params["heads.w"].grad[:, 1:, :16]) == 0
+
+
+def test_td_gradients_of_a_seed_are_bit_identical_whatever_the_stack_size():
+    """Seed 2's TD gradient alone equals its slice of a stack of 3, bit for bit."""
+    stack = DuelingStack.from_networks(duelings("max"), CPU)
+    alone = stack.select(torch.tensor([2]))
+    x, action, target = td_batch(1)
+    stack.td_gradients(x, action, target)
+    alone.td_gradients(x[2:3], action[2:3], target[2:3])
+    for n in stack.names:
+        assert torch.equal(stack.params[n].grad[2:3], alone.params[n].grad), n

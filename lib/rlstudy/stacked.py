@@ -1,9 +1,11 @@
 """Seed-stacked networks: S one-seed modules as one stack of weights, applied with bmm.
 
-A stack holds, per layer, ``weight[S, in, out]`` and ``bias[S, 1, out]``; inputs are
-``x[S, B, in]``. Seed k's slice is exactly seed k's ordinary module from :mod:`rlstudy.nets`,
-and :meth:`Stack.to_module` hands it back as one. Adam is elementwise, so one Adam over
-the stack is S independent Adams (:class:`StackedAdam`).
+A batch-major stack (the policy and critic) holds, per layer, ``weight[S, in, out]`` and
+``bias[S, 1, out]`` and maps ``x[S, B, in]``; the dueling Q-stack is features-first:
+``weight[S, out, in]``, ``bias[S, out, 1]``, activations ``[S, features, B]`` (on this CPU
+its thin output layer is 4x faster that way). Seed k's slice is exactly seed k's ordinary
+module from :mod:`rlstudy.nets`, and :meth:`Stack.load_into` hands it back as one. Adam
+is elementwise, so one Adam over the stack is S independent Adams (:class:`StackedAdam`).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
+import numpy as np
 import torch
 import torch.optim.adam as torch_adam
 from torch import nn
@@ -40,10 +43,17 @@ def _linear(x: torch.Tensor, w: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     return torch.baddbmm(b, x, w)
 
 
+def _linear_t(x: torch.Tensor, w: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Features-first layer: w[S, out, in] @ x[S, in, B] + b[S, out, 1] -> [S, out, B]."""
+    return torch.baddbmm(b, w, x)
+
+
 class Stack:
     """Named stacked parameters; subclasses define the layers and ``forward``."""
 
     names: tuple[str, ...] = ()
+    #: weight[S, out, in], bias[S, out, 1] (nn.Linear order) if True, else [S, in, out], [S, 1, out]
+    features_first = False
 
     def __init__(self, params: dict[str, torch.Tensor], **hyper: object) -> None:
         self.params = {n: nn.Parameter(params[n]) for n in self.names}
@@ -65,8 +75,12 @@ class Stack:
             parts = []
             for layers in per_module:
                 lin = layers[layer]
-                parts.append(lin.weight.detach().T if kind == "w"
-                             else lin.bias.detach().unsqueeze(0))
+                if kind == "w":
+                    w = lin.weight.detach()  # [out, in]
+                    parts.append(w if cls.features_first else w.T)
+                else:
+                    b = lin.bias.detach()
+                    parts.append(b.unsqueeze(-1) if cls.features_first else b.unsqueeze(0))
             params[name] = torch.stack(parts).to(device).contiguous()
         return cls(params, **hyper)
 
@@ -74,8 +88,9 @@ class Stack:
         """Copy seed k's slice of the stack into a one-seed ``module`` and return it."""
         with torch.no_grad():
             for layer, lin in self._layers(module).items():
-                w = self.params[f"{layer}.w"][k].T
-                b = self.params[f"{layer}.b"][k, 0]
+                w = self.params[f"{layer}.w"][k]
+                b = self.params[f"{layer}.b"][k]
+                w, b = (w, b[:, 0]) if self.features_first else (w.T, b[0])
                 if isinstance(lin, (_TwoStreams, _Heads)):
                     lin.copy_(w, b)
                 else:
@@ -118,27 +133,31 @@ class Stack:
 
 
 class DuelingStack(Stack):
-    """S dueling Q-networks, laid out for few, large matmuls.
+    """S dueling Q-networks, features-first, laid out for few, large matmuls.
 
     ``streams``: the value and advantage hidden layers as one layer (outputs concatenated);
     ``heads``: the value and advantage output layers as one block-diagonal layer,
-    weight[S, value_hidden + advantage_hidden, 1 + n_actions] whose off-diagonal blocks
+    weight[S, 1 + n_actions, value_hidden + advantage_hidden] whose off-diagonal blocks
     are zero and stay zero (their gradient is masked; Adam then never moves them).
+    Training uses :meth:`td_gradients`, a hand-written backward pass (no autograd graph).
     """
 
     names = ("shared.w", "shared.b", "streams.w", "streams.b", "heads.w", "heads.b")
+    features_first = True
 
     def __init__(self, params: dict[str, torch.Tensor], aggregation: str = "mean",
                  aggregation_scope: str = "state", value_hidden: int = 256) -> None:
         super().__init__(params, aggregation=aggregation, aggregation_scope=aggregation_scope,
                          value_hidden=value_hidden)
+        if aggregation not in ("mean", "max"):
+            raise ValueError(f"aggregation must be 'mean' or 'max', got {aggregation!r}")
         self.aggregation = aggregation
         self.scope = aggregation_scope
         self.value_hidden = value_hidden
         mask = torch.zeros_like(self.params["heads.w"][:1])
-        mask[:, :value_hidden, :1] = 1.0
-        mask[:, value_hidden:, 1:] = 1.0
-        self.heads_mask = mask  # [1, value_hidden + advantage_hidden, 1 + n_actions]
+        mask[:, :1, :value_hidden] = 1.0
+        mask[:, 1:, value_hidden:] = 1.0
+        self.heads_mask = mask  # [1, 1 + n_actions, value_hidden + advantage_hidden]
 
     @staticmethod
     def _layers(module: nn.Module) -> dict[str, Any]:
@@ -153,18 +172,85 @@ class DuelingStack(Stack):
                                 value_hidden=net.value_hidden.out_features)
 
     def mask_gradients(self) -> None:
-        """Zero the gradient of the heads' off-diagonal blocks (call after backward)."""
+        """Zero the heads' off-diagonal gradient blocks (after an autograd backward)."""
         grad = self.params["heads.w"].grad
         if grad is not None:
             grad.mul_(self.heads_mask)
 
-    def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        """obs[S, B, obs_dim] -> q[S, B, n_actions]."""
+    def _layers_t(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """obs[S, B, obs_dim] -> hidden activations h1[S, shared, B], h2[S, streams, B] and
+        the heads' output out[S, 1 + n_actions, B] (row 0 the value, then the advantages)."""
         p = self.params
-        h = torch.relu_(_linear(obs, p["shared.w"], p["shared.b"]))
-        s = torch.relu_(_linear(h, p["streams.w"], p["streams.b"]))
-        out = _linear(s, p["heads.w"], p["heads.b"])  # [S, B, 1 + n_actions]
-        return aggregate(out[..., :1], out[..., 1:], self.aggregation, self.scope)  # type: ignore[arg-type]
+        h1 = torch.relu_(_linear_t(obs.transpose(1, 2), p["shared.w"], p["shared.b"]))
+        h2 = torch.relu_(_linear_t(h1, p["streams.w"], p["streams.b"]))
+        return h1, h2, _linear_t(h2, p["heads.w"], p["heads.b"])
+
+    def _q(self, out: torch.Tensor) -> torch.Tensor:
+        """Heads' output out[S, 1 + n_actions, B] -> q[S, B, n_actions] (a transposed view in)."""
+        o = out.transpose(1, 2)
+        return aggregate(o[..., :1], o[..., 1:],
+                         self.aggregation, self.scope)  # type: ignore[arg-type]
+
+    def forward(self, obs: torch.Tensor) -> torch.Tensor:
+        """obs[S, B, obs_dim] -> q[S, B, n_actions] (differentiable)."""
+        return self._q(self._layers_t(obs)[2])
+
+    @torch.no_grad()
+    def act_values(self, obs: np.ndarray) -> np.ndarray:
+        """obs[S, obs_dim] -> q[S, n_actions] with numpy on views of the CPU weights (acting:
+        one state per seed, where torch's per-op cost is 4x the arithmetic)."""
+        w = {n: p.detach().numpy() for n, p in self.params.items()}
+        h = np.maximum(np.matmul(w["shared.w"], obs[:, :, None]) + w["shared.b"], 0.0)
+        h = np.maximum(np.matmul(w["streams.w"], h) + w["streams.b"], 0.0)
+        out = torch.from_numpy(np.matmul(w["heads.w"], h) + w["heads.b"])  # [S, 1 + A, 1]
+        return self._q(out)[:, 0].numpy()
+
+    @torch.no_grad()
+    def td_gradients(self, obs: torch.Tensor, action: torch.Tensor,
+                     target: torch.Tensor) -> torch.Tensor:
+        """Set every parameter's ``.grad`` to that of sum_k loss_k, loss_k the mean over the
+        batch of (Q_k(s, a) - y)^2, by a hand-written backward pass; return loss[S].
+
+        obs[S, B, obs_dim], action[S, B] (int64), target y[S, B]. The heads' gradient comes
+        masked. Equal to autograd's gradient of :meth:`forward` (ties of a max aggregation
+        share the gradient evenly, as torch's amax does).
+        """
+        p = self.params
+        h1, h2, out = self._layers_t(obs)
+        adv = out[:, 1:]  # [S, A, B]
+        n_actions, batch = adv.shape[1], adv.shape[2]
+        act = action.unsqueeze(1)  # [S, 1, B]
+        q = self._q(out)  # [S, B, A]
+        err = q.gather(-1, action.unsqueeze(-1)).squeeze(-1) - target  # [S, B]
+        d_qa = err * (2.0 / batch)  # d loss / d Q(s, a), [S, B]
+        # Q = V + A - agg(A): dV = dQ(s, a); dA = onehot(a) dQ(s, a) - weights * sum(dQ)
+        per_state = self.scope == "state"
+        dims: tuple[int, ...] = (1,) if per_state else (1, 2)
+        weights: torch.Tensor | float  # d agg(A) / dA: uniform (mean) or the argmax (max)
+        if self.aggregation == "mean":
+            weights = 1.0 / (n_actions if per_state else n_actions * batch)
+        else:
+            hit = (adv == adv.amax(dim=dims, keepdim=True)).to(adv.dtype)
+            weights = hit / hit.sum(dim=dims, keepdim=True)
+        total = d_qa.unsqueeze(1) if per_state else d_qa.sum(dim=1).view(-1, 1, 1)  # sum dQ
+        d_out = torch.empty_like(out)  # [S, 1 + A, B]
+        d_out[:, 0] = d_qa
+        d_adv = d_out[:, 1:]
+        d_adv.copy_((weights * total).expand_as(d_adv)).neg_()
+        d_adv.scatter_add_(1, act, d_qa.unsqueeze(1))
+        grads = {"heads.w": torch.bmm(d_out, h2.transpose(1, 2)).mul_(self.heads_mask),
+                 "heads.b": d_out.sum(dim=2, keepdim=True)}
+        d_h2 = torch.ops.aten.threshold_backward(torch.bmm(p["heads.w"].transpose(1, 2), d_out),
+                                                  h2, 0)
+        grads["streams.w"] = torch.bmm(d_h2, h1.transpose(1, 2))
+        grads["streams.b"] = d_h2.sum(dim=2, keepdim=True)
+        d_h1 = torch.ops.aten.threshold_backward(torch.bmm(p["streams.w"].transpose(1, 2), d_h2),
+                                                  h1, 0)
+        grads["shared.w"] = torch.bmm(d_h1, obs)
+        grads["shared.b"] = d_h1.sum(dim=2, keepdim=True)
+        for name, grad in grads.items():
+            p[name].grad = grad
+        return err.square().mean(dim=1)
 
 
 class _TwoStreams:

@@ -444,7 +444,7 @@ def papermill_job(run: Run, profile: str, overrides: dict[str, Any], root: Path
 def papermill_env() -> dict[str, str]:
     """The environment of a papermill process: one thread per math library, unbuffered."""
     return {**os.environ, "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
-            "PYTHONUNBUFFERED": "1"}
+            "OPENBLAS_NUM_THREADS": "1", "PYTHONUNBUFFERED": "1"}
 
 
 def _derive(run: Run, profile: str, root: Path) -> None:

@@ -49,12 +49,14 @@ class DQNAgent:
 
     @torch.no_grad()
     def q_values(self, obs: np.ndarray) -> np.ndarray:
-        """obs[S, obs_dim] -> q[S, n_actions].
+        """obs[S, obs_dim] -> q[S, n_actions] of the online networks.
 
-        Each observation goes in as two identical rows: a one-row batched matmul rounds
-        differently with the stack size (it takes another CPU kernel), two rows do not.
+        On the CPU numpy computes it (:meth:`DuelingStack.act_values`: a seed's values do not
+        depend on the stack size); on a GPU the stack's forward does.
         """
-        x = torch.from_numpy(obs).to(self.device).unsqueeze(1).expand(-1, 2, -1).contiguous()
+        if self.device.type == "cpu":
+            return self.online.act_values(obs)
+        x = torch.from_numpy(obs).to(self.device).unsqueeze(1)
         return self.online.forward(x)[:, 0].cpu().numpy()
 
     def update(self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray,
@@ -72,15 +74,11 @@ class DQNAgent:
         with torch.no_grad():
             y = td_targets(torch.from_numpy(reward).to(dev), self.target.forward(next_t),
                            torch.from_numpy(terminated).to(dev), self.cfg.gamma)
-        q = self.online.forward(obs_t).gather(-1, act_t.unsqueeze(-1)).squeeze(-1)
-        loss = (q - y).square().mean(dim=1)  # [S]
-        self.optimizer.zero_grad()
-        loss.sum().backward()
-        self.online.mask_gradients()
+        loss = self.online.td_gradients(obs_t, act_t, y)  # [S]; sets the gradients
         self.optimizer.step()
         self.gradient_steps += 1
         self.sync_target(episode)
-        return loss.detach().cpu().numpy()
+        return loss.cpu().numpy()
 
     @torch.no_grad()
     def sync_target(self, episode: np.ndarray | None = None) -> None:
