@@ -180,3 +180,14 @@ def test_networks_keep_no_state_between_calls():
         first = net(obs)
         net(10 * batch(3, seed=9))
         assert torch.equal(net(obs), first)
+
+
+@pytest.mark.parametrize("aggregation", ["mean", "max"])
+@pytest.mark.parametrize("scope", ["state", "batch"])
+def test_aggregate_with_actions_on_the_second_last_axis_is_the_transpose(aggregation, scope):
+    g = torch.Generator().manual_seed(0)
+    value, advantage = torch.randn(2, 5, 1, generator=g), torch.randn(2, 5, 3, generator=g)
+    q = aggregate(value, advantage, aggregation, scope)
+    q_t = aggregate(value.transpose(1, 2), advantage.transpose(1, 2), aggregation, scope,
+                    action_dim=-2)
+    torch.testing.assert_close(q_t, q.transpose(1, 2), atol=0, rtol=0)

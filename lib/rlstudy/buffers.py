@@ -14,18 +14,24 @@ class ReplayBuffer:
 
     Arrays: obs/next_obs[S, capacity, obs_dim] float32, action[S, capacity] int64,
     reward/terminated[S, capacity] float32. Every seed adds one transition per call, so all
-    seeds hold the same number of transitions.
+    seeds hold the same number of transitions. obs, next_obs, reward and terminated are
+    views of one record array [S, capacity, 2 * obs_dim + 2], so a sampled transition is
+    one memory read rather than four (sampling is random access into megabytes).
     """
 
     def __init__(self, n_seeds: int, capacity: int, obs_dim: int) -> None:
         self.capacity = capacity
-        self.obs = np.zeros((n_seeds, capacity, obs_dim), np.float32)
-        self.next_obs = np.zeros((n_seeds, capacity, obs_dim), np.float32)
-        self.action = np.zeros((n_seeds, capacity), np.int64)
-        self.reward = np.zeros((n_seeds, capacity), np.float32)
-        self.terminated = np.zeros((n_seeds, capacity), np.float32)
+        self.obs_dim = obs_dim
+        self._set(np.zeros((n_seeds, capacity, 2 * obs_dim + 2), np.float32),
+                  np.zeros((n_seeds, capacity), np.int64))
         self.pos = 0  # next slot to write
         self.size = 0  # filled slots
+
+    def _set(self, records: np.ndarray, action: np.ndarray) -> None:
+        d = self.obs_dim
+        self.records, self.action = records, action
+        self.obs, self.next_obs = records[..., :d], records[..., d:2 * d]
+        self.reward, self.terminated = records[..., 2 * d], records[..., 2 * d + 1]
 
     def __len__(self) -> int:
         return self.size
@@ -57,15 +63,17 @@ class ReplayBuffer:
 
     def gather(self, idx: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The transitions at slot indices idx[S, B], seed by seed."""
+        """The transitions at slot indices idx[S, B], seed by seed (contiguous arrays)."""
         rows = np.arange(idx.shape[0])[:, None]
-        return (self.obs[rows, idx], self.action[rows, idx], self.reward[rows, idx],
-                self.next_obs[rows, idx], self.terminated[rows, idx])
+        rec = self.records[rows, idx]  # [S, B, 2 * obs_dim + 2]
+        d = self.obs_dim
+        return (np.ascontiguousarray(rec[..., :d]), self.action[rows, idx],
+                np.ascontiguousarray(rec[..., 2 * d]), np.ascontiguousarray(rec[..., d:2 * d]),
+                np.ascontiguousarray(rec[..., 2 * d + 1]))
 
     def select(self, index: np.ndarray) -> None:
         """Keep only the seeds at ``index`` (in that order)."""
-        for name in ("obs", "next_obs", "action", "reward", "terminated"):
-            setattr(self, name, getattr(self, name)[index])
+        self._set(self.records[index], self.action[index])
 
 
 class EpisodeBuffer:

@@ -14,14 +14,16 @@ Scope = Literal["state", "batch"]
 
 
 def aggregate(value: torch.Tensor, advantage: torch.Tensor, aggregation: Aggregation,
-              scope: Scope = "state") -> torch.Tensor:
+              scope: Scope = "state", action_dim: int = -1) -> torch.Tensor:
     """Dueling head: ``Q = V + A - agg(A)``.
 
-    value[..., B, 1], advantage[..., B, n_actions] -> q[..., B, n_actions]. With
-    ``scope="state"`` (correct, Wang et al. 2016 eqs. 8-9) agg reduces over actions per
-    state; ``scope="batch"`` reproduces the seed's bug: one mean/max over the whole batch.
+    value[..., B, 1], advantage[..., B, n_actions] -> q[..., B, n_actions]; with
+    ``action_dim=-2`` the last two axes are swapped (value[..., 1, B], advantage and q
+    [..., n_actions, B]). With ``scope="state"`` (correct, Wang et al. 2016 eqs. 8-9) agg
+    reduces over actions per state; ``scope="batch"`` reproduces the seed's bug: one
+    mean/max over the whole batch.
     """
-    dims: tuple[int, ...] = (-1,) if scope == "state" else (-2, -1)
+    dims: tuple[int, ...] = (action_dim,) if scope == "state" else (-2, -1)
     if aggregation == "mean":
         offset = advantage.mean(dim=dims, keepdim=True)
     elif aggregation == "max":

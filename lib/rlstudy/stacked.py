@@ -15,7 +15,6 @@ from typing import Any
 
 import numpy as np
 import torch
-import torch.optim.adam as torch_adam
 from torch import nn
 
 from rlstudy.nets import DuelingQNetwork, aggregate
@@ -185,15 +184,14 @@ class DuelingStack(Stack):
         h2 = torch.relu_(_linear_t(h1, p["streams.w"], p["streams.b"]))
         return h1, h2, _linear_t(h2, p["heads.w"], p["heads.b"])
 
-    def _q(self, out: torch.Tensor) -> torch.Tensor:
-        """Heads' output out[S, 1 + n_actions, B] -> q[S, B, n_actions] (a transposed view in)."""
-        o = out.transpose(1, 2)
-        return aggregate(o[..., :1], o[..., 1:],
-                         self.aggregation, self.scope)  # type: ignore[arg-type]
+    def _q_t(self, out: torch.Tensor) -> torch.Tensor:
+        """Heads' output out[S, 1 + n_actions, B] -> q[S, n_actions, B]."""
+        return aggregate(out[:, :1], out[:, 1:], self.aggregation,  # type: ignore[arg-type]
+                         self.scope, action_dim=-2)  # type: ignore[arg-type]
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        """obs[S, B, obs_dim] -> q[S, B, n_actions] (differentiable)."""
-        return self._q(self._layers_t(obs)[2])
+        """obs[S, B, obs_dim] -> q[S, B, n_actions] (differentiable; a transposed view)."""
+        return self._q_t(self._layers_t(obs)[2]).transpose(1, 2)
 
     @torch.no_grad()
     def act_values(self, obs: np.ndarray) -> np.ndarray:
@@ -203,7 +201,7 @@ class DuelingStack(Stack):
         h = np.maximum(np.matmul(w["shared.w"], obs[:, :, None]) + w["shared.b"], 0.0)
         h = np.maximum(np.matmul(w["streams.w"], h) + w["streams.b"], 0.0)
         out = torch.from_numpy(np.matmul(w["heads.w"], h) + w["heads.b"])  # [S, 1 + A, 1]
-        return self._q(out)[:, 0].numpy()
+        return self._q_t(out)[:, :, 0].numpy()
 
     @torch.no_grad()
     def td_gradients(self, obs: torch.Tensor, action: torch.Tensor,
@@ -220,8 +218,7 @@ class DuelingStack(Stack):
         adv = out[:, 1:]  # [S, A, B]
         n_actions, batch = adv.shape[1], adv.shape[2]
         act = action.unsqueeze(1)  # [S, 1, B]
-        q = self._q(out)  # [S, B, A]
-        err = q.gather(-1, action.unsqueeze(-1)).squeeze(-1) - target  # [S, B]
+        err = self._q_t(out).gather(1, act).squeeze(1) - target  # Q(s, a) - y, [S, B]
         d_qa = err * (2.0 / batch)  # d loss / d Q(s, a), [S, B]
         # Q = V + A - agg(A): dV = dQ(s, a); dA = onehot(a) dQ(s, a) - weights * sum(dQ)
         per_state = self.scope == "state"
@@ -340,8 +337,9 @@ ALIGN = 16
 class StackedAdam:
     """Adam over stacked parameters: elementwise, so it is S independent Adams.
 
-    A thin wrapper of torch's functional fused Adam without the Optimizer machinery, so its
-    state can be sliced when seeds leave the stack (:meth:`select`). A parameter whose
+    A thin wrapper of torch's fused Adam kernel without the Optimizer machinery (one call,
+    one shared step count), so its state can be sliced when seeds leave the stack
+    (:meth:`select`). A parameter whose
     per-seed size is not a multiple of :data:`ALIGN` is stepped through a zero-padded copy,
     so a seed's update is bit-identical alone or in any stack. All parameters share one
     step count (each gets a gradient at every step).
@@ -359,11 +357,12 @@ class StackedAdam:
                           for w, pad in zip(self.work, self.padded)]
         self.exp_avg = [torch.zeros_like(w) for w in self.work]
         self.exp_avg_sq = [torch.zeros_like(w) for w in self.work]
-        self.steps = [torch.zeros((), dtype=torch.float32, device=p.device) for p in params]
+        device = params[0].device if params else torch.device("cpu")
+        self.step_t = torch.zeros((), dtype=torch.float32, device=device)  # steps taken
 
     @property
     def step_count(self) -> int:
-        return int(self.steps[0].item()) if self.steps else 0
+        return int(self.step_t.item())
 
     def zero_grad(self) -> None:
         for p in self.params:
@@ -381,10 +380,11 @@ class StackedAdam:
                 grads.append(wg)
             else:
                 grads.append(p.grad)
-        torch_adam.adam(
-            self.work, grads, self.exp_avg, self.exp_avg_sq, [], self.steps, fused=True,
-            amsgrad=False, beta1=self.betas[0], beta2=self.betas[1], lr=self.lr,
-            weight_decay=0.0, eps=self.eps, maximize=False)
+        self.step_t.add_(1.0)  # the kernel reads the step count; torch's wrapper adds it first
+        torch._fused_adam_(
+            self.work, grads, self.exp_avg, self.exp_avg_sq, [], [self.step_t] * len(grads),
+            amsgrad=False, lr=self.lr, beta1=self.betas[0], beta2=self.betas[1],
+            weight_decay=0.0, eps=self.eps, maximize=False, grad_scale=None, found_inf=None)
         for p, n, pad, w in zip(self.params, self.sizes, self.padded, self.work):
             if pad:
                 p.copy_(w[:, :n].reshape(p.shape))
@@ -394,7 +394,7 @@ class StackedAdam:
         new = StackedAdam(params, self.lr, self.betas, self.eps)
         new.exp_avg = [m[index].clone() for m in self.exp_avg]
         new.exp_avg_sq = [v[index].clone() for v in self.exp_avg_sq]
-        new.steps = [t.clone() for t in self.steps]
+        new.step_t = self.step_t.clone()
         return new
 
 
