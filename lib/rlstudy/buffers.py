@@ -102,6 +102,7 @@ class EpisodeBuffer:
 
     def add(self, k: int, action: int, reward: float, next_obs: np.ndarray,
             terminated: bool) -> None:
+        """Append one step to seed k's episode: action, reward, next_obs[obs_dim], terminated."""
         t = self.length[k]
         self.action[k, t] = action
         self.reward[k, t] = reward

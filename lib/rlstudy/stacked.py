@@ -104,6 +104,7 @@ class Stack:
         return next(iter(self.params.values())).shape[0]
 
     def parameters(self) -> list[nn.Parameter]:
+        """The stacked parameters in ``names`` order, each [S, ...] (what Adam steps)."""
         return list(self.params.values())
 
     def select(self, index: torch.Tensor) -> Stack:
@@ -112,10 +113,12 @@ class Stack:
                           **self.hyper)
 
     def clone(self) -> Stack:
+        """A copy of the whole stack, with its own parameters."""
         return self.select(torch.arange(self.size, device=self.device))
 
     @property
     def device(self) -> torch.device:
+        """The device the stack's parameters live on."""
         return next(iter(self.params.values())).device
 
     @torch.no_grad()
@@ -362,9 +365,11 @@ class StackedAdam:
 
     @property
     def step_count(self) -> int:
+        """Adam steps taken so far (the same for every parameter)."""
         return int(self.step_t.item())
 
     def zero_grad(self) -> None:
+        """Drop every parameter's ``.grad``."""
         for p in self.params:
             p.grad = None
 
