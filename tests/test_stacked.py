@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 
@@ -277,3 +278,15 @@ def test_td_gradients_of_a_seed_are_bit_identical_whatever_the_stack_size():
     alone.td_gradients(x[2:3], action[2:3], target[2:3])
     for n in stack.names:
         assert torch.equal(stack.params[n].grad[2:3], alone.params[n].grad), n
+
+
+@pytest.mark.parametrize("aggregation", ["mean", "max"])
+def test_numpy_acting_values_match_the_stack_forward(aggregation):
+    """DuelingStack.act_values (numpy, one state per seed) computes the stack's Q."""
+    stack = DuelingStack.from_networks(duelings(aggregation), CPU)
+    obs = obs_stack()[:, 0]  # [S, obs_dim]
+    q = stack.act_values(obs.numpy())
+    assert q.shape == (S, N_ACTIONS) and q.dtype == np.float32
+    with torch.no_grad():
+        np.testing.assert_allclose(q, stack.forward(obs.unsqueeze(1))[:, 0].numpy(),
+                                   rtol=1e-5, atol=1e-6)

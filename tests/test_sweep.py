@@ -13,7 +13,7 @@ import pytest
 from rlstudy.cli import main
 from rlstudy.config import ConfigError
 from rlstudy.sweep import (FULL_PROFILE, library_digest, load_profile, notebook_digest,
-                           out_dir_for, params_digest, plan)
+                           out_dir_for, papermill_env, params_digest, plan)
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -245,3 +245,9 @@ def test_a_second_sweep_of_the_same_profile_is_refused(tmp_path: Path, capsys):
         rc, out = _sweep(tmp, capsys)
     assert rc == 2 and "another sweep of profile tiny is running" in out
     assert not (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").exists()
+
+
+def test_papermill_processes_run_every_math_library_on_one_thread():
+    env = papermill_env()
+    for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        assert env[name] == "1", name

@@ -37,8 +37,8 @@ Atomicity. A run is done exactly when meta.json is in place (``save_run`` writes
 by rename). The sweep removes a run's meta.json before starting it and after any failure,
 so a run killed mid-way is simply redone by the next call.
 
-Scheduling. ``--jobs`` papermill processes at a time, each with one torch thread
-(OMP_NUM_THREADS=1 and ``threads: 1``), the most expensive runs first (estimated from
+Scheduling. ``--jobs`` papermill processes at a time, each on one thread (``threads: 1``
+and OMP_, MKL_ and OPENBLAS_NUM_THREADS=1), the most expensive runs first (estimated from
 algorithm, env, episodes and seeds); a derived run waits for its source. ``--executor ray``
 runs the same notebooks as Ray tasks instead (:mod:`rlstudy.ray_executor`); the books above
 (order, cache, meta.json, progress lines, failures) are :func:`execute`'s, whichever runs them.
