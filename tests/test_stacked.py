@@ -290,3 +290,21 @@ def test_numpy_acting_values_match_the_stack_forward(aggregation):
     with torch.no_grad():
         np.testing.assert_allclose(q, stack.forward(obs.unsqueeze(1))[:, 0].numpy(),
                                    rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("scope", ["state", "batch"])
+def test_td_gradients_share_a_max_tie_evenly_as_autograd_does(scope):
+    """All advantages equal: every action ties for the max, as in torch's amax backward."""
+    stack = DuelingStack.from_networks(duelings("max", scope), CPU)
+    with torch.no_grad():
+        for name in ("heads.w", "heads.b"):
+            p = stack.params[name]
+            p[:, 2:] = p[:, 1:2]  # every advantage row (and bias) equal to the first
+    x, action, target = td_batch(2)
+    q = stack.forward(x).gather(-1, action.unsqueeze(-1)).squeeze(-1)
+    (q - target).square().mean(dim=1).sum().backward()
+    stack.mask_gradients()
+    expected = {n: p.grad.clone() for n, p in stack.params.items()}
+    stack.td_gradients(x, action, target)
+    for n, p in stack.params.items():
+        torch.testing.assert_close(p.grad, expected[n], atol=1e-6, rtol=1e-5, msg=n)
