@@ -249,12 +249,11 @@ def test_stack_forward_of_a_seed_is_bit_identical_whatever_the_stack_size(kind):
         assert torch.equal(stack.forward(x)[2], alone.forward(x[2:3])[0])
 
 
-@pytest.mark.parametrize("aggregation", ["mean", "max"])
-@pytest.mark.parametrize("scope", ["state", "batch"])
-def test_td_gradients_equal_autograd_of_the_td_loss(aggregation, scope):
-    """The hand-written backward pass gives autograd's loss and (masked) gradients."""
-    stack = DuelingStack.from_networks(duelings(aggregation, scope), CPU)
-    x, action, target = td_batch()
+def assert_td_gradients_match_autograd(stack: DuelingStack, x: torch.Tensor,
+                                       action: torch.Tensor, target: torch.Tensor
+                                       ) -> tuple[torch.Tensor, torch.Tensor]:
+    """Check td_gradients' .grad against autograd's masked gradient of the TD loss;
+    return (autograd's loss[S], td_gradients' loss[S])."""
     q = stack.forward(x).gather(-1, action.unsqueeze(-1)).squeeze(-1)
     loss = (q - target).square().mean(dim=1)
     loss.sum().backward()
@@ -263,9 +262,19 @@ def test_td_gradients_equal_autograd_of_the_td_loss(aggregation, scope):
     for p in stack.parameters():
         p.grad = None
     got = stack.td_gradients(x, action, target)
-    torch.testing.assert_close(got, loss.detach(), atol=1e-6, rtol=1e-6)
     for n, p in stack.params.items():
         torch.testing.assert_close(p.grad, expected[n], atol=1e-6, rtol=1e-5, msg=n)
+    return loss.detach(), got
+
+
+@pytest.mark.parametrize("aggregation", ["mean", "max"])
+@pytest.mark.parametrize("scope", ["state", "batch"])
+def test_td_gradients_equal_autograd_of_the_td_loss(aggregation, scope):
+    """The hand-written backward pass gives autograd's loss and (masked) gradients."""
+    stack = DuelingStack.from_networks(duelings(aggregation, scope), CPU)
+    x, action, target = td_batch()
+    expected, got = assert_td_gradients_match_autograd(stack, x, action, target)
+    torch.testing.assert_close(got, expected, atol=1e-6, rtol=1e-6)
     assert torch.count_nonzero(stack.params["heads.w"].grad[:, 1:, :16]) == 0
 
 
@@ -300,11 +309,4 @@ def test_td_gradients_share_a_max_tie_evenly_as_autograd_does(scope):
         for name in ("heads.w", "heads.b"):
             p = stack.params[name]
             p[:, 2:] = p[:, 1:2]  # every advantage row (and bias) equal to the first
-    x, action, target = td_batch(2)
-    q = stack.forward(x).gather(-1, action.unsqueeze(-1)).squeeze(-1)
-    (q - target).square().mean(dim=1).sum().backward()
-    stack.mask_gradients()
-    expected = {n: p.grad.clone() for n, p in stack.params.items()}
-    stack.td_gradients(x, action, target)
-    for n, p in stack.params.items():
-        torch.testing.assert_close(p.grad, expected[n], atol=1e-6, rtol=1e-5, msg=n)
+    assert_td_gradients_match_autograd(stack, *td_batch(2))
