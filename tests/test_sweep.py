@@ -12,8 +12,9 @@ import pytest
 
 from rlstudy.cli import main
 from rlstudy.config import ConfigError
-from rlstudy.sweep import (FULL_PROFILE, library_digest, load_profile, notebook_digest,
-                           out_dir_for, papermill_env, params_digest, plan)
+from rlstudy.sweep import (FULL_PROFILE, code_digest, library_digest, load_profile,
+                           module_digests, module_file, notebook_digest, out_dir_for,
+                           papermill_env, params_digest, plan)
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -90,20 +91,39 @@ def test_out_dirs_mirror_the_params_tree(tmp_path: Path):
     assert out_dir_for(name, "smoke", tmp_path) == tmp_path / "profiles/smoke/runs" / name
 
 
-def test_library_digest_is_content_only(tmp_path: Path):
+def test_library_digest_is_the_code_not_the_bytes(tmp_path: Path):
     lib = ROOT / "lib" / "rlstudy"
     a, b = tmp_path / "a" / "rlstudy", tmp_path / "elsewhere" / "b"
     for d in (a, b):
         shutil.copytree(lib, d, ignore=shutil.ignore_patterns("__pycache__"))
     assert library_digest(a) == library_digest(b) == library_digest(lib)
-    (a / "report.py").write_text("# the report changed\n")  # excluded: cannot change a run
+    (a / "report.py").write_text("# the report changed\n")  # not hashed: cannot change a run
     (a / "plots.py").write_text("# the plots changed\n")
+    train = (a / "train.py").read_text()
+    edited = train.replace('"""Training loops:', '"""Training loops (reworded):', 1)
+    edited = edited.replace("    def", "    # a new comment\n    def", 1) + "\n# trailing\n"
+    assert edited != train
+    (a / "train.py").write_text(edited)  # docstring, comment and blank-line edits only
     assert library_digest(a) == library_digest(b)
-    (a / "train.py").write_text((a / "train.py").read_text() + "\n# changed\n")
-    assert library_digest(a) != library_digest(b)
-    (b / "train.py").write_text((a / "train.py").read_text())
-    (b / "agents" / "dqn.py").write_text((b / "agents" / "dqn.py").read_text() + "\n")
-    assert library_digest(a) != library_digest(b)
+    dqn = a / "agents" / "dqn.py"  # a move that keeps the module name rlstudy.agents.dqn
+    (a / "agents" / "dqn").mkdir()
+    dqn.rename(a / "agents" / "dqn" / "__init__.py")
+    assert module_file("rlstudy.agents.dqn", a) == a / "agents" / "dqn" / "__init__.py"
+    assert library_digest(a) == library_digest(b)
+    (a / "train.py").write_text(edited.replace("EVAL_SEED_OFFSET = 1_000_003",
+                                               "EVAL_SEED_OFFSET = 1_000_004"))
+    assert library_digest(a) != library_digest(b)  # a code change
+    changed = module_digests(a).items() ^ module_digests(b).items()
+    assert {name for name, _ in changed} == {"rlstudy.train"}
+
+
+def test_code_digest_ignores_docstrings_of_every_kind():
+    plain = "class A:\n    x: int = 1\n\ndef f():\n    return 2\n"
+    documented = ('"""Module."""\nclass A:\n    """A class."""\n    x: int = 1\n'
+                  '    """The field x."""\n\ndef f():\n    """Two."""  # comment\n    return 2\n')
+    assert code_digest(plain) == code_digest(documented)
+    assert code_digest(plain) != code_digest(plain.replace("return 2", "return 3"))
+    assert code_digest("def f():\n    pass\n") == code_digest('def f():\n    """Only a doc."""\n')
 
 
 def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):

@@ -23,9 +23,11 @@ Cache. A run is up to date when its meta.json exists and records the same
 - the profile's overrides,
 - the notebook's cells (type and source; not outputs or metadata),
 - the resolved config (every field, defaults included),
-- the library's training modules (:data:`HASHED_MODULES`: envs, nets, stacked, buffers,
-  exploration, agents, train), so that editing the report, the plots, the metrics, the
-  config's messages or the sweep's scheduling does not invalidate finished runs,
+- the code of the library's training modules (:data:`HASHED_MODULES`: envs, nets, stacked,
+  buffers, exploration, agents, train), each module's AST without docstrings, keyed by
+  module name: editing the report, the plots, the metrics, the config's messages, the
+  sweep's scheduling, any docstring or comment, or moving a module that keeps its name
+  does not invalidate finished runs,
 - ``environment.txt`` (the pinned dependency versions).
 
 Only file contents and paths relative to the project enter the hash (no mtimes, no
@@ -47,6 +49,7 @@ runs the same notebooks as Ray tasks instead (:mod:`rlstudy.ray_executor`); the 
 from __future__ import annotations
 
 import argparse
+import ast
 import contextlib
 import fcntl
 import fnmatch
@@ -68,7 +71,7 @@ from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, lo
                             make_config)
 
 __all__ = ["NOTEBOOK_PARAMETERS", "BUDGET_FIELDS", "notebook_config", "injected_fields",
-           "load_profile", "library_digest", "notebook_digest", "params_digest", "plan",
+           "load_profile", "code_digest", "module_file", "module_digests", "library_digest", "notebook_digest", "params_digest", "plan",
            "run_sweep", "add_parser", "Run", "PapermillJob", "papermill_job", "papermill_env",
            "Ended", "Executor", "LocalExecutor", "execute", "relative_path"]
 
@@ -78,13 +81,14 @@ NOTEBOOK_PARAMETERS = ("params_file", "episodes", "seeds", "out_dir", "threads",
                        "run_meta")
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
-#: The library modules a run's numbers and files come from: only these enter the inputs
-#: hash, so editing the report, claims, plots, metrics, the CLI or the sweep itself does not
-#: invalidate finished runs (curve.png is a preview; the report draws from returns.csv).
-#: config.py is not among them: the resolved config itself (every field, defaults included)
-#: enters the hash instead, so a clearer error message does not invalidate a run.
-HASHED_MODULES = ("envs.py", "nets.py", "stacked.py", "buffers.py", "exploration.py",
-                  "train.py", "agents/")
+#: The library modules a run's numbers come from, by module name: only their code (AST without
+#: docstrings) enters the inputs hash, so editing the report, claims, plots, metrics, the CLI
+#: or the sweep itself, or a docstring or comment anywhere, does not invalidate finished runs
+#: (curve.png is a preview; the report draws from returns.csv). config.py is not among them:
+#: the resolved config itself (every field, defaults included) enters the hash instead.
+HASHED_MODULES = ("rlstudy.envs", "rlstudy.nets", "rlstudy.stacked", "rlstudy.buffers",
+                  "rlstudy.exploration", "rlstudy.train", "rlstudy.agents",
+                  "rlstudy.agents.dqn", "rlstudy.agents.reinforce")
 FULL_PROFILE = "full"
 
 # Rough cost model for longest-first scheduling: seconds per episode of a one-seed stack on
@@ -161,18 +165,47 @@ def _canonical(obj: Any) -> bytes:
     return json.dumps(obj, sort_keys=True, separators=(",", ":"), default=str).encode()
 
 
-def library_digest(package_dir: str | Path | None = None) -> str:
-    """SHA-256 over the library's training modules, :data:`HASHED_MODULES` (relative path +
-    content, LF line ends)."""
+def _strip_docstrings(tree: ast.AST) -> ast.AST:
+    """``tree`` without its string-literal statements (docstrings, field docstrings)."""
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list):
+            kept = [n for n in body if not (isinstance(n, ast.Expr) and
+                                            isinstance(n.value, ast.Constant) and
+                                            isinstance(n.value.value, str))]
+            node.body = kept or [ast.Pass()]  # type: ignore[attr-defined]
+    return tree
+
+
+def code_digest(source: str) -> str:
+    """SHA-256 of a module's code: its AST with docstrings dropped (comments and layout never
+    enter an AST), so only an edit that changes what runs changes the digest."""
+    tree = _strip_docstrings(ast.parse(source))
+    return _sha(ast.dump(tree, annotate_fields=False, include_attributes=False).encode())
+
+
+def module_file(name: str, package_dir: str | Path | None = None) -> Path:
+    """The source file of module ``name`` (``rlstudy.a.b``) in the package at ``package_dir``
+    (default: this one): ``a/b.py`` or ``a/b/__init__.py``."""
     root = Path(package_dir) if package_dir else Path(__file__).resolve().parent
-    h = hashlib.sha256()
-    for path in sorted(root.rglob("*.py"), key=lambda q: q.relative_to(root).as_posix()):
-        rel = path.relative_to(root).as_posix()
-        if "__pycache__" in rel or not any(
-                rel == m or (m.endswith("/") and rel.startswith(m)) for m in HASHED_MODULES):
-            continue
-        h.update(rel.encode() + b"\0" + path.read_bytes().replace(b"\r\n", b"\n") + b"\0")
-    return h.hexdigest()
+    parts = name.split(".")[1:]
+    for path in (root.joinpath(*parts).with_suffix(".py") if parts else None,
+                 root.joinpath(*parts, "__init__.py")):
+        if path is not None and path.is_file():
+            return path
+    raise FileNotFoundError(f"no module {name} under {root}")
+
+
+def module_digests(package_dir: str | Path | None = None) -> dict[str, str]:
+    """{module name: :func:`code_digest`} of every module in :data:`HASHED_MODULES`."""
+    return {name: code_digest(module_file(name, package_dir).read_text())
+            for name in HASHED_MODULES}
+
+
+def library_digest(package_dir: str | Path | None = None) -> str:
+    """One SHA-256 over :func:`module_digests`: the code of the training modules, keyed by
+    module name (not file path), so moving a module that keeps its name changes nothing."""
+    return _sha(_canonical(module_digests(package_dir)))
 
 
 def notebook_digest(path: str | Path) -> str:
