@@ -62,7 +62,12 @@ BAD = [
     ("batch-over-buffer", DQN + "batch_size: 128\nbuffer_size: 64\n", "batch_size",
      "buffer_size"),
     ("unknown-algorithm", "algorithm: ppo\nenv: CartPole-v1\n", "algorithm", "'dqn', 'reinforce'"),
-    ("missing-algorithm", "env: CartPole-v1\n", "algorithm", "'dqn', 'reinforce'"),
+    ("missing-algorithm", "env: CartPole-v1\n", "algorithm", "missing; name the algorithm: dqn"),
+    ("empty-file", "", "algorithm", "missing; name the algorithm"),
+    ("max-steps-over-the-limit", "algorithm: dqn\nenv: MountainCar-v0\noptimal_return: -100.0\n"
+     "max_steps: 500\n", "max_steps", "exceeds MountainCar-v0's registered time limit 200"),
+    ("bad-value-says-what-the-field-means", DQN + "temperature: -1.0\n", "temperature",
+     "must be > 0 (Softmax temperature"),
     ("unknown-env", "algorithm: dqn\nenv: CartPole-v9\n", "env", "CartPole-v1"),
     ("missing-env", "algorithm: dqn\n", "env", "CartPole-v1"),
     ("continuous-env-pendulum", "algorithm: dqn\nenv: Pendulum-v1\n", "env", "only Discrete"),
@@ -221,3 +226,21 @@ def test_with_overrides_validates():
     assert with_overrides(base, episodes=2).episodes == 2
     with pytest.raises(ConfigError, match="field 'gamma'"):
         with_overrides(base, gamma=2.0)
+
+
+def test_max_steps_defaults_to_the_registered_time_limit(tmp_path):
+    assert load_config(write(tmp_path, DQN)).max_steps == 500
+    car = "algorithm: dqn\nenv: MountainCar-v0\noptimal_return: -100.0\n"
+    assert load_config(write(tmp_path, car)).max_steps == 200
+    assert load_config(write(tmp_path, car + "max_steps: 150\n")).max_steps == 150
+
+
+def test_every_field_has_a_docstring():
+    from rlstudy.config import ReinforceConfig, field_help
+
+    for cls in (DQNConfig, ReinforceConfig):
+        helps = field_help(cls)
+        names = [f.name for f in dataclasses.fields(cls)]
+        assert sorted(helps) == sorted(names), set(names) ^ set(helps)
+        assert all(len(h) > 5 and "\n" not in h for h in helps.values())
+    assert "per state" in field_help(DQNConfig)["aggregation_scope"]

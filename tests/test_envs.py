@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
 import pytest
 
@@ -12,6 +14,7 @@ from rlstudy.envs import (
     make_envs,
     optimal_return,
     solved_threshold,
+    time_limit,
 )
 
 
@@ -32,7 +35,9 @@ def test_check_env_id_accepts_discrete_box_envs(env_id):
 @pytest.mark.parametrize(("env_id", "says"), [
     ("Pendulum-v1", "only Discrete"),
     ("MountainCarContinuous-v0", "only Discrete"),
-    ("CartPole-v0x", "not a registered"),
+    ("CartPole-v0x", "not registered in gymnasium"),
+    ("NoSuchEnv-v1", "not a registered gymnasium env"),
+    ("Taxi-v3", "has Taxi-v4"),
 ])
 def test_check_env_id_rejects(env_id, says):
     assert says in check_env_id(env_id)
@@ -114,3 +119,15 @@ def test_make_envs_one_per_seed():
     for e in envs:
         e.close()
     assert set(OPTIMAL_RETURN) >= {"CartPole-v1", "Acrobot-v1"}
+
+
+def test_time_limit_is_the_registered_one():
+    assert time_limit("CartPole-v1") == 500 and time_limit("Acrobot-v1") == 500
+    assert time_limit("MountainCar-v0") == 200
+
+
+@pytest.mark.skipif(importlib.util.find_spec("Box2D") is not None, reason="Box2D is installed")
+def test_an_env_whose_extra_is_missing_says_what_to_install():
+    says = check_env_id("LunarLander-v3")
+    assert "needs an optional dependency that is not installed" in says
+    assert "gymnasium[box2d]" in says and "\n" not in says

@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from rlstudy.sweep import NOTEBOOK_PARAMETERS
+from rlstudy.runfiles import NOTEBOOK_PARAMETERS
 
 from conftest import papermill_command
 

@@ -8,11 +8,12 @@ from pathlib import Path
 import pytest
 
 from rlstudy.config import ConfigError, config_hash, config_to_dict, load_config
-from rlstudy.sweep import BUDGET_FIELDS, load_profile
+from rlstudy.layout import params_files
+from rlstudy.sweep import BUDGET_FIELDS, load_profile, load_variants
 
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS = ROOT / "params"
-ALL = sorted(p for p in PARAMS.rglob("*.yaml") if p.parent.name != "profiles")
+ALL = params_files(PARAMS)
 FILES = [p for p in ALL if p.relative_to(PARAMS).parts[0] != "ablations"]  # the seed's rows
 ABLATIONS = [p for p in ALL if p not in FILES]
 # what each ablation folder changes from the run it is compared with
@@ -170,3 +171,15 @@ def test_a_profile_only_overrides_budget_fields(tmp_path: Path):
     bad.write_text("episodes: 3\nlearning_rate: 1.0e-2\n")
     with pytest.raises(ConfigError, match="'learning_rate': a profile may only override"):
         load_profile(str(bad), PARAMS)
+
+
+def test_the_replica_switches_on_every_defect_for_the_27_table_rows():
+    (replica,) = load_variants(PARAMS)
+    assert replica.name == "replica" and replica.of == "table_rows"
+    assert replica.fields["dqn"] == {"aggregation_scope": "batch", "target_sync": "seed_episodes",
+                                     "time_limit_as_termination": True,
+                                     "reset_seed_every_episode": True}
+    assert replica.fields["reinforce"] == {"time_limit_as_termination": True,
+                                           "reset_seed_every_episode": True,
+                                           "critic_trained": False, "baseline_scale": "raw"}
+    assert sum(replica.covers(c) for c in _cfgs().values()) == 27

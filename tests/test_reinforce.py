@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from rlstudy.agents.reinforce import NumpyPolicy, ReinforceAgent, critic_targets, standardize
-from rlstudy.buffers import EpisodeBuffer
+from rlstudy.buffers import EpisodeBuffer, discounted_returns
 from rlstudy.config import make_config
 from rlstudy.stacked import build_seeded
 
@@ -181,6 +181,34 @@ def test_untrained_critic_gets_no_gradient_and_never_moves():
             assert t.grad is None or not t.grad.any()
     assert not changed(ag.critic, critic_before)
     assert changed(ag.policy, policy_before)
+
+
+def test_raw_baseline_scale_subtracts_v_from_standardised_returns():
+    """The original's defect 4b: weight = standardise(G) - V (V raw), where ours standardises
+    G - V. Checked on the actor's gradient against the two formulas by hand."""
+    buf = fixed_episodes()
+    T_ = buf.action.shape[1]
+    grads = {}
+    for scale in ("matched", "raw"):
+        ag = agent(critic_trained=False, baseline_scale=scale)
+        obs = torch.from_numpy(buf.obs[:, : T_ + 1])
+        mask = torch.from_numpy(buf.mask()[:, :T_])
+        ret = torch.from_numpy(discounted_returns(buf.reward[:, :T_], buf.length, ag.cfg.gamma))
+        with torch.no_grad():
+            v = ag.critic.forward(obs)[:, :T_]
+        weight = standardize(ret, mask) - v if scale == "raw" else standardize(ret - v, mask)
+        p = {n: t.detach().clone().requires_grad_(True) for n, t in ag.policy.params.items()}
+        h = torch.relu(obs[:, :T_] @ p["hidden.w"] + p["hidden.b"])
+        logp = torch.log_softmax(h @ p["out.w"] + p["out.b"], dim=-1)
+        logp = logp.gather(-1, torch.from_numpy(buf.action[:, :T_]).unsqueeze(-1)).squeeze(-1)
+        loss = -(logp * weight * mask).sum()
+        expected = torch.autograd.grad(loss, list(p.values()))
+        ag.policy_optimizer.step = lambda: None  # keep the gradient, skip the step
+        ag.update(buf)
+        for (n, t), g in zip(ag.policy.params.items(), expected):
+            torch.testing.assert_close(t.grad, g, atol=1e-5, rtol=1e-4, msg=n)
+        grads[scale] = ag.policy.params["out.w"].grad.clone()
+    assert not torch.allclose(grads["matched"], grads["raw"])
 
 
 def test_baseline_changes_the_policy_update():

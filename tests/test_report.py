@@ -16,7 +16,7 @@ from html import escape as html_escape
 from rlstudy import ablations as A
 from rlstudy import report as R
 from rlstudy.metrics import regret
-from rlstudy.sweep import relative_path
+from rlstudy.layout import relative_path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from report_fixtures import (ROWS, extra_run_ids, write_all_runs, write_extra_runs,  # noqa: E402

@@ -12,9 +12,10 @@ import pytest
 
 from rlstudy.cli import main
 from rlstudy.config import ConfigError
-from rlstudy.sweep import (FULL_PROFILE, code_digest, library_digest, load_profile,
-                           module_digests, module_file, notebook_digest, out_dir_for,
-                           papermill_env, params_digest, plan)
+from rlstudy.layout import FULL_PROFILE, run_dir
+from rlstudy.sweep import (code_digest, library_digest, load_profile, module_digests,
+                           module_file, notebook_digest, papermill_env, papermill_job,
+                           params_digest, plan)
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -87,8 +88,8 @@ def test_profiles_by_name_or_path(tmp_path: Path):
 
 def test_out_dirs_mirror_the_params_tree(tmp_path: Path):
     name = "dqn/cartpole/type1-softmax-t1-lr1e-4"
-    assert out_dir_for(name, FULL_PROFILE, tmp_path) == tmp_path / "runs" / name
-    assert out_dir_for(name, "smoke", tmp_path) == tmp_path / "profiles/smoke/runs" / name
+    assert run_dir(name, FULL_PROFILE, tmp_path) == tmp_path / "runs" / name
+    assert run_dir(name, "smoke", tmp_path) == tmp_path / "profiles/smoke/runs" / name
 
 
 def test_library_digest_is_the_code_not_the_bytes(tmp_path: Path):
@@ -147,7 +148,11 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert all(r.cfg is not None and r.error is None for r in everything)
     assert all(r.source_error is None for r in everything)
     assert len({r.inputs_hash for r in everything}) == len(everything)
-    runs = [r for r in everything if not r.name.startswith("ablations/")]
+    runs = [r for r in everything if not r.name.startswith(("ablations/", "replica/"))]
+    replica = [r for r in everything if r.name.startswith("replica/")]
+    assert len(replica) == 27 and not any(r.derived for r in replica)
+    assert {r.name[len("replica/"):] for r in replica} == {r.name for r in runs
+                                                          if r.cfg.table is not None}
     assert len(runs) == 33  # 27 table rows, Figure 4's two 10-seed and Figures 5-6's four 20-seed runs
     derived = {r.name: r.source.name for r in runs if r.derived}
     assert derived == {
@@ -181,6 +186,58 @@ def test_a_mismatched_results_from_is_an_error(tmp_path: Path):
     runs = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
                                     {"episodes": 2}, tmp)}
     assert "training fields differ" in runs["dqn/cartpole/c"].source_error
+
+
+REPLICA = """of: table_rows
+dqn:
+  aggregation_scope: batch
+  time_limit_as_termination: true
+reinforce:
+  critic_trained: false
+"""
+ROW = DQN + "table: 1\nrow: 1\n"
+
+
+def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": ROW, "dqn/cartpole/x.yaml": DQN,
+                           "reinforce/cartpole/b.yaml": REINFORCE + "table: 5\nrow: 1\n",
+                           "dqn/cartpole/c.yaml": DERIVED + "table: 1\nrow: 2\n",
+                           "variants/replica.yaml": REPLICA})
+    runs = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
+                                    {"episodes": 2}, tmp)}
+    assert sorted(runs) == ["dqn/cartpole/a", "dqn/cartpole/c", "dqn/cartpole/x",
+                            "reinforce/cartpole/b", "replica/dqn/cartpole/a",
+                            "replica/dqn/cartpole/c", "replica/reinforce/cartpole/b"]
+    a, ra, rc = runs["dqn/cartpole/a"], runs["replica/dqn/cartpole/a"], runs["replica/dqn/cartpole/c"]
+    assert ra.out_dir == tmp / "reports/profiles/tiny/runs/replica/dqn/cartpole/a"
+    assert ra.params == a.params and ra.variant == "replica" and a.variant is None
+    assert (ra.cfg.aggregation_scope, ra.cfg.time_limit_as_termination) == ("batch", True)
+    assert (a.cfg.aggregation_scope, a.cfg.time_limit_as_termination) == ("state", False)
+    assert runs["replica/reinforce/cartpole/b"].cfg.critic_trained is False
+    assert runs["dqn/cartpole/c"].derived and not rc.derived  # a variant trains its own seeds
+    assert ra.inputs_hash != a.inputs_hash and ra.inputs["variant"] == "replica"
+    job = papermill_job(ra, "tiny", {"episodes": 2}, tmp)
+    assert job.parameters["aggregation_scope"] == "batch" and job.parameters["episodes"] == 2
+    assert job.params == "params/dqn/cartpole/a.yaml"
+    rc_, out = _sweep(tmp, capsys, "--dry-run", "--only", "replica/*")
+    assert rc_ == 0 and "3 runs" in out and "would run dqn/" not in out
+    rc_, out = _sweep(tmp, capsys, "--dry-run", "--only", "a")  # a params file's stem: not replica
+    assert rc_ == 0 and "1 runs" in out and "would run dqn/cartpole/a ->" in out
+
+
+@pytest.mark.parametrize(("text", "says"), [
+    ("of: some\n", "field 'of'"), ("dqn: 3\n", "field 'dqn'"), ("ppo: {}\n", "field 'ppo'"),
+    ("dqn:\n  seeds: [1]\n", "may not change"), ("dqn:\n  aggregation_scop: batch\n", "aggregation_scop"),
+])
+def test_a_bad_variant_is_one_line(tmp_path: Path, text: str, says: str):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": ROW, "variants/v.yaml": text})
+    try:
+        runs = plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {}, tmp)
+    except ConfigError as err:
+        message = str(err)
+    else:
+        message = {r.name: r for r in runs}["v/dqn/cartpole/a"].error
+    assert says in message and "\n" not in message and "v.yaml" in message
 
 
 # ---------------------------------------------------------------- slow: real papermill runs
@@ -241,6 +298,23 @@ def test_a_bad_params_file_fails_alone(tmp_path: Path, capsys):
     assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.log" in tail
     assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.ipynb" in tail
     assert (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").is_file()
+
+
+@pytest.mark.slow
+def test_a_variant_run_trains_through_its_notebook_and_is_cached(tmp_path: Path, capsys):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": ROW, "variants/replica.yaml": REPLICA})
+    rc, out = _sweep(tmp, capsys)
+    assert rc == 0, out
+    assert _ran(out) == ["dqn/cartpole/a", "replica/dqn/cartpole/a"]
+    meta = json.loads((tmp / "reports/profiles/tiny/runs/replica/dqn/cartpole/a/meta.json"
+                       ).read_text())
+    assert meta["config"]["aggregation_scope"] == "batch" and meta["config"]["episodes"] == 2
+    assert meta["params_file"] == "params/dqn/cartpole/a.yaml"
+    rc, out = _sweep(tmp, capsys)
+    assert rc == 0 and "2 up to date, 0 to run" in out
+    (tmp / "params/variants/replica.yaml").write_text(REPLICA.replace("batch", "state"))
+    rc, out = _sweep(tmp, capsys)  # the variant changed: only its run is stale
+    assert rc == 0 and _ran(out) == ["replica/dqn/cartpole/a"]
 
 
 def test_a_profile_without_overrides_trains_the_file_as_written(tmp_path: Path, capsys):

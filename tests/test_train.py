@@ -12,7 +12,7 @@ import torch
 
 import rlstudy
 from rlstudy.buffers import ReplayBuffer
-from rlstudy.config import make_config
+from rlstudy.config import ConfigError, make_config
 from rlstudy.metrics import returns_matrix
 from rlstudy.train import resolve_device, train
 
@@ -146,6 +146,48 @@ def test_terminated_transitions_are_stored_as_terminal(monkeypatch):
     np.testing.assert_array_equal(np.nonzero(flags)[0], ends)
 
 
+def test_time_limit_as_termination_stores_the_cut_step_as_terminal(monkeypatch):
+    """The original's defect 3: with time_limit_as_termination the last step of an episode cut
+    by max_steps is stored terminal (its TD target is the reward alone), while the returns
+    still say the env did not terminate."""
+    RecordingBuffer.instances.clear()
+    monkeypatch.setattr(train_module, "ReplayBuffer", RecordingBuffer)
+    result = train(cfg(TINY_DQN, episodes=3, seeds=[0, 1], max_steps=8,
+                       time_limit_as_termination=True))
+    df = result.returns
+    assert (df["length"] == 8).all() and not df["terminated"].any()
+    flags = np.stack(RecordingBuffer.instances[0].flags)  # [steps, seeds]
+    assert flags.shape == (3 * 8, 2)
+    np.testing.assert_array_equal(flags[:, 0], np.tile(np.arange(8) == 7, 3))
+    np.testing.assert_array_equal(flags[:, 1], flags[:, 0])
+
+
+def test_time_limit_as_termination_stops_the_critics_bootstrap(monkeypatch):
+    """REINFORCE: the episode buffer marks a cut episode terminated only under defect 3."""
+    seen = []
+    real = train_module.ReinforceAgent.update
+
+    def spy(self, buf):
+        seen.append(buf.terminated.copy())
+        return real(self, buf)
+
+    monkeypatch.setattr(train_module.ReinforceAgent, "update", spy)
+    for flag in (False, True):
+        df = train(cfg(TINY_REINFORCE, episodes=2, seeds=[0], max_steps=6,
+                       time_limit_as_termination=flag)).returns
+        assert (df["length"] == 6).all() and not df["terminated"].any()
+    assert [bool(t[0]) for t in seen] == [False, False, True, True]
+
+
+@pytest.mark.parametrize("threads", [1, 2, None])
+def test_threads_do_not_change_returns_and_are_restored(threads):
+    before = torch.get_num_threads()
+    a = train(cfg(TINY_DQN, episodes=3, seeds=[0]), threads=threads).returns
+    assert torch.get_num_threads() == before
+    b = train(cfg(TINY_DQN, episodes=3, seeds=[0])).returns
+    pd.testing.assert_frame_equal(a, b)
+
+
 def test_reinforce_truncated_episodes_are_not_terminated():
     df = train(cfg(TINY_REINFORCE, episodes=3, seeds=[0], max_steps=6)).returns
     assert (df["length"] == 6).all() and not df["terminated"].any()
@@ -176,7 +218,7 @@ def test_resolve_device():
     assert resolve_device("cpu") == torch.device("cpu")
     assert resolve_device("auto").type == ("cuda" if torch.cuda.is_available() else "cpu")
     if not torch.cuda.is_available():
-        with pytest.raises(RuntimeError, match="cuda"):
+        with pytest.raises(ConfigError, match="field 'device': 'cuda' .* no GPU; use device: auto"):
             resolve_device("cuda")
 
 

@@ -15,47 +15,92 @@ def parse_seeds(text: str) -> list[int]:
     for part in text.split(","):
         part = part.strip()
         if "-" in part[1:]:
-            lo, hi = part.split("-", 1)
-            out.extend(range(int(lo), int(hi) + 1))
+            lo, hi = (int(x) for x in part.split("-", 1))
+            if hi < lo:
+                raise ValueError(f"the range {part} is reversed; write {hi}-{lo}")
+            out.extend(range(lo, hi + 1))
         elif part:
             out.append(int(part))
     return out
 
 
+SCRATCH = "reports/scratch/latest"
+
+
+def _threads_arg(text: str) -> int | None:
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: give a number of threads >= 1, or 0")
+    return n or None
+
+
 def _seeds_arg(text: str) -> list[int]:
     try:
         return parse_seeds(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r}: give seeds like 0,1,2 or 0-4") from None
+    except ValueError as err:
+        why = str(err) if "reversed" in str(err) else "give seeds like 0,1,2 or 0-4"
+        raise argparse.ArgumentTypeError(f"{text!r}: {why}") from None
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
     import rlstudy
-    from rlstudy.config import config_hash, config_to_dict
-    from rlstudy.metrics import mean_std
-    from rlstudy.results import save_run
+    from rlstudy.runfiles import regret_line, write_run
 
     cfg = rlstudy.load_config(args.params, episodes=args.episodes, seeds=args.seeds,
                               device=args.device)
-    result = rlstudy.train(cfg, progress=not args.quiet)
-    out = save_run(result, args.out, config_to_dict(cfg), config_hash(cfg),
-                   {"params_file": str(args.params)})
-    m, s = mean_std(rlstudy.regret(result.returns, cfg.optimal_return))
-    print(f"{out}: regret {m:,.1f} ± {s:,.1f} over seeds {list(cfg.seeds)}, "
-          f"{result.wall_time_s:.1f} s, {result.seed_steps / result.wall_time_s:,.0f} seed-steps/s")
+    result = rlstudy.train(cfg, progress=not args.quiet, threads=args.threads)
+    write_run(result, cfg, args.out, str(args.params), {})
+    speed = result.seed_steps / max(result.wall_time_s, 1e-9)
+    print(f"{args.out}: {regret_line(result.returns, float(cfg.optimal_return))} "  # type: ignore[arg-type]
+          f"{list(cfg.seeds)}, {result.wall_time_s:.1f} s, {speed:,.0f} seed-steps/s")
     return 0
+
+
+def _fields_epilog() -> str:
+    """The params file's fields and what each means, grouped: every run, dqn, reinforce."""
+    import textwrap
+
+    from rlstudy.config import DQNConfig, ReinforceConfig, field_help
+
+    dqn, reinforce = field_help(DQNConfig), field_help(ReinforceConfig)
+    common = [n for n in dqn if n in reinforce]
+    lines = ["params file fields (flat YAML; write floats as 1.0e-4):"]
+    for title, helps, names in (("every run", dqn, common),
+                                ("dqn", dqn, [n for n in dqn if n not in reinforce]),
+                                ("reinforce", reinforce, [n for n in reinforce if n not in dqn])):
+        lines.append(f"  {title}:")
+        for n in names:
+            lines += textwrap.wrap(helps[n], 96, initial_indent=f"    {n:<26} ",
+                                   subsequent_indent=" " * 31)
+    return "\n".join(lines)
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m rlstudy", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    run = sub.add_parser("run", help="train one params file (all its seeds at once) into --out")
+    run = sub.add_parser("run", help="train one params file (all its seeds at once) into --out",
+                         description="Train one params file, all its seeds at once as one "
+                                     "stack, and write its run folder (returns.csv, "
+                                     "evaluation.csv, curve.png, meta.json) into --out.",
+                         epilog=_fields_epilog(),
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
     run.add_argument("params", help="a params YAML file, e.g. params/dqn/cartpole/....yaml")
     run.add_argument("--episodes", type=int, help="override episodes per seed")
     run.add_argument("--seeds", type=_seeds_arg, help="override seeds, e.g. 0,1,2 or 0-4")
     run.add_argument("--device", choices=["auto", "cpu", "cuda"], help="override the device")
-    run.add_argument("--out", default="runs/latest", help="output directory (default runs/latest)")
+    run.add_argument("--out", default=SCRATCH, help=f"output directory (default {SCRATCH}, "
+                                                     "which git ignores)")
+    run.add_argument("--threads", type=_threads_arg, default=1,
+                     help="torch threads while training (default 1: the networks are tiny and "
+                          "one thread is never much slower, while more threads than free cores "
+                          "can be 25x slower; 0: torch's own setting)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=_cmd_run)
 

@@ -6,11 +6,15 @@ file, the field, what is wrong and what is allowed.
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import difflib
+import functools
+import inspect
 import hashlib
 import json
 import math
+import textwrap
 import types
 import typing
 from dataclasses import dataclass
@@ -19,7 +23,7 @@ from typing import Any, Literal, Union
 
 import yaml
 
-from rlstudy.envs import check_env_id, optimal_return
+from rlstudy.envs import check_env_id, optimal_return, time_limit
 
 __all__ = [
     "ConfigError",
@@ -30,6 +34,7 @@ __all__ = [
     "make_config",
     "config_hash",
     "config_to_dict",
+    "field_help",
 ]
 
 
@@ -41,21 +46,40 @@ class ConfigError(ValueError):
 class _Common:
     """Fields every run has."""
 
-    env: str  # gymnasium id of a discrete-action env, e.g. CartPole-v1
-    episodes: int = 500  # episodes per seed
-    seeds: tuple[int, ...] = (0, 1, 2, 3, 4)  # one independent agent per seed, trained as one stack
-    max_steps: int = 500  # episode cap (truncation, not termination)
-    gamma: float = 0.99  # discount factor
-    device: Literal["auto", "cpu", "cuda"] = "auto"  # auto: cuda when available
-    optimal_return: float | None = None  # best episodic return; None: the env's known value
-    reset_seed_every_episode: bool = False  # the seed's bug 5: reset(seed=seed) every episode
-    eval_episodes: int = 10  # evaluation episodes per seed after training (0: none)
-    published_regret: float | None = None  # the seed report's regret for this row
-    table: int | None = None  # the seed report's table this row reproduces
-    row: int | None = None  # the row of that table (1-based)
-    figure: int | None = None  # the seed report's figure this run draws
-    label: str | None = None  # a short name for plots and tables
-    results_from: str | None = None  # sweep: take these seeds from that params file's run instead
+    env: str
+    """Gymnasium id of an env with discrete actions and a vector observation (CartPole-v1)."""
+    episodes: int = 500
+    """Episodes per seed."""
+    seeds: tuple[int, ...] = (0, 1, 2, 3, 4)
+    """One independent agent per seed, trained as one stack."""
+    max_steps: int | None = None
+    """Steps per episode at most (a truncation, not a termination). None: the env's registered
+    time limit (CartPole-v1 and Acrobot-v1: 500); a cap above that limit is refused."""
+    gamma: float = 0.99
+    """Discount factor."""
+    device: Literal["auto", "cpu", "cuda"] = "auto"
+    """Where the networks live: auto takes cuda when torch sees a GPU, else cpu."""
+    optimal_return: float | None = None
+    """Best episodic return, the zero of regret; None: the env's known value."""
+    reset_seed_every_episode: bool = False
+    """True: the original's defect 5, reset(seed=seed) at every episode (the same start state)."""
+    time_limit_as_termination: bool = False
+    """True: the original's defect 3, an episode cut by the time limit is learnt from as if it
+    had terminated (no bootstrap at the last step), as the old gym API's single done flag does."""
+    eval_episodes: int = 10
+    """Evaluation episodes per seed after training (0: none)."""
+    published_regret: float | None = None
+    """The original report's regret for this row, shown beside ours."""
+    table: int | None = None
+    """The original report's table this row reproduces."""
+    row: int | None = None
+    """The row of that table (1-based)."""
+    figure: int | None = None
+    """The original report's figure this run draws."""
+    label: str | None = None
+    """A short name for plots and tables."""
+    results_from: str | None = None
+    """Sweep only: take these seeds' results from that params file's run instead of training."""
 
 
 @dataclass(frozen=True)
@@ -63,23 +87,43 @@ class DQNConfig(_Common):
     """A Dueling DQN run (type 1: mean aggregation, type 2: max)."""
 
     algorithm: Literal["dqn"] = "dqn"
-    aggregation: Literal["mean", "max"] = "mean"  # type 1 (mean) or type 2 (max) dueling head
-    aggregation_scope: Literal["state", "batch"] = "state"  # batch: the seed's bug 1
-    policy: Literal["softmax", "epsilon_greedy"] = "softmax"  # behaviour policy
-    temperature: float = 1.0  # softmax temperature (the seed's "tau")
-    epsilon: float = 0.1  # initial epsilon for epsilon_greedy
-    epsilon_min: float = 1.0e-4  # epsilon floor
-    epsilon_decay: float = 0.99  # epsilon <- max(epsilon_min, epsilon * decay) after each episode
-    learning_rate: float = 1.0e-4  # Adam step size
-    batch_size: int = 64  # transitions per gradient step
-    buffer_size: int = 50000  # replay capacity per seed
-    target_update: Literal["hard", "polyak"] = "hard"  # hard copy or Polyak averaging
-    target_update_every: int = 20  # gradient steps between hard copies
-    target_sync: Literal["steps", "seed_episodes"] = "steps"  # seed_episodes: the seed's bug 2
-    polyak_tau: float = 0.01  # Polyak rate: target <- tau * online + (1 - tau) * target
-    shared_hidden: int = 64  # shared layer width
-    value_hidden: int = 256  # value stream width
-    advantage_hidden: int = 256  # advantage stream width
+    """Which agent trains: dqn (notebooks/dqn.ipynb) or reinforce (notebooks/reinforce.ipynb)."""
+    aggregation: Literal["mean", "max"] = "mean"
+    """Type 1 (mean) or type 2 (max) dueling head."""
+    aggregation_scope: Literal["state", "batch"] = "state"
+    """Over which the dueling head's mean/max runs: state (per state, over actions) or batch
+    (the original's defect 1: over every state and action of the batch)."""
+    policy: Literal["softmax", "epsilon_greedy"] = "softmax"
+    """Behaviour policy."""
+    temperature: float = 1.0
+    """Softmax temperature (the original's "tau")."""
+    epsilon: float = 0.1
+    """Initial epsilon for epsilon_greedy."""
+    epsilon_min: float = 1.0e-4
+    """Epsilon floor."""
+    epsilon_decay: float = 0.99
+    """Epsilon <- max(epsilon_min, epsilon * decay) after each episode."""
+    learning_rate: float = 1.0e-4
+    """Adam step size."""
+    batch_size: int = 64
+    """Transitions per gradient step."""
+    buffer_size: int = 50000
+    """Replay capacity per seed."""
+    target_update: Literal["hard", "polyak"] = "hard"
+    """Hard copy or Polyak averaging."""
+    target_update_every: int = 20
+    """Gradient steps between hard copies."""
+    target_sync: Literal["steps", "seed_episodes"] = "steps"
+    """When the hard copy happens: steps (every target_update_every gradient steps) or
+    seed_episodes (the original's defect 2: at every update of every 20th episode)."""
+    polyak_tau: float = 0.01
+    """Polyak rate: target <- tau * online + (1 - tau) * target."""
+    shared_hidden: int = 64
+    """Shared layer width."""
+    value_hidden: int = 256
+    """Value stream width."""
+    advantage_hidden: int = 256
+    """Advantage stream width."""
 
 
 @dataclass(frozen=True)
@@ -87,15 +131,30 @@ class ReinforceConfig(_Common):
     """A Monte-Carlo REINFORCE run, without or with a learned baseline (critic)."""
 
     algorithm: Literal["reinforce"] = "reinforce"
-    baseline: bool = False  # subtract a learned V(s) from the return
-    policy_hidden: int = 32  # policy hidden width
-    critic_hidden: int = 16  # critic hidden width
-    learning_rate: float = 1.0e-3  # policy Adam step size
-    critic_learning_rate: float = 1.0e-2  # critic Adam step size
-    critic_target: Literal["td0", "mc"] = "td0"  # TD(0) as the seed's text says, or MC return
-    critic_trained: bool = True  # False: the seed's bug 4 (the critic never learns)
-    normalize: bool = True  # standardise the per-episode weights (G or G - V) before the update
-    eval_sample: bool = False  # evaluation: sample the policy (True) or take its mode (False)
+    """Which agent trains: dqn (notebooks/dqn.ipynb) or reinforce (notebooks/reinforce.ipynb)."""
+    baseline: bool = False
+    """Subtract a learned V(s) from the return."""
+    policy_hidden: int = 32
+    """Policy hidden width."""
+    critic_hidden: int = 16
+    """Critic hidden width."""
+    learning_rate: float = 1.0e-3
+    """Policy Adam step size."""
+    critic_learning_rate: float = 1.0e-2
+    """Critic Adam step size."""
+    critic_target: Literal["td0", "mc"] = "td0"
+    """The critic's regression target: td0 (r + gamma V(s'), as the original's text says) or mc
+    (the Monte-Carlo return)."""
+    critic_trained: bool = True
+    """False: the original's defect 4a, the critic never learns (its loss reaches a copy)."""
+    baseline_scale: Literal["matched", "raw"] = "matched"
+    """matched: the baseline is subtracted from the return on one scale (G - V, then
+    standardised if normalize); raw: the original's defect 4b, V subtracted unscaled from the
+    per-episode standardised returns."""
+    normalize: bool = True
+    """Standardise the per-episode weights (G or G - V) before the update."""
+    eval_sample: bool = False
+    """Evaluation: sample the policy (True) or take its mode (False)."""
 
 
 Config = Union[DQNConfig, ReinforceConfig]
@@ -112,12 +171,16 @@ _UNIT_CLOSED = {"epsilon", "epsilon_min"}  # [0, 1]
 _UNIT_HALF_OPEN = {"gamma", "epsilon_decay", "polyak_tau"}  # (0, 1]
 
 
-def _fail(source: str, name: str, message: str) -> ConfigError:
-    return ConfigError(f"{source}: field '{name}': {message}")
+def _fail(source: str, name: str, message: str, explain: bool = False) -> ConfigError:
+    """The one-line error; ``explain`` adds what the field means (for a wrong value)."""
+    meaning = _meaning(name) if explain else ""
+    return ConfigError(f"{source}: field '{name}': {message}" + (f" ({meaning})" if meaning else ""))
 
 
-def _type_name(tp: Any) -> str:
-    return getattr(tp, "__name__", str(tp))
+def _meaning(name: str) -> str:
+    """The first sentence of a field's docstring, or '' for a name no config has."""
+    text = {**field_help(ReinforceConfig), **field_help(DQNConfig)}.get(name, "")
+    return text.split(". ")[0].rstrip(".")
 
 
 def _coerce(source: str, name: str, value: Any, tp: Any) -> Any:
@@ -163,7 +226,7 @@ def _coerce(source: str, name: str, value: Any, tp: Any) -> Any:
 
 
 def _raise(source: str, name: str, message: str) -> Any:
-    raise _fail(source, name, message)
+    raise _fail(source, name, message, explain=True)
 
 
 def _check_ranges(source: str, values: dict[str, Any]) -> None:
@@ -171,15 +234,15 @@ def _check_ranges(source: str, values: dict[str, Any]) -> None:
         if v is None or isinstance(v, (bool, str, tuple)):
             continue
         if name in _POSITIVE and not v > 0:
-            raise _fail(source, name, f"{v} is not allowed; must be > 0")
+            raise _fail(source, name, f"{v} is not allowed; must be > 0", True)
         if name in _AT_LEAST_ONE and v < 1:
-            raise _fail(source, name, f"{v} is not allowed; must be >= 1")
+            raise _fail(source, name, f"{v} is not allowed; must be >= 1", True)
         if name in _UNIT_CLOSED and not 0.0 <= v <= 1.0:
-            raise _fail(source, name, f"{v} is not allowed; must be in [0, 1]")
+            raise _fail(source, name, f"{v} is not allowed; must be in [0, 1]", True)
         if name in _UNIT_HALF_OPEN and not 0.0 < v <= 1.0:
-            raise _fail(source, name, f"{v} is not allowed; must be in (0, 1]")
+            raise _fail(source, name, f"{v} is not allowed; must be in (0, 1]", True)
         if name == "eval_episodes" and v < 0:
-            raise _fail(source, name, f"{v} is not allowed; must be >= 0")
+            raise _fail(source, name, f"{v} is not allowed; must be >= 0", True)
     seeds = values.get("seeds", ())
     if len(seeds) == 0:
         raise _fail(source, "seeds", "empty; give at least one seed, e.g. [0, 1, 2]")
@@ -204,6 +267,9 @@ def make_config(raw: dict[str, Any], source: str = "<config>") -> Config:
     if not isinstance(raw, dict):
         raise ConfigError(f"{source}: expected a mapping of field: value, got {type(raw).__name__}")
     algorithm = raw.get("algorithm")
+    if "algorithm" not in raw:
+        allowed = ", ".join(_CLASSES)
+        raise _fail(source, "algorithm", f"missing; name the algorithm: {allowed}")
     if algorithm not in _CLASSES:
         allowed = ", ".join(repr(k) for k in _CLASSES)
         raise _fail(source, "algorithm", f"{algorithm!r} is not allowed; use one of {allowed}")
@@ -226,6 +292,15 @@ def make_config(raw: dict[str, Any], source: str = "<config>") -> Config:
     problem = check_env_id(values["env"])
     if problem:
         raise _fail(source, "env", problem)
+    limit = time_limit(values["env"])
+    if values["max_steps"] is None:
+        if limit is None:
+            raise _fail(source, "max_steps", f"missing: {values['env']} has no registered time "
+                                             "limit; set max_steps (steps per episode)")
+        values["max_steps"] = limit
+    elif limit is not None and values["max_steps"] > limit:
+        raise _fail(source, "max_steps", f"{values['max_steps']} exceeds {values['env']}'s "
+                                         f"registered time limit {limit}; use at most {limit}")
     _check_ranges(source, values)
     if values["optimal_return"] is None:
         try:
@@ -266,6 +341,21 @@ def load_config(path: str | Path, **overrides: Any) -> Config:
     merged = dict(raw)
     merged.update({k: v for k, v in overrides.items() if v is not None})
     return make_config(merged, source)
+
+
+@functools.cache
+def field_help(cls: type) -> dict[str, str]:
+    """{field: its docstring, on one line} of a config class (and the classes it extends)."""
+    out: dict[str, str] = {}
+    for klass in reversed(cls.__mro__):
+        if not dataclasses.is_dataclass(klass):
+            continue
+        body = ast.parse(textwrap.dedent(inspect.getsource(klass))).body[0].body  # type: ignore[attr-defined]
+        for stmt, nxt in zip(body, body[1:]):
+            if (isinstance(stmt, ast.AnnAssign) and isinstance(stmt.target, ast.Name) and
+                    isinstance(nxt, ast.Expr) and isinstance(nxt.value, ast.Constant)):
+                out[stmt.target.id] = " ".join(str(nxt.value.value).split())
+    return out
 
 
 def config_to_dict(cfg: Config) -> dict[str, Any]:

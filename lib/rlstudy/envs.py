@@ -6,7 +6,7 @@ import gymnasium as gym
 import numpy as np
 
 __all__ = ["OPTIMAL_RETURN", "SOLVED_THRESHOLD", "optimal_return", "solved_threshold",
-           "check_env_id", "SeededEnv", "make_envs"]
+           "check_env_id", "time_limit", "SeededEnv", "make_envs"]
 
 OPTIMAL_RETURN: dict[str, float] = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
 SOLVED_THRESHOLD: dict[str, float] = {"CartPole-v1": 475.0, "Acrobot-v1": -100.0}
@@ -24,12 +24,32 @@ def solved_threshold(env_id: str) -> float | None:
     return SOLVED_THRESHOLD.get(env_id)
 
 
+def time_limit(env_id: str) -> int | None:
+    """The registered ``max_episode_steps`` of a gymnasium env (None if it has none)."""
+    steps = gym.spec(env_id).max_episode_steps
+    return int(steps) if steps is not None else None
+
+
+def _other_versions(env_id: str) -> list[str]:
+    name = env_id.rsplit("-v", 1)[0]
+    return sorted(k for k in gym.registry if k.rsplit("-v", 1)[0] == name)
+
+
 def check_env_id(env_id: str) -> str | None:
-    """None if ``env_id`` is a registered env with discrete actions and a box observation."""
+    """None if ``env_id`` is a registered env with discrete actions and a box observation,
+    else what is wrong (one line, with what to do)."""
     if env_id not in gym.registry:
-        close = [k for k in OPTIMAL_RETURN]
-        return f"{env_id!r} is not a registered gymnasium env; the study uses {', '.join(close)}"
-    env = gym.make(env_id, disable_env_checker=True)
+        versions = _other_versions(env_id)
+        if versions:
+            return (f"{env_id!r} is not registered in gymnasium {gym.__version__}; it has "
+                    f"{', '.join(versions)}")
+        known = ", ".join(OPTIMAL_RETURN)
+        return f"{env_id!r} is not a registered gymnasium env; the study uses {known}"
+    try:
+        env = gym.make(env_id, disable_env_checker=True)
+    except gym.error.DependencyNotInstalled as err:
+        first = (str(err).strip().splitlines() or [""])[0]
+        return f"{env_id!r} needs an optional dependency that is not installed: {first}"
     try:
         if not isinstance(env.action_space, gym.spaces.Discrete):
             return f"{env_id!r} has {type(env.action_space).__name__} actions; only Discrete is allowed"
@@ -38,9 +58,7 @@ def check_env_id(env_id: str) -> str | None:
             return f"{env_id!r} has a non-vector observation space; a 1-D Box is required"
     finally:
         env.close()
-    if env_id not in OPTIMAL_RETURN:
-        return None  # allowed, but optimal_return must then be given explicitly (checked later)
-    return None
+    return None  # an env without a known optimal return must name one (checked by the config)
 
 
 class SeededEnv:

@@ -33,7 +33,7 @@ from rlstudy.envs import solved_threshold
 from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.results import load_evaluation, load_run, package_versions
 from rlstudy.stats import final_returns, mean_ci
-from rlstudy.sweep import relative_path
+from rlstudy.layout import relative_path
 
 __all__ = ["TableSpec", "FigureSpec", "SEED_TABLES", "SEED_FIGURES", "SECTIONS", "RunStore",
            "profile_paths", "convergence_window", "discover_runs", "load_runs", "variant_label", "table_rows",

@@ -1,36 +1,121 @@
-"""What the run notebooks write and show: a run's files (curve.png, then the data and
-meta.json last) and its one-screen summary (regret and evaluation per seed)."""
+"""A run notebook's side: its parameters -> the Config it trains, the run folder it writes
+(curve.png, returns.csv, evaluation.csv, then meta.json last) and its one-screen summary.
+
+:func:`write_run` is the one writer of a run folder: the notebooks, ``python -m rlstudy run``
+and the sweep's derived runs all call it.
+
+Notebook parameters. The sweep calls papermill with ``-p params_file PATH`` plus a YAML of
+the other notebook parameters (``-y``): ``out_dir``, ``threads``, ``run_meta`` and the
+profile's budget overrides (``episodes``, ``seeds``; ``eval_episodes`` goes in as a config
+field). :func:`notebook_config` builds the config: every name papermill injected that is
+not one of :data:`NOTEBOOK_PARAMETERS` is a config field, so ``papermill ... -f
+params/dqn/cartpole/x.yaml`` (a whole params file as parameters) works as well, and a
+misspelt parameter fails with the library's one-line ConfigError instead of papermill's
+mere warning.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from rlstudy.config import Config, config_hash, config_to_dict
+from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, load_config,
+                            make_config)
 from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode
 from rlstudy.plots import plot_learning_curves
 from rlstudy.results import RunResult, save_run
 
-__all__ = ["write_run", "run_summary"]
+__all__ = ["NOTEBOOK_PARAMETERS", "notebook_config", "injected_fields", "write_run",
+           "run_summary", "regret_line"]
+
+#: The parameters cell of notebooks/dqn.ipynb and notebooks/reinforce.ipynb; any other
+#: injected name is a config field.
+NOTEBOOK_PARAMETERS = ("params_file", "episodes", "seeds", "out_dir", "threads", "progress",
+                       "run_meta")
+
+
+def injected_fields(namespace: Mapping[str, Any], before: set[str]) -> dict[str, Any]:
+    """Names defined after ``before`` was taken that are not notebook parameters.
+
+    ``before`` is ``set(globals())`` at the end of the notebook's imports cell, so what is
+    left is what papermill injected beyond the parameters cell: config fields (or typos).
+    """
+    return {k: v for k, v in namespace.items()
+            if k not in before and k not in NOTEBOOK_PARAMETERS and not k.startswith("_")
+            and not k.startswith("PAPERMILL_")}  # papermill --inject-paths
+
+
+def _check_controls(p: Mapping[str, Any]) -> None:
+    def bad(name: str, expected: str) -> ConfigError:
+        return ConfigError(f"notebook parameter '{name}': expected {expected}, got {p[name]!r}")
+
+    if p["params_file"] is not None and not isinstance(p["params_file"], str):
+        raise bad("params_file", "a path string or None")
+    if not isinstance(p["out_dir"], str) or not p["out_dir"]:
+        raise bad("out_dir", "a directory path string")
+    t = p["threads"]
+    if t is not None and (isinstance(t, bool) or not isinstance(t, int) or t < 1):
+        raise bad("threads", "an integer >= 1 or None")
+    if not isinstance(p["progress"], bool):
+        raise bad("progress", "true or false")
+    if not isinstance(p["run_meta"], dict):
+        raise bad("run_meta", "a mapping")
+
+
+def notebook_config(namespace: Mapping[str, Any], before: set[str], algorithm: str) -> Config:
+    """The config a parameterised notebook runs, from its globals after papermill's injection.
+
+    ``params_file`` is read with the injected config fields and the ``episodes``/``seeds``
+    overrides (None: keep the file's) on top. When the injected fields name an
+    ``algorithm`` they are a whole params file (``papermill -f params/....yaml``) and
+    ``params_file`` is not read. Raises ConfigError (one line) on any unknown or invalid
+    parameter, or on a params file for the other notebook.
+    """
+    p = {name: namespace.get(name) for name in NOTEBOOK_PARAMETERS}
+    _check_controls(p)
+    fields = injected_fields(namespace, before)
+    overrides = {k: p[k] for k in ("episodes", "seeds") if p[k] is not None}
+    if "algorithm" in fields or p["params_file"] is None:
+        source = "<notebook parameters>"
+        cfg = make_config({**fields, **overrides}, source)
+    else:
+        source = p["params_file"]
+        cfg = load_config(p["params_file"], **fields, **overrides)
+    if cfg.algorithm != algorithm:
+        raise ConfigError(f"{source}: field 'algorithm': {cfg.algorithm!r} runs in "
+                          f"notebooks/{cfg.algorithm}.ipynb, not in the {algorithm} notebook")
+    return cfg
+
+
+
 
 
 def write_run(result: RunResult, cfg: Config, out_dir: str | Path, params_file: str | None,
-              run_meta: dict[str, Any]) -> Any:
+              run_meta: dict[str, Any], title: str | None = None) -> Any:
     """Save curve.png, returns.csv (evaluation.csv) and meta.json (last) into ``out_dir``.
 
+    ``title``: the curve's title (default: the label or the params file's name, and the env).
     Returns the learning curve's matplotlib Axes (mean over seeds, ±1 std band).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    (out / "meta.json").unlink(missing_ok=True)  # not done until the new one is in place
     name = cfg.label or Path(params_file or "run").stem
-    ax = plot_learning_curves({cfg.label or "run": result.returns}, title=f"{name} — {cfg.env}",
-                              optimal=cfg.optimal_return)
+    ax = plot_learning_curves({cfg.label or "run": result.returns},
+                              title=title or f"{name} — {cfg.env}", optimal=cfg.optimal_return)
     ax.figure.savefig(out / "curve.png", dpi=110, bbox_inches="tight")
     save_run(result, out, config_to_dict(cfg), config_hash(cfg),
              {"params_file": params_file, **run_meta})
     return ax
+
+
+def regret_line(returns: pd.DataFrame, optimal: float) -> str:
+    """'regret m ± s over N seeds' of returns[seed, episode, return, ...]."""
+    m, s = mean_std(regret(returns, optimal))
+    return f"regret {m:,.1f} ± {s:,.1f} over {returns['seed'].nunique()} seeds"
 
 
 def run_summary(result: RunResult, cfg: Config) -> tuple[str, pd.DataFrame]:
@@ -39,8 +124,7 @@ def run_summary(result: RunResult, cfg: Config) -> tuple[str, pd.DataFrame]:
     optimal = float(cfg.optimal_return)  # type: ignore[arg-type]
     table = pd.DataFrame({"regret": regret(result.returns, optimal),
                           "regret per episode": regret_per_episode(result.returns, optimal)})
-    m, s = mean_std(table["regret"])
-    line = f"regret {m:,.1f} ± {s:,.1f} over {len(table)} seeds (published: {cfg.published_regret})"
+    line = f"{regret_line(result.returns, optimal)} (published: {cfg.published_regret})"
     if result.evaluation is not None and len(result.evaluation):
         per_seed = evaluation_means(result.evaluation)
         table["evaluation return"] = per_seed

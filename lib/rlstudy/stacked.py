@@ -363,11 +363,6 @@ class StackedAdam:
         device = params[0].device if params else torch.device("cpu")
         self.step_t = torch.zeros((), dtype=torch.float32, device=device)  # steps taken
 
-    @property
-    def step_count(self) -> int:
-        """Adam steps taken so far (the same for every parameter)."""
-        return int(self.step_t.item())
-
     def zero_grad(self) -> None:
         """Drop every parameter's ``.grad``."""
         for p in self.params:

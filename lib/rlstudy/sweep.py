@@ -63,22 +63,19 @@ import time
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 import yaml
 
-from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, load_config,
-                            make_config)
+from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config
+from rlstudy.layout import (FULL_PROFILE, params_files, relative_path, run_dir, run_id,
+                            variant_run_id)
 
-__all__ = ["NOTEBOOK_PARAMETERS", "BUDGET_FIELDS", "notebook_config", "injected_fields",
+__all__ = ["BUDGET_FIELDS",
            "load_profile", "code_digest", "module_file", "module_digests", "library_digest", "notebook_digest", "params_digest", "plan",
            "run_sweep", "add_parser", "Run", "PapermillJob", "papermill_job", "papermill_env",
            "Ended", "Executor", "LocalExecutor", "execute", "relative_path"]
 
-#: The parameters cell of notebooks/dqn.ipynb and notebooks/reinforce.ipynb; any other
-#: injected name is a config field.
-NOTEBOOK_PARAMETERS = ("params_file", "episodes", "seeds", "out_dir", "threads", "progress",
-                       "run_meta")
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
 #: The library modules a run's numbers come from, by module name: only their code (AST without
@@ -89,69 +86,13 @@ BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
 HASHED_MODULES = ("rlstudy.envs", "rlstudy.nets", "rlstudy.stacked", "rlstudy.buffers",
                   "rlstudy.exploration", "rlstudy.train", "rlstudy.agents",
                   "rlstudy.agents.dqn", "rlstudy.agents.reinforce")
-FULL_PROFILE = "full"
 
 # Rough cost model for longest-first scheduling: seconds per episode of a one-seed stack on
-# one core, fitted to the full profile's wall times (2-core Xeon); S seeds cost S**0.8 times
-# as much (the stack amortises per-step overhead).
-_SECONDS_PER_EPISODE = {("dqn", "CartPole-v1"): 0.35, ("dqn", "Acrobot-v1"): 0.14,
-                        ("reinforce", "CartPole-v1"): 0.03, ("reinforce", "Acrobot-v1"): 0.04}
-
-
-# --------------------------------------------------------------------------- notebooks
-
-
-def injected_fields(namespace: Mapping[str, Any], before: set[str]) -> dict[str, Any]:
-    """Names defined after ``before`` was taken that are not notebook parameters.
-
-    ``before`` is ``set(globals())`` at the end of the notebook's imports cell, so what is
-    left is what papermill injected beyond the parameters cell: config fields (or typos).
-    """
-    return {k: v for k, v in namespace.items()
-            if k not in before and k not in NOTEBOOK_PARAMETERS and not k.startswith("_")
-            and not k.startswith("PAPERMILL_")}  # papermill --inject-paths
-
-
-def _check_controls(p: Mapping[str, Any]) -> None:
-    def bad(name: str, expected: str) -> ConfigError:
-        return ConfigError(f"notebook parameter '{name}': expected {expected}, got {p[name]!r}")
-
-    if p["params_file"] is not None and not isinstance(p["params_file"], str):
-        raise bad("params_file", "a path string or None")
-    if not isinstance(p["out_dir"], str) or not p["out_dir"]:
-        raise bad("out_dir", "a directory path string")
-    t = p["threads"]
-    if t is not None and (isinstance(t, bool) or not isinstance(t, int) or t < 1):
-        raise bad("threads", "an integer >= 1 or None")
-    if not isinstance(p["progress"], bool):
-        raise bad("progress", "true or false")
-    if not isinstance(p["run_meta"], dict):
-        raise bad("run_meta", "a mapping")
-
-
-def notebook_config(namespace: Mapping[str, Any], before: set[str], algorithm: str) -> Config:
-    """The config a parameterised notebook runs, from its globals after papermill's injection.
-
-    ``params_file`` is read with the injected config fields and the ``episodes``/``seeds``
-    overrides (None: keep the file's) on top. When the injected fields name an
-    ``algorithm`` they are a whole params file (``papermill -f params/....yaml``) and
-    ``params_file`` is not read. Raises ConfigError (one line) on any unknown or invalid
-    parameter, or on a params file for the other notebook.
-    """
-    p = {name: namespace.get(name) for name in NOTEBOOK_PARAMETERS}
-    _check_controls(p)
-    fields = injected_fields(namespace, before)
-    overrides = {k: p[k] for k in ("episodes", "seeds") if p[k] is not None}
-    if "algorithm" in fields or p["params_file"] is None:
-        source = "<notebook parameters>"
-        cfg = make_config({**fields, **overrides}, source)
-    else:
-        source = p["params_file"]
-        cfg = load_config(p["params_file"], **fields, **overrides)
-    if cfg.algorithm != algorithm:
-        raise ConfigError(f"{source}: field 'algorithm': {cfg.algorithm!r} runs in "
-                          f"notebooks/{cfg.algorithm}.ipynb, not in the {algorithm} notebook")
-    return cfg
+# one core, fitted to the full profile's wall times of December 2026 (2-core Xeon, the
+# features-first DQN step); S seeds cost S**0.9 times as much (the stack amortises little
+# once the gradient step dominates).
+_SECONDS_PER_EPISODE = {("dqn", "CartPole-v1"): 0.18, ("dqn", "Acrobot-v1"): 0.07,
+                        ("reinforce", "CartPole-v1"): 0.006, ("reinforce", "Acrobot-v1"): 0.016}
 
 
 # --------------------------------------------------------------------------- hashing
@@ -293,10 +234,14 @@ class Run:
     inputs: dict[str, str] = field(default_factory=dict)
     inputs_hash: str = ""
     cost: float = 0.0
+    variant: str | None = None  # the variant this run belongs to (None: the study itself)
+    fields: dict[str, Any] = field(default_factory=dict)  # the variant's config fields
 
     @property
     def derived(self) -> bool:
-        return self.cfg is not None and self.cfg.results_from is not None
+        """Takes its seeds from another run (a variant's run always trains its own)."""
+        return self.cfg is not None and self.cfg.results_from is not None and \
+            self.variant is None
 
     @property
     def log(self) -> Path:
@@ -307,41 +252,90 @@ class Run:
         return self.out_dir / "run.ipynb"
 
 
+@dataclass(frozen=True)
+class Variant:
+    """A variant of the study (``params/variants/<name>.yaml``): config fields set on top of
+    every covered params file, per algorithm. ``of: table_rows`` covers the files that
+    reproduce a table row; ``of: all`` every params file."""
+
+    name: str
+    path: Path
+    of: Literal["table_rows", "all"]
+    fields: dict[str, dict[str, Any]]  # algorithm -> {field: value}
+
+    def covers(self, cfg: Config | None) -> bool:
+        """Whether a params file (its config; None: it does not load) is one of this variant's."""
+        return cfg is not None and (self.of == "all" or cfg.table is not None)
+
+
+def load_variants(params_root: str | Path) -> list[Variant]:
+    """Every variant in ``params_root/variants/`` (sorted by name); ConfigError if one is bad.
+
+    Its config fields are checked against each params file when the runs are planned.
+    """
+    out = []
+    for path in sorted((Path(params_root) / "variants").glob("*.yaml")):
+        source = str(path)
+        try:
+            raw = yaml.safe_load(path.read_text())
+        except yaml.YAMLError as err:
+            raise ConfigError(f"{source}: malformed YAML: {getattr(err, 'problem', err)}") from None
+        raw = {} if raw is None else raw
+        if not isinstance(raw, dict):
+            raise ConfigError(f"{source}: expected a mapping, got {type(raw).__name__}")
+        of = raw.get("of", "all")
+        if of not in ("table_rows", "all"):
+            raise ConfigError(f"{source}: field 'of': {of!r} is not allowed; use table_rows or all")
+        fields: dict[str, dict[str, Any]] = {}
+        for key, value in raw.items():
+            if key == "of":
+                continue
+            if key not in ("dqn", "reinforce") or not isinstance(value, dict):
+                raise ConfigError(f"{source}: field '{key}': a variant sets 'of' and, under "
+                                  "'dqn' or 'reinforce', config fields (a mapping)")
+            bad = sorted(set(value) & {"algorithm", "env", "seeds", "episodes", "table", "row"})
+            if bad:
+                raise ConfigError(f"{source}: field '{key}.{bad[0]}': a variant may not change "
+                                  "what a params file is (algorithm, env, budget, table row)")
+            fields[key] = dict(value)
+        out.append(Variant(path.stem, path, of, fields))
+    return out
+
+
+def _variant_run(variant: Variant, base: Run, overrides: dict[str, Any], profile: str,
+                 reports_root: Path) -> Run:
+    """``base``'s params file under ``variant``: its own run id and folder, trained itself."""
+    assert base.cfg is not None
+    name = variant_run_id(variant.name, base.name)
+    fields = variant.fields.get(base.cfg.algorithm, {})
+    run = Run(name=name, params=base.params, notebook=base.notebook,
+              out_dir=run_dir(name, profile, reports_root), variant=variant.name, fields=fields)
+    try:
+        run.cfg = load_config(base.params, **overrides, **fields)
+    except ConfigError as err:
+        run.error = f"{err} (with variant {variant.path})"
+    run.cost = _estimate_cost(run.cfg)
+    return run
+
+
 def _estimate_cost(cfg: Config | None) -> float:
     if cfg is None:
         return 0.0
     per_episode = _SECONDS_PER_EPISODE.get((cfg.algorithm, cfg.env), 0.3)
-    return cfg.episodes * len(cfg.seeds) ** 0.8 * per_episode
-
-
-def relative_path(path: Path, root: Path) -> str:
-    """``path`` relative to ``root`` when it lies below it, else absolute (both resolved)."""
-    try:
-        return path.resolve().relative_to(root.resolve()).as_posix()
-    except ValueError:
-        return str(path.resolve())
-
-
-def out_dir_for(name: str, profile: str, reports_root: Path) -> Path:
-    if profile == FULL_PROFILE:
-        return reports_root / "runs" / name
-    return reports_root / "profiles" / profile / "runs" / name
+    return cfg.episodes * len(cfg.seeds) ** 0.9 * per_episode
 
 
 def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
          overrides: dict[str, Any], root: Path) -> list[Run]:
-    """Every params file under ``params_root`` (but profiles/) as a Run, with its hash."""
+    """Every params file under ``params_root`` as a Run, then each variant's runs, with hashes."""
     lib = library_digest()
     env = _file_digest(root / "environment.txt")
     prof = _sha(_canonical(overrides))
     runs: list[Run] = []
-    for path in sorted(params_root.rglob("*.yaml")):
-        rel = path.relative_to(params_root)
-        if rel.parts[0] == "profiles":
-            continue
-        name = rel.with_suffix("").as_posix()
-        run = Run(name=name, params=path, notebook=notebooks / f"{rel.parts[0]}.ipynb",
-                  out_dir=out_dir_for(name, profile, reports_root))
+    for path in params_files(params_root):
+        name = run_id(path, params_root)
+        run = Run(name=name, params=path, notebook=notebooks / f"{name.split('/')[0]}.ipynb",
+                  out_dir=run_dir(name, profile, reports_root))
         try:
             run.cfg = load_config(path, **overrides)
             run.notebook = notebooks / f"{run.cfg.algorithm}.ipynb"
@@ -349,6 +343,9 @@ def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
             run.error = str(err)
         run.cost = _estimate_cost(run.cfg)
         runs.append(run)
+    for variant in load_variants(params_root):
+        runs += [_variant_run(variant, base, overrides, profile, reports_root)
+                 for base in runs if base.variant is None and variant.covers(base.cfg)]
     by_path = {r.params.resolve(): r for r in runs}
     for run in runs:
         if run.derived:
@@ -360,6 +357,8 @@ def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
             notebook_digest(run.notebook)
         run.inputs = {"params": params_digest(run.params), "profile": prof,
                       "config": _sha(_canonical(config_to_dict(run.cfg))) if run.cfg else None}
+        if run.variant is not None:
+            run.inputs["variant"] = run.variant
         if not run.derived:
             run.inputs.update(notebook=nb, library=lib, environment=env)
     for run in runs:  # sources first: a derived run's hash includes its source's
@@ -394,8 +393,9 @@ def _select(runs: list[Run], only: str | None, params_root: Path, root: Path) ->
         return list(runs)
     chosen = []
     for r in runs:
-        names = (r.name, r.name + ".yaml", relative_path(r.params, root), r.params.name,
-                 r.params.stem)
+        names: tuple[str, ...] = (r.name, r.name + ".yaml")
+        if r.variant is None:  # a variant's run shares its params file: match it by name only
+            names += (relative_path(r.params, root), r.params.name, r.params.stem)
         if any(fnmatch.fnmatch(n, only) for n in names):
             chosen.append(r)
     for r in list(chosen):  # a derived run needs its source (skipped if up to date)
@@ -426,14 +426,13 @@ class Outcome:
 
 
 def _summary(run: Run) -> str:
-    """'regret m ± s' from a finished run's files."""
-    from rlstudy.metrics import mean_std, regret
+    """'regret m ± s over N seeds' from a finished run's files."""
     from rlstudy.results import load_run
+    from rlstudy.runfiles import regret_line
 
     try:
         returns, meta = load_run(run.out_dir)
-        m, s = mean_std(regret(returns, float(meta["config"]["optimal_return"])))
-        return f"regret {m:,.1f} ± {s:,.1f} ({returns['seed'].nunique()} seeds)"
+        return regret_line(returns, float(meta["config"]["optimal_return"]))
     except Exception as err:  # a summary must never fail the sweep
         return f"(no summary: {err})"
 
@@ -470,6 +469,7 @@ def papermill_job(run: Run, profile: str, overrides: dict[str, Any], root: Path
                               "run_meta": _run_meta(run, profile, root),
                               "episodes": None, "seeds": None}
     params.update(overrides)  # episodes, seeds (notebook parameters), eval_episodes (a field)
+    params.update(run.fields)  # a variant's config fields
     return PapermillJob(relative_path(run.notebook, root), relative_path(run.params, root),
                         relative_path(run.out_dir, root), params)
 
@@ -482,7 +482,13 @@ def papermill_env() -> dict[str, str]:
 
 def _derive(run: Run, profile: str, root: Path) -> None:
     """Write a results_from run: its seeds' rows of the source run, and a meta.json saying so."""
-    from rlstudy.results import RunResult, load_evaluation, load_run, save_run
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    from rlstudy.results import RunResult, load_evaluation, load_run
+    from rlstudy.runfiles import write_run
 
     returns, src_meta = load_run(run.source.out_dir)
     mine = returns[returns["seed"].isin(run.cfg.seeds)].reset_index(drop=True)
@@ -498,22 +504,8 @@ def _derive(run: Run, profile: str, root: Path) -> None:
                               "inputs_hash": src_meta.get("inputs_hash"),
                               "seeds": list(src_meta.get("seeds", [])),
                               "wall_time_s": src_meta.get("wall_time_s")}}
-    _derived_curve(run, mine)
-    save_run(result, run.out_dir, config_to_dict(run.cfg), config_hash(run.cfg), extra)
-
-
-def _derived_curve(run: Run, returns: Any) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    from rlstudy.plots import plot_learning_curves
-
-    ax = plot_learning_curves({run.cfg.label or run.name: returns}, title=run.name,
-                              optimal=run.cfg.optimal_return)
-    run.out_dir.mkdir(parents=True, exist_ok=True)
-    ax.figure.savefig(run.out_dir / "curve.png", dpi=110, bbox_inches="tight")
+    params_file = extra.pop("params_file")
+    ax = write_run(result, run.cfg, run.out_dir, params_file, extra, title=run.name)
     plt.close(ax.figure)
 
 

@@ -20,25 +20,38 @@ import torch
 from rlstudy.agents.dqn import DQNAgent
 from rlstudy.agents.reinforce import ReinforceAgent
 from rlstudy.buffers import EpisodeBuffer, ReplayBuffer
-from rlstudy.config import Config, DQNConfig, ReinforceConfig
+from rlstudy.config import Config, ConfigError, DQNConfig, ReinforceConfig
 from rlstudy.envs import SeededEnv, make_envs
 from rlstudy.exploration import (UniformStream, actions_from_uniforms, epsilon_schedule,
                                  seed_generators, select_actions)
 from rlstudy.results import RunResult
 
-__all__ = ["train", "resolve_device", "flush_denormals", "ACTION_STREAM", "REPLAY_STREAM", "EVAL_STREAM"]
+__all__ = ["train", "resolve_device", "torch_threads", "flush_denormals", "ACTION_STREAM", "REPLAY_STREAM", "EVAL_STREAM"]
 
 ACTION_STREAM, REPLAY_STREAM, EVAL_STREAM = 1, 2, 3
 EVAL_SEED_OFFSET = 1_000_003  # evaluation envs are seeded apart from training
 
 
 def resolve_device(device: str) -> torch.device:
-    """'auto' -> cuda when available, else cpu; 'cuda' without a GPU is an error."""
+    """'auto' -> cuda when available, else cpu; 'cuda' without a GPU is a ConfigError."""
     if device == "auto":
         return torch.device("cuda" if torch.cuda.is_available() else "cpu")
     if device == "cuda" and not torch.cuda.is_available():
-        raise RuntimeError("device 'cuda' was asked for but torch sees no GPU")
+        raise ConfigError("field 'device': 'cuda' was asked for but torch sees no GPU; use "
+                          "device: auto (cuda when there is one) or cpu")
     return torch.device(device)
+
+
+@contextlib.contextmanager
+def torch_threads(threads: int | None) -> Iterator[None]:
+    """Run with ``threads`` intra-op torch threads (None: leave torch's setting), then restore."""
+    before = torch.get_num_threads()
+    if threads is not None:
+        torch.set_num_threads(threads)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
 
 
 @contextlib.contextmanager
@@ -72,14 +85,17 @@ def _frame(records: list[tuple[int, int, float, int, bool]]) -> pd.DataFrame:
     return df.sort_values(["seed", "episode"], kind="stable").reset_index(drop=True)
 
 
-def train(cfg: Config, progress: Any = False) -> RunResult:
+def train(cfg: Config, progress: Any = False, threads: int | None = 1) -> RunResult:
     """Train every seed of ``cfg`` at once and return the per-(seed, episode) returns.
 
     ``progress``: False (silent), True (a tqdm.auto bar over episodes) or a tqdm-like factory.
+    ``threads``: torch threads while training (default 1: the networks are tiny, and more
+    threads than free cores made a run 25x slower on a busy 2-core machine; None: torch's
+    own setting). Returns do not depend on it.
     """
     device = resolve_device(cfg.device)
     start = time.perf_counter()
-    with flush_denormals():
+    with flush_denormals(), torch_threads(threads):
         if isinstance(cfg, DQNConfig):
             records, steps, policies = _train_dqn(cfg, device, progress)
         elif isinstance(cfg, ReinforceConfig):
@@ -124,9 +140,11 @@ def _train_dqn(cfg: DQNConfig, device: torch.device, progress: Any
             reward = np.empty(len(active), np.float32)
             term = np.empty(len(active), np.float32)
             done = np.zeros(len(active), bool)
+            ended = np.empty(len(active), bool)  # terminated by the env (not the time limit)
             for j, i in enumerate(active):
                 o, r, te, tr = envs[i].step(actions[j])
-                next_obs[j], reward[j], term[j], done[j] = o, r, te, te or tr
+                next_obs[j], reward[j], ended[j], done[j] = o, r, te, te or tr
+            term[:] = done if cfg.time_limit_as_termination else ended
             steps += len(active)
             buffer.add(obs, actions, reward, next_obs, term)
             if len(buffer) > cfg.batch_size:
@@ -140,7 +158,7 @@ def _train_dqn(cfg: DQNConfig, device: torch.device, progress: Any
             for j in np.nonzero(done)[0]:
                 i = active[j]
                 records.append((seeds[i], int(episode[i]), float(ep_return[i]), int(ep_len[i]),
-                                bool(term[j])))
+                                bool(ended[j])))
                 episode[i] += 1
                 ep_return[i] = 0.0
                 ep_len[i] = 0
@@ -180,6 +198,7 @@ def _train_reinforce(cfg: ReinforceConfig, device: torch.device, progress: Any
     bar = _progress(progress, cfg.episodes * n, f"reinforce {cfg.env}")
     try:
         for episode in range(cfg.episodes):
+            ended = np.zeros(n, bool)  # terminated by the env (not the time limit)
             for k, env in enumerate(envs):
                 buf.start(k, env.reset())
             actor = agent.actor()  # the policy is fixed within an episode
@@ -190,7 +209,8 @@ def _train_reinforce(cfg: ReinforceConfig, device: torch.device, progress: Any
                 still = []
                 for j, k in enumerate(alive):
                     o, r, te, tr = envs[k].step(actions[j])
-                    buf.add(k, int(actions[j]), r, o, te)
+                    buf.add(k, int(actions[j]), r, o, te or (tr and cfg.time_limit_as_termination))
+                    ended[k] = te
                     if not (te or tr):
                         still.append(k)
                 steps += alive.size
@@ -200,7 +220,7 @@ def _train_reinforce(cfg: ReinforceConfig, device: torch.device, progress: Any
             for k in range(n):
                 L = int(buf.length[k])
                 records.append((seeds[k], episode, float(buf.reward[k, :L].sum()), L,
-                                bool(buf.terminated[k])))
+                                bool(ended[k])))
             if bar is not None:
                 bar.update(n)
     finally:

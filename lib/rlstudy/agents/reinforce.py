@@ -102,7 +102,9 @@ class ReinforceAgent:
                     target = ret
                 n = mask.sum(dim=1).clamp(min=1.0)
                 critic_loss = ((values[:, :T] - target).square() * mask).sum(dim=1) / n
-        if c.normalize:
+        if c.normalize and self.critic is not None and c.baseline_scale == "raw":
+            weight = standardize(ret, mask) - values[:, :T].detach()  # the original's listing
+        elif c.normalize:
             weight = standardize(weight, mask)
         actor_loss = -(logp * weight * mask).sum(dim=1)  # [S]
         self.policy_optimizer.zero_grad()

@@ -1,0 +1,62 @@
+"""Where things live: params file <-> run id <-> run folder, per profile (the one home).
+
+A params file ``params/<algorithm>/<env>/<name>.yaml`` (or ``params/ablations/<what>/<name>.yaml``)
+has the run id ``<algorithm>/<env>/<name>``. A variant of the study (a YAML in
+``params/variants/``, e.g. the replica of the original's code) runs the same params files
+under the run id ``<variant>/<run id>``. A run's folder is ``<profile root>/runs/<run id>``,
+where the profile root is ``reports/`` for the full profile and
+``reports/profiles/<profile>/`` for any other; the profile's report is written to its root.
+``params/profiles/`` and ``params/variants/`` hold settings, not runs.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["FULL_PROFILE", "SETTINGS_FOLDERS", "profile_root", "runs_root", "run_dir",
+           "run_id", "params_files", "variant_run_id", "relative_path"]
+
+FULL_PROFILE = "full"
+#: Folders of params/ that hold settings (profiles, variants), not params files of runs.
+SETTINGS_FOLDERS = ("profiles", "variants")
+
+
+def profile_root(profile: str, reports: str | Path = "reports") -> Path:
+    """reports/ for the full profile, reports/profiles/<profile>/ for any other."""
+    reports = Path(reports)
+    return reports if profile == FULL_PROFILE else reports / "profiles" / profile
+
+
+def runs_root(profile: str, reports: str | Path = "reports") -> Path:
+    """The folder holding a profile's run folders: <profile root>/runs."""
+    return profile_root(profile, reports) / "runs"
+
+
+def run_dir(run_id: str, profile: str, reports: str | Path = "reports") -> Path:
+    """The folder of run ``run_id`` in ``profile``."""
+    return runs_root(profile, reports) / run_id
+
+
+def run_id(params_file: Path, params_root: Path) -> str:
+    """``params/dqn/cartpole/x.yaml`` -> ``dqn/cartpole/x``."""
+    return params_file.relative_to(params_root).with_suffix("").as_posix()
+
+
+def variant_run_id(variant: str, base: str) -> str:
+    """The run id of params file run ``base`` under ``variant``: ``replica/dqn/cartpole/x``."""
+    return f"{variant}/{base}"
+
+
+def params_files(params_root: str | Path) -> list[Path]:
+    """Every params file of a run under ``params_root`` (not profiles/ or variants/), sorted."""
+    root = Path(params_root)
+    return sorted(p for p in root.rglob("*.yaml")
+                  if p.relative_to(root).parts[0] not in SETTINGS_FOLDERS)
+
+
+def relative_path(path: Path, root: Path) -> str:
+    """``path`` relative to ``root`` when it lies below it, else absolute (both resolved)."""
+    try:
+        return path.resolve().relative_to(root.resolve()).as_posix()
+    except ValueError:
+        return str(path.resolve())
