@@ -125,7 +125,7 @@ def write_params_run(root: Path, run_id: str, episodes: int, seeds: list[int],
 def extra_run_ids() -> list[str]:
     """Run ids of the report's sections beyond the seed: every run an ablation reads and
     Figures 5-6's 20-seed runs."""
-    from rlstudy.ablations import ablation_runs
+    from rlstudy.report.ablations import ablation_runs
 
     return sorted(ablation_runs() | {p.relative_to(PARAMS).with_suffix("").as_posix()
                                      for p in PARAMS.glob("reinforce/*/fig[56]-*.yaml")})

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rlstudy import ablations as A
+from rlstudy.report import ablations as A
 from rlstudy.config import load_config
 
 PARAMS = Path(__file__).resolve().parents[1] / "params"

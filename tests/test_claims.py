@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rlstudy import claims as C
+from rlstudy.report import claims as C
 
 RNG = np.random.default_rng(0)
 

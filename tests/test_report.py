@@ -13,7 +13,8 @@ import pytest
 
 from html import escape as html_escape
 
-from rlstudy import ablations as A
+from rlstudy.report import ablations as A
+from rlstudy import layout
 from rlstudy import report as R
 from rlstudy.metrics import regret
 from rlstudy.layout import relative_path
@@ -35,10 +36,11 @@ def store(runs_root) -> R.RunStore:
     return R.load_runs(runs_root)
 
 
-def test_profile_paths():
-    assert R.profile_paths("full") == (Path("reports/runs"), Path("reports"))
-    assert R.profile_paths("smoke") == (Path("reports/profiles/smoke/runs"),
-                                        Path("reports/profiles/smoke"))
+def test_profile_layout():
+    assert (layout.runs_root("full"), layout.profile_root("full")) == (Path("reports/runs"),
+                                                                       Path("reports"))
+    assert (layout.runs_root("smoke"), layout.profile_root("smoke")) == (
+        Path("reports/profiles/smoke/runs"), Path("reports/profiles/smoke"))
 
 
 def test_every_table_row_and_figure_found(store):

@@ -12,31 +12,24 @@ the defect changes the seed's conclusion. No torch here.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from rlstudy import claims as C
 from rlstudy.metrics import evaluation_means
+from rlstudy.report.claims import Comparison, band_difference, compare_means, evidence_text
+from rlstudy.report.original import SEED_SOLVED
+from rlstudy.report.store import RunStore
+from rlstudy.report.text import interval_text
 from rlstudy.stats import Interval, final_returns, iqm_ci, mean_ci
 
-__all__ = ["Variant", "Group", "Ablation", "ABLATIONS", "ablation_table", "ablation_figure",
-           "ablation_sentences", "ablation_runs", "direction", "FINAL_WINDOW"]
+
+__all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
+           "ablation_table", "ablation_figure", "direction", "ablation_sentences"]
+
 
 FINAL_WINDOW = 100  # episodes of "final performance"
-
-
-class Store(Protocol):
-    """What the ablations read of a :class:`rlstudy.report.RunStore`."""
-
-    returns: dict[str, pd.DataFrame]
-    runs: pd.DataFrame
-    evaluation: dict[str, pd.DataFrame]
-
-    def matrix(self, run_id: str) -> np.ndarray: ...
-
-    def seed_regrets(self, run_id: str) -> np.ndarray: ...
 
 
 @dataclass(frozen=True)
@@ -46,7 +39,6 @@ class Variant:
     label: str
     run: str  # run id, e.g. "dqn/cartpole/type1-softmax-t1-lr1e-4"
     against: str | None = ""  # label of the run it is compared with; "": the group's
-    #                           default (the first variant); None: a reference itself
 
 
 @dataclass(frozen=True)
@@ -77,10 +69,19 @@ def _g(env: str, *variants: tuple[str, str] | Variant, published_row: str | None
 
 _A = "ablations"
 _DQN_CP, _DQN_AC = "dqn/cartpole", "dqn/acrobot"
+
+
 _RF_CP = "reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3"
+
+
 _RF_AC = "reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2"
+
+
 _ROW_CP = "reinforce/cartpole/baseline-h32-lr1e-2-clr5e-3"  # Table 6 row 5: seeds 0-4 of _RF_CP
+
+
 _ROW_AC = "reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2"  # Table 8 row 4: seeds 0-4 of _RF_AC
+
 
 ABLATIONS: tuple[Ablation, ...] = (
     Ablation("aggregation-scope", "The dueling head's aggregation: per state or over the batch",
@@ -149,17 +150,17 @@ def ablation_runs() -> set[str]:
     return runs | {g.published_row for a in ABLATIONS for g in a.groups if g.published_row}
 
 
-def _have(store: Store, run: str) -> bool:
+def _have(store: RunStore, run: str) -> bool:
     """Whether ``store`` (a report.RunStore) holds a finished run ``run``."""
     return run in store.returns
 
 
-def _final(store: Store, run: str) -> np.ndarray:
+def _final(store: RunStore, run: str) -> np.ndarray:
     """[S, W]: each seed's last FINAL_WINDOW returns."""
     return final_returns(store.matrix(run), FINAL_WINDOW)
 
 
-def _eval(store: Store, run: str) -> Interval | None:
+def _eval(store: RunStore, run: str) -> Interval | None:
     """Mean evaluation return over seeds with its interval, None without evaluation.csv."""
     ev = store.evaluation.get(run)
     if ev is None or ev.empty:
@@ -175,7 +176,7 @@ def _reference(g: Group, v: Variant) -> Variant | None:
     return next(r for r in g.variants if r.label == label)
 
 
-def ablation_table(store: Store, ablation: Ablation) -> pd.DataFrame:
+def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
     """One row per (env, variant): seeds, regret mean ± std and its CI, the effect against
     the run it is compared with (variant − that run) with its CI, P(variant's regret lower)
     with its CI, Welch p, whether the effect is resolved, the IQM of the last 100 returns
@@ -199,15 +200,15 @@ def ablation_table(store: Store, ablation: Ablation) -> pd.DataFrame:
             elif not _have(store, ref.run):
                 row.update({"against": ref.label, "effect [95% CI]": "its run is missing"})
             else:
-                c = C.compare_means(r, store.seed_regrets(ref.run))
+                c = compare_means(r, store.seed_regrets(ref.run))
                 row.update({"against": ref.label,
-                            "effect [95% CI]": C.interval_text(c.diff, whole),
+                            "effect [95% CI]": interval_text(c.diff, whole),
                             "P(lower) [95% CI]": c.poi.format("{:.2f}".format),
                             "Welch p": f"{c.p_value:.2g}",
                             "resolved": "yes" if c.resolved else "no"})
-            row["final IQM [95% CI]"] = C.interval_text(iqm_ci(_final(store, v.run)))
+            row["final IQM [95% CI]"] = interval_text(iqm_ci(_final(store, v.run)))
             ev = _eval(store, v.run)
-            row["evaluation [95% CI]"] = C.interval_text(ev) if ev else "–"
+            row["evaluation [95% CI]"] = interval_text(ev) if ev else "–"
             rows.append(row)
     columns = ["env", "variant", "seeds", "regret mean ± std", "95% CI", "against",
                "effect [95% CI]", "P(lower) [95% CI]", "Welch p", "resolved",
@@ -215,7 +216,7 @@ def ablation_table(store: Store, ablation: Ablation) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=columns).fillna("–")
 
 
-def ablation_figure(store: Store, ablation: Ablation) -> Any:
+def ablation_figure(store: RunStore, ablation: Ablation) -> Any:
     """A matplotlib Figure: one panel per env, every variant's mean return ±1 std over
     seeds (a 10-episode moving average), or None when no run is finished. The dotted
     line is the seed's solved criterion."""
@@ -231,20 +232,20 @@ def ablation_figure(store: Store, ablation: Ablation) -> Any:
     for ax, g in zip(axes[0], groups):
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
         plot_learning_curves(curves, ax=ax, title=g.env, smooth=10,
-                             optimal=C.SEED_SOLVED[g.env])
+                             optimal=SEED_SOLVED[g.env])
         ax.legend(loc="lower right", fontsize=7, frameon=True)
     fig.tight_layout()
     return fig
 
 
-def direction(c: C.Comparison) -> str:
+def direction(c: Comparison) -> str:
     """'better' / 'worse' (a resolved difference, lower regret better) or 'unresolved'."""
     if not c.resolved:
         return "unresolved"
     return "better" if c.diff.high < 0 else "worse"
 
 
-def ablation_sentences(store: Store, ablation: Ablation) -> list[str]:
+def ablation_sentences(store: RunStore, ablation: Ablation) -> list[str]:
     """Per env, the effect of the defect with its interval and whether it changes the seed's
     conclusion at stake, in one or two sentences generated from the numbers."""
     out = []
@@ -257,7 +258,7 @@ def ablation_sentences(store: Store, ablation: Ablation) -> list[str]:
     return out
 
 
-def _effects(store: Store, g: Group) -> str:
+def _effects(store: RunStore, g: Group) -> str:
     """'label changes regret by effect [CI] against ref (resolved); …' for every compared
     variant."""
     parts = []
@@ -265,70 +266,70 @@ def _effects(store: Store, g: Group) -> str:
         ref = _reference(g, v)
         if ref is None:
             continue
-        c = C.compare_means(store.seed_regrets(v.run), store.seed_regrets(ref.run))
-        parts.append(f"{v.label} changes regret by {C.interval_text(c.diff)} against {ref.label}"
+        c = compare_means(store.seed_regrets(v.run), store.seed_regrets(ref.run))
+        parts.append(f"{v.label} changes regret by {interval_text(c.diff)} against {ref.label}"
                      f" ({c.evidence})")
     return "; ".join(parts)
 
 
-def _type_sentence(store: Store, g: Group) -> str:
+def _type_sentence(store: RunStore, g: Group) -> str:
     """Does 'type 1 has lower regret than type 2' hold with each head?"""
     t1, t2, b1, b2 = g.variants
-    ours = C.compare_means(store.seed_regrets(t1.run), store.seed_regrets(t2.run))
-    seeds = C.compare_means(store.seed_regrets(b1.run), store.seed_regrets(b2.run))
+    ours = compare_means(store.seed_regrets(t1.run), store.seed_regrets(t2.run))
+    seeds = compare_means(store.seed_regrets(b1.run), store.seed_regrets(b2.run))
 
-    def verdict(c: C.Comparison) -> str:
+    def verdict(c: Comparison) -> str:
         return {"better": "type 1 is lower", "worse": "type 2 is lower",
                 "unresolved": f"the types are not resolved apart with "
-                              f"{C.evidence_text(False, c.n_a, c.n_b)[len('not resolved with '):]}"
+                              f"{evidence_text(False, c.n_a, c.n_b)[len('not resolved with '):]}"
                 }[direction(c)]
 
     same = verdict(ours) == verdict(seeds)
-    return (f"{_effects(store, g)}. Type 1 − type 2 regret is {C.interval_text(seeds.diff)} "
-            f"with the seed's batch-wide head ({verdict(seeds)}) and {C.interval_text(ours.diff)} "
+    return (f"{_effects(store, g)}. Type 1 − type 2 regret is {interval_text(seeds.diff)} "
+            f"with the seed's batch-wide head ({verdict(seeds)}) and {interval_text(ours.diff)} "
             f"per state ({verdict(ours)}), so the defect "
             f"{'does not change' if same else 'changes'} the answer to the seed's claim "
             f"'type 1 has lower regret than type 2' here.")
 
 
-def _solved_status(store: Store, run: str, env: str) -> tuple[str, Interval]:
+def _solved_status(store: RunStore, run: str, env: str) -> tuple[str, Interval]:
     """('solved' / 'not solved' / 'undecided', the last-100 mean return's interval): decided
     when the interval lies on one side of the seed's criterion, with at least 2 seeds."""
     per_seed = _final(store, run).mean(axis=1)
     ci = mean_ci(per_seed)
-    thr = C.SEED_SOLVED[env]
+    thr = SEED_SOLVED[env]
     if per_seed.size < 2 or not ci.excludes(thr):
         return "undecided", ci
     return ("solved" if ci.estimate >= thr else "not solved"), ci
 
 
-def _solved_sentence(store: Store, g: Group) -> str:
+def _solved_sentence(store: RunStore, g: Group) -> str:
     """Does 'the agent solves the env (the seed's criterion)' hold with and without?"""
     ref, var = g.variants[0], g.variants[1]
     s_ref, ci_ref = _solved_status(store, ref.run, g.env)
     s_var, ci_var = _solved_status(store, var.run, g.env)
-    thr = C.SEED_SOLVED[g.env]
+    thr = SEED_SOLVED[g.env]
     window = min(FINAL_WINDOW, store.matrix(ref.run).shape[1])
     return (f"{_effects(store, g)}. Mean return over the last {window} episodes: "
-            f"{C.interval_text(ci_var)} with the seed's choice ({s_var}), {C.interval_text(ci_ref)} "
+            f"{interval_text(ci_var)} with the seed's choice ({s_var}), {interval_text(ci_ref)} "
             f"with ours ({s_ref}; the seed's criterion ≥ {thr:g}), so the defect "
             f"{'does not change' if s_ref == s_var else 'changes'} whether the seed's "
             f"conclusion '{g.env} is solved' holds.")
 
 
-def _variance_sentence(store: Store, g: Group) -> str:
+def _variance_sentence(store: RunStore, g: Group) -> str:
     """Does 'the baseline lowers the variance across seeds' hold with each critic?"""
     trained, frozen, none = g.variants
     m = {v.run: store.matrix(v.run) for v in g.variants}
     parts, states = [], []
     for v, name in ((trained, "trained critic"), (frozen, "frozen critic")):
-        ci = C.band_difference(m[v.run], m[none.run])
+        ci = band_difference(m[v.run], m[none.run])
         st = ("unresolved" if ci is None or not ci.excludes(0.0)
               else "better" if ci.high < 0 else "worse")
         states.append(st)
         word = {"better": "lower", "worse": "higher", "unresolved": "not resolved apart"}[st]
         parts.append(f"with a {name} the band width minus no baseline's is "
-                     f"{C.interval_text(ci) if ci else 'n/a'} ({word})")
+                     f"{interval_text(ci) if ci else 'n/a'} ({word})")
     same = states[0] == states[1]
     return (f"{_effects(store, g)}. Across-seed spread of the return: " + "; ".join(parts)
             + f". So the seed's frozen critic "
@@ -336,21 +337,21 @@ def _variance_sentence(store: Store, g: Group) -> str:
             f"one to 'does the baseline lower the variance across seeds'.")
 
 
-def _gap_sentence(store: Store, g: Group) -> str:
+def _gap_sentence(store: RunStore, g: Group) -> str:
     """Which variant, if any, explains the gap to the seed's published regret (compared
     per episode), and which one the defaults should use."""
     regrets = {v.label: store.seed_regrets(v.run) for v in g.variants}
     default = g.variants[0].label
     best = min(regrets, key=lambda k: regrets[k].mean())
-    c = C.compare_means(regrets[best], regrets[default])
+    c = compare_means(regrets[best], regrets[default])
     if best == default:
         pick = f"our default ({default}) has the lowest mean regret and stays"
     elif c.resolved:
         pick = (f"{best} has the lowest mean regret, resolved against our default "
-                f"({C.interval_text(c.diff)}): the defaults should use it")
+                f"({interval_text(c.diff)}): the defaults should use it")
     else:
         pick = (f"{best} has the lowest mean regret but is not resolved against our default "
-                f"({C.interval_text(c.diff)}, {c.evidence}): the default stays")
+                f"({interval_text(c.diff)}, {c.evidence}): the default stays")
     row = g.published_row
     if row is None or not _have(store, row) or not store.runs.loc[row, "published_regret"]:
         return f"{_effects(store, g)}. {pick[0].upper() + pick[1:]}."
@@ -364,7 +365,7 @@ def _gap_sentence(store: Store, g: Group) -> str:
                f"{', '.join(inside)}")
     else:
         gap = (f"no variant's interval holds the seed's published {pub:,.1f} per episode; the "
-               f"closest is {closest} ({C.interval_text(per_ep[closest])} per episode), so "
+               f"closest is {closest} ({interval_text(per_ep[closest])} per episode), so "
                f"none of these choices explains the gap alone")
     return f"{_effects(store, g)}. Against the seed (regret per episode): {gap}; {pick}."
 

@@ -22,21 +22,27 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.metrics import first_solved_episode, rolling_mean
+from rlstudy.envs import solved_threshold
+from rlstudy.metrics import first_solved_episode
+from rlstudy.report.original import SECTIONS, SEED_SOLVED
+from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
+from rlstudy.report.tables import table_rows
+from rlstudy.report.text import fmt_number, interval_text
 from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, iqm_ci, mean_ci,
                            poi_ci, welch_p_value)
 
-__all__ = ["Claim", "Comparison", "compare_means", "lower_regret", "similar_variance",
-           "lower_variance", "converges_sooner", "solved", "softmax_beats_epsilon",
-           "best_row_relation", "short_rows_lowest_regret_per_episode",
-           "smoother_with_more_seeds", "wall_time_relation", "missing_claim",
-           "band_width", "band_difference", "roughness", "evidence_text", "interval_text",
-           "bounds_text", "fmt_number", "MATRIX_BOOT", "SEED_SOLVED"]
 
-#: The seed's own "solved" criterion on the mean of the last 100 episodes (its CartPole
-#: text uses 195, the old CartPole-v0 bar); gymnasium's (475 / -100) is reported beside it.
-SEED_SOLVED: dict[str, float] = {"CartPole-v1": 195.0, "Acrobot-v1": -100.0}
+__all__ = ["SIMILAR_RATIO", "MATRIX_BOOT", "Claim", "evidence_text", "Comparison", "compare_means",
+           "missing_claim", "lower_regret", "band_width", "band_difference", "similar_variance",
+           "lower_variance", "converges_sooner", "solved", "softmax_beats_epsilon",
+           "best_row_relation", "short_rows_lowest_regret_per_episode", "roughness",
+           "smoother_with_more_seeds", "wall_time_relation", "convergence_window", "check_claims",
+           "claims_table", "claims_summary"]
+
+
 SIMILAR_RATIO = 1.5  # two spreads are "about the same" when their ratio is below this
+
+
 MATRIX_BOOT = 1000  # resamples for statistics of whole return matrices (memory: B x S x E)
 
 
@@ -64,16 +70,6 @@ def evidence_text(resolved: bool, n_a: int, n_b: int | None = None) -> str:
     """'resolved' or 'not resolved with N seeds' (N: seeds per side)."""
     n_b = n_a if n_b is None else n_b
     return "resolved" if resolved else f"not resolved with {_seeds(n_a, n_b)} seeds"
-
-
-def interval_text(ci: Interval, fmt: Any = None) -> str:
-    """'12.3 [10.1, 14.2]' with the report's number format."""
-    return ci.format(fmt or fmt_number)
-
-
-def bounds_text(ci: Interval) -> str:
-    """'[10.1, 14.2]': the interval alone."""
-    return f"[{fmt_number(ci.low)}, {fmt_number(ci.high)}]"
 
 
 @dataclass
@@ -108,13 +104,6 @@ class Comparison:
         return (f"difference {label_a} − {label_b} {interval_text(self.diff)} (95% bootstrap "
                 f"CI); P({label_a} lower) {self.poi.format('{:.2f}'.format)}; Welch p = {p}; "
                 f"{_seeds(self.n_a, self.n_b)} seeds: {self.evidence}")
-
-
-def fmt_number(x: float) -> str:
-    """Numbers as the report prints them: thousands separators, 1 decimal (3 if small)."""
-    if x is None or not np.isfinite(x):
-        return "n/a"
-    return f"{x:,.1f}" if abs(x) >= 10 else f"{x:,.3g}"
 
 
 def compare_means(a: Sequence[float], b: Sequence[float]) -> Comparison:
@@ -519,6 +508,161 @@ def wall_time_relation(section: str, text: str, time_a: float, time_b: float, la
                   "ratio": ratio}, "")
 
 
-def trailing_mean(matrix: np.ndarray, window: int = 100) -> np.ndarray:
-    """Trailing mean per seed (re-export of metrics.rolling_mean for the report): [S, E]."""
-    return rolling_mean(matrix, window)
+def _per_seed_episode_time(row: pd.Series) -> float:
+    """Wall seconds per (seed, episode); a run derived from a wider one is timed there."""
+    t = row["time_per_seed_episode_s"]
+    return float(t) if t is not None and t == t else math.nan
+
+
+def convergence_window(episodes: int) -> int:
+    """Trailing window for 'converged': 100 episodes (gymnasium's), less for short runs."""
+    return int(min(100, max(5, episodes // 5)))
+
+
+def check_claims(store: RunStore) -> list[Claim]:
+    """Every inference of the seed (sections 1.3 and 2.3), checked against ``store``."""
+    out: list[Claim] = []
+    for title, algo, env, tables, figures in SECTIONS:
+        thr, gym = SEED_SOLVED[env], solved_threshold(env)  # the seed's criterion, gymnasium's
+        fig = figures[0]
+        pair = figure_pair(store, fig)
+        win = convergence_window(min(int(p["episodes_run"]) for p in pair)) if pair else 100
+        miss = f"Figure {fig} lacks one of its two runs"
+        t_a, t_b = tables
+        rows = pd.concat([table_rows(store, t) for t in tables])
+        if algo == "dqn":
+            la, lb = "type 1", "type 2"
+            text = (f"In general softmax has lower regret than epsilon-greedy "
+                    f"(Tables {t_a}, {t_b}).")
+            out.append(softmax_beats_epsilon(title, text, rows) if not rows.empty
+                       else missing_claim(title, text, f"Tables {t_a} and {t_b} have no runs"))
+            text = f"Both types vary about equally across seeds (Figure {fig})."
+            out.append(similar_variance(title, text, store.matrix(pair[0].name),
+                                          store.matrix(pair[1].name), la, lb)
+                       if pair else missing_claim(title, text, miss))
+            if env == "CartPole-v1":
+                text = f"Type 1 converges sooner than type 2 (Figure {fig})."
+                out.append(converges_sooner(title, text, store.matrix(pair[0].name),
+                                              store.matrix(pair[1].name), la, lb, thr, win)
+                           if pair else missing_claim(title, text, miss))
+            text = f"Type 1 has lower regret than type 2 (Figure {fig} runs)."
+            out.append(lower_regret(title, text, store.seed_regrets(pair[0].name),
+                                      store.seed_regrets(pair[1].name), la, lb)
+                       if pair else missing_claim(title, text, miss))
+            text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
+            out.append(_rowwise_regret(store, title, text, t_a, t_b, la, lb))
+            text = (f"Both types solve {env} (the seed's criterion: mean of the last 100 "
+                    f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
+            if pair:
+                out.append(solved(title, text, {la: store.matrix(pair[0].name),
+                                                   lb: store.matrix(pair[1].name)}, thr,
+                                    also=gym if gym != thr else None))
+            else:
+                out.append(missing_claim(title, text, miss))
+            text = "Both types take about the same wall time."
+            out.append(wall_time_relation(title, text, _per_seed_episode_time(pair[0]),
+                                            _per_seed_episode_time(pair[1]), la, lb, "similar")
+                       if pair else missing_claim(title, text, miss))
+            if env == "Acrobot-v1":
+                text = ("Averaging over more seeds gives a smoother learning curve "
+                        "(Figure 4 against Figure 3).")
+                many = figure_pair(store, 4)
+                if pair and many:
+                    out.append(smoother_with_more_seeds(
+                        title, text, {la: store.matrix(pair[0].name), lb: store.matrix(pair[1].name)},
+                        {la: store.matrix(many[0].name), lb: store.matrix(many[1].name)}))
+                else:
+                    out.append(missing_claim(title, text, "Figure 3 or 4 lacks a run"))
+        else:
+            la, lb = "without baseline", "with baseline"
+            text = (f"The rows run for fewer episodes (32 neurons, they converge fast) have the "
+                    f"lowest regret per episode (Tables {t_a}, {t_b}).")
+            out.append(short_rows_lowest_regret_per_episode(title, text, rows)
+                       if not rows.empty else missing_claim(title, text, "no table rows"))
+            relation = "lower" if env == "CartPole-v1" else "equal"
+            text = (f"The regret-optimal with-baseline configuration has a critic learning rate "
+                    f"{relation} {'than' if relation == 'lower' else 'to'} the policy learning rate "
+                    f"(Table {t_b}).")
+            rb = table_rows(store, t_b)
+            out.append(best_row_relation(title, text, rb, relation) if not rb.empty
+                       else missing_claim(title, text, f"Table {t_b} has no runs"))
+            text = f"The baseline lowers the variance across seeds (Figure {fig})."
+            out.append(lower_variance(title, text, store.matrix(pair[1].name),
+                                        store.matrix(pair[0].name), lb, la)
+                       if pair else missing_claim(title, text, miss))
+            text = f"The baseline variant converges faster (Figure {fig})."
+            out.append(converges_sooner(title, text, store.matrix(pair[1].name),
+                                          store.matrix(pair[0].name), lb, la, thr, win)
+                       if pair else missing_claim(title, text, miss))
+            text = f"The baseline variant has lower regret (Figure {fig} runs)."
+            out.append(lower_regret(title, text, store.seed_regrets(pair[1].name),
+                                      store.seed_regrets(pair[0].name), lb, la)
+                       if pair else missing_claim(title, text, miss))
+            text = (f"Both variants solve {env} (the seed's criterion: mean of the last 100 "
+                    f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
+            out.append(solved(title, text, {la: store.matrix(pair[0].name),
+                                              lb: store.matrix(pair[1].name)}, thr,
+                               also=gym if gym != thr else None)
+                       if pair else missing_claim(title, text, miss))
+            many = many_seed_runs(store, fig)
+            m0, m1 = many[many["variant_key"] == 0], many[many["variant_key"] == 1]
+            n = int(many["n_seeds"].min()) if not many.empty else 0
+            text = f"The baseline lowers the variance across seeds (Figure {fig}, {n} seeds)."
+            if not m0.empty and not m1.empty:
+                a, b = m1.index[0], m0.index[0]
+                out.append(lower_variance(title, text, store.matrix(a), store.matrix(b), lb, la))
+                text = f"The baseline variant has lower regret (Figure {fig}, {n} seeds)."
+                out.append(lower_regret(title, text, store.seed_regrets(a),
+                                          store.seed_regrets(b), lb, la))
+            text = "The baseline variant takes longer to train (it also trains a critic)."
+            out.append(wall_time_relation(title, text, _per_seed_episode_time(pair[1]),
+                                            _per_seed_episode_time(pair[0]), lb, la, "longer")
+                       if pair else missing_claim(title, text, miss))
+    return out
+
+
+def _rowwise_regret(store: RunStore, title: str, text: str, t_a: int, t_b: int, la: str,
+                    lb: str) -> Claim:
+    """Matched rows of two tables (same row number): in how many is a's regret lower?"""
+    ra = table_runs(store, t_a).set_index("row")
+    rb = table_runs(store, t_b).set_index("row")
+    common = sorted(set(ra.index) & set(rb.index))
+    if not common:
+        return missing_claim(title, text, f"Tables {t_a} and {t_b} share no rows")
+    parts, wins, res_a, res_b, n = [], 0, 0, 0, []
+    for r in common:
+        c = compare_means(store.seed_regrets(ra.loc[r, "run_id"]),
+                            store.seed_regrets(rb.loc[r, "run_id"]))
+        wins += c.diff.estimate < 0
+        res_a += c.resolved and c.diff.high < 0
+        res_b += c.resolved and c.diff.low > 0
+        n += [c.n_a, c.n_b]
+        parts.append(f"row {int(r)}: {fmt_number(c.mean_a)} vs {fmt_number(c.mean_b)}, "
+                     f"difference {interval_text(c.diff)} ({c.evidence})")
+    verdict = wins * 2 > len(common)
+    sentence = (f"{la} has the lower mean regret in {wins} of {len(common)} matched rows ("
+                + "; ".join(parts) + f"); resolved (95% bootstrap CI excludes 0): {res_a} rows "
+                f"for {la}, {res_b} for {lb}.")
+    return Claim(title, text, verdict, sentence, {"wins": wins, "rows": len(common),
+                                                    "resolved wins": res_a, "resolved losses": res_b},
+                   evidence_text(2 * (res_a if verdict else res_b) > len(common), min(n), max(n)))
+
+
+def claims_table(claims: list[Claim]) -> pd.DataFrame:
+    """Display form of the claims: section, the seed's claim, verdict, evidence, finding."""
+    return pd.DataFrame({
+        "section": [c.section for c in claims],
+        "the seed's claim": [c.text for c in claims],
+        "verdict": [c.verdict_text for c in claims],
+        "evidence": [c.evidence or "–" for c in claims],
+        "what our data show": [c.sentence for c in claims],
+    })
+
+
+def claims_summary(claims: list[Claim]) -> pd.DataFrame:
+    """Counts of verdicts per section: section, supported, not supported, undecided."""
+    t = claims_table(claims)
+    out = pd.DataFrame({"section": list(dict.fromkeys(t["section"]))})
+    for v in ("supported", "not supported", "undecided"):
+        out[v] = [int(((t["section"] == s) & (t["verdict"] == v)).sum()) for s in out["section"]]
+    return out

@@ -1,0 +1,89 @@
+"""The method section's content: the settings every run used, read from the configs, the
+equations and the architecture paragraph.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+
+from rlstudy.report.original import EQUATIONS
+from rlstudy.report.store import RunStore, study_runs
+
+
+__all__ = ["method_settings", "equations", "method_text"]
+
+
+_DQN_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per episode (cap)"),
+                 ("shared_hidden", "shared layer width (ReLU)"),
+                 ("value_hidden", "value stream width (ReLU)"),
+                 ("advantage_hidden", "advantage stream width (ReLU)"),
+                 ("buffer_size", "replay buffer size"), ("batch_size", "batch size"),
+                 ("target_update", "target network update"),
+                 ("target_update_every", "gradient steps between target copies"),
+                 ("polyak_tau", "Polyak rate (if polyak)"),
+                 ("aggregation_scope", "aggregation over"), ("target_sync", "target sync counted in")]
+
+
+_REINFORCE_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per episode (cap)"),
+                       ("policy_hidden", "policy hidden width (ReLU)"),
+                       ("critic_hidden", "critic hidden width (ReLU, with baseline)"),
+                       ("critic_target", "critic target"), ("critic_trained", "critic trained"),
+                       ("normalize", "weights standardised per episode")]
+
+
+def method_settings(store: RunStore, algorithm: str) -> pd.DataFrame:
+    """The settings of every run of ``algorithm`` (but the ablations), as read from the
+    configs: one row per setting with its value(s) over runs (several values are listed,
+    with run counts)."""
+    fields = _DQN_SETTINGS if algorithm == "dqn" else _REINFORCE_SETTINGS
+    cfgs = [store.config(i) for i in study_runs(store) if store.config(i).get("algorithm") ==
+            algorithm]
+    if algorithm == "reinforce":
+        with_b = [c for c in cfgs if c.get("baseline")]
+    rows = []
+    for key, desc in fields:
+        pool = with_b if algorithm == "reinforce" and key in ("critic_hidden", "critic_target",
+                                                               "critic_trained") else cfgs
+        vals = pd.Series([json.dumps(c.get(key)) if not isinstance(c.get(key), str)
+                          else c.get(key) for c in pool if key in c], dtype=object)
+        if vals.empty:
+            continue
+        counts = vals.value_counts()
+        text = ", ".join(v if len(counts) == 1 else f"{v} ({n} runs)" for v, n in counts.items())
+        rows.append({"setting": desc, "field": key, "value": text})
+    return pd.DataFrame(rows, columns=["setting", "field", "value"])
+
+
+def equations(store: RunStore, algorithm: str) -> list[tuple[str, str]]:
+    """(name, mathtext) of the update/aggregation equation of every variant present in the
+    runs of ``algorithm`` (aggregation for DQN, baseline for REINFORCE), in the seed's order."""
+    key = "aggregation" if algorithm == "dqn" else "baseline"
+    present = {store.config(i).get(key) for i in study_runs(store)
+               if store.config(i).get("algorithm") == algorithm}
+    order = ["mean", "max"] if algorithm == "dqn" else [False, True]
+    return [EQUATIONS[(algorithm, v)] for v in order if v in present]
+
+
+def method_text(store: RunStore, algorithm: str) -> str:
+    """One paragraph describing the architecture, with every number read from the configs."""
+    st = method_settings(store, algorithm).set_index("field")["value"]
+    if st.empty:
+        return f"No finished {algorithm} runs yet: the architecture is read from their configs."
+    g = st.get
+    if algorithm == "dqn":
+        return (f"A shared layer of {g('shared_hidden', '?')} ReLU units feeds a value stream of "
+                f"{g('value_hidden', '?')} and an advantage stream of {g('advantage_hidden', '?')}"
+                f" ReLU units; the aggregation is taken per state over the actions "
+                f"({g('aggregation_scope', '?')}). TD(0) targets from a target network updated "
+                f"by '{g('target_update', '?')}' every {g('target_update_every', '?')} gradient "
+                f"steps; replay buffer {g('buffer_size', '?')} transitions, batch "
+                f"{g('batch_size', '?')}, γ = {g('gamma', '?')}, at most {g('max_steps', '?')} "
+                f"steps per episode; bootstrapping continues on truncation.")
+    return (f"A policy network with one hidden ReLU layer (widths {g('policy_hidden', '?')}) "
+            f"gives action probabilities; the with-baseline variant adds a critic of "
+            f"{g('critic_hidden', '?')} hidden ReLU units trained with a "
+            f"{g('critic_target', '?')} target and detached in the actor's loss. "
+            f"γ = {g('gamma', '?')}, at most {g('max_steps', '?')} steps per episode, per-episode "
+            f"standardisation of the weights: {g('normalize', '?')}.")

@@ -1,0 +1,90 @@
+"""Timing and provenance: each run's wall time, the sweep's elapsed time, commits,
+versions and machines.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from datetime import datetime, timezone
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from rlstudy.report.store import RunStore
+from rlstudy.results import package_versions
+
+
+__all__ = ["timing_table", "elapsed_s", "provenance_table"]
+
+
+def timing_table(store: RunStore) -> pd.DataFrame:
+    """Wall time per run (all its seeds train at once, as one stack)."""
+    r = store.runs.copy()
+    if r.empty:
+        return pd.DataFrame(columns=["run", "table", "figure", "seeds", "episodes", "device",
+                                     "wall time (min)", "seed-steps", "seed-steps/s"])
+    r = r.sort_values(["algorithm", "env", "table", "row", "figure", "run_id"],
+                      na_position="last")
+    return pd.DataFrame({
+        "run": r["run_id"],
+        "table": [f"{int(t)}.{int(w)}" if t == t and t is not None else "–"
+                  for t, w in zip(r["table"], r["row"])],
+        "figure": [str(int(f)) if f == f and f is not None else "–" for f in r["figure"]],
+        "seeds": r["n_seeds"], "episodes": r["episodes_run"], "device": r["device"],
+        "wall time (min)": [f"from {src}" if isinstance(src, str) else f"{w / 60:.2f}"
+                            for w, src in zip(r["wall_time_s"].astype(float), r["results_from"])],
+        "seed-steps": r["seed_steps"],
+        "seed-steps/s": [None if isinstance(src, str) or not w else round(n / w)
+                         for n, w, src in zip(r["seed_steps"].astype(float),
+                                              r["wall_time_s"].astype(float), r["results_from"])],
+    }).reset_index(drop=True)
+
+
+def elapsed_s(metas: Iterable[dict[str, Any]]) -> float | None:
+    """Seconds from the earliest run's start (its finish minus its training time) to the
+    latest run's finish; None without timestamps. Counts no notebook start-up, so it reads
+    a little under the sweep's own total."""
+    spans = [(datetime.fromisoformat(m["finished_at"]), float(m.get("wall_time_s") or 0.0))
+             for m in metas if m.get("finished_at")]
+    if not spans:
+        return None
+    start = min(t.timestamp() - w for t, w in spans)
+    return max(t.timestamp() for t, _ in spans) - start
+
+
+def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
+    """Where the numbers come from: commits, versions, machines, dates, profile, total time."""
+    metas = list(store.meta.values())
+
+    def uniq(values: Iterable[Any]) -> str:
+        vals = sorted({json.dumps(v, sort_keys=True) if not isinstance(v, str) else v
+                       for v in values if v is not None})
+        return "; ".join(vals) if vals else "–"
+
+    versions: dict[str, set[str]] = {}
+    for m in metas:
+        for k, v in (m.get("versions") or {}).items():
+            versions.setdefault(k, set()).add(str(v))
+    finished = sorted(m.get("finished_at") for m in metas if m.get("finished_at"))
+    total = float(np.nansum([m.get("wall_time_s") or 0.0 for m in metas]))
+    span = elapsed_s(metas)
+    rows = [
+        ("profile", profile),
+        ("runs", str(len(metas))),
+        ("training time summed over the runs (one core each)",
+         f"{total / 60:,.1f} min ({total / 3600:,.2f} h)"),
+        ("elapsed, first run's start to last run's finish",
+         "–" if span is None else f"{span / 60:,.1f} min (runs trained side by side)"),
+        ("runs finished", f"{finished[0]} … {finished[-1]}" if finished else "–"),
+        ("git commit of the runs", uniq(m.get("git_commit") for m in metas)),
+        ("machine of the runs", uniq(m.get("machine") for m in metas)),
+        ("devices", uniq(m.get("device") for m in metas)),
+    ]
+    rows += [(f"version: {k} (runs)", "; ".join(sorted(v))) for k, v in sorted(versions.items())]
+    rows += [("report built", datetime.now(timezone.utc).isoformat(timespec="seconds"))]
+    rows += [(f"version: {k} (report)", v) for k, v in sorted(package_versions().items())
+             if k in ("python", "rlstudy", "pandas", "matplotlib", "seaborn", "nbconvert",
+                      "papermill", "weasyprint")]
+    return pd.DataFrame(rows, columns=["item", "value"])

@@ -1,0 +1,203 @@
+"""Finding and loading runs: every finished run folder of a profile as one RunStore, and
+which of its runs fill a table row, a figure or the study. No agent and no torch here.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
+from rlstudy.report.original import SEED_FIGURES
+from rlstudy.results import load_evaluation, load_run
+
+
+
+__all__ = ["discover_runs", "variant_label", "RunStore", "load_runs", "table_runs", "study_runs",
+           "figure_runs", "figure_pair", "many_seed_runs"]
+
+
+log = logging.getLogger(__name__)
+
+
+def discover_runs(runs_root: str | Path) -> list[Path]:
+    """Every finished run directory (one holding meta.json) under ``runs_root``, sorted."""
+    root = Path(runs_root)
+    if not root.is_dir():
+        return []
+    return sorted(p.parent for p in root.rglob("meta.json") if (p.parent / "returns.csv").is_file())
+
+
+def variant_label(config: dict[str, Any]) -> str:
+    """'type 1 (mean)' / 'type 2 (max)' for DQN, 'with/without baseline' for REINFORCE."""
+    if config.get("algorithm") == "dqn":
+        return "type 1 (mean)" if config.get("aggregation", "mean") == "mean" else "type 2 (max)"
+    return "with baseline" if config.get("baseline") else "without baseline"
+
+
+def _variant_key(config: dict[str, Any]) -> int:
+    """Sort key: type 1 before type 2, without baseline before with."""
+    if config.get("algorithm") == "dqn":
+        return 0 if config.get("aggregation", "mean") == "mean" else 1
+    return 1 if config.get("baseline") else 0
+
+
+@dataclass
+class RunStore:
+    """All finished runs of a profile: ``runs`` one row per run (index run_id), and each
+    run's tidy ``returns`` (seed, episode, return, ...) and ``meta``, keyed by run_id."""
+
+    root: Path
+    runs: pd.DataFrame
+    returns: dict[str, pd.DataFrame]
+    meta: dict[str, dict[str, Any]]
+    skipped: dict[str, str] = field(default_factory=dict)  # run folder -> why it was left out
+    evaluation: dict[str, pd.DataFrame] = field(default_factory=dict)  # run_id -> evaluation.csv
+
+    def matrix(self, run_id: str) -> np.ndarray:
+        """Returns of one run as [seeds, episodes]."""
+        return returns_matrix(self.returns[run_id])[1]
+
+    def config(self, run_id: str) -> dict[str, Any]:
+        return self.meta[run_id]["config"]
+
+    def seed_regrets(self, run_id: str) -> np.ndarray:
+        """Per-seed regret of one run: [S], sorted by seed."""
+        return np.asarray(self.runs.loc[run_id, "seed_regrets"], np.float64)
+
+
+_RUN_FIELDS = ["algorithm", "env", "table", "row", "figure", "label", "episodes", "policy",
+               "temperature", "epsilon", "epsilon_min", "epsilon_decay", "learning_rate",
+               "aggregation", "baseline", "policy_hidden", "critic_hidden",
+               "critic_learning_rate", "optimal_return", "published_regret"]
+
+
+def _stray(run_id: str, meta: dict[str, Any]) -> str | None:
+    """Why a run folder is not the run of its params file (None if it is): a scratch run of
+    a notebook, or a folder left behind by a renamed params file."""
+    params_file = meta.get("params_file")
+    if not params_file or params_file == "synthetic":
+        return None
+    expected = Path(params_file).with_suffix("").as_posix()
+    expected = expected[len("params/"):] if expected.startswith("params/") else expected
+    if expected != run_id:
+        return f"it was trained from {params_file}, whose run folder is {expected}"
+    return None
+
+
+def load_runs(runs_root: str | Path) -> RunStore:
+    """Read every finished run under ``runs_root`` into a :class:`RunStore`.
+
+    A folder that is not the run of its params file, or that cannot be read, is left out
+    with a warning and listed in ``RunStore.skipped``.
+    """
+    root = Path(runs_root)
+    rows, returns, metas, skipped, evaluations = [], {}, {}, {}, {}
+    for d in discover_runs(root):
+        run_id = d.relative_to(root).as_posix()
+        try:
+            ret, meta = load_run(d)
+            ev = load_evaluation(d)
+            cfg = meta["config"]
+            optimal = cfg["optimal_return"]
+            r = regret(ret, optimal)
+            rpe = regret_per_episode(ret, optimal)
+        except (OSError, ValueError, KeyError, TypeError) as err:
+            skipped[run_id] = f"unreadable ({type(err).__name__}: {err})"
+            log.warning("skipping run %s: %s", run_id, skipped[run_id])
+            continue
+        why = _stray(run_id, meta)
+        if why:
+            skipped[run_id] = why
+            log.warning("skipping run %s: %s", run_id, why)
+            continue
+        rm, rs = mean_std(r)
+        pm, ps = mean_std(rpe)
+        row = {"run_id": run_id, "path": str(d), "name": d.name}
+        row.update({k: cfg.get(k) for k in _RUN_FIELDS})
+        n_ep = int(ret.groupby("seed")["episode"].count().max())
+        source = meta.get("results_from") or {}
+        wall = meta.get("wall_time_s")
+        per_seed_episode = (float(wall) / (ret["seed"].nunique() * n_ep) if wall else None)
+        if source.get("wall_time_s"):  # seeds taken from a wider run: time them there
+            n_src = len(source.get("seeds") or []) or ret["seed"].nunique()
+            per_seed_episode = float(source["wall_time_s"]) / (n_src * n_ep)
+        row.update({
+            "variant": variant_label(cfg), "variant_key": _variant_key(cfg),
+            "n_seeds": int(ret["seed"].nunique()), "episodes_run": n_ep,
+            "regret_mean": rm, "regret_std": rs, "seed_regrets": r.to_numpy(),
+            "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
+            "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
+            "time_per_seed_episode_s": per_seed_episode,
+            "results_from": (Path(source["params_file"]).stem if source.get("params_file")
+                             else None),
+            "device": meta.get("device"), "git_commit": meta.get("git_commit"),
+            "finished_at": meta.get("finished_at"), "config_hash": meta.get("config_hash"),
+        })
+        rows.append(row)
+        returns[run_id] = ret
+        metas[run_id] = meta
+        if ev is not None:
+            evaluations[run_id] = ev
+    runs = pd.DataFrame(rows, columns=["run_id", "path", "name", *_RUN_FIELDS, "variant",
+                                       "variant_key", "n_seeds", "episodes_run", "regret_mean",
+                                       "regret_std", "seed_regrets", "regret_per_episode_mean",
+                                       "regret_per_episode_std", "wall_time_s", "seed_steps",
+                                       "time_per_seed_episode_s", "results_from",
+                                       "device", "git_commit", "finished_at", "config_hash"])
+    runs.index = pd.Index(runs["run_id"].to_numpy(), name=None)
+    return RunStore(root, runs, returns, metas, skipped, evaluations)
+
+
+def table_runs(store: RunStore, table: int) -> pd.DataFrame:
+    """The runs of one table, one per row (duplicates: the one with fewest seeds), by row."""
+    runs = store.runs
+    t = runs[runs["table"] == table]
+    if t.empty:
+        return t
+    t = t.sort_values(["row", "n_seeds", "run_id"])
+    dup = t["row"].duplicated(keep="first")
+    if dup.any():
+        log.warning("table %s: several runs for rows %s; using the one with fewest seeds",
+                    table, sorted(t.loc[dup, "row"].unique()))
+    return t[~dup]
+
+
+def study_runs(store: RunStore) -> list[str]:
+    """Run ids of the study itself: every run but the ablations (which change its settings)."""
+    return [i for i in store.runs.index if not str(i).startswith("ablations/")]
+
+
+def figure_runs(store: RunStore, figure: int) -> pd.DataFrame:
+    """The runs drawn in one figure: those whose config.figure equals it; if none, the
+    seed's (table, row) pairs for it. Ordered type 1 / without baseline first."""
+    runs = store.runs
+    f = runs[runs["figure"] == figure]
+    if f.empty:
+        spec = SEED_FIGURES[figure]
+        picks = [table_runs(store, t).query("row == @r") for t, r in spec.default_rows]
+        picks = [p for p in picks if not p.empty]
+        f = pd.concat(picks) if picks else runs.iloc[0:0]
+    return f.sort_values(["variant_key", "run_id"])
+
+
+def figure_pair(store: RunStore, figure: int) -> tuple[pd.Series, pd.Series] | None:
+    """(type 1 / without-baseline run, type 2 / with-baseline run) of a figure, or None."""
+    f = figure_runs(store, figure)
+    a, b = f[f["variant_key"] == 0], f[f["variant_key"] == 1]
+    if a.empty or b.empty:
+        return None
+    return a.iloc[0], b.iloc[0]
+
+
+def many_seed_runs(store: RunStore, figure: int) -> pd.DataFrame:
+    """The wider runs behind a figure (params named fig<N>-…, not themselves in a figure or
+    table), e.g. Figures 5-6's 20-seed runs; ordered without baseline / type 1 first."""
+    r = store.runs
+    pick = r[r["name"].str.startswith(f"fig{figure}-") & r["figure"].isna() & r["table"].isna()]
+    return pick.sort_values(["variant_key", "run_id"])
