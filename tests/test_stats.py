@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 from scipy import stats as sp_stats
 
-from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, iqm, iqm_ci,
-                           mean_ci, poi_ci, probability_of_improvement, welch_p_value)
+from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, holm, iqm, iqm_ci,
+                           mean_ci, poi_ci, probability_of_improvement, t_interval,
+                           variance_ratio_interval, welch_interval, welch_p_value)
 
 
 def test_iqm_is_the_mean_of_the_middle_half():
@@ -96,3 +97,48 @@ def test_interval_excludes_and_format():
     ci = Interval(1.0, 0.5, 2.0)
     assert ci.excludes(0.0) and ci.excludes(2.5) and not ci.excludes(1.0)
     assert ci.format() == "1.0 [0.5, 2.0]"
+
+
+def test_welch_interval_covers_the_true_difference_at_5_seeds():
+    """The verdict rule's interval: normal data, n = 5 a side, unequal spreads; at least 93%
+    of 95% intervals must cover the true difference (the percentile bootstrap's would not)."""
+    rng = np.random.default_rng(7)
+    n_sim, covered, boot_covered = 2000, 0, 0
+    for _ in range(n_sim):
+        a = rng.normal(1.0, 1.0, 5)
+        b = rng.normal(0.0, 2.0, 5)
+        ci = welch_interval(a, b)
+        covered += ci.low <= 1.0 <= ci.high
+        if _ < 300:
+            boot = difference_ci(a, b, n_boot=500)
+            boot_covered += boot.low <= 1.0 <= boot.high
+    assert covered / n_sim >= 0.93
+    assert boot_covered / 300 < 0.93  # why the bootstrap is not used to decide
+
+
+def test_welch_interval_agrees_with_welch_p():
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        a, b = rng.normal(0, 1, 5), rng.normal(rng.uniform(0, 2), 1.5, 6)
+        assert welch_interval(a, b).excludes(0.0) == (welch_p_value(a, b) < 0.05)
+
+
+def test_t_and_welch_intervals_by_hand():
+    ci = t_interval([1.0, 2.0, 3.0])  # mean 2, se 1/sqrt(3), t(0.975, 2) = 4.303
+    assert ci.estimate == 2.0 and ci.high - 2.0 == pytest.approx(4.3027 / math.sqrt(3), rel=1e-4)
+    assert welch_interval([1.0, 1.0], [0.0, 0.0]) == Interval(1.0, 1.0, 1.0)
+    assert math.isinf(welch_interval([1.0], [0.0, 2.0]).high)
+
+
+def test_variance_ratio_interval_covers_and_is_exact_for_normal_data():
+    rng = np.random.default_rng(11)
+    covered = 0
+    for _ in range(2000):
+        ci = variance_ratio_interval(rng.normal(0, 2, 5), rng.normal(0, 1, 5))
+        covered += ci.low <= 2.0 <= ci.high
+    assert 0.93 <= covered / 2000 <= 0.97
+
+
+def test_holm_by_hand():
+    adj = holm([0.01, 0.04, 0.03, math.nan])  # sorted 0.01, 0.03, 0.04: x3, x2, x1
+    assert adj[:3].tolist() == pytest.approx([0.03, 0.06, 0.06]) and math.isnan(adj[3])

@@ -18,7 +18,8 @@ import numpy as np
 from scipy import stats as sp_stats
 
 __all__ = ["Interval", "bootstrap", "iqm", "final_returns", "mean_ci", "iqm_ci",
-           "difference_ci", "probability_of_improvement", "poi_ci", "welch_p_value", "N_BOOT",
+           "difference_ci", "probability_of_improvement", "poi_ci", "welch_p_value",
+           "welch_interval", "t_interval", "variance_ratio_interval", "holm", "N_BOOT",
            "CONFIDENCE"]
 
 N_BOOT = 5000  # bootstrap resamples per interval
@@ -142,3 +143,60 @@ def welch_p_value(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarr
     with warnings.catch_warnings():  # one side without spread: scipy warns, the test stands
         warnings.simplefilter("ignore", RuntimeWarning)
         return float(sp_stats.ttest_ind(x, y, equal_var=False).pvalue)
+
+
+def t_interval(values: Values, confidence: float = CONFIDENCE) -> Interval:
+    """Mean over seeds with Student's t interval: values[S]. One seed, or no spread: the
+    interval is the point itself only without spread; one seed gives (-inf, inf)."""
+    x = np.asarray(values, np.float64)
+    m = float(x.mean())
+    if x.size < 2:
+        return Interval(m, -math.inf, math.inf, confidence)
+    se = float(x.std(ddof=1)) / math.sqrt(x.size)
+    half = float(sp_stats.t.ppf(0.5 + confidence / 2, x.size - 1)) * se
+    return Interval(m, m - half, m + half, confidence)
+
+
+def welch_interval(a: Values, b: Values, confidence: float = CONFIDENCE) -> Interval:
+    """mean(a) - mean(b) with Welch's t interval (unequal variances, Welch-Satterthwaite
+    degrees of freedom): a[S_a], b[S_b]. Its coverage holds at 5 seeds a side for normal
+    data (tested by simulation), and it excludes 0 exactly when :func:`welch_p_value` is
+    below 1 - confidence. Fewer than 2 seeds a side: (-inf, inf)."""
+    x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    d = float(x.mean() - y.mean())
+    if x.size < 2 or y.size < 2:
+        return Interval(d, -math.inf, math.inf, confidence)
+    va, vb = x.var(ddof=1) / x.size, y.var(ddof=1) / y.size
+    se = math.sqrt(va + vb)
+    if se == 0:
+        return Interval(d, d, d, confidence)
+    dof = (va + vb) ** 2 / (va**2 / (x.size - 1) + vb**2 / (y.size - 1))
+    half = float(sp_stats.t.ppf(0.5 + confidence / 2, dof)) * se
+    return Interval(d, d - half, d + half, confidence)
+
+
+def variance_ratio_interval(a: Values, b: Values, confidence: float = CONFIDENCE) -> Interval:
+    """std(a) / std(b) with the F-distribution interval (exact for normal data): a[S_a],
+    b[S_b]. Fewer than 2 seeds a side, or no spread in b: (0, inf)."""
+    x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    if x.size < 2 or y.size < 2 or y.std() == 0:
+        return Interval(math.nan, 0.0, math.inf, confidence)
+    r = float(x.var(ddof=1) / y.var(ddof=1))
+    lo_q = float(sp_stats.f.ppf(0.5 + confidence / 2, x.size - 1, y.size - 1))
+    hi_q = float(sp_stats.f.ppf(0.5 - confidence / 2, x.size - 1, y.size - 1))
+    return Interval(math.sqrt(r), math.sqrt(r / lo_q), math.sqrt(r / hi_q), confidence)
+
+
+def holm(p_values: Sequence[float]) -> np.ndarray:
+    """Holm-Bonferroni adjusted p-values (family-wise error), in the input's order; nan
+    stays nan and does not count towards the family's size."""
+    p = np.asarray(p_values, np.float64)
+    out = np.full(p.shape, math.nan)
+    idx = np.flatnonzero(np.isfinite(p))
+    order = idx[np.argsort(p[idx], kind="stable")]
+    m = order.size
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[i]))
+        out[i] = running
+    return out
