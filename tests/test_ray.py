@@ -26,10 +26,11 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from rlstudy import ray_executor
 from rlstudy.cli import main
-from rlstudy.ray_executor import store_run_files
-from test_sweep import DERIVED, DQN, NOTEBOOKS, REINFORCE, _finished, _ran, _sweep, _tree
+from rlstudy.sweep import ray as ray_executor
+from rlstudy.sweep.ray import store_run_files
+from test_sweep import (DERIVED, DQN, NOTEBOOKS, REINFORCE, _alive, _finished, _ours, _ran,
+                        _sweep, _table, _tree)
 
 needs_ray = pytest.mark.skipif(importlib.util.find_spec("ray") is None,
                                reason="Ray is not installed (make setup-ray)")
@@ -37,41 +38,6 @@ RUN_FILES = ["curve.png", "evaluation.csv", "meta.json", "returns.csv", "run.ipy
 
 
 # ---------------------------------------------------------------- processes, by pid
-
-
-def _proc(pid: int) -> tuple[int, int, str, str] | None:
-    """(parent pid, process group, command line, working directory) of a live process."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-        fields = stat[stat.rindex(")") + 2:].split()
-        cmd = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(
-            errors="replace")
-        cwd = os.readlink(f"/proc/{pid}/cwd")
-    except (OSError, ValueError):
-        return None
-    return int(fields[1]), int(fields[2]), cmd, cwd
-
-
-def _table() -> dict[int, tuple[int, int, str, str]]:
-    procs = {}
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit() and (info := _proc(int(entry.name))) is not None:
-            procs[int(entry.name)] = info
-    return procs
-
-
-def _ours(group: int | None, folder: Path) -> set[int]:
-    """Processes of process group ``group``, their descendants, and any process whose
-    command line or working directory lies in ``folder`` (orphans of a killed worker)."""
-    procs = _table()
-    mine = {pid for pid, (_, pgid, cmd, cwd) in procs.items()
-            if pgid == group or str(folder) in cmd or cwd.startswith(str(folder))}
-    grew = True
-    while grew:
-        more = {pid for pid, (ppid, *_) in procs.items() if ppid in mine} - mine
-        mine |= more
-        grew = bool(more)
-    return mine - {os.getpid()}
 
 
 def _end(group: int | None, folder: Path, grace: float = 5.0) -> set[int]:
@@ -89,17 +55,6 @@ def _end(group: int | None, folder: Path, grace: float = 5.0) -> set[int]:
         with _quiet():
             os.kill(pid, signal.SIGKILL)
     return stubborn
-
-
-def _alive(pids: set[int]) -> set[int]:
-    def zombie(pid: int) -> bool:
-        try:
-            stat = Path(f"/proc/{pid}/stat").read_text()
-        except OSError:
-            return True
-        return stat[stat.rindex(")") + 2] == "Z"
-
-    return {pid for pid in pids if not zombie(pid)}
 
 
 class _quiet:

@@ -2,20 +2,29 @@
 
 from __future__ import annotations
 
+import ast
+import contextlib
+import fcntl
 import json
+import os
 import re
 import shutil
+import signal
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
+import rlstudy.sweep.command
 from rlstudy.cli import main
-from rlstudy.config import ConfigError
+from rlstudy.config import ConfigError, config_to_dict
 from rlstudy.layout import FULL_PROFILE, run_dir
-from rlstudy.sweep import (code_digest, library_digest, load_profile, module_digests,
+from rlstudy.sweep import (Ended, code_digest, library_digest, load_profile, module_digests,
                            module_file, notebook_digest, papermill_env, papermill_job,
-                           params_digest, plan)
+                           params_digest, plan, run_sweep)
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -67,6 +76,116 @@ def _finished(out: str) -> list[tuple[str, str, str]]:
 
 def _ran(out: str) -> list[str]:
     return sorted(name for _, name, _ in _finished(out))
+
+
+class FakeExecutor:
+    """Runs no notebook: a started run ends at the next wait, with the meta.json its notebook
+    would have written. ``on_wait`` is called at each wait (e.g. to send a signal)."""
+
+    slots = 2
+
+    def __init__(self, *args: object, on_wait=None) -> None:
+        self.started: list[str] = []
+        self.stopped = False
+        self.on_wait = on_wait
+        self._ended: list[Ended] = []
+
+    def describe(self) -> str:
+        return "fake"
+
+    def open(self) -> None:
+        pass
+
+    def start(self, run, job, lock: int) -> None:
+        self.started.append(run.name)
+        assert _locked(run.out_dir / ".run.lock"), "a run went on with its folder unlocked"
+        meta = {"inputs_hash": run.inputs_hash, "config": config_to_dict(run.cfg)}
+        (run.out_dir / "meta.json").write_text(json.dumps(meta))
+        self._ended.append(Ended(run, 0, 0.5))
+
+    def wait(self, timeout: float) -> list[Ended]:
+        if self.on_wait is not None:
+            self.on_wait()
+        ended, self._ended = self._ended, []
+        return ended
+
+    def stop(self) -> None:
+        self.stopped = True
+
+    def close(self) -> None:
+        pass
+
+
+def _locked(path: Path) -> bool:
+    """Whether another open file holds an flock on ``path``."""
+    with open(path) as fh:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(fh, fcntl.LOCK_UN)
+        return False
+
+
+def _fake_sweep(tmp: Path, executor: FakeExecutor | None = None, **kw: object
+                ) -> tuple[int, str, FakeExecutor]:
+    """run_sweep on the tiny profile with a :class:`FakeExecutor`: (exit code, output, it)."""
+    import io
+
+    executor = executor or FakeExecutor()
+    out = io.StringIO()
+    rc = run_sweep(profile="tiny", root=tmp, notebooks=NOTEBOOKS, out=out, executor=executor,
+                   **kw)
+    return rc, out.getvalue(), executor
+
+
+# ---------------------------------------------------------------- processes, by pid
+
+
+def _proc(pid: int) -> tuple[int, int, str, str] | None:
+    """(parent pid, process group, command line, working directory) of a live process."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+        fields = stat[stat.rindex(")") + 2:].split()
+        cmd = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(
+            errors="replace")
+        cwd = os.readlink(f"/proc/{pid}/cwd")
+    except (OSError, ValueError):
+        return None
+    return int(fields[1]), int(fields[2]), cmd, cwd
+
+
+def _table() -> dict[int, tuple[int, int, str, str]]:
+    procs = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and (info := _proc(int(entry.name))) is not None:
+            procs[int(entry.name)] = info
+    return procs
+
+
+def _ours(group: int | None, folder: Path) -> set[int]:
+    """Processes of process group ``group``, their descendants, and any process whose
+    command line or working directory lies in ``folder`` (orphans of a killed worker)."""
+    procs = _table()
+    mine = {pid for pid, (_, pgid, cmd, cwd) in procs.items()
+            if pgid == group or str(folder) in cmd or cwd.startswith(str(folder))}
+    grew = True
+    while grew:
+        more = {pid for pid, (ppid, *_) in procs.items() if ppid in mine} - mine
+        mine |= more
+        grew = bool(more)
+    return mine - {os.getpid()}
+
+
+def _alive(pids: set[int]) -> set[int]:
+    def zombie(pid: int) -> bool:
+        try:
+            stat = Path(f"/proc/{pid}/stat").read_text()
+        except OSError:
+            return True
+        return stat[stat.rindex(")") + 2] == "Z"
+
+    return {pid for pid in pids if not zombie(pid)}
 
 
 # ---------------------------------------------------------------- fast: no notebook runs
@@ -240,6 +359,130 @@ def test_a_bad_variant_is_one_line(tmp_path: Path, text: str, says: str):
     assert says in message and "\n" not in message and "v.yaml" in message
 
 
+BAD = DQN.replace("learning_rate", "learning_rat")
+
+
+def test_invalid_params_files_are_listed_at_once_and_never_started(tmp_path: Path):
+    tmp = _tree(tmp_path, {"reinforce/cartpole/b.yaml": REINFORCE, "dqn/cartpole/bad.yaml": BAD,
+                           "dqn/cartpole/c.yaml": DERIVED.replace("a.yaml", "gone.yaml"),
+                           "dqn/cartpole/r.yaml": ROW,
+                           "variants/v.yaml": "of: table_rows\ndqn:\n  aggregation_scop: batch\n"})
+    runs = tmp / "reports/profiles/tiny/runs"
+    rc, out, fake = _fake_sweep(tmp, dry_run=True)
+    lines = out.splitlines()
+    assert rc == 1 and "5 runs: 0 up to date, 2 to run, 3 invalid, fake" in lines[0], out
+    invalid = {ln.split(":", 1)[0]: ln for ln in lines if ln.startswith("  invalid ")}
+    assert sorted(invalid) == ["  invalid dqn/cartpole/bad", "  invalid dqn/cartpole/c",
+                               "  invalid v/dqn/cartpole/r"]
+    assert "field 'learning_rat': unknown field" in invalid["  invalid dqn/cartpole/bad"]
+    assert "results_from 'params/dqn/cartpole/gone.yaml'" in invalid["  invalid dqn/cartpole/c"]
+    assert "aggregation_scop" in invalid["  invalid v/dqn/cartpole/r"]
+    assert sorted(re.findall(r"would run (\S+)", out)) == ["dqn/cartpole/r", "reinforce/cartpole/b"]
+    assert fake.started == [] and not (tmp / "reports/profiles").exists()
+
+    rc, out, fake = _fake_sweep(tmp)
+    assert rc == 1, out
+    assert sorted(fake.started) == ["dqn/cartpole/r", "reinforce/cartpole/b"]
+    lines = out.splitlines()
+    first_done = next(i for i, ln in enumerate(lines) if ln.startswith("done"))
+    assert [ln for ln in lines[:first_done] if ln.startswith("  invalid ")] == list(invalid.values())
+    assert "total: 2 done, 0 failed, 3 invalid, 0 up to date" in out
+    tail = out.split("3 invalid params file(s), not run:\n", 1)[1]
+    assert "  dqn/cartpole/bad: " in tail and "unknown field" in tail
+    for name in ("dqn/cartpole/bad", "dqn/cartpole/c", "v/dqn/cartpole/r"):
+        assert not (runs / name).exists(), name  # no run.ipynb, run.log or lock left behind
+    assert (runs / "reinforce/cartpole/b/meta.json").is_file()
+
+
+def test_progress_columns_fit_the_longest_run_name(tmp_path: Path):
+    long = "reinforce/cartpole/baseline-h32-lr1e-2-clr5e-3-with-a-longer-name"
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, f"{long}.yaml": REINFORCE,
+                           "variants/replica.yaml": "of: all\n"})
+    rc, out, _ = _fake_sweep(tmp)
+    assert rc == 0, out
+    done = [ln for ln in out.splitlines() if ln.startswith("done")]
+    assert len(done) == 4 and any(f"replica/{long} " in ln for ln in done)
+    assert len({ln.index(" s  ") for ln in done}) == 1, "\n".join(done)
+
+
+def test_a_run_folder_another_process_writes_is_skipped(tmp_path: Path):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "reinforce/cartpole/b.yaml": REINFORCE})
+    runs = tmp / "reports/profiles/tiny/runs"
+    busy = runs / "dqn/cartpole/a"
+    busy.mkdir(parents=True)
+    (busy / "meta.json").write_text("{}")
+    with open(busy / ".run.lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)  # as if the papermill of a killed sweep still ran
+        rc, out, fake = _fake_sweep(tmp)
+    assert rc == 1 and fake.started == ["reinforce/cartpole/b"], out
+    (line,) = [ln for ln in out.splitlines() if ln.startswith("SKIPPED")]
+    assert "dqn/cartpole/a" in line and "another process is writing" in line
+    assert (busy / "meta.json").read_text() == "{}"  # its folder is left alone
+    assert "total: 1 done, 1 failed" in out
+    assert not _locked(busy / ".run.lock") and not _locked(runs / "reinforce/cartpole/b/.run.lock")
+    ignored = subprocess.run(["git", "check-ignore", "-q", "reports/runs/dqn/cartpole/x/.run.lock"],
+                             cwd=ROOT)
+    assert ignored.returncode == 0, "the run lock is not git-ignored"
+
+
+@pytest.mark.parametrize(("sig", "code", "says"), [(signal.SIGTERM, 143, "terminated"),
+                                                   (signal.SIGINT, 130, "interrupted")])
+def test_sigterm_exits_143_and_ctrl_c_130(tmp_path: Path, capsys, monkeypatch, sig, code, says):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "reinforce/cartpole/b.yaml": REINFORCE})
+    executors: list[FakeExecutor] = []
+
+    def signalled() -> None:
+        os.kill(os.getpid(), sig)
+        time.sleep(5)  # the signal's exception ends this
+        raise AssertionError(f"{sig!r} did not interrupt the sweep")
+
+    def local(*args: object) -> FakeExecutor:
+        executors.append(FakeExecutor(on_wait=signalled))
+        return executors[-1]
+
+    monkeypatch.setattr(rlstudy.sweep.command, "LocalExecutor", local)
+    before = signal.getsignal(signal.SIGTERM)
+    rc = main(["sweep", "--root", str(tmp), "--notebooks", str(NOTEBOOKS), "--profile", "tiny"])
+    assert rc == code and capsys.readouterr().err == f"{says}\n"
+    assert executors[0].stopped and sorted(executors[0].started) == ["dqn/cartpole/a",
+                                                                     "reinforce/cartpole/b"]
+    assert not list(tmp.rglob("meta.json"))  # both were going: neither is done
+    assert signal.getsignal(signal.SIGTERM) == before
+
+
+def test_a_closed_pipe_ends_the_sweep_without_a_traceback(tmp_path: Path):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN})
+    read, write = os.pipe()
+    os.close(read)  # `| head` that has gone already
+    try:
+        proc = subprocess.run([sys.executable, "-m", "rlstudy", "sweep", "--root", str(tmp),
+                               "--notebooks", str(NOTEBOOKS), "--profile", "tiny", "--dry-run"],
+                              stdout=write, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write)
+    assert (proc.returncode, proc.stderr) == (141, "")
+
+
+def test_the_sweep_package_imports_only_down_and_no_private_names():
+    order = ["hashing", "plan", "jobs", "local", "ray", "execute", "command"]
+    folder = ROOT / "lib/rlstudy/sweep"
+    assert sorted(p.stem for p in folder.glob("*.py")) == sorted(order + ["__init__"])
+    assert not (ROOT / "lib/rlstudy/sweep.py").exists()
+    assert not (ROOT / "lib/rlstudy/ray_executor.py").exists()
+    for i, name in enumerate(order):
+        tree = ast.parse((folder / f"{name}.py").read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("rlstudy"):
+                module = node.module or ""
+                assert not module.startswith("rlstudy.report"), (name, module)
+                if module.startswith("rlstudy.sweep."):
+                    assert order.index(module.split(".")[2]) < i, (name, module)  # down only
+                assert not any(a.name.startswith("_") for a in node.names), (name, module)
+            if isinstance(node, ast.Import):
+                assert not any(a.name.startswith(("rlstudy.sweep", "rlstudy.report"))
+                               for a in node.names), (name, "import")
+
+
 # ---------------------------------------------------------------- slow: real papermill runs
 
 
@@ -283,20 +526,18 @@ def test_cache_lifecycle(tmp_path: Path, capsys):
 
 @pytest.mark.slow
 def test_a_bad_params_file_fails_alone(tmp_path: Path, capsys):
-    tmp = _tree(tmp_path, {"reinforce/cartpole/b.yaml": REINFORCE,
-                           "dqn/cartpole/bad.yaml": DQN.replace("learning_rate", "learning_rat")})
+    """Found before anything starts: listed at once, never run, no debris; the rest runs."""
+    tmp = _tree(tmp_path, {"reinforce/cartpole/b.yaml": REINFORCE, "dqn/cartpole/bad.yaml": BAD})
     rc, out = _sweep(tmp, capsys)
-    assert rc != 0
-    assert _ran(out) == ["dqn/cartpole/bad", "reinforce/cartpole/b"]
-    assert "total: 1 done, 1 failed" in out
-    bad = tmp / "reports/profiles/tiny/runs/dqn/cartpole/bad"
-    log = (bad / "run.log").read_text()
-    assert "ConfigError" in log and "field 'learning_rat': unknown field" in log
-    assert not (bad / "meta.json").exists()
-    tail = out.split("failed run(s):", 1)[1]
-    assert "dqn/cartpole/bad: ConfigError" in tail
-    assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.log" in tail
-    assert "reports/profiles/tiny/runs/dqn/cartpole/bad/run.ipynb" in tail
+    assert rc == 1, out
+    assert _ran(out) == ["reinforce/cartpole/b"]
+    assert "1 to run, 1 invalid" in out.splitlines()[0]
+    said = out.index("  invalid dqn/cartpole/bad: ")
+    assert said < out.index("done ") and "field 'learning_rat': unknown field" in out[said:]
+    assert "total: 1 done, 0 failed, 1 invalid" in out
+    tail = out.split("1 invalid params file(s), not run:", 1)[1]
+    assert "dqn/cartpole/bad: " in tail and "did you mean 'learning_rate'?" in tail
+    assert not (tmp / "reports/profiles/tiny/runs/dqn/cartpole/bad").exists()
     assert (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").is_file()
 
 
@@ -329,8 +570,6 @@ def test_a_profile_without_overrides_trains_the_file_as_written(tmp_path: Path, 
 
 
 def test_a_second_sweep_of_the_same_profile_is_refused(tmp_path: Path, capsys):
-    import fcntl
-
     tmp = _tree(tmp_path, {"reinforce/cartpole/b.yaml": REINFORCE})
     lock = tmp / "reports" / ".sweep-tiny.lock"
     lock.parent.mkdir(parents=True)
@@ -338,6 +577,7 @@ def test_a_second_sweep_of_the_same_profile_is_refused(tmp_path: Path, capsys):
         fcntl.flock(fh, fcntl.LOCK_EX)  # as if another sweep were running
         rc, out = _sweep(tmp, capsys)
     assert rc == 2 and "another sweep of profile tiny is running" in out
+    assert "sweep: profile" not in out and "to run" not in out  # refused before its plan
     assert not (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").exists()
 
 
@@ -345,3 +585,50 @@ def test_papermill_processes_run_every_math_library_on_one_thread():
     env = papermill_env()
     for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         assert env[name] == "1", name
+
+
+def _kernel_of(sweep: subprocess.Popen, folder: Path, timeout: float = 180) -> int:
+    """The pid of the kernel that the sweep's papermill started, once it is up."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and sweep.poll() is None:
+        procs = _table()
+        for pid in _ours(None, folder):
+            if pid in procs and "ipykernel_launcher" in procs[pid][2]:
+                return pid
+        time.sleep(0.2)
+    raise AssertionError(f"no kernel within {timeout} s (sweep exit code {sweep.poll()})")
+
+
+@pytest.mark.slow
+def test_a_killed_sweep_leaves_no_papermill_or_kernel(tmp_path: Path):
+    """kill -9 of the sweep: its papermill dies at once (PR_SET_PDEATHSIG), the kernel after
+    it; while papermill lived it held the run folder's lock, now free."""
+    tmp = _tree(tmp_path, {"reinforce/cartpole/long.yaml": REINFORCE},
+                profile="episodes: 100000\n")
+    lock = tmp / "reports/profiles/tiny/runs/reinforce/cartpole/long/.run.lock"
+    sweep = subprocess.Popen([sys.executable, "-m", "rlstudy", "sweep", "--root", str(tmp),
+                              "--notebooks", str(NOTEBOOKS), "--profile", "tiny"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        kernel = _kernel_of(sweep, tmp)
+        time.sleep(3)  # the kernel is up and training
+        ours = _alive(_ours(None, tmp)) - {sweep.pid}
+        procs = _table()
+        papermill = [pid for pid in ours if "papermill" in procs.get(pid, (0, 0, "", ""))[2]]
+        assert len(papermill) == 1 and kernel in ours, (papermill, ours)
+        held = {os.path.realpath(f) for f in Path(f"/proc/{papermill[0]}/fd").iterdir()}
+        assert str(lock) in held, "papermill does not hold its run folder's lock"
+        os.kill(sweep.pid, signal.SIGKILL)
+        sweep.wait(timeout=10)
+        deadline = time.monotonic() + 10
+        while _alive(ours) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert not _alive(ours), f"left running: {sorted(_alive(ours))}"
+        assert not _alive(_ours(None, tmp) - {os.getpid()})
+        assert not _locked(lock)
+    finally:
+        for pid in _alive(_ours(None, tmp)):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
+        sweep.kill()
+        sweep.wait()
