@@ -15,12 +15,12 @@ from rlstudy.report.claims import (Claim, check_claims, claims_summary, claims_t
                                    convergence_window)
 from rlstudy.report.figures import (figure_caption, figure_curves, figure_label, figure_plot,
                                     many_seed_plot)
-from rlstudy.report.html import (PRINT_CSS, bullets_html, caption_html, claims_html,
-                                 equation_html, html_table, missing_html, section_html,
-                                 tables_html)
+from rlstudy.report.html import (bullets_html, caption_html, claims_html, equation_html,
+                                 html_table, missing_html, section_html, tables_html)
 from rlstudy.report.method import equations, method_settings, method_text
 from rlstudy.report.original import (SECTIONS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES,
                                      FigureSpec, TableSpec, seed_episodes)
+from rlstudy.report.page import PRINT_CSS
 from rlstudy.report.provenance import elapsed_s, provenance_table, timing_table
 from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_runs,
                                   many_seed_runs, study_runs, table_runs, variant_label)

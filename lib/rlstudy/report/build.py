@@ -18,7 +18,7 @@ from typing import Any
 
 from rlstudy import layout
 from rlstudy.layout import relative_path
-from rlstudy.report.html import PRINT_CSS
+from rlstudy.report.page import PRINT_CSS
 from rlstudy.report.store import discover_runs
 
 log = logging.getLogger(__name__)

@@ -1,5 +1,5 @@
 """HTML fragments of the report: tables, captions, sections, lists, claims and equations,
-escaped; and the page's CSS for screen and print.
+escaped. The page's CSS is :mod:`rlstudy.report.page`'s.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from rlstudy.report.tables import format_table, table_rows
 
 
 __all__ = ["html_table", "caption_html", "tables_html", "section_html", "bullets_html",
-           "missing_html", "claims_html", "equation_html", "PRINT_CSS"]
+           "missing_html", "claims_html", "equation_html"]
 
 
 def html_table(df: pd.DataFrame, wrap: bool = False) -> str:
@@ -94,34 +94,3 @@ def equation_html(name: str, tex: str, scale: float = 0.5) -> str:
     return (f'<p class="equation"><b>{html.escape(name)}</b>:<br><img alt="{html.escape(tex)}" '
             f'src="data:image/png;base64,{data}" style="width:{width * scale:.0f}px"></p>')
 
-
-PRINT_CSS = """
-<style id="rlstudy-print">
-  body { max-width: 72em; margin: 0 auto; }
-  table.rl-table td { white-space: nowrap; }
-  table.rl-table { border-collapse: collapse; font-size: 0.85em; margin: 0.3em 0 1em 0; }
-  table.rl-table th, table.rl-table td { border: 1px solid #bbb; padding: 2px 6px;
-    text-align: left; vertical-align: top; }
-  table.rl-table th { background: #eee; }
-  p.caption { font-size: 0.95em; margin: 0.2em 0 0.6em 0; }
-  .verdict-supported { color: #1a7f37; font-weight: bold; }
-  .verdict-not-supported { color: #b42318; font-weight: bold; }
-  .verdict-undecided { color: #8a6d00; font-weight: bold; }
-  div.missing { border: 2px solid #b42318; padding: 0.4em 0.8em; background: #fff4f2; }
-  @page { size: A4; margin: 14mm 12mm 16mm 12mm;
-          @bottom-center { content: counter(page) " / " counter(pages); font-size: 8pt; } }
-  @media print {
-    body { font-size: 9pt; max-width: none; }
-    .jp-Cell, .jp-OutputArea-output { overflow: visible !important; }
-    .jp-Cell, .jp-Cell-outputWrapper, .jp-OutputArea, .jp-OutputArea-child,
-    .jp-OutputArea-output { break-inside: auto !important; page-break-inside: auto !important; }
-    ol.claims li { break-inside: avoid; }
-    table.rl-table { font-size: 7pt; width: 100%; table-layout: auto; }
-    table.rl-table th, table.rl-table td { padding: 1px 3px; word-break: normal; }
-    table.rl-table th, table.rl-wrap td { white-space: normal; }
-    img { max-width: 100% !important; height: auto; break-inside: avoid; }
-    h1, h2, h3 { break-after: avoid; }
-    .jp-OutputArea-output pre { white-space: pre-wrap; }
-  }
-</style>
-"""
