@@ -11,6 +11,10 @@ ONLY ?=
 FORCE ?=
 EXECUTOR ?= local
 RAY_ADDRESS ?=
+# extra arguments for jupyter lab (e.g. LAB_ARGS='--port=8899 --no-browser'); as root it
+# gets --allow-root (Jupyter refuses root otherwise)
+LAB_ARGS ?=
+ALLOW_ROOT = $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .DEFAULT_GOAL := help
 .PHONY: help setup setup-ray test runs report lab bench clean
@@ -45,8 +49,8 @@ report: setup ## run what is stale, then build the report as HTML and PDF (PROFI
 	if [ $$status -ne 0 ]; then echo "report built, but some runs failed (listed above)"; fi; \
 	exit $$status
 
-lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel
-	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=.
+lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel and Jupyter's token (LAB_ARGS=...)
+	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=. $(ALLOW_ROOT) $(LAB_ARGS)
 
 bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds), and the DQN gradient step by stack size
 	$(PY) -m rlstudy bench
