@@ -1,11 +1,21 @@
 """``python -m rlstudy report``: execute notebooks/report.ipynb with papermill on a profile's
 runs, convert it to self-contained HTML (nbconvert) and to PDF (WeasyPrint), each file
 written to a temporary name and renamed into place.
+
+Same runs in, same bytes out: the executed notebook keeps fixed cell ids (papermill's
+injected-parameters cell gets a fixed one) and loses papermill's and the kernel's
+timestamps; the HTML and PDF carry no build date, only the latest run's finish (as the
+PDF's creation date). A build prints its progress and nothing else: papermill and the
+kernel log warnings and errors only, every image gets alt text (its caption), and
+WeasyPrint's progress messages are off.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
+import html as html_lib
+import json
 import logging
 import os
 import re
@@ -24,7 +34,8 @@ from rlstudy.report.store import discover_runs
 log = logging.getLogger(__name__)
 
 
-__all__ = ["self_contained_html", "external_refs", "build_report", "add_parser"]
+__all__ = ["self_contained_html", "external_refs", "normalise_notebook", "image_alts",
+           "runs_date", "notebook_html", "build_report", "add_parser"]
 
 
 _SCRIPT_RE = re.compile(r"<script\b[^>]*>.*?</script\s*>", re.S | re.I)
@@ -59,6 +70,142 @@ def external_refs(html: str) -> list[str]:
     return refs
 
 
+# papermill in a child process, as its CLI would run it, but with the kernel's log at ERROR
+# (ipykernel warns "Kernel is running over TCP without encryption" on every start; the
+# kernel listens on 127.0.0.1 only) and papermill's own log at WARNING (no "Input
+# Notebook:" lines). An error in a cell still ends it with papermill's traceback, exit 1.
+_PAPERMILL = """
+import json, logging, sys
+logging.basicConfig(level=logging.WARNING, format="%(message)s")
+import papermill
+a = json.loads(sys.argv[1])
+papermill.execute_notebook(a["input"], a["output"], parameters=a["parameters"],
+                           kernel_name="python3", cwd=".", progress_bar=False,
+                           execution_timeout=a["timeout"],
+                           extra_arguments=["--IPKernelApp.log_level=ERROR"])
+"""
+
+
+_INJECTED_ID = "injected-parameters"
+
+
+def normalise_notebook(nb: Any, output_path: str) -> Any:
+    """Make an executed notebook depend on its inputs only (in place; returns it): every
+    cell keeps its own id and papermill's injected-parameters cell gets a fixed one
+    (papermill gives it a random id on every run); papermill's start/end times and
+    durations and the kernel's execution timestamps are dropped; the output path is the
+    final one, not the temporary file's."""
+    for cell in nb.cells:
+        if _INJECTED_ID in cell.get("metadata", {}).get("tags", []):
+            cell["id"] = _INJECTED_ID
+        cell.get("metadata", {}).pop("execution", None)
+        for key in ("start_time", "end_time", "duration"):
+            cell.get("metadata", {}).get("papermill", {}).pop(key, None)
+    ids = [c.get("id") for c in nb.cells]
+    if None in ids or len(set(ids)) != len(ids):  # never two cells with one id
+        for i, cell in enumerate(nb.cells):
+            cell["id"] = f"cell-{i}"
+    pm = nb.metadata.get("papermill")
+    if pm is not None:
+        for key in ("start_time", "end_time", "duration"):
+            pm.pop(key, None)
+        pm["output_path"] = output_path
+    return nb
+
+
+_CAPTION_RE = re.compile(r"<p\b[^>]*class=[\"']caption[\"'][^>]*>(.*?)</p>", re.S | re.I)
+_TAG_RE = re.compile(r"<[^>]+>")
+_IMAGE_TYPES = ("image/png", "image/jpeg")
+
+
+def _text(value: Any) -> str:
+    return "".join(value) if isinstance(value, list) else str(value)
+
+
+def image_alts(nb: Any) -> Any:
+    """A copy of ``nb`` for the HTML export in which every image output (a figure the
+    notebook displayed) carries its alt text in ``metadata["alt"]``: the text of the first
+    caption (``<p class="caption">``) among the outputs after it, up to the next image, or
+    "figure" where none follows."""
+    nb = copy.deepcopy(nb)
+    for cell in nb.cells:
+        outputs = cell.get("outputs", [])
+        for i, out in enumerate(outputs):
+            if not any(t in out.get("data", {}) for t in _IMAGE_TYPES):
+                continue
+            alt = "figure"
+            for later in outputs[i + 1:]:
+                data = later.get("data", {})
+                if any(t in data for t in _IMAGE_TYPES):
+                    break
+                m = _CAPTION_RE.search(_text(data.get("text/html", "")))
+                if m:
+                    alt = " ".join(html_lib.unescape(_TAG_RE.sub("", m.group(1))).split())
+                    break
+            out.setdefault("metadata", {})["alt"] = alt
+    return nb
+
+
+# the lab template with alt text on embedded images (nbconvert's own has none, and warns)
+_TEMPLATE = "rlstudy-lab.html.j2"
+_TEMPLATE_SOURCE = """{%- extends 'index.html.j2' -%}
+{%- block data_png scoped -%}
+{{ super() | replace('<img src=', '<img alt="' ~ (output.metadata.get('alt', 'figure')
+   | escape_html) ~ '" src=') }}
+{%- endblock data_png -%}
+{%- block data_jpg scoped -%}
+{{ super() | replace('<img src=', '<img alt="' ~ (output.metadata.get('alt', 'figure')
+   | escape_html) ~ '" src=') }}
+{%- endblock data_jpg -%}
+"""
+
+
+def runs_date(runs_root: str | Path) -> str | None:
+    """The latest ``finished_at`` of the finished runs under ``runs_root`` (ISO 8601, as
+    meta.json has it), or None: the date of the data, used as the PDF's creation date."""
+    dates = []
+    for run in discover_runs(runs_root):
+        try:
+            when = json.loads((run / "meta.json").read_text()).get("finished_at")
+        except (OSError, ValueError):
+            continue
+        if isinstance(when, str) and when:
+            dates.append(when)
+    return max(dates) if dates else None
+
+
+def _date_meta(html: str, when: str | None) -> str:
+    """``<meta name="dcterms.created/modified">`` (WeasyPrint's PDF dates) from ``when``."""
+    if not when:
+        return html
+    tags = "".join(f'<meta name="dcterms.{k}" content="{html_lib.escape(when)}">'
+                   for k in ("created", "modified"))
+    return html.replace("</head>", tags + "</head>", 1)
+
+
+def _quiet_weasyprint() -> None:
+    """WeasyPrint logs its progress at INFO, three lines of it while importing (so the
+    level is set before the import), and a warning for every CSS rule of JupyterLab's
+    stylesheet it does not support: errors only (an unreadable image, say)."""
+    for name in ("weasyprint", "weasyprint.progress", "fontTools"):
+        logging.getLogger(name).setLevel(logging.ERROR)
+
+
+def notebook_html(nb: Any, title: str, date: str | None = None) -> str:
+    """An executed notebook as the report's page: nbconvert's lab template without inputs
+    or prompts, every image with alt text, made self-contained (:func:`self_contained_html`,
+    the page's CSS) and dated ``date`` (the PDF's creation date) when given."""
+    import jinja2
+    from nbconvert import HTMLExporter
+
+    exporter = HTMLExporter(template_name="lab", exclude_input=True,
+                            exclude_input_prompt=True, exclude_output_prompt=True,
+                            extra_loaders=[jinja2.DictLoader({_TEMPLATE: _TEMPLATE_SOURCE})],
+                            template_file=_TEMPLATE)
+    body, _ = exporter.from_notebook_node(image_alts(nb), resources={"metadata": {"name": title}})
+    return _date_meta(self_contained_html(body), date)
+
+
 def build_report(profile: str = "full", runs_root: str | Path | None = None,
                  out_dir: str | Path | None = None, params_dir: str | Path | None = "params",
                  notebook: str | Path = "notebooks/report.ipynb", pdf: bool = True,
@@ -68,7 +215,6 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
 
     Returns the paths written. Raises subprocess.CalledProcessError if the notebook fails.
     """
-    from nbconvert import HTMLExporter
     import nbformat
 
     runs = Path(runs_root or layout.runs_root(profile)).resolve()
@@ -80,19 +226,16 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
            for k in paths}
     try:
         cwd = Path.cwd()  # papermill runs the notebook there (--cwd .): paths shown below it
-        cmd = [sys.executable, "-m", "papermill", "-k", "python3", "--cwd", ".",
-               "--no-progress-bar", "--execution-timeout", str(timeout_s), str(notebook),
-               str(tmp["ipynb"]), "-p", "runs_dir", relative_path(runs, cwd),
-               "-p", "profile", profile,
-               "-p", "params_dir", relative_path(Path(params_dir), cwd) if params_dir else ""]
+        args = {"input": str(notebook), "output": str(tmp["ipynb"]), "timeout": timeout_s,
+                "parameters": {"runs_dir": relative_path(runs, cwd), "profile": profile,
+                               "params_dir": (relative_path(Path(params_dir), cwd)
+                                              if params_dir else "")}}
         log.info("executing %s", notebook)
-        subprocess.run(cmd, check=True)
-        nb = nbformat.read(tmp["ipynb"], as_version=4)
-        exporter = HTMLExporter(template_name="lab", exclude_input=True,
-                                exclude_input_prompt=True, exclude_output_prompt=True)
-        body, _ = exporter.from_notebook_node(
-            nb, resources={"metadata": {"name": f"rlstudy report ({profile} profile)"}})
-        html = self_contained_html(body)
+        subprocess.run([sys.executable, "-c", _PAPERMILL, json.dumps(args)], check=True)
+        nb = normalise_notebook(nbformat.read(tmp["ipynb"], as_version=4),
+                                relative_path(paths["ipynb"], cwd))
+        nbformat.write(nb, tmp["ipynb"])
+        html = notebook_html(nb, f"rlstudy report ({profile} profile)", runs_date(runs))
         refs = external_refs(html)
         if refs:
             raise RuntimeError(f"report HTML still loads external resources: {refs[:5]}")
@@ -100,13 +243,12 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
         for t in tmp.values():
             t.chmod(0o644)
         if pdf:
+            _quiet_weasyprint()
             import weasyprint
 
-            for name in ("weasyprint", "weasyprint.progress"):
-                logging.getLogger(name).setLevel(logging.ERROR)
-            logging.getLogger("fontTools").setLevel(logging.ERROR)
+            # no identifier and no dates but the runs' (meta dcterms.*): same HTML, same bytes
             weasyprint.HTML(filename=str(tmp["html"]), base_url=str(out_dir)).write_pdf(
-                str(tmp["pdf"]))
+                str(tmp["pdf"]), pdf_identifier=False)
         for k in paths:
             if k == "pdf" and not pdf:
                 continue

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterable
-from datetime import datetime, timezone
+from datetime import datetime
 from typing import Any
 
 import numpy as np
@@ -55,7 +55,8 @@ def elapsed_s(metas: Iterable[dict[str, Any]]) -> float | None:
 
 
 def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
-    """Where the numbers come from: commits, versions, machines, dates, profile, total time."""
+    """Where the numbers come from: commits, versions, machines, dates, profile, total time.
+    No build date: the same runs give the same table (the runs' own dates are in it)."""
     metas = list(store.meta.values())
 
     def uniq(values: Iterable[Any]) -> str:
@@ -83,7 +84,6 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
         ("devices", uniq(m.get("device") for m in metas)),
     ]
     rows += [(f"version: {k} (runs)", "; ".join(sorted(v))) for k, v in sorted(versions.items())]
-    rows += [("report built", datetime.now(timezone.utc).isoformat(timespec="seconds"))]
     rows += [(f"version: {k} (report)", v) for k, v in sorted(package_versions().items())
              if k in ("python", "rlstudy", "pandas", "matplotlib", "seaborn", "nbconvert",
                       "papermill", "weasyprint")]
