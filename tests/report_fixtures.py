@@ -88,9 +88,9 @@ def fake_returns(env: str, seeds: list[int], episodes: int, speed: float, noise:
 
 
 def write_run(run_dir: Path, raw: dict[str, Any], speed: float = 1.0, noise: float = 0.05,
-              seed: int = 0, wall_time_s: float = 10.0) -> Path:
+              seed: int = 0, wall_time_s: float = 10.0, variant: str | None = None) -> Path:
     """Write returns.csv, evaluation.csv (when the config evaluates) and meta.json of one
-    synthetic run into ``run_dir``."""
+    synthetic run into ``run_dir``; ``variant``: the run belongs to it (e.g. 'replica')."""
     cfg = make_config(raw, str(run_dir))
     rng = np.random.default_rng(seed)
     ret = fake_returns(cfg.env, list(cfg.seeds), cfg.episodes, speed, noise, rng)
@@ -108,6 +108,8 @@ def write_run(run_dir: Path, raw: dict[str, Any], speed: float = 1.0, noise: flo
             "versions": {"python": "3.11", "rlstudy": "0.1.0"},
             "machine": {"platform": "test", "processor": "x86_64", "cpus": 2},
             "finished_at": "2024-01-01T00:00:00+00:00", "params_file": "synthetic"}
+    if variant is not None:
+        meta["inputs"] = {"variant": variant}
     (run_dir / "meta.json").write_text(json.dumps(meta, indent=2))
     return run_dir
 
@@ -153,4 +155,18 @@ def write_all_runs(root: Path, skip: set[str] = frozenset()) -> Path:
         wall = 30.0 + 5 * k + (20.0 if fields.get("baseline") else 0.0)
         write_run(root / rid, dict(fields, algorithm=algo), speed, noise, seed=k,
                   wall_time_s=wall)
+    return root
+
+
+def write_replica_runs(root: Path, speed: float = 0.8) -> Path:
+    """Synthetic replica runs (root/replica/<run id>) of every table row of :data:`ROWS`,
+    learning ``speed`` times as fast as the study's rows (slower: higher regret)."""
+    for k, (algo, envdir, name, fields) in enumerate(ROWS):
+        if "table" not in fields:
+            continue
+        raw = dict(fields, algorithm=algo, aggregation_scope="batch") if algo == "dqn" else \
+            dict(fields, algorithm=algo, critic_trained=False)
+        raw.pop("figure", None)
+        write_run(root / "replica" / algo / envdir / name, raw, speed, 0.08, seed=500 + k,
+                  wall_time_s=20.0, variant="replica")
     return root

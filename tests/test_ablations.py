@@ -22,6 +22,7 @@ class FakeStore:
     def __init__(self, mats: dict[str, tuple[str, np.ndarray]],
                  published: dict[str, float] | None = None) -> None:
         self._m = {k: m for k, (_, m) in mats.items()}
+        self._env = {k: env for k, (env, _) in mats.items()}
         self.returns = {k: pd.DataFrame([(s, e, float(m[s, e])) for s in range(m.shape[0])
                                          for e in range(m.shape[1])],
                                         columns=["seed", "episode", "return"])
@@ -36,8 +37,11 @@ class FakeStore:
     def matrix(self, run: str) -> np.ndarray:
         return self._m[run]
 
-    def seed_regrets(self, run: str) -> np.ndarray:
-        return np.asarray(self.runs.loc[run, "seed_regrets"], np.float64)
+    def seed_regrets(self, run: str, episodes: int | None = None) -> np.ndarray:
+        if episodes is None:
+            return np.asarray(self.runs.loc[run, "seed_regrets"], np.float64)
+        env = self._env[run]
+        return (OPTIMAL[env] - self._m[run][:, :episodes]).sum(axis=1)
 
 
 def flat(level: float, noise: float = 1.0, seeds: int = 6, episodes: int = 120,
@@ -88,47 +92,55 @@ def test_type_sentence_says_whether_the_head_changes_the_answer(flip):
     assert len(sentences) == 2
     for s in sentences:
         assert ("changes the answer" in s) is flip and ("does not change" in s) is (not flip)
-        assert "per state (type 1 is lower)" in s
-        assert ("batch-wide head (type 2 is lower)" in s) is flip
-        assert "type 2, batch-wide changes regret by" in s and "against type 2, per state" in s
+        assert "per state (type 1 lower)" in s
+        assert ("batch-wide head (type 2 lower)" in s) is flip
 
 
 def test_variance_sentence_follows_the_spread():
     ab = ablation("critic")
     levels = {"trained critic": 450, "frozen critic (the seed's)": 450, "no baseline": 450}
-    quiet = A.ablation_sentences(store_for(ab, levels, {"trained critic": 1.0,
-                                                       "frozen critic (the seed's)": 60.0,
-                                                       "no baseline": 60.0}), ab)
-    assert all("trained critic the band width minus no baseline's" in s for s in quiet)
-    assert all("(lower)" in s and "changes the answer" in s for s in quiet)
-    same = A.ablation_sentences(store_for(ab, levels, {"trained critic": 1.0,
-                                                      "frozen critic (the seed's)": 1.0,
-                                                      "no baseline": 60.0}), ab)
+
+    def spread(frozen: float) -> list[str]:
+        mats = store_for(ab, levels)  # then give each seed its own level: a spread of regrets
+        for k, (run, m) in enumerate(list(mats._m.items())):
+            label = next(v.label for g in ab.groups for v in g.variants if v.run == run) \
+                if any(v.run == run for g in ab.groups for v in g.variants) else None
+            width = {"trained critic": 1.0, "frozen critic (the seed's)": frozen,
+                     "no baseline": 60.0}.get(label, 1.0)
+            m = m + width * np.linspace(-1, 1, m.shape[0])[:, None]
+            mats._m[run] = m
+            mats.runs.at[run, "seed_regrets"] = (OPTIMAL[mats._env[run]] - m).sum(axis=1)
+        return A.ablation_sentences(mats, ab)
+
+    quiet = spread(60.0)
+    assert all("trained critic / none" in s and "(lower)" in s for s in quiet)
+    assert all("changes the answer" in s for s in quiet)
+    same = spread(1.0)
     assert all("gives the same answer" in s for s in same)
 
 
 def test_gap_sentence_finds_the_variant_at_the_published_regret():
     ab = ablation("reinforce-choices")
-    # the seed's published regret per episode is 290: CartPole at return 210 matches it
+    # the published regret per episode is 290: CartPole at return 210 matches it
     levels = {"TD(0) critic, standardised": 300, "TD(0) critic, raw": 250,
               "Monte-Carlo critic, standardised": 210, "Monte-Carlo critic, raw": 200,
               "published": 290}
     s = A.ablation_sentences(store_for(ab, levels), ab)[0]
     assert "published 290.0 per episode lies inside the interval of Monte-Carlo critic, standardised" in s
-    assert "our default (TD(0) critic, standardised) has the lowest mean regret" in s
-    levels["Monte-Carlo critic, standardised"] = 350  # better than the default, far from the seed
+    levels["Monte-Carlo critic, standardised"] = 350  # far from the published value
     s = A.ablation_sentences(store_for(ab, levels), ab)[0]
-    assert "no variant's interval holds" in s and "the defaults should use it" in s
+    assert "no variant's interval holds" in s
 
 
 def test_solved_sentence_and_missing_runs():
     ab = ablation("target-sync")
     levels = {"every 20 gradient steps": 480, "every update of every 20th episode": 100}
     s = A.ablation_sentences(store_for(ab, levels), ab)
-    assert "changes whether" in s[0] and "(not solved)" in s[0] and "(solved" in s[0]
+    assert "changes whether" in s[0] and "not solved with it, solved without" in s[0]
+    assert "(worse)" in s[0]
     gone = ab.groups[0].variants[1].run
     s = A.ablation_sentences(store_for(ab, levels, drop=gone), ab)
-    assert s[0].startswith("CartPole-v1: cannot be decided yet") and gone in s[0]
+    assert s[0].startswith("CartPole-v1: cannot be decided yet")
 
 
 def test_table_and_figure():
@@ -136,26 +148,29 @@ def test_table_and_figure():
     store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
                            "type 1, batch-wide": 300, "type 2, batch-wide": 400})
     t = A.ablation_table(store, ab)
-    assert len(t) == 8 and t["against"].tolist()[:4] == ["reference", "reference",
-                                                         "type 1, per state", "type 2, per state"]
-    assert t["resolved"].tolist()[2:4] == ["yes", "yes"]  # 100 return x 120 episodes apart
+    assert len(t) == 8 and t.shape[1] <= 7
+    assert t["Effect [95% CI]"].tolist()[:2] == ["reference", "reference"]
+    assert "vs type 1, per state: worse" in t["Effect [95% CI]"].tolist()[2]
+    assert "vs type 2, per state: better" in t["Effect [95% CI]"].tolist()[3]
     gone = A.ablation_table(store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
                                            "type 1, batch-wide": 300, "type 2, batch-wide": 400},
                                       drop=ab.groups[0].variants[0].run), ab)
-    assert gone["regret mean ± std"].tolist()[0].startswith("missing:")
-    assert gone["effect [95% CI]"].tolist()[2] == "its run is missing"
-    fig = A.ablation_figure(store, ab)
-    assert len(fig.axes) == 2
+    assert gone["Regret [95% CI]"].tolist()[0] == "not run yet"
+    assert gone["Effect [95% CI]"].tolist()[2] == "its reference is not run yet"
+    fig, caption = A.ablation_figure(store, ab, 10)
+    assert len(fig.axes) == 2 and caption.startswith("Figure 10: ") and "95% interval" in caption
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+    effects = A.ablation_effects(store)
+    assert set(effects["direction"]) <= {"better", "worse", "undecided"} and len(effects) == 4
 
 
-def test_one_seed_resolves_nothing():
+def test_one_seed_decides_nothing():
     ab = ablation("aggregation-scope")
     store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
                            "type 1, batch-wide": 300, "type 2, batch-wide": 400})
     store._m = {k: m[:1] for k, m in store._m.items()}  # keep one seed of every run
     store.runs["seed_regrets"] = [np.asarray(r)[:1] for r in store.runs["seed_regrets"]]
     s = A.ablation_sentences(store, ab)[0]
-    assert "type 1 is lower" not in s and "not resolved apart with 1 seeds" in s
+    assert "type 1 lower" not in s and s.count("(undecided)") == 2

@@ -1,12 +1,19 @@
-"""Claims: each verdict follows the data (opposite data, opposite verdict)."""
+"""Claims: each verdict follows the data: opposite data, opposite verdict; thin or equal data,
+inconclusive (three outcomes, one rule)."""
+
+import math
 
 import numpy as np
 import pandas as pd
 import pytest
 
 from rlstudy.report import claims as C
+from rlstudy.report.verdicts import (at_least, combine, compare_means, directional, within)
+from rlstudy.stats import Interval
 
 RNG = np.random.default_rng(0)
+LOW, HIGH = [100.0, 110, 90, 105, 95], [200.0, 210, 190, 205, 195]
+NOISY_A, NOISY_B = [100.0, 300, 50, 250, 150], [160.0, 120, 310, 90, 200]
 
 
 def curves(level: float, noise: float, seeds: int = 5, episodes: int = 200,
@@ -18,176 +25,158 @@ def curves(level: float, noise: float, seeds: int = 5, episodes: int = 200,
     return m + noise * RNG.standard_normal(m.shape)
 
 
+def test_the_rule_by_hand():
+    assert directional(Interval(-2, -3, -1), "below") == "confirmed"
+    assert directional(Interval(2, 1, 3), "below") == "refuted"
+    assert directional(Interval(0, -1, 1), "below") == "inconclusive"
+    assert directional(Interval(2, 1, 3), "above") == "confirmed"
+    assert within(Interval(1, 0.9, 1.1), 0.5, 2) == "confirmed"
+    assert within(Interval(5, 4, 6), 0.5, 2) == "refuted"
+    assert within(Interval(1.5, 1, 3), 0.5, 2) == "inconclusive"
+    assert at_least(Interval(300, 250, 350), 195) == "confirmed"
+    assert at_least(Interval(100, 50, 150), 195) == "refuted"
+    assert combine(["confirmed", "confirmed"], "all") == "confirmed"
+    assert combine(["confirmed", "refuted"], "all") == "refuted"
+    assert combine(["confirmed", "inconclusive"], "all") == "inconclusive"
+    assert combine(["confirmed", "confirmed", "refuted"], "majority") == "confirmed"
+    assert combine(["confirmed", "refuted", "inconclusive"], "majority") == "inconclusive"
+
+
 def test_compare_means_by_hand():
-    c = C.compare_means([1.0, 2.0, 3.0], [2.0, 3.0, 4.0])
+    c = compare_means([1.0, 2.0, 3.0], [2.0, 3.0, 4.0])
     assert c.diff.estimate == pytest.approx(-1.0) and c.diff.low < 0 < c.diff.high
-    assert c.std_a == pytest.approx(1.0) and c.pooled_std == pytest.approx(1.0)
-    assert c.poi.estimate == pytest.approx(7 / 9)  # 1<2,3,4; 2<3,4; 3<4; ties 2=2, 3=3 half
-    assert 0.2 < c.p_value < 0.5 and c.evidence == "not resolved with 3 seeds"
-    far = C.compare_means([1, 1.1, 0.9], [10, 10.1, 9.9])
-    assert far.evidence == "resolved" and far.poi.estimate == 1.0 and far.diff.high < 0
-    one = C.compare_means([1.0], [2.0])
-    assert np.isnan(one.p_value) and not one.resolved  # one seed a side resolves nothing
-    assert C.compare_means([1.0] * 5, [2.0] * 20).evidence == "resolved"
-    assert C.compare_means([1.0, 3.0], [2.0] * 20).evidence == "not resolved with 2 vs 20 seeds"
+    assert c.poi == pytest.approx(7 / 9)  # 1<2,3,4; 2<3,4; 3<4; ties 2=2, 3=3 half
+    assert 0.2 < c.p_value < 0.5 and c.verdict == "inconclusive"
+    far = compare_means([1, 1.1, 0.9], [10, 10.1, 9.9])
+    assert far.verdict == "confirmed" and far.poi == 1.0 and far.p_value < 0.05
+    one = compare_means([1.0], [2.0])
+    assert math.isnan(one.p_value) and one.verdict == "inconclusive"  # one seed decides nothing
+    assert far.relative.estimate == pytest.approx(0.9, abs=0.01)  # (10 - 1) / 10, as claimed
+
+
+@pytest.mark.parametrize(("a", "b", "want"), [(LOW, HIGH, "confirmed"), (HIGH, LOW, "refuted"),
+                                              (NOISY_A, NOISY_B, "inconclusive")])
+def test_lower_values_three_outcomes(a, b, want):
+    claim = C.lower_values("s", "a beats b", a, b, "a", "b")
+    assert claim.verdict == want
+    assert claim.estimate.endswith("(a − b)") and "k [" in claim.estimate
+    assert (claim.p_value < 0.05) == (want != "inconclusive")
+    assert "0.1k vs b 0.2k" in claim.sentence or want != "confirmed"
 
 
 @pytest.mark.parametrize("flip", [False, True])
-def test_lower_regret_follows_data(flip):
-    a, b = [100.0, 110, 90, 105, 95], [200.0, 210, 190, 205, 195]
-    if flip:
-        a, b = b, a
-    claim = C.lower_regret("s", "a beats b", a, b, "a", "b")
-    assert claim.verdict is (not flip)
-    assert claim.evidence == "resolved"
-    assert "100.0" in claim.sentence and "200.0" in claim.sentence
-    assert "95% bootstrap CI" in claim.sentence and "P(a lower)" in claim.sentence
-
-
-def test_thin_evidence_is_said():
-    claim = C.lower_regret("s", "t", [100.0, 300, 50, 250, 150], [160.0, 120, 310, 90, 200],
-                           "a", "b")
-    assert claim.evidence == "not resolved with 5 seeds"
-    assert "not resolved with 5 seeds" in claim.sentence and "Welch p" in claim.sentence
-
-
-@pytest.mark.parametrize("flip", [False, True])
-def test_lower_variance_follows_data(flip):
-    quiet, loud = curves(-100, 5.0), curves(-100, 80.0)
+def test_lower_spread_follows_data(flip):
+    quiet = [100.0, 101, 99, 100.5, 99.5]
+    loud = [50.0, 150, 100, 200, 0]
     a, b = (loud, quiet) if flip else (quiet, loud)
-    claim = C.lower_variance("s", "baseline lowers variance", a, b, "with", "without")
-    assert claim.verdict is (not flip)
-    assert claim.numbers["band with"] < claim.numbers["band without"] or flip
-    assert claim.evidence == "resolved"  # 5 vs 80 across-seed std
-    same = C.lower_variance("s", "t", curves(-100, 40.0), curves(-100, 41.0), "a", "b")
-    assert same.evidence == "not resolved with 5 seeds"
+    claim = C.lower_spread("s", "baseline lowers variance", a, b, "with", "without")
+    assert claim.verdict == ("refuted" if flip else "confirmed")
+    assert (claim.effect.estimate > 0) is (not flip)
 
 
-def test_similar_variance():
-    assert C.similar_variance("s", "t", curves(0, 10.0), curves(0, 11.0), "a", "b").verdict
-    assert not C.similar_variance("s", "t", curves(0, 10.0), curves(0, 40.0), "a", "b").verdict
+def test_similar_spread():
+    same = C.similar_spread("s", "t", list(np.linspace(0, 10, 40)), list(np.linspace(0, 10.5, 40)),
+                            "a", "b")
+    assert same.verdict == "confirmed"
+    apart = C.similar_spread("s", "t", list(np.linspace(0, 1, 40)), list(np.linspace(0, 10, 40)),
+                             "a", "b")
+    assert apart.verdict == "refuted"
+    thin = C.similar_spread("s", "t", [1.0, 2, 3], [1.0, 2.5, 3.5], "a", "b")
+    assert thin.verdict == "inconclusive"
+    assert C.similar_spread("s", "t", [1.0], [2.0, 3.0], "a", "b").verdict == "inconclusive"
 
 
 @pytest.mark.parametrize("flip", [False, True])
-def test_converges_sooner_follows_data(flip):
-    fast, slow = curves(-80, 1.0, start=20), curves(-80, 1.0, start=120)
-    a, b = (slow, fast) if flip else (fast, slow)
-    claim = C.converges_sooner("s", "a sooner", a, b, "a", "b", threshold=-100.0, window=10)
-    assert claim.verdict is (not flip)
-    assert claim.numbers["median episode a"] == (129 if flip else 29)  # window 10: 20..29
+def test_sooner_follows_data(flip):
+    early, late = curves(480, 5, start=40), curves(480, 5, start=150)
+    a, b = (late, early) if flip else (early, late)
+    claim = C.sooner("s", "a converges sooner", a, b, "a", "b", threshold=195, window=20)
+    assert claim.verdict == ("refuted" if flip else "confirmed")
 
 
-def test_converges_sooner_undecided_when_never_reached():
-    claim = C.converges_sooner("s", "t", curves(-300, 1.0), curves(-300, 1.0), "a", "b", -100.0)
-    assert claim.verdict is None and "Neither" in claim.sentence
+def test_sooner_is_inconclusive_when_never_reached():
+    claim = C.sooner("s", "t", curves(0, 5), curves(0, 5), "a", "b", threshold=195, window=20)
+    assert claim.verdict == "inconclusive" and "no seed reaches" in claim.sentence
 
 
-def test_solved():
-    ok = C.solved("s", "t", {"a": curves(-80, 1.0), "b": curves(-90, 1.0)}, -100.0)
-    assert ok.verdict and ok.evidence == "resolved" and "IQM" in ok.sentence
-    claim = C.solved("s", "t", {"a": curves(-80, 1.0), "b": curves(-150, 1.0)}, -100.0)
-    assert claim.verdict is False and "-150" in claim.sentence
-    spread = np.array([-150.0, -50, -120, -80, -100])[:, None] * np.ones((1, 20))  # mean -100
-    near = C.solved("s", "t", {"a": spread}, -100.0, window=5)
-    assert near.evidence == "not resolved with 5 seeds"
+def test_about_and_solved_three_outcomes():
+    near, far = curves(250, 5), curves(480, 5)
+    wide = np.vstack([curves(100, 5, seeds=2), curves(400, 5, seeds=2)])
+    about = lambda m: C.about("s", "t", {"a": m.mean(axis=1)}, 250.0, "return", str)  # noqa
+    assert (about(near).verdict, about(far).verdict, about(wide).verdict) == (
+        "confirmed", "refuted", "inconclusive")
+    solved = lambda m: C.solved("s", "t", {"a": m}, 195.0)  # noqa: E731
+    assert (solved(far).verdict, solved(curves(50, 5)).verdict, solved(wide).verdict) == (
+        "confirmed", "refuted", "inconclusive")
+    ev = C.solved("s", "t", {"a": far}, 195.0, evaluation={"a": np.array([100.0, 90, 110])})
+    assert "greedy evaluation 100.0: refuted" in ev.sentence
 
 
-def _dqn_rows(soft: list[float], eps: list[float]) -> pd.DataFrame:
-    rows = [{"table": 1, "policy": "softmax", "regret_mean": r} for r in soft]
-    rows += [{"table": 1, "policy": "epsilon_greedy", "regret_mean": r} for r in eps]
-    return pd.DataFrame(rows)
+def _rows(soft, eps, table=1):
+    out = []
+    for k, (policy, regrets) in enumerate([("softmax", r) for r in soft] +
+                                          [("epsilon_greedy", r) for r in eps]):
+        out.append({"table": table, "row": k + 1, "policy": policy,
+                    "regret_mean": float(np.mean(regrets)), "seed_regrets": np.asarray(regrets)})
+    return pd.DataFrame(out)
 
 
-def test_softmax_beats_epsilon_follows_data():
-    assert C.softmax_beats_epsilon("s", "t", _dqn_rows([1, 2], [3, 4])).verdict is True
-    claim = C.softmax_beats_epsilon("s", "t", _dqn_rows([3, 4], [1, 2]))
-    assert claim.verdict is False and "0/4" in claim.sentence and claim.evidence == ""
-
-
-def test_softmax_beats_epsilon_counts_resolved_pairs():
-    rows = _dqn_rows([1, 2], [3, 4])
-    rows["seed_regrets"] = [np.array([1.0, 1.1, 0.9]), np.array([2.0, 2.1, 1.9]),
-                            np.array([3.0, 3.1, 2.9]), np.array([4.0, 0.0, 8.0])]
-    claim = C.softmax_beats_epsilon("s", "t", rows)
-    assert claim.numbers["resolved wins"] == 2  # the spread-out epsilon row resolves nothing
-    assert claim.numbers["resolved losses"] == 0
-    assert "2 pairs for softmax, 0 for epsilon-greedy, 2 not resolved" in claim.sentence
-    assert claim.evidence == "not resolved with 3 seeds"
-
-
-def test_resolved_pairs_that_favour_the_other_side_do_not_support_a_claim():
-    # softmax wins 3 of 5 pairs by a hair, loses 2 clearly: supported, but not resolved
-    rows = pd.DataFrame([{"table": 1, "policy": "softmax", "regret_mean": m,
-                          "seed_regrets": np.array([m - 1, m, m + 1])}
-                         for m in (99.0, 99.5, 99.8, 200.0, 300.0)]
-                        + [{"table": 1, "policy": "epsilon_greedy", "regret_mean": 100.0,
-                            "seed_regrets": np.array([60.0, 100.0, 140.0])}])
-    claim = C.softmax_beats_epsilon("s", "t", rows)
-    assert claim.verdict is True and claim.numbers["resolved wins"] == 0
-    assert claim.numbers["resolved losses"] == 2 and claim.evidence.startswith("not resolved")
-
-
-def test_spread_claims_need_two_seeds_and_treat_no_spread_as_equal():
-    one, flat = curves(0, 5.0, seeds=1), np.zeros((4, 50))
-    assert C.lower_variance("s", "t", one, curves(0, 5.0), "a", "b").verdict is None
-    assert C.similar_variance("s", "t", curves(0, 5.0), one, "a", "b").verdict is None
-    same = C.similar_variance("s", "t", flat, flat, "a", "b")
-    assert same.verdict is True and same.numbers["ratio"] == 1.0
-
-
-def test_equal_means_are_said_so():
-    claim = C.lower_regret("s", "t", [1.0, 2.0], [2.0, 1.0], "a", "b")
-    assert claim.verdict is False and claim.sentence.startswith("The mean regrets are equal")
+@pytest.mark.parametrize(("soft", "eps", "want"), [([LOW], [HIGH, HIGH], "confirmed"),
+                                                   ([HIGH], [LOW, LOW], "refuted"),
+                                                   ([NOISY_A], [NOISY_B, NOISY_B], "inconclusive")])
+def test_pairs_claim_three_outcomes(soft, eps, want):
+    rows = _rows(soft, eps)
+    pairs = [("T1", compare_means(s["seed_regrets"], e["seed_regrets"]))
+             for _, s in rows[rows["policy"] == "softmax"].iterrows()
+             for _, e in rows[rows["policy"] == "epsilon_greedy"].iterrows()]
+    claim = C.pairs_claim("s", "softmax better", pairs, "softmax", "epsilon-greedy")
+    assert claim.verdict == want and claim.numbers["pairs"] == 2
 
 
 def test_best_row_relation():
-    """Ranked by total regret (the seed's measure); per episode only named beside it."""
     rows = pd.DataFrame({"row": [1, 2], "learning_rate": [1e-2, 1e-2],
-                         "critic_learning_rate": [1e-2, 5e-3],
-                         "regret_mean": [10.0, 5.0], "regret_per_episode_mean": [1.0, 2.0]})
-    claim = C.best_row_relation("s", "t", rows, "lower")
-    assert claim.verdict is True and "the best is row 1 (1 per episode)" in claim.sentence
-    assert C.best_row_relation("s", "t", rows, "equal").verdict is False
-    rows["regret_mean"] = [5.0, 10.0]
-    assert C.best_row_relation("s", "t", rows, "equal").verdict is True
-    by_episode = C.best_row_relation("s", "t", rows, "equal", score="regret_per_episode_mean")
-    assert by_episode.verdict is True
+                         "critic_learning_rate": [5e-3, 1e-2],
+                         "regret_mean": [np.mean(LOW), np.mean(HIGH)],
+                         "seed_regrets": [np.asarray(LOW), np.asarray(HIGH)]})
+    assert C.best_row_relation("s", "t", rows, "lower").verdict == "confirmed"
+    assert C.best_row_relation("s", "t", rows, "equal").verdict == "refuted"
+    close = rows.assign(seed_regrets=[np.asarray(NOISY_A), np.asarray(NOISY_B)],
+                        regret_mean=[np.mean(NOISY_A), np.mean(NOISY_B)])
+    assert C.best_row_relation("s", "t", close, "lower").verdict == "inconclusive"
 
 
-def test_short_rows_lowest_regret_per_episode():
+def test_short_rows_best():
     rows = pd.DataFrame({"table": [5, 5], "row": [1, 2], "episodes": [1000, 500],
-                         "regret_per_episode_mean": [300.0, 100.0]})
-    assert C.short_rows_lowest_regret_per_episode("s", "t", rows).verdict is True
-    rows["regret_per_episode_mean"] = [100.0, 300.0]
-    assert C.short_rows_lowest_regret_per_episode("s", "t", rows).verdict is False
-    rows["episodes"] = [500, 500]
-    assert C.short_rows_lowest_regret_per_episode("s", "t", rows).verdict is None
+                         "regret_per_episode_mean": [np.mean(HIGH) / 1000, np.mean(LOW) / 500],
+                         "seed_regrets": [np.asarray(HIGH) * 10, np.asarray(LOW)]})
+    assert C.short_rows_best("s", "t", rows).verdict == "confirmed"
+    flipped = rows.assign(seed_regrets=[np.asarray(LOW), np.asarray(HIGH) * 10],
+                          regret_per_episode_mean=[np.mean(LOW) / 1000, np.mean(HIGH) / 50])
+    assert C.short_rows_best("s", "t", flipped).verdict == "refuted"
 
 
 def test_smoother_with_more_seeds():
-    few, many = curves(0, 50.0, seeds=2), curves(0, 50.0, seeds=40)
-    assert C.roughness(many) < C.roughness(few)
-    claim = C.smoother_with_more_seeds("s", "t", {"a": few}, {"a": many})
-    assert claim.verdict is True and claim.evidence == "resolved"
-    assert "2-seed subsets of the 40-seed run" in claim.sentence
-    assert C.smoother_with_more_seeds("s", "t", {"a": many}, {"a": few}).verdict is False
-    assert C.smoother_with_more_seeds("s", "t", {"a": few}, {"b": many}).verdict is None
-    # a quiet 5-seed run against a noisy 10-seed one: clearly not smoother with more seeds
-    quiet = C.smoother_with_more_seeds("s", "t", {"a": curves(0, 5.0)}, {"a": many[:10]})
-    assert quiet.verdict is False and quiet.evidence == "resolved"
-    # two runs alike: the 10-seed mean is smoother than some 5-seed means of it, not most
-    alike = C.smoother_with_more_seeds("s", "t", {"a": many[:5]}, {"a": many[5:10]})
-    assert alike.evidence == "not resolved with 5 seeds"
+    few = {"a": curves(-100, 40, seeds=5)}
+    many = {"a": curves(-100, 40, seeds=20)}
+    assert C.smoother_with_more_seeds("s", "t", few, many).verdict == "confirmed"
+    rough = {"a": curves(-100, 40, seeds=20) * np.where(np.arange(200) % 2, 3, -1)}
+    assert C.smoother_with_more_seeds("s", "t", few, rough).verdict != "confirmed"
 
 
-def test_wall_time_relation():
-    assert C.wall_time_relation("s", "t", 2.0, 1.0, "a", "b", "longer").verdict is True
-    assert C.wall_time_relation("s", "t", 1.0, 2.0, "a", "b", "longer").verdict is False
-    assert C.wall_time_relation("s", "t", 1.0, 1.1, "a", "b", "similar").verdict is True
-    assert C.wall_time_relation("s", "t", 1.0, 3.0, "a", "b", "similar").verdict is False
+def test_wall_time():
+    assert C.wall_time("s", "t", 1.0, 1.1, "a", "b", "similar").verdict == "confirmed"
+    assert C.wall_time("s", "t", 3.0, 1.0, "a", "b", "similar").verdict == "refuted"
+    assert C.wall_time("s", "t", 2.0, 1.0, "a", "b", "longer").verdict == "confirmed"
+    assert C.wall_time("s", "t", 1.0, 2.0, "a", "b", "longer").verdict == "refuted"
+    assert C.wall_time("s", "t", 1.05, 1.0, "a", "b", "longer").verdict == "inconclusive"
 
 
-def test_band_width_by_hand():
-    m = np.array([[0.0, 0.0], [2.0, 4.0]])
-    assert C.band_width(m) == pytest.approx((np.sqrt(2) + np.sqrt(8)) / 2)
-    assert C.band_width(m[:1]) == 0.0
+def test_holm_keeps_only_what_survives_the_family():
+    strong = C.lower_values("s", "strong", [1, 1.1, 0.9, 1.05], [10, 10.1, 9.9, 10.05], "a", "b")
+    weak = C.lower_values("s", "weak", [1.0, 2, 3, 1.5, 2.5], [2.2, 3.1, 4.2, 2.8, 3.6], "a", "b")
+    assert weak.verdict == "confirmed" and 0.01 < weak.p_value < 0.05
+    family = C.with_holm([strong] + [weak] * 5)
+    assert family[0].holm == "confirmed" and family[1].holm == "inconclusive"
+    table = C.claims_table(family)
+    assert list(table.columns) == ["Claim", "The original", "Our estimate [95% CI]", "P(impr.)",
+                                   "p", "Verdict", "Holm"]

@@ -8,7 +8,6 @@ import sys
 import zlib
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from html import escape as html_escape
@@ -21,14 +20,15 @@ from rlstudy.layout import relative_path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from report_fixtures import (ROWS, extra_run_ids, write_all_runs, write_extra_runs,  # noqa: E402
-                             write_run)
+                             write_replica_runs, write_run)
 
 REPO = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def runs_root(tmp_path_factory) -> Path:
-    return write_extra_runs(write_all_runs(tmp_path_factory.mktemp("runs") / "runs"))
+    root = tmp_path_factory.mktemp("runs") / "runs"
+    return write_replica_runs(write_extra_runs(write_all_runs(root)))
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +44,19 @@ def test_profile_layout():
 
 
 def test_every_table_row_and_figure_found(store):
-    assert store.runs["table"].notna().sum() == len(ROWS) - 2  # Figure 4's runs have no table
-    assert not store.skipped and len(store.runs) == len(ROWS) + len(extra_run_ids())
+    n_rows = len(ROWS) - 2  # Figure 4's runs have no table
+    assert store.runs.loc[store.runs["series"].isna(), "table"].notna().sum() == n_rows
+    assert (store.runs["series"] == "replica").sum() == n_rows
+    assert not store.skipped and len(store.runs) == len(ROWS) + len(extra_run_ids()) + n_rows
     for t, spec in R.SEED_TABLES.items():
         rows = R.table_rows(store, t)
         assert list(rows["row"]) == list(range(1, spec.n_rows + 1))
-        shown = R.format_table(rows, t)
-        assert "Published regret" in shown.columns and len(shown) == spec.n_rows
+        assert list(R.table_rows(store, t, "replica")["run_id"]) == [
+            f"replica/{r}" for r in rows["run_id"]]
+        shown = R.format_table(store, t)
+        assert {"Published", "Ours: regret\n[95% CI]", "Replica: regret\n[95% CI]"} <= set(
+            shown.columns) and len(shown) == spec.n_rows
+        assert shown.shape[1] <= 8
     for f in R.SEED_FIGURES:
         assert len(R.figure_curves(store, f)) == 2
     assert R.figure_runs(store, 4)["n_seeds"].tolist() == [10, 10]
@@ -82,7 +88,7 @@ def test_missing_runs_are_listed(tmp_path, runs_root):
     assert set(missing["what"]) == {"Table 2, row 1", "Figure 2",
                                     "params/dqn/cartpole/type2_row1.yaml"}
     claims = R.check_claims(store)
-    assert any(c.verdict is None and "Figure 2" in c.sentence for c in claims)
+    assert any(c.verdict == "inconclusive" and "Figure 2" in c.sentence for c in claims)
     assert "3 item(s) missing" in R.missing_html(missing)
 
 
@@ -95,11 +101,13 @@ def test_figure_falls_back_to_the_seed_rows(tmp_path):
     assert list(R.figure_curves(store, 2)) == ["type 1 (mean)", "type 2 (max)"]
 
 
-def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float):
+def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float, noise: float = 0.02,
+                seeds: int = 5):
     for name, agg, table, speed in [("t1", "mean", 1, type1_speed), ("t2", "max", 2, type2_speed)]:
         write_run(tmp_path / "dqn/cartpole" / name,
                   dict(algorithm="dqn", env="CartPole-v1", aggregation=agg, episodes=200,
-                       table=table, row=1, figure=2), speed=speed, noise=0.02, seed=1)
+                       table=table, row=1, figure=2, seeds=list(range(seeds))),
+                  speed=speed, noise=noise, seed=1)
     store = R.load_runs(tmp_path)
     claims = [c for c in R.check_claims(store) if c.text.startswith("Type 1 has lower regret")
               and "Figure 2" in c.text]
@@ -107,11 +115,14 @@ def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float):
 
 
 def test_claim_verdict_follows_the_data(tmp_path):
+    """Opposite data, opposite verdicts; equal data with few seeds: inconclusive."""
     store, good = _fig2_claim(tmp_path / "a", 2.0, 1.0)
     _, bad = _fig2_claim(tmp_path / "b", 1.0, 2.0)
-    assert good.verdict is True and bad.verdict is False
+    _, same = _fig2_claim(tmp_path / "c", 1.0, 1.0, noise=0.3, seeds=2)
+    assert (good.verdict, bad.verdict, same.verdict) == ("confirmed", "refuted", "inconclusive")
     t1 = regret(store.returns["dqn/cartpole/t1"], 500.0).mean()
-    assert f"{t1:,.1f}" in good.sentence
+    assert f"{t1 / 1000:,.1f}k" in good.sentence and good.p_value < 0.05
+    assert good.effect.estimate > 0 > bad.effect.estimate
 
 
 def test_self_contained_html_drops_scripts_and_cdn_links():
@@ -148,12 +159,21 @@ def test_smoke_report_builds(tmp_path, runs_root):
     for f in range(2, 7):
         assert f"<b>Figure {f}:</b>" in html
     assert "All runs are present" in html
-    for i, ab in enumerate(A.ABLATIONS, start=1):  # the section beyond the seed
-        assert f"9.{i} {ab.title}" in html.replace("&#x27;", "'") and f"<b>Table 9.{i}:</b>" in html
-    assert "cannot be decided yet" not in html and "missing:" not in html
-    assert "Figure 5 with 8 seeds" in html and "Figure 6 with 8 seeds" in html
-    assert "evaluation return [95% CI]" in html and "not resolved with" in html
-    assert len(re.findall(r'<img[^>]+src="data:image/png;base64,', html)) >= 5 + 4
+    text = html.replace("&#x27;", "'")
+    for heading in ("Summary", "1 Method", "6 Ours against the published values",
+                    "7 The original's claims", "8 Greedy evaluation and seeds that never learn",
+                    "9 What explains the original's numbers", "10 Ablations", "11 Other runs",
+                    "12 Limitations", "13 Timing and provenance", "Appendix"):
+        assert f">{heading}" in text, heading
+    for i, ab in enumerate(A.ABLATIONS):
+        assert f"10.{i + 1} {ab.title}" in text and f"<b>Table {15 + i}:</b>" in html
+        assert f"<b>Figure {10 + i}:</b>" in html
+    for f in (7, 8, 9):
+        assert f"<b>Figure {f}:</b>" in html
+    assert "cannot be decided yet" not in html and "not run yet" not in html
+    assert "<b>Figure 5b:</b>" in html and "with 8 seeds" in html
+    assert "inconclusive" in html and "confirmed" in html
+    assert len(re.findall(r'<img alt="Figure [^"]+" src="data:image/png;base64,', html)) >= 5 + 3
     assert "<script" not in html and R.external_refs(html) == []
     assert "Traceback" not in html
     assert 'data-mime-type="application/vnd.jupyter.stderr"' not in html  # no warnings
@@ -169,7 +189,6 @@ def test_cli_registers_report():
 
     args = build_parser().parse_args(["report", "--profile", "smoke"])
     assert args.profile == "smoke" and callable(args.func)
-    assert np.isfinite(R.convergence_window(4))
 
 
 def test_stray_and_broken_run_folders_are_left_out(tmp_path, runs_root):
@@ -219,3 +238,94 @@ def test_report_paths_are_shown_relative_to_the_working_directory(tmp_path, monk
     assert relative_path(tmp_path / "reports/runs", cwd) == "reports/runs"
     outside = tmp_path.parent / "elsewhere"
     assert relative_path(outside, cwd) == str(outside.resolve())
+
+
+def test_reproduction_places_each_row_against_the_published_value(store):
+    rep = R.reproduction(store).set_index("name")
+    assert len(rep) == len(ROWS) - 2 and rep.loc["T1.1", "published"] == 160185.8
+    for name, r in rep.iterrows():
+        ci = r["ours_ci"]
+        want = ("below" if ci.high < r["published"] else "above" if ci.low > r["published"]
+                else "within")
+        assert r["ours_position"] == want and r["replica_ci"] is not None
+    table = R.summary_table(store, R.check_claims(store)).set_index("Part")
+    b, w, a = (int(x) for x in table.loc["All", "Ours: below / within / above published"]
+               .split(" / "))
+    assert (b, w, a) == tuple((rep["ours_position"] == k).sum() for k in
+                              ("below", "within", "above"))
+    first = R.summary_sentences(store, R.check_claims(store))[0]
+    assert f"below the published value on {b} rows" in first
+
+
+def test_a_replica_that_holds_the_published_value_is_marked(tmp_path):
+    """Opposite data, opposite marks: the replica's interval holds the published value (✓)
+    or misses it."""
+    def one(published: float) -> str:
+        root = tmp_path / str(published)
+        raw = dict(algorithm="dqn", env="CartPole-v1", episodes=40, table=1, row=1,
+                   published_regret=published)
+        write_run(root / "dqn/cartpole/a", raw, speed=2.0, seed=1)
+        write_run(root / "replica/dqn/cartpole/a", raw, speed=1.0, noise=0.05, seed=2,
+                  variant="replica")
+        store = R.load_runs(root)
+        rep = R.reproduction(store).iloc[0]
+        return rep["replica_position"], R.format_table(store, 1).iloc[0][
+            "Published vs ours / replica"], R.explain_table(store).iloc[0]["Replica holds it?"]
+
+    store_mean = None
+    probe = tmp_path / "probe"
+    write_run(probe / "replica/dqn/cartpole/a", dict(algorithm="dqn", env="CartPole-v1",
+              episodes=40, table=1, row=1), speed=1.0, noise=0.05, seed=2, variant="replica")
+    store_mean = R.load_runs(probe).runs["regret_mean"].iloc[0]
+    inside, far = one(round(store_mean, 1)), one(round(store_mean * 10, 1))
+    assert inside[0] == "within" and inside[1].endswith("✓ within") and inside[2] == "yes"
+    assert far[0] == "below" and not far[1].endswith("✓ within") and far[2] == "no (lower)"
+
+
+def test_claims_on_the_replica_and_what_changes(store):
+    ours, replica = R.check_claims(store), R.check_claims(store, series="replica")
+    assert len(replica) > 10 and all(c.verdict in ("confirmed", "refuted", "inconclusive")
+                                     for c in replica)
+    compared = R.claims_compared(ours, replica)
+    assert len(compared) == len(ours)
+    changed = R.changed_claims(ours, replica)
+    assert all(c.verdict != q.verdict for c, q in changed)
+
+
+def test_failure_table_finds_a_seed_that_never_learns(tmp_path):
+    raw = dict(algorithm="reinforce", env="Acrobot-v1", episodes=60, table=7, row=1,
+               published_regret=150000.0, seeds=[0, 1, 2])
+    run = write_run(tmp_path / "reinforce/acrobot/a", raw, speed=2.0, seed=3)
+    import pandas as pd
+
+    returns = pd.read_csv(run / "returns.csv")
+    returns.loc[returns["seed"] == 1, "return"] = -500.0  # seed 1 never reaches the goal
+    returns.to_csv(run / "returns.csv", index=False)
+    store = R.load_runs(tmp_path)
+    failures = R.failure_table(store)
+    assert list(failures["Seeds that never learn"]) == ["1 of 3"]
+    alive = (-store.matrix("reinforce/acrobot/a")[[0, 2]]).sum(axis=1).mean()
+    assert failures.iloc[0]["Ours: without them"] == f"{alive / 1000:,.1f}k"
+
+
+def test_other_runs_are_listed(tmp_path, runs_root):
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    write_run(root / "dqn/cartpole/my-own", dict(algorithm="dqn", env="CartPole-v1",
+                                                 episodes=30, label="my own run"))
+    store = R.load_runs(root)
+    others = R.other_runs_table(store, A.ablation_runs())
+    assert list(others["run_id"]) == ["dqn/cartpole/my-own"]
+    assert others.iloc[0]["Run"] == "my own run" and others.iloc[0]["Env"] == "CartPole-v1"
+
+
+def test_every_figure_has_alt_text_and_a_numbered_caption(store):
+    import matplotlib
+    matplotlib.use("Agg")
+
+    html = R.figure_html(*R.scatter_plot(store, 7))
+    assert html.startswith('<figure class="rl-figure"><img alt="Figure 7: ')
+    assert "<b>Figure 7:</b>" in html
+    fig, caption = R.claims_forest(R.check_claims(store), 8)
+    assert fig is not None and caption.startswith("Figure 8:")
+    fig.clf()

@@ -88,6 +88,11 @@ def _cmd(args: argparse.Namespace) -> int:
 
 
 def add_parser(sub: Any) -> None:
-    p = sub.add_parser("bench", help="print seed-steps/s for stacked DQN and REINFORCE")
-    p.add_argument("--device", default="cpu", choices=["cpu", "cuda", "auto"])
+    p = sub.add_parser("bench", help="print seed-steps/s for stacked DQN and REINFORCE",
+                       description="Time short stacked runs (DQN at 1, 5 and 10 seeds, REINFORCE "
+                                   "at 5) and one DQN gradient step by stack size; prints "
+                                   "seed-steps/s (env steps summed over the seeds, per second).")
+    p.add_argument("--device", default="cpu", choices=["cpu", "cuda", "auto"],
+                   help="where the networks live (default cpu; auto: cuda when torch sees a "
+                        "GPU)")
     p.set_defaults(func=_cmd)

@@ -1,9 +1,12 @@
-"""Learning-curve plots (seaborn): episodic return against episode, mean over seeds ± 1 std."""
+"""Plots (matplotlib/seaborn): learning curves (mean over seeds with a 95% interval band or a
+±1 std band), forest plots of effects with intervals, and ours-vs-published scatters. Each
+takes ``ax=None`` and returns the Axes; none reads files."""
 
 from __future__ import annotations
 
 import io
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from typing import Literal
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -12,17 +15,22 @@ import seaborn as sns
 
 from rlstudy.metrics import returns_matrix
 
-__all__ = ["plot_learning_curves", "render_math"]
+__all__ = ["plot_learning_curves", "plot_forest", "plot_scatter", "render_math"]
 
 
 def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
                          title: str | None = None, smooth: int = 1,
-                         optimal: float | None = None) -> plt.Axes:
-    """One line per label: mean return over seeds with a ±1 std band.
+                         optimal: float | None = None,
+                         band: Literal["ci", "std"] = "ci") -> plt.Axes:
+    """One line per label: mean return over seeds with a band: ``ci`` the 95% t interval of
+    the mean (two curves whose bands do not overlap differ), ``std`` ±1 std across seeds.
 
     ``curves`` maps a label to a tidy returns frame (seed, episode, return). ``smooth`` > 1
     applies a trailing moving average of that many episodes to each seed first.
+    ``optimal``: a horizontal dotted line (e.g. a solved bar).
     """
+    from scipy import stats as sp_stats
+
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
     palette = sns.color_palette("colorblind", n_colors=max(len(curves), 1))
@@ -35,9 +43,11 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
                           for row in m])
         episodes = np.sort(returns["episode"].unique())
         mean = m.mean(axis=0)
-        std = m.std(axis=0, ddof=1) if m.shape[0] > 1 else np.zeros_like(mean)
+        half = m.std(axis=0, ddof=1) if m.shape[0] > 1 else np.zeros_like(mean)
+        if band == "ci" and m.shape[0] > 1:
+            half = half / np.sqrt(m.shape[0]) * sp_stats.t.ppf(0.975, m.shape[0] - 1)
         sns.lineplot(x=episodes, y=mean, ax=ax, color=color, label=f"{label} ({len(seeds)} seeds)")
-        ax.fill_between(episodes, mean - std, mean + std, color=color, alpha=0.2, linewidth=0)
+        ax.fill_between(episodes, mean - half, mean + half, color=color, alpha=0.2, linewidth=0)
     if optimal is not None:
         ax.axhline(optimal, color="grey", linestyle=":", linewidth=1)
     ax.set_xlabel("episode")
@@ -45,6 +55,63 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
     if title:
         ax.set_title(title)
     ax.legend(loc="best", frameon=False)
+    return ax
+
+
+def plot_forest(labels: Sequence[str], estimates: Sequence[float], lows: Sequence[float],
+                highs: Sequence[float], colors: Sequence[str], ax: plt.Axes | None = None,
+                xlabel: str = "effect", zero: float = 0.0) -> plt.Axes:
+    """A forest plot: one row per label (top to bottom), its estimate as a dot and its
+    interval as a bar, coloured per row; a vertical line at ``zero`` (no effect)."""
+    n = len(labels)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 0.32 * n + 0.9))
+    y = np.arange(n)[::-1]
+    for yi, e, lo, hi, c in zip(y, estimates, lows, highs, colors):
+        ax.plot([lo, hi], [yi, yi], color=c, linewidth=2.2, solid_capstyle="butt")
+        ax.plot([e], [yi], "o", color=c, markersize=5)
+    ax.axvline(zero, color="grey", linewidth=1)
+    ax.set_yticks(y)
+    ax.set_yticklabels(labels, fontsize=8)
+    ax.set_ylim(-0.7, n - 0.3)
+    ax.set_xlabel(xlabel)
+    ax.grid(axis="y", visible=False)
+    return ax
+
+
+def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
+                 xlabel: str = "published", ylabel: str = "ours", log: bool = True) -> plt.Axes:
+    """Ours against published, one colour per series (label -> frame with columns x, y,
+    low, high, name): each point with its interval as a vertical bar, named, and the line
+    y = x."""
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 6))
+    palette = sns.color_palette("colorblind", n_colors=max(len(points), 1))
+    frames = [df for df in points.values() if not df.empty]
+    if frames:
+        values = np.concatenate([np.r_[df["x"].to_numpy(float), df["y"].to_numpy(float)]
+                                 for df in frames])
+        lo, hi = values.min() / 1.6, values.max() * 1.6
+    for color, (label, df) in zip(palette, points.items()):
+        if df.empty:
+            continue
+        low = np.clip(df["low"].to_numpy(float), lo if frames and log else -np.inf, None)
+        err = np.vstack([df["y"] - low, df["high"] - df["y"]])
+        ax.errorbar(df["x"], df["y"], yerr=err, fmt="o", color=color, markersize=4,
+                    capsize=2, linewidth=1, label=label)
+        for x, yv, name in zip(df["x"], df["y"], df["name"]):
+            ax.annotate(name, (x, yv), xytext=(3, 2), textcoords="offset points", fontsize=6,
+                        color=color)
+    if frames:
+        ax.plot([lo, hi], [lo, hi], color="grey", linestyle="--", linewidth=1, label="y = x")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(lo, hi)
+    if log:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(loc="upper left", frameon=True, fontsize=8)
     return ax
 
 

@@ -98,7 +98,7 @@ def write_run(result: RunResult, cfg: Config, out_dir: str | Path, params_file: 
     """Save curve.png, returns.csv (evaluation.csv) and meta.json (last) into ``out_dir``.
 
     ``title``: the curve's title (default: the label or the params file's name, and the env).
-    Returns the learning curve's matplotlib Axes (mean over seeds, ±1 std band).
+    Returns the learning curve's matplotlib Axes (mean over seeds with its 95% interval band).
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

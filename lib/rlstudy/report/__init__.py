@@ -1,38 +1,53 @@
-"""The report: finished runs -> tables, figures, checked claims and ablations, rendered by
-notebooks/report.ipynb and built to HTML and PDF by ``python -m rlstudy report``.
+"""The report: finished runs -> tables, figures, checked claims, the replica's story and the
+ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
+``python -m rlstudy report``.
 
 Modules, each one concept, imports pointing down the list: ``original`` (the original
-report's tables, figures and sections as data), ``text`` (number formats), ``store``
-(finding and loading runs), ``tables``, ``method``, ``provenance``, ``claims``, ``figures``,
-``ablations``, ``html`` (fragments and CSS), ``build`` (papermill -> nbconvert -> WeasyPrint).
-Which run belongs where comes from each run's meta.json config: ``table`` and ``row`` place
-it in one of Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here.
-This file only re-exports.
+report as data: citation, tables, figures, sections, defects), ``text`` (number formats),
+``verdicts`` (the one verdict rule), ``store`` (finding and loading runs), ``tables``,
+``method``, ``provenance``, ``claims``, ``figures``, ``ablations``, ``explain`` (what
+explains the original's numbers), ``summary`` (the first page), ``html`` (fragments),
+``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs where
+comes from each run's meta.json config: ``table`` and ``row`` place it in one of Tables
+1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file only
+re-exports.
 """
 
+from rlstudy.report.ablations import (ABLATIONS, ablation_effects, ablation_figure,
+                                      ablation_sentences, ablation_table, effects_forest)
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
-from rlstudy.report.claims import (Claim, check_claims, claims_summary, claims_table,
-                                   convergence_window)
-from rlstudy.report.figures import (figure_caption, figure_curves, figure_label, figure_plot,
-                                    many_seed_plot)
+from rlstudy.report.claims import Claim, check_claims, claims_summary, claims_table
+from rlstudy.report.explain import changed_claims, claims_compared, explain_table
+from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves, figure_label,
+                                    figure_plot, many_seed_plot, scatter_plot)
 from rlstudy.report.html import (bullets_html, caption_html, claims_html, equation_html,
-                                 html_table, missing_html, section_html, tables_html)
-from rlstudy.report.method import equations, method_settings, method_text
-from rlstudy.report.original import (SECTIONS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES,
-                                     FigureSpec, TableSpec, seed_episodes)
+                                 figure_html, html_table, missing_html, paragraph_html,
+                                 section_html, tables_html)
+from rlstudy.report.method import equations, method_settings, method_text, verdict_rule
+from rlstudy.report.original import (CITATION, DEFECTS, SECTIONS, SEED_FIGURES, SEED_SOLVED,
+                                     SEED_TABLES, FigureSpec, TableSpec, seed_episodes)
 from rlstudy.report.page import PRINT_CSS
-from rlstudy.report.provenance import elapsed_s, provenance_table, timing_table
+from rlstudy.report.provenance import elapsed_s, provenance_table, timing_summary, timing_table
 from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_runs,
-                                  many_seed_runs, study_runs, table_runs, variant_label)
-from rlstudy.report.tables import evaluation_table, format_table, missing_runs, table_rows
+                                  many_seed_runs, other_runs, study_runs, table_runs,
+                                  variant_label)
+from rlstudy.report.summary import limitations, summary_sentences, summary_table
+from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format_table, missing_runs,
+                                   other_runs_table, reproduction, solved_table, table_rows)
 
-__all__ = ["add_parser", "build_report", "external_refs", "self_contained_html", "Claim",
-           "check_claims", "claims_summary", "claims_table", "convergence_window",
+__all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
+           "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",
+           "self_contained_html", "Claim", "check_claims", "claims_summary", "claims_table",
+           "changed_claims", "claims_compared", "explain_table", "claims_forest",
            "figure_caption", "figure_curves", "figure_label", "figure_plot", "many_seed_plot",
-           "PRINT_CSS", "bullets_html", "caption_html", "claims_html", "equation_html",
-           "html_table", "missing_html", "section_html", "tables_html", "equations",
-           "method_settings", "method_text", "SECTIONS", "SEED_FIGURES", "SEED_SOLVED",
-           "SEED_TABLES", "FigureSpec", "TableSpec", "seed_episodes", "elapsed_s",
+           "scatter_plot", "bullets_html", "caption_html", "claims_html", "equation_html",
+           "figure_html", "html_table", "missing_html", "paragraph_html", "section_html",
+           "tables_html", "equations", "method_settings", "method_text", "verdict_rule",
+           "CITATION", "DEFECTS", "SECTIONS", "SEED_FIGURES", "SEED_SOLVED", "SEED_TABLES",
+           "FigureSpec", "TableSpec", "seed_episodes", "PRINT_CSS", "elapsed_s",
            "provenance_table", "timing_table", "RunStore", "discover_runs", "figure_runs",
-           "load_runs", "many_seed_runs", "study_runs", "table_runs", "variant_label",
-           "evaluation_table", "format_table", "missing_runs", "table_rows"]
+           "load_runs", "many_seed_runs", "other_runs", "study_runs", "table_runs",
+           "variant_label", "limitations", "summary_sentences", "curves_plot", "timing_summary",
+           "defects_table", "summary_table", "REPLICA", "failure_table",
+           "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",
+           "table_rows"]

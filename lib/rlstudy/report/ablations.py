@@ -1,12 +1,13 @@
-"""Beyond the seed: what each of its defects (and open choices) cost, from the runs under
-params/ablations/ beside the runs they change.
+"""What each defect of the original's code (and each choice its text leaves open) costs,
+from the runs under params/ablations/ beside the runs they change.
 
 An :class:`Ablation` names, per env, the run with our (correct) default first and the
-variants after it, by run id (the params path without ``params/`` and ``.yaml``). The
-analysis gives one table (regret with its interval, the effect against the default with
-its interval, P(improvement), Welch p, IQM of final returns, evaluation return) and one
-figure per ablation, and a sentence per env, generated from the numbers, saying whether
-the defect changes the seed's conclusion. No torch here.
+variants after it, by run id. The analysis gives every defect's effect on regret for one
+forest plot, and per ablation a table of at most 7 columns (regret with its 95% interval,
+the effect against the run it changes with Welch's interval, P(lower) and p, the final
+and greedy-evaluation returns), a figure (95% interval bands) and a sentence per env,
+generated from the numbers, saying whether the defect changes the original's conclusion.
+Verdicts follow the report's one rule (:mod:`rlstudy.report.verdicts`). No torch here.
 """
 
 from __future__ import annotations
@@ -18,15 +19,17 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.metrics import evaluation_means
-from rlstudy.report.claims import Comparison, band_difference, compare_means, evidence_text
+from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
 from rlstudy.report.original import SEED_SOLVED
 from rlstudy.report.store import RunStore
-from rlstudy.report.text import interval_text
-from rlstudy.stats import Interval, final_returns, iqm_ci, mean_ci
+from rlstudy.report.text import fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
+from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
+from rlstudy.stats import Interval, final_returns, t_interval, variance_ratio_interval
 
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
-           "ablation_table", "ablation_figure", "direction", "ablation_sentences"]
+           "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
+           "direction", "ablation_sentences"]
 
 
 FINAL_WINDOW = 100  # episodes of "final performance"
@@ -151,7 +154,7 @@ def ablation_runs() -> set[str]:
 
 
 def _have(store: RunStore, run: str) -> bool:
-    """Whether ``store`` (a report.RunStore) holds a finished run ``run``."""
+    """Whether ``store`` holds a finished run ``run``."""
     return run in store.returns
 
 
@@ -161,11 +164,11 @@ def _final(store: RunStore, run: str) -> np.ndarray:
 
 
 def _eval(store: RunStore, run: str) -> Interval | None:
-    """Mean evaluation return over seeds with its interval, None without evaluation.csv."""
+    """Mean greedy-evaluation return over seeds with its t interval, None without it."""
     ev = store.evaluation.get(run)
     if ev is None or ev.empty:
         return None
-    return mean_ci(evaluation_means(ev).to_numpy())
+    return t_interval(evaluation_means(ev).to_numpy())
 
 
 def _reference(g: Group, v: Variant) -> Variant | None:
@@ -176,198 +179,188 @@ def _reference(g: Group, v: Variant) -> Variant | None:
     return next(r for r in g.variants if r.label == label)
 
 
-def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
-    """One row per (env, variant): seeds, regret mean ± std and its CI, the effect against
-    the run it is compared with (variant − that run) with its CI, P(variant's regret lower)
-    with its CI, Welch p, whether the effect is resolved, the IQM of the last 100 returns
-    and the evaluation return (each with its CI); a missing run's row says so."""
+def _compare(store: RunStore, v: Variant, ref: Variant) -> Comparison:
+    """v's regret against ref's, over their common episodes."""
+    e = min(store.matrix(v.run).shape[1], store.matrix(ref.run).shape[1])
+    return compare_means(store.seed_regrets(v.run, e), store.seed_regrets(ref.run, e))
+
+
+def direction(c: Comparison) -> str:
+    """'better' / 'worse' (a decided difference, lower regret better) or 'undecided'."""
+    return {"confirmed": "better", "refuted": "worse", "inconclusive": "undecided"}[c.verdict]
+
+
+def ablation_effects(store: RunStore) -> pd.DataFrame:
+    """Every compared variant of every ablation whose runs are finished: the ablation, env,
+    label, the effect on regret (variant − the run it changes, Welch's 95% interval) as a
+    fraction of that run's mean regret, and the direction (better / worse / undecided)."""
     rows = []
-    whole = "{:,.0f}".format
+    for ab in ABLATIONS:
+        for g in ab.groups:
+            for v in g.variants:
+                ref = _reference(g, v)
+                if ref is None or not (_have(store, v.run) and _have(store, ref.run)):
+                    continue
+                c = _compare(store, v, ref)
+                scale = abs(c.mean_b) or 1.0
+                rows.append({"ablation": ab.title, "env": g.env,
+                             "label": f"{g.env}: {v.label} (vs {ref.label})",
+                             "effect": Interval(c.diff.estimate / scale, c.diff.low / scale,
+                                                c.diff.high / scale),
+                             "direction": direction(c), "p": c.p_value})
+    return pd.DataFrame(rows, columns=["ablation", "env", "label", "effect", "direction", "p"])
+
+
+def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
+    """Figure ``number``: every defect's effect on regret with its 95% interval."""
+    import matplotlib.pyplot as plt
+
+    from rlstudy.plots import plot_forest
+
+    eff = ablation_effects(store)
+    if eff.empty:
+        return None, f"Figure {number}: no ablation has finished runs yet."
+    colors = {"better": VERDICT_COLORS["confirmed"], "worse": VERDICT_COLORS["refuted"],
+              "undecided": VERDICT_COLORS["inconclusive"]}
+    clip = 2.0
+    fig, ax = plt.subplots(figsize=(7.5, 0.3 * len(eff) + 1.0))
+    plot_forest(list(eff["label"]), [min(e.estimate, clip) for e in eff["effect"]],
+                [max(min(e.low, clip), -1.0) for e in eff["effect"]],
+                [min(e.high, clip) for e in eff["effect"]],
+                [colors[d] for d in eff["direction"]], ax=ax,
+                xlabel="change in regret, as a fraction of the unchanged run's")
+    fig.tight_layout()
+    return fig, (f"Figure {number}: what each defect or open choice does to regret: the "
+                 f"change against the run it alters (dot) with Welch's 95% interval (bar), as a "
+                 f"fraction of that run's mean regret, clipped at +{clip:g}; red: decided worse, "
+                 f"green: decided better, grey: undecided.")
+
+
+def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
+    """One row per (env, variant), 7 columns: env, variant (and seeds), regret mean ± std
+    with its 95% interval, the effect against the run it is compared with (Welch's
+    interval), P(lower) and p, and the last-100 training and greedy-evaluation returns."""
+    rows = []
     for g in ablation.groups:
         for v in g.variants:
             if not _have(store, v.run):
-                rows.append({"env": g.env, "variant": v.label, "seeds": 0,
-                             "regret mean ± std": f"missing: {v.run}"})
+                rows.append({"Env": g.env, "Variant": v.label, "Regret [95% CI]": "not run yet"})
                 continue
             r = store.seed_regrets(v.run)
-            ci = mean_ci(r)
-            row = {"env": g.env, "variant": v.label, "seeds": r.size,
-                   "regret mean ± std": f"{r.mean():,.0f} ± {r.std(ddof=1) if r.size > 1 else 0:,.0f}",
-                   "95% CI": f"[{ci.low:,.0f}, {ci.high:,.0f}]"}
+            row = {"Env": g.env, "Variant": f"{v.label}\n{r.size} seeds",
+                   "Regret [95% CI]": interval_text(t_interval(r), fmt_regret)}
             ref = _reference(g, v)
             if ref is None:
-                row.update({"against": "reference", "effect [95% CI]": "–"})
+                row["Effect [95% CI]"] = "reference"
             elif not _have(store, ref.run):
-                row.update({"against": ref.label, "effect [95% CI]": "its run is missing"})
+                row["Effect [95% CI]"] = "its reference is not run yet"
             else:
-                c = compare_means(r, store.seed_regrets(ref.run))
-                row.update({"against": ref.label,
-                            "effect [95% CI]": interval_text(c.diff, whole),
-                            "P(lower) [95% CI]": c.poi.format("{:.2f}".format),
-                            "Welch p": f"{c.p_value:.2g}",
-                            "resolved": "yes" if c.resolved else "no"})
-            row["final IQM [95% CI]"] = interval_text(iqm_ci(_final(store, v.run)))
+                c = _compare(store, v, ref)
+                row["Effect [95% CI]"] = (f"{interval_text(c.diff, fmt_regret)}\n"
+                                          f"vs {ref.label}: {direction(c)}")
+                row["P(lower) · p"] = f"{fmt_prob(c.poi)} · {fmt_p(c.p_value)}"
             ev = _eval(store, v.run)
-            row["evaluation [95% CI]"] = interval_text(ev) if ev else "–"
+            row["Return: last 100 · greedy"] = (
+                f"{fmt_return(_final(store, v.run).mean())} · "
+                f"{fmt_return(ev.estimate) if ev else '–'}")
             rows.append(row)
-    columns = ["env", "variant", "seeds", "regret mean ± std", "95% CI", "against",
-               "effect [95% CI]", "P(lower) [95% CI]", "Welch p", "resolved",
-               "final IQM [95% CI]", "evaluation [95% CI]"]
+    columns = ["Env", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(lower) · p",
+               "Return: last 100 · greedy"]
     return pd.DataFrame(rows, columns=columns).fillna("–")
 
 
-def ablation_figure(store: RunStore, ablation: Ablation) -> Any:
-    """A matplotlib Figure: one panel per env, every variant's mean return ±1 std over
-    seeds (a 10-episode moving average), or None when no run is finished. The dotted
-    line is the seed's solved criterion."""
+def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[Any, str]:
+    """Figure ``number``: one panel per env, every variant's mean return with its 95% band
+    (a moving average), or None when no run is finished; and its caption."""
     import matplotlib.pyplot as plt
 
     from rlstudy.plots import plot_learning_curves
 
     groups = [g for g in ablation.groups if any(_have(store, v.run) for v in g.variants)]
+    caption = (f"Figure {number}: {ablation.title}. Lines: mean over seeds of a "
+               f"{SMOOTH}-episode moving average; bands: its 95% interval; dotted: the "
+               f"original's solved bar.")
     if not groups:
-        return None
-    fig, axes = plt.subplots(1, len(groups), figsize=(7.5 * len(groups) / 1.6, 3.6),
-                             squeeze=False)
+        return None, caption + " No run is finished yet."
+    fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 3.4), squeeze=False)
     for ax, g in zip(axes[0], groups):
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
-        plot_learning_curves(curves, ax=ax, title=g.env, smooth=10,
-                             optimal=SEED_SOLVED[g.env])
-        ax.legend(loc="lower right", fontsize=7, frameon=True)
+        plot_learning_curves(curves, ax=ax, title=g.env, smooth=SMOOTH,
+                             optimal=SEED_SOLVED[g.env], band="ci")
+        ax.legend(loc="lower right", fontsize=6, frameon=True)
     fig.tight_layout()
-    return fig
-
-
-def direction(c: Comparison) -> str:
-    """'better' / 'worse' (a resolved difference, lower regret better) or 'unresolved'."""
-    if not c.resolved:
-        return "unresolved"
-    return "better" if c.diff.high < 0 else "worse"
+    return fig, caption
 
 
 def ablation_sentences(store: RunStore, ablation: Ablation) -> list[str]:
-    """Per env, the effect of the defect with its interval and whether it changes the seed's
-    conclusion at stake, in one or two sentences generated from the numbers."""
+    """Per env, one sentence generated from the numbers: does the defect change the
+    original's conclusion at stake?"""
     out = []
     for g in ablation.groups:
         lost = [v.run for v in g.variants if not _have(store, v.run)]
         if lost:
-            out.append(f"{g.env}: cannot be decided yet, missing run(s): {', '.join(lost)}.")
+            out.append(f"{g.env}: cannot be decided yet, {len(lost)} run(s) not finished.")
             continue
         out.append(f"{g.env}: " + _SENTENCE[ablation.question](store, g))
     return out
 
 
-def _effects(store: RunStore, g: Group) -> str:
-    """'label changes regret by effect [CI] against ref (resolved); …' for every compared
-    variant."""
-    parts = []
-    for v in g.variants:
-        ref = _reference(g, v)
-        if ref is None:
-            continue
-        c = compare_means(store.seed_regrets(v.run), store.seed_regrets(ref.run))
-        parts.append(f"{v.label} changes regret by {interval_text(c.diff)} against {ref.label}"
-                     f" ({c.evidence})")
-    return "; ".join(parts)
-
-
 def _type_sentence(store: RunStore, g: Group) -> str:
-    """Does 'type 1 has lower regret than type 2' hold with each head?"""
+    """Does 'type 1 has lower regret than type 2' come out the same with each head?"""
     t1, t2, b1, b2 = g.variants
-    ours = compare_means(store.seed_regrets(t1.run), store.seed_regrets(t2.run))
-    seeds = compare_means(store.seed_regrets(b1.run), store.seed_regrets(b2.run))
-
-    def verdict(c: Comparison) -> str:
-        return {"better": "type 1 is lower", "worse": "type 2 is lower",
-                "unresolved": f"the types are not resolved apart with "
-                              f"{evidence_text(False, c.n_a, c.n_b)[len('not resolved with '):]}"
-                }[direction(c)]
-
-    same = verdict(ours) == verdict(seeds)
-    return (f"{_effects(store, g)}. Type 1 − type 2 regret is {interval_text(seeds.diff)} "
-            f"with the seed's batch-wide head ({verdict(seeds)}) and {interval_text(ours.diff)} "
-            f"per state ({verdict(ours)}), so the defect "
-            f"{'does not change' if same else 'changes'} the answer to the seed's claim "
-            f"'type 1 has lower regret than type 2' here.")
+    ours, seeds = _compare(store, t1, t2), _compare(store, b1, b2)
+    word = {"better": "type 1 lower", "worse": "type 2 lower", "undecided": "undecided"}
+    same = direction(ours) == direction(seeds)
+    return (f"type 1 − type 2 is {interval_text(seeds.diff, fmt_regret)} with the batch-wide "
+            f"head ({word[direction(seeds)]}) and {interval_text(ours.diff, fmt_regret)} per "
+            f"state ({word[direction(ours)]}): the defect "
+            f"{'does not change' if same else 'changes'} the answer.")
 
 
-def _solved_status(store: RunStore, run: str, env: str) -> tuple[str, Interval]:
-    """('solved' / 'not solved' / 'undecided', the last-100 mean return's interval): decided
-    when the interval lies on one side of the seed's criterion, with at least 2 seeds."""
-    per_seed = _final(store, run).mean(axis=1)
-    ci = mean_ci(per_seed)
-    thr = SEED_SOLVED[env]
-    if per_seed.size < 2 or not ci.excludes(thr):
-        return "undecided", ci
-    return ("solved" if ci.estimate >= thr else "not solved"), ci
+def _solved(store: RunStore, run: str, env: str) -> Verdict:
+    return at_least(t_interval(_final(store, run).mean(axis=1)), SEED_SOLVED[env])
 
 
 def _solved_sentence(store: RunStore, g: Group) -> str:
-    """Does 'the agent solves the env (the seed's criterion)' hold with and without?"""
+    """Is the env still solved (the original's bar) with the defect?"""
     ref, var = g.variants[0], g.variants[1]
-    s_ref, ci_ref = _solved_status(store, ref.run, g.env)
-    s_var, ci_var = _solved_status(store, var.run, g.env)
-    thr = SEED_SOLVED[g.env]
-    window = min(FINAL_WINDOW, store.matrix(ref.run).shape[1])
-    return (f"{_effects(store, g)}. Mean return over the last {window} episodes: "
-            f"{interval_text(ci_var)} with the seed's choice ({s_var}), {interval_text(ci_ref)} "
-            f"with ours ({s_ref}; the seed's criterion ≥ {thr:g}), so the defect "
-            f"{'does not change' if s_ref == s_var else 'changes'} whether the seed's "
-            f"conclusion '{g.env} is solved' holds.")
+    word = {"confirmed": "solved", "refuted": "not solved", "inconclusive": "undecided"}
+    a, b = word[_solved(store, var.run, g.env)], word[_solved(store, ref.run, g.env)]
+    c = _compare(store, var, ref)
+    return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
+            f"({direction(c)}); {a} with it, {b} without: the defect "
+            f"{'does not change' if a == b else 'changes'} whether the env counts as solved.")
 
 
 def _variance_sentence(store: RunStore, g: Group) -> str:
-    """Does 'the baseline lowers the variance across seeds' hold with each critic?"""
+    """Does the baseline lower the spread across seeds with each critic?"""
     trained, frozen, none = g.variants
-    m = {v.run: store.matrix(v.run) for v in g.variants}
     parts, states = [], []
-    for v, name in ((trained, "trained critic"), (frozen, "frozen critic")):
-        ci = band_difference(m[v.run], m[none.run])
-        st = ("unresolved" if ci is None or not ci.excludes(0.0)
-              else "better" if ci.high < 0 else "worse")
+    for v, name in ((trained, "trained"), (frozen, "frozen")):
+        ci = variance_ratio_interval(store.seed_regrets(v.run), store.seed_regrets(none.run))
+        st = ("lower" if ci.high < 1 else "higher" if ci.low > 1 else "undecided")
         states.append(st)
-        word = {"better": "lower", "worse": "higher", "unresolved": "not resolved apart"}[st]
-        parts.append(f"with a {name} the band width minus no baseline's is "
-                     f"{interval_text(ci) if ci else 'n/a'} ({word})")
-    same = states[0] == states[1]
-    return (f"{_effects(store, g)}. Across-seed spread of the return: " + "; ".join(parts)
-            + f". So the seed's frozen critic "
-            f"{'gives the same answer as' if same else 'changes the answer of'} the trained "
-            f"one to 'does the baseline lower the variance across seeds'.")
+        parts.append(f"{name} critic / none {interval_text(ci, '{:.2f}'.format)} ({st})")
+    return ("spread of the per-seed regret, " + "; ".join(parts) + ": the original's frozen "
+            f"critic {'gives the same answer as' if states[0] == states[1] else 'changes the answer of'}"
+            f" the trained one.")
 
 
 def _gap_sentence(store: RunStore, g: Group) -> str:
-    """Which variant, if any, explains the gap to the seed's published regret (compared
-    per episode), and which one the defaults should use."""
-    regrets = {v.label: store.seed_regrets(v.run) for v in g.variants}
-    default = g.variants[0].label
-    best = min(regrets, key=lambda k: regrets[k].mean())
-    c = compare_means(regrets[best], regrets[default])
-    if best == default:
-        pick = f"our default ({default}) has the lowest mean regret and stays"
-    elif c.resolved:
-        pick = (f"{best} has the lowest mean regret, resolved against our default "
-                f"({interval_text(c.diff)}): the defaults should use it")
-    else:
-        pick = (f"{best} has the lowest mean regret but is not resolved against our default "
-                f"({interval_text(c.diff)}, {c.evidence}): the default stays")
+    """Does any variant reach the published regret (per episode)?"""
     row = g.published_row
     if row is None or not _have(store, row) or not store.runs.loc[row, "published_regret"]:
-        return f"{_effects(store, g)}. {pick[0].upper() + pick[1:]}."
+        return "no published row to compare with."
     pub = float(store.runs.loc[row, "published_regret"]) / float(store.runs.loc[row, "episodes"])
-    per_ep = {v.label: mean_ci(regrets[v.label] / store.matrix(v.run).shape[1])
+    per_ep = {v.label: t_interval(store.seed_regrets(v.run) / store.matrix(v.run).shape[1])
               for v in g.variants}
-    inside = [k for k, ci in per_ep.items() if not ci.excludes(pub)]
+    inside = [k for k, ci in per_ep.items() if ci.low <= pub <= ci.high]
     closest = min(per_ep, key=lambda k: abs(per_ep[k].estimate - pub))
     if inside:
-        gap = (f"the seed's published {pub:,.1f} per episode lies inside the interval of "
-               f"{', '.join(inside)}")
-    else:
-        gap = (f"no variant's interval holds the seed's published {pub:,.1f} per episode; the "
-               f"closest is {closest} ({interval_text(per_ep[closest])} per episode), so "
-               f"none of these choices explains the gap alone")
-    return f"{_effects(store, g)}. Against the seed (regret per episode): {gap}; {pick}."
+        return (f"the published {fmt_return(pub)} per episode lies inside the interval of "
+                f"{', '.join(inside)}.")
+    return (f"no variant's interval holds the published {fmt_return(pub)} per episode; the "
+            f"closest is {closest} ({interval_text(per_ep[closest], fmt_return)}).")
 
 
 _SENTENCE = {"type": _type_sentence, "solved": _solved_sentence, "variance": _variance_sentence,

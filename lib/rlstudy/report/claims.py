@@ -1,440 +1,289 @@
-"""The seed report's inferences as pure checks over our data.
+"""The original report's inferences (its sections 1.3 and 2.3), checked on our runs.
 
-Every check takes plain numbers (per-seed regrets, return matrices shaped [seeds, episodes],
-small tables of rows) and returns a :class:`Claim`: the seed's statement, a verdict that
-follows from the numbers (True: our data agree, False: they disagree, None: the data
-cannot decide, e.g. runs are missing), the numbers that decide it, and a sentence built
-from those numbers. No verdict or number is ever typed in by hand.
-
-Every statistical comparison states a 95% stratified-bootstrap interval
-(:mod:`rlstudy.stats`): a difference is *resolved* when its interval excludes no
-difference, and otherwise the claim says "not resolved with N seeds". Differences of
-means also give the probability of improvement and Welch's p-value beside the interval.
+Every check takes plain numbers (per-seed regrets, return matrices shaped [seeds,
+episodes], small tables of rows) and returns a :class:`Claim`: the original's statement,
+what the original's own tables say, our estimate with its 95% interval, the verdict by the
+report's one rule (:mod:`rlstudy.report.verdicts`: confirmed / refuted / inconclusive) and
+one short sentence, all generated from the numbers. :func:`check_claims` wires each claim to
+the runs of the study, or of a variant (the replica of the original's code).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import Any
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
+from scipy import stats as sp_stats
 
-from rlstudy.envs import solved_threshold
 from rlstudy.metrics import first_solved_episode
 from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import table_rows
-from rlstudy.report.text import fmt_number, interval_text
-from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, iqm_ci, mean_ci,
-                           poi_ci, welch_p_value)
+from rlstudy.report.text import (fmt_episodes, fmt_lr, fmt_regret, fmt_return, interval_text)
+from rlstudy.report.verdicts import (VERDICTS, Comparison, Verdict, at_least, combine,
+                                     compare_means, directional, within)
+from rlstudy.stats import Interval, holm, t_interval, variance_ratio_interval
 
+__all__ = ["SIMILAR_RATIO", "ABOUT", "Claim", "missing_claim", "lower_values",
+           "similar_spread", "lower_spread", "sooner", "about", "solved", "pairs_claim",
+           "best_row_relation", "short_rows_best", "roughness", "smoother_with_more_seeds",
+           "wall_time", "first_reaching", "converged_at", "check_claims", "with_holm", "claims_table",
+           "claims_summary", "MATRIX_DRAWS"]
 
-__all__ = ["SIMILAR_RATIO", "MATRIX_BOOT", "Claim", "evidence_text", "Comparison", "compare_means",
-           "missing_claim", "lower_regret", "band_width", "band_difference", "similar_variance",
-           "lower_variance", "converges_sooner", "solved", "softmax_beats_epsilon",
-           "best_row_relation", "short_rows_lowest_regret_per_episode", "roughness",
-           "smoother_with_more_seeds", "wall_time_relation", "convergence_window", "check_claims",
-           "claims_table", "claims_summary"]
-
-
-SIMILAR_RATIO = 1.5  # two spreads are "about the same" when their ratio is below this
-
-
-MATRIX_BOOT = 1000  # resamples for statistics of whole return matrices (memory: B x S x E)
+SIMILAR_RATIO = 1.5  # "about the same": a ratio within [1/1.5, 1.5]
+ABOUT = 0.25  # "about x": within ±25% of x
+MATRIX_DRAWS = 1000  # random seed subsets for the smoothness claim
+Fmt = Callable[[float], str]
 
 
 @dataclass
 class Claim:
-    """One inference of the seed report, checked against our data."""
+    """One inference of the original report, checked against our data."""
 
-    section: str  # e.g. "Dueling DQN · CartPole-v1"
-    text: str  # the seed's statement, paraphrased
-    verdict: bool | None  # True: our data agree; False: they do not; None: cannot decide
-    sentence: str  # the finding, with the numbers (and intervals) that decide it
+    section: str  # e.g. "Dueling DQN on CartPole-v1"
+    text: str  # the original's statement, paraphrased
+    verdict: Verdict
+    sentence: str  # one short finding, generated from the numbers
+    estimate: str = "–"  # our estimate with its 95% interval, in the claim's unit
+    original: str = "–"  # what the original's own tables or figures say
+    p_value: float = math.nan  # the test behind the verdict, where there is one
+    poi: float = math.nan  # P(improvement): a random seed of the claimed side beats one of the other
+    effect: Interval | None = None  # relative effect in the claimed direction (forest plot)
+    holm: Verdict | None = None  # the verdict after Holm's adjustment over the report's claims
     numbers: dict[str, Any] = field(default_factory=dict)
-    evidence: str = ""  # "resolved", "not resolved with N seeds", or "" (no interval)
-
-    @property
-    def verdict_text(self) -> str:
-        return {True: "supported", False: "not supported", None: "undecided"}[self.verdict]
 
 
-def _seeds(n_a: int, n_b: int) -> str:
-    return f"{n_a}" if n_a == n_b else f"{n_a} vs {n_b}"
+def missing_claim(section: str, text: str, what: str, original: str = "–") -> Claim:
+    """A claim that cannot be checked because runs are missing: inconclusive."""
+    return Claim(section, text, "inconclusive", f"Cannot be checked: {what}.",
+                 original=original, numbers={"missing": what})
 
 
-def evidence_text(resolved: bool, n_a: int, n_b: int | None = None) -> str:
-    """'resolved' or 'not resolved with N seeds' (N: seeds per side)."""
-    n_b = n_a if n_b is None else n_b
-    return "resolved" if resolved else f"not resolved with {_seeds(n_a, n_b)} seeds"
-
-
-@dataclass
-class Comparison:
-    """Two groups of per-seed values compared: a - b with its interval, P(a < b) with its
-    interval, the pooled std and Welch's p-value."""
-
-    mean_a: float
-    mean_b: float
-    std_a: float
-    std_b: float
-    n_a: int
-    n_b: int
-    diff: Interval  # mean_a - mean_b
-    poi: Interval  # P(a's value < b's value): for regret, the probability a improves on b
-    pooled_std: float
-    p_value: float  # Welch's two-sided t-test; nan with fewer than 2 seeds a side
-
-    @property
-    def resolved(self) -> bool:
-        """The difference's interval excludes 0 (with at least 2 seeds a side)."""
-        return self.n_a > 1 and self.n_b > 1 and self.diff.excludes(0.0)
-
-    @property
-    def evidence(self) -> str:
-        return evidence_text(self.resolved, self.n_a, self.n_b)
-
-    def describe(self, label_a: str = "a", label_b: str = "b") -> str:
-        """'difference a − b −12.3 [−20.1, −4.2] (95% bootstrap CI); P(a lower) 0.88
-        [0.60, 1.00]; Welch p = 0.03; 5 seeds: resolved'."""
-        p = "n/a" if not np.isfinite(self.p_value) else f"{self.p_value:.2g}"
-        return (f"difference {label_a} − {label_b} {interval_text(self.diff)} (95% bootstrap "
-                f"CI); P({label_a} lower) {self.poi.format('{:.2f}'.format)}; Welch p = {p}; "
-                f"{_seeds(self.n_a, self.n_b)} seeds: {self.evidence}")
-
-
-def compare_means(a: Sequence[float], b: Sequence[float]) -> Comparison:
-    """Compare two groups of per-seed values (e.g. regrets): [S_a], [S_b] -> Comparison."""
-    a = np.asarray(a, np.float64)
-    b = np.asarray(b, np.float64)
-    sa = float(a.std(ddof=1)) if a.size > 1 else 0.0
-    sb = float(b.std(ddof=1)) if b.size > 1 else 0.0
-    dof = a.size + b.size - 2
-    pooled = math.sqrt(((a.size - 1) * sa**2 + (b.size - 1) * sb**2) / dof) if dof > 0 else 0.0
-    return Comparison(float(a.mean()), float(b.mean()), sa, sb, a.size, b.size,
-                      difference_ci(a, b), poi_ci(a, b), pooled, welch_p_value(a, b))
-
-
-def missing_claim(section: str, text: str, what: str) -> Claim:
-    """A claim that cannot be checked because runs are missing."""
-    return Claim(section, text, None, f"Cannot be checked: {what}.", {"missing": what})
-
-
-def lower_regret(section: str, text: str, a: Sequence[float], b: Sequence[float],
-                 label_a: str, label_b: str) -> Claim:
-    """Claim 'a has lower regret than b', from per-seed regrets [S_a] and [S_b]."""
+def lower_values(section: str, text: str, a: Sequence[float], b: Sequence[float],
+                 label_a: str, label_b: str, what: str = "regret", fmt: Fmt = fmt_regret,
+                 original: str = "–") -> Claim:
+    """Claim 'a has lower ``what`` than b', from per-seed values a[S_a], b[S_b]."""
     c = compare_means(a, b)
-    verdict = c.mean_a < c.mean_b
-    lower, higher = (label_a, label_b) if verdict else (label_b, label_a)
-    head = ("The mean regrets are equal" if c.mean_a == c.mean_b
-            else f"{lower} has the lower mean regret")
-    sentence = (f"{head}: {label_a} {fmt_number(c.mean_a)} ± {fmt_number(c.std_a)} vs {label_b} "
-                f"{fmt_number(c.mean_b)} ± {fmt_number(c.std_b)} (mean ± std over seeds); "
-                f"{c.describe(label_a, label_b)}.")
-    if not verdict:
-        sentence += f" So {label_a} is not lower here."
-    return Claim(section, text, verdict, sentence, _numbers(c, label_a, label_b), c.evidence)
+    sentence = (f"{label_a} {fmt(c.mean_a)} vs {label_b} {fmt(c.mean_b)} mean {what} "
+                f"({c.seeds} seeds): {_said(c.verdict, f'{label_a} lower', f'{label_b} lower')}.")
+    return Claim(section, text, c.verdict, sentence,
+                 f"{interval_text(c.diff, fmt)} ({label_a} − {label_b})", original, c.p_value,
+                 c.poi, c.relative, numbers=_numbers(c))
 
 
-def _numbers(c: Comparison, label_a: str, label_b: str) -> dict[str, Any]:
-    return {f"mean {label_a}": c.mean_a, f"std {label_a}": c.std_a,
-            f"mean {label_b}": c.mean_b, f"std {label_b}": c.std_b,
-            "difference": c.diff.estimate, "difference low": c.diff.low,
-            "difference high": c.diff.high, "P(a lower)": c.poi.estimate,
-            "pooled std": c.pooled_std, "Welch p": c.p_value}
+def _said(verdict: Verdict, yes: str, no: str) -> str:
+    return {"confirmed": yes, "refuted": no, "inconclusive": "the interval includes no difference"
+            }[verdict]
 
 
-def band_width(matrix: np.ndarray) -> float:
-    """Mean over episodes of the std across seeds: [S, E] -> float (the ±1 std band's half width)."""
+def _numbers(c: Comparison) -> dict[str, Any]:
+    return {"mean a": c.mean_a, "mean b": c.mean_b, "std a": c.std_a, "std b": c.std_b,
+            "difference": c.diff.estimate, "low": c.diff.low, "high": c.diff.high,
+            "P(improvement)": c.poi, "p": c.p_value}
+
+
+def _f_p(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-sided F-test p-value for equal variances; nan with < 2 seeds a side."""
+    if a.size < 2 or b.size < 2 or b.var() == 0 or a.var() == 0:
+        return math.nan
+    f = a.var(ddof=1) / b.var(ddof=1)
+    cdf = sp_stats.f.cdf(f, a.size - 1, b.size - 1)
+    return float(2 * min(cdf, 1 - cdf))
+
+
+def similar_spread(section: str, text: str, a: Sequence[float], b: Sequence[float],
+                   label_a: str, label_b: str, original: str = "–") -> Claim:
+    """Claim 'a and b vary about equally across seeds': std(a) / std(b) of per-seed values
+    (regrets) within [1/1.5, 1.5], decided on the ratio's F interval."""
+    x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    ci = variance_ratio_interval(x, y)
+    if not math.isfinite(ci.estimate):
+        return missing_claim(section, text, "a spread needs at least 2 seeds a side", original)
+    verdict = within(ci, 1 / SIMILAR_RATIO, SIMILAR_RATIO)
+    sentence = (f"std of the per-seed regret {label_a} / {label_b} = {ci.estimate:.2f}; "
+                f"'about the same' is {1 / SIMILAR_RATIO:.2f}–{SIMILAR_RATIO:.2f}.")
+    return Claim(section, text, verdict, sentence, f"{interval_text(ci, _ratio)} (ratio)",
+                 original, _f_p(x, y), numbers={"ratio": ci.estimate, "low": ci.low,
+                                                "high": ci.high})
+
+
+def _ratio(x: float) -> str:
+    return f"{x:.2f}"
+
+
+def lower_spread(section: str, text: str, a: Sequence[float], b: Sequence[float],
+                 label_a: str, label_b: str, original: str = "–") -> Claim:
+    """Claim 'a varies less across seeds than b': std(a) / std(b) of per-seed regrets below
+    1, decided on the F interval. The forest plot's effect is 1 - ratio."""
+    x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    ci = variance_ratio_interval(x, y)
+    if not math.isfinite(ci.estimate):
+        return missing_claim(section, text, "a spread needs at least 2 seeds a side", original)
+    verdict = directional(ci, "below", 1.0)
+    sentence = (f"std of the per-seed regret: {label_a} {fmt_regret(x.std(ddof=1))}, {label_b} "
+                f"{fmt_regret(y.std(ddof=1))} ({x.size} vs {y.size} seeds).")
+    effect = Interval(1 - ci.estimate, 1 - ci.high, 1 - ci.low)
+    return Claim(section, text, verdict, sentence, f"{interval_text(ci, _ratio)} (ratio)",
+                 original, _f_p(x, y), effect=effect,
+                 numbers={"ratio": ci.estimate, "low": ci.low, "high": ci.high})
+
+
+def first_reaching(matrix: np.ndarray, threshold: float, window: int) -> np.ndarray:
+    """Per seed, the first episode whose trailing ``window``-episode mean return reaches
+    ``threshold``; a seed that never does counts as the run's length. [S, E] -> [S]."""
     m = np.asarray(matrix, np.float64)
-    if m.shape[0] < 2:
-        return 0.0
-    return float(m.std(axis=0, ddof=1).mean())
-
-
-def _bands(x: np.ndarray) -> np.ndarray:
-    """Resampled return matrices [B, S, E] -> band width per resample [B].
-
-    A resample repeats seeds, which shrinks its variance by (S-1)/S on average; the
-    factor sqrt(S/(S-1)) undoes that, so the interval is centred on the band itself.
-    """
-    n = x.shape[1]
-    return x.std(axis=1, ddof=1).mean(axis=-1) * math.sqrt(n / (n - 1))
-
-
-def band_difference(mat_a: np.ndarray, mat_b: np.ndarray) -> Interval | None:
-    """band(a) - band(b) with its interval (seeds resampled), None with < 2 seeds a side."""
-    if len(mat_a) < 2 or len(mat_b) < 2:
-        return None
-    return bootstrap([mat_a, mat_b], lambda x, y: _bands(x) - _bands(y), n_boot=MATRIX_BOOT)
-
-
-def _band_sentence(label_a: str, label_b: str, wa: float, wb: float, ci: Interval | None,
-                   n_a: int, n_b: int) -> tuple[str, str]:
-    """(sentence part, evidence) for a band-width comparison."""
-    resolved = ci is not None and ci.excludes(0.0)
-    ev = evidence_text(resolved, n_a, n_b)
-    interval = f" {interval_text(ci)}" if ci is not None else ""
-    return (f"mean across-seed std of the return (the band's half-width): {label_a} {fmt_number(wa)}, "
-            f"{label_b} {fmt_number(wb)}; difference {label_a} − {label_b}{interval or ' n/a'} "
-            f"(95% bootstrap CI over seeds; {_seeds(n_a, n_b)} seeds: {ev})"), ev
-
-
-def similar_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray,
-                     label_a: str, label_b: str) -> Claim:
-    """Claim 'the spread across seeds of a and b is about the same' (ratio < 1.5).
-
-    The spread is the mean over episodes of the across-seed std of the return, i.e. the
-    average half-width of the plotted ±1 std band. mat_*: [S, E].
-    """
-    mat_a, mat_b = np.asarray(mat_a, np.float64), np.asarray(mat_b, np.float64)
-    if len(mat_a) < 2 or len(mat_b) < 2:
-        return Claim(section, text, None, "A spread across seeds needs at least 2 seeds a side.")
-    wa, wb = band_width(mat_a), band_width(mat_b)
-    ratio = (1.0 if max(wa, wb) == 0 else
-             max(wa, wb) / min(wa, wb) if min(wa, wb) > 0 else math.inf)
-    verdict = ratio < SIMILAR_RATIO
-    wider = label_a if wa > wb else label_b
-    part, ev = _band_sentence(label_a, label_b, wa, wb, band_difference(mat_a, mat_b),
-                              len(mat_a), len(mat_b))
-    sentence = (part[0].upper() + part[1:] + f". {wider} is {ratio:.2f}× wider"
-                + (f" (below {SIMILAR_RATIO}×: about the same)." if verdict
-                   else f" (at least {SIMILAR_RATIO}×: not the same)."))
-    return Claim(section, text, verdict, sentence,
-                 {f"band {label_a}": wa, f"band {label_b}": wb, "ratio": ratio}, ev)
-
-
-def lower_variance(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray,
-                   label_a: str, label_b: str) -> Claim:
-    """Claim 'a varies less across seeds than b': the width of the curves' ±1 std band,
-    with a bootstrap interval for the difference, and the std over seeds of each seed's
-    mean return beside it. mat_*: [S, E]."""
-    mat_a, mat_b = np.asarray(mat_a, np.float64), np.asarray(mat_b, np.float64)
-    if len(mat_a) < 2 or len(mat_b) < 2:
-        return Claim(section, text, None, "A spread across seeds needs at least 2 seeds a side.")
-    wa, wb = band_width(mat_a), band_width(mat_b)
-    verdict = wa < wb
-    ma, mb = mat_a.mean(axis=1), mat_b.mean(axis=1)
-    sa = float(ma.std(ddof=1)) if ma.size > 1 else 0.0
-    sb = float(mb.std(ddof=1)) if mb.size > 1 else 0.0
-    ci = band_difference(mat_a, mat_b)
-    part, ev = _band_sentence(label_a, label_b, wa, wb, ci, ma.size, mb.size)
-    sentence = (part[0].upper() + part[1:] + f". Std over seeds of each seed's mean return: "
-                f"{label_a} {fmt_number(sa)}, {label_b} {fmt_number(sb)}.")
-    nums = {f"band {label_a}": wa, f"band {label_b}": wb, f"seed-mean std {label_a}": sa,
-            f"seed-mean std {label_b}": sb}
-    if ci is not None:
-        nums.update({"band difference low": ci.low, "band difference high": ci.high})
-    return Claim(section, text, verdict, sentence, nums, ev)
-
-
-def _solved_episodes(matrix: np.ndarray, threshold: float, window: int) -> np.ndarray:
-    """Per seed, first episode whose trailing-``window`` mean reaches threshold; inf if never."""
-    first = first_solved_episode(matrix, threshold, window).astype(np.float64)
-    first[first < 0] = np.inf
+    first = first_solved_episode(m, threshold, window).astype(np.float64)
+    first[first < 0] = m.shape[1]
     return first
 
 
-def converges_sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray,
-                     label_a: str, label_b: str, threshold: float, window: int = 100) -> Claim:
-    """Claim 'a converges sooner than b': the median over seeds of the first episode at which
-    the trailing ``window``-episode mean return reaches ``threshold`` (never: infinity).
-    mat_*: [S, E]. Undecided when no seed of either reaches it. The interval is for the
-    difference of medians, a seed that never reaches it counted at the run's length."""
-    ea = _solved_episodes(mat_a, threshold, window)
-    eb = _solved_episodes(mat_b, threshold, window)
-    ma, mb = float(np.median(ea)), float(np.median(eb))
-    reached = f"{int(np.isfinite(ea).sum())}/{ea.size} vs {int(np.isfinite(eb).sum())}/{eb.size}"
-    nums = {f"median episode {label_a}": ma, f"median episode {label_b}": mb,
-            "seeds reaching": reached, "threshold": threshold, "window": window}
+def converged_at(matrix: np.ndarray, span: float, window: int = 100) -> np.ndarray:
+    """Per seed, the first episode whose trailing ``window``-episode mean return comes within
+    5% of the return's ``span`` (max - min possible) of that seed's final level (its last
+    ``window`` episodes' mean): where its curve levels off. [S, E] -> [S]."""
+    m = np.asarray(matrix, np.float64)
+    w = min(window, m.shape[1])
+    out = np.empty(m.shape[0])
+    for k, row in enumerate(m):
+        final = row[-w:].mean()
+        out[k] = first_reaching(row[None], final - 0.05 * span, w)[0]
+    return out
 
-    def ep(x: float) -> str:
-        return "never" if not np.isfinite(x) else f"episode {x:.0f}"
 
-    crit = f"a trailing {window}-episode mean return of at least {threshold:g}"
-    if not np.isfinite(ea).any() and not np.isfinite(eb).any():
-        return Claim(section, text, None,
-                     f"Neither reaches {crit} in any seed, so convergence speed is not decided "
-                     f"this way ({label_a}: {mat_a.shape[1]} episodes, {label_b}: "
-                     f"{mat_b.shape[1]} episodes).", nums)
-    verdict = ma < mb
-    ca = np.where(np.isfinite(ea), ea, np.asarray(mat_a).shape[1])
-    cb = np.where(np.isfinite(eb), eb, np.asarray(mat_b).shape[1])
-    ci = bootstrap([ca, cb], lambda x, y: np.median(x, axis=1) - np.median(y, axis=1))
-    ev = evidence_text(ca.size > 1 and cb.size > 1 and ci.excludes(0.0), ca.size, cb.size)
-    sentence = (f"Median over seeds of the first episode with {crit}: {label_a} {ep(ma)}, "
-                f"{label_b} {ep(mb)} (seeds reaching it: {reached}); difference of medians "
-                f"{label_a} − {label_b} {interval_text(ci)} episodes (95% bootstrap CI, never "
-                f"counted as the run's length; {_seeds(ca.size, cb.size)} seeds: {ev}).")
-    if ma == mb:
-        sentence += " A tie: not sooner."
-    return Claim(section, text, verdict, sentence, nums, ev)
+def sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray, label_a: str,
+           label_b: str, threshold: float, window: int, original: str = "–") -> Claim:
+    """Claim 'a converges sooner than b': the first episode at which the trailing
+    ``window``-episode mean return reaches ``threshold`` (a seed that never does counts as
+    the run's length), compared as a difference of means. mat_*: [S, E]."""
+    ea, eb = first_reaching(mat_a, threshold, window), first_reaching(mat_b, threshold, window)
+    never = (ea >= np.asarray(mat_a).shape[1]).all() and (eb >= np.asarray(mat_b).shape[1]).all()
+    if never:
+        return missing_claim(section, text, f"no seed reaches a trailing {window}-episode mean "
+                                            f"of {threshold:g}", original)
+    claim = lower_values(section, text, ea, eb, label_a, label_b,
+                         f"first episode with a {window}-episode mean ≥ {threshold:g}",
+                         fmt_episodes, original)
+    return claim
+
+
+def about(section: str, text: str, values: Mapping[str, Sequence[float]], target: float,
+          what: str, fmt: Fmt, original: str = "–") -> Claim:
+    """Claim 'each group's mean is about ``target``' (within ±25%), on t intervals of the
+    per-seed values of each group (label -> [S])."""
+    lo, hi = sorted((target * (1 - ABOUT), target * (1 + ABOUT)))
+    verdicts, parts, estimates = [], [], []
+    for label, v in values.items():
+        ci = t_interval(v)
+        verdicts.append(within(ci, lo, hi))
+        parts.append(f"{label} {fmt(ci.estimate)}")
+        estimates.append(f"{label} {interval_text(ci, fmt)}")
+    verdict = combine(verdicts, "all")
+    sentence = f"Mean {what}: {', '.join(parts)}; 'about {fmt(target)}' is {fmt(lo)}–{fmt(hi)}."
+    return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
 
 
 def solved(section: str, text: str, matrices: Mapping[str, np.ndarray], threshold: float,
-           window: int = 100, also: float | None = None) -> Claim:
-    """Claim 'every variant solves the env': the last ``window`` episodes' mean return
-    (mean over seeds) reaches ``threshold`` for every variant. matrices: label -> [S, E].
-    ``also``: a second threshold to report beside it (e.g. the seed's 195 for CartPole).
-    Each variant's mean gets a bootstrap interval, and the IQM of those final returns is
-    given beside it; resolved when every interval lies on one side of the threshold."""
-    parts, ok, nums, resolved, sizes = [], True, {"threshold": threshold}, True, []
-    window = min([window] + [np.asarray(m).shape[1] for m in matrices.values()])
+           window: int = 100, evaluation: Mapping[str, np.ndarray] | None = None,
+           original: str = "–") -> Claim:
+    """Claim 'every variant solves the env': each seed's mean return over the last ``window``
+    training episodes, t interval of their mean, at least ``threshold``. ``evaluation``
+    (label -> per-seed greedy evaluation means) is decided the same way and reported beside."""
+    verdicts, parts, estimates = [], [], []
     for label, m in matrices.items():
         m = np.asarray(m, np.float64)
-        final = final_returns(m, window)
-        ci, q = mean_ci(final.mean(axis=1)), iqm_ci(final)
-        last = ci.estimate
-        ever = int((first_solved_episode(m, threshold, window) >= 0).sum())
-        ok &= last >= threshold
-        resolved &= m.shape[0] > 1 and ci.excludes(threshold)
-        sizes.append(m.shape[0])
-        nums[f"last-{window} mean {label}"] = last
-        nums[f"last-{window} IQM {label}"] = q.estimate
-        nums[f"seeds ever solved {label}"] = ever
-        extra = ""
-        if also is not None:
-            extra = f", {'≥' if last >= also else '<'} {also:g}"
-        parts.append(f"{label} {interval_text(ci)} ({'≥' if last >= threshold else '<'} "
-                     f"{threshold:g}{extra}; IQM {interval_text(q)}; {ever}/{m.shape[0]} seeds "
-                     f"reach {threshold:g} over some {window} episodes)")
-    ev = evidence_text(bool(resolved), min(sizes), max(sizes)) if sizes else ""
-    sentence = (f"Mean return over the last {window} episodes, mean over seeds with its 95% "
-                f"bootstrap CI: " + "; ".join(parts) + f". {ev.capitalize()}.")
-    return Claim(section, text, bool(ok), sentence, nums, ev)
+        w = min(window, m.shape[1])
+        ci = t_interval(m[:, -w:].mean(axis=1))
+        verdicts.append(at_least(ci, threshold))
+        estimates.append(f"{label} {interval_text(ci, fmt_return)}")
+        part = f"{label} {fmt_return(ci.estimate)}"
+        if evaluation is not None and label in evaluation:
+            ev = t_interval(evaluation[label])
+            part += f" (greedy evaluation {fmt_return(ev.estimate)}: {at_least(ev, threshold)})"
+        parts.append(part)
+    verdict = combine(verdicts, "all")
+    sentence = (f"Last-{window} training mean: {'; '.join(parts)}; the bar is {threshold:g}.")
+    return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
 
 
-def _regrets(row: pd.Series) -> np.ndarray | None:
-    """A table row's per-seed regrets (column seed_regrets), if the rows carry them."""
-    v = row.get("seed_regrets") if hasattr(row, "get") else None
-    return None if v is None or (isinstance(v, float) and math.isnan(v)) else np.asarray(v, float)
-
-
-def softmax_beats_epsilon(section: str, text: str, rows: pd.DataFrame) -> Claim:
-    """Claim 'softmax has lower regret than epsilon-greedy in general'.
-
-    ``rows``: one row per table row with columns table, policy, regret_mean (and, for
-    intervals, seed_regrets: the per-seed regrets). Within each table, every (softmax row,
-    epsilon-greedy row) pair is compared; the verdict is True when softmax wins more than
-    half of the pairs over all tables; a pair is resolved when its difference's interval
-    excludes 0.
-    """
-    wins = total = resolved_wins = resolved_losses = 0
-    parts = []
-    has_seeds = "seed_regrets" in rows
-    for table, g in rows.groupby("table", sort=True):
-        soft_rows = g[g["policy"] == "softmax"]
-        eps_rows = g[g["policy"] == "epsilon_greedy"]
-        soft = soft_rows["regret_mean"].to_numpy()
-        eps = eps_rows["regret_mean"].to_numpy()
-        w = int((soft[:, None] < eps[None, :]).sum())
-        n = soft.size * eps.size
-        wins += w
-        total += n
-        if has_seeds:
-            for _, sr in soft_rows.iterrows():
-                for _, er in eps_rows.iterrows():
-                    c = compare_means(_regrets(sr), _regrets(er))
-                    resolved_wins += c.resolved and c.diff.high < 0
-                    resolved_losses += c.resolved and c.diff.low > 0
-        best = "softmax" if soft.size and (not eps.size or soft.min() < eps.min()) else \
-            "epsilon-greedy"
-        parts.append(f"Table {int(table)}: softmax lower in {w}/{n} pairs, mean regret softmax "
-                     f"{fmt_number(soft.mean() if soft.size else math.nan)} vs epsilon-greedy "
-                     f"{fmt_number(eps.mean() if eps.size else math.nan)}, best row {best}")
-    if total == 0:
-        return Claim(section, text, None, "No softmax/epsilon-greedy pairs to compare.", {})
-    verdict = wins * 2 > total
-    sentence = "; ".join(parts) + f". Overall softmax wins {wins}/{total} pairs."
-    evidence = ""
-    if has_seeds:
-        sentence += (f" Resolved (95% bootstrap CI of the difference of mean regrets excludes 0):"
-                     f" {resolved_wins} pairs for softmax, {resolved_losses} for epsilon-greedy, "
-                     f"{total - resolved_wins - resolved_losses} not resolved.")
-        n = int(rows["seed_regrets"].map(len).min())
-        evidence = evidence_text(2 * (resolved_wins if verdict else resolved_losses) > total, n)
+def pairs_claim(section: str, text: str, pairs: Sequence[tuple[str, Comparison]],
+                label_a: str, label_b: str, original: str = "–") -> Claim:
+    """Claim 'a has lower regret than b in general': each pair (name, a-vs-b comparison)
+    decided on its own; the claim by the majority of pairs (more than half confirmed, or
+    more than half refuted; otherwise inconclusive)."""
+    if not pairs:
+        return missing_claim(section, text, "no pairs of rows to compare", original)
+    verdicts = [c.verdict for _, c in pairs]
+    verdict = combine(verdicts, "majority")
+    lower = sum(c.diff.estimate < 0 for _, c in pairs)
+    n_yes, n_no = verdicts.count("confirmed"), verdicts.count("refuted")
+    sentence = (f"{label_a} lower in {lower} of {len(pairs)} pairs by the point estimate; "
+                f"{n_yes} confirmed, {n_no} refuted, {len(pairs) - n_yes - n_no} inconclusive.")
     return Claim(section, text, verdict, sentence,
-                 {"wins": wins, "pairs": total, "resolved wins": resolved_wins,
-                  "resolved losses": resolved_losses}, evidence)
+                 f"{label_a} lower in {lower}/{len(pairs)} pairs ({n_yes} confirmed, {n_no} "
+                 f"refuted)", original, numbers={"lower": lower, "pairs": len(pairs),
+                                                 "confirmed": n_yes, "refuted": n_no})
 
 
-def _lead(best: pd.Series, other: pd.Series, scale_best: float = 1.0,
-          scale_other: float = 1.0) -> tuple[str, str]:
-    """(', ahead of row k by d [lo, hi] (...)', evidence) for two rows with seed_regrets."""
-    a, b = _regrets(best), _regrets(other)
-    if a is None or b is None:
-        return "", ""
-    c = compare_means(b / scale_other, a / scale_best)  # the runner-up minus the best
-    return (f"; its lead over the runner-up, row {int(other['row'])}: {interval_text(c.diff)} "
-            f"(95% bootstrap CI; {_seeds(c.n_a, c.n_b)} seeds: {c.evidence})", c.evidence)
-
-
-def best_row_relation(section: str, text: str, rows: pd.DataFrame, relation: str,
-                      score: str = "regret_mean") -> Claim:
-    """Claim about the lowest-``score`` row (by default total regret, the seed's measure):
-    its critic learning rate is 'lower' than / 'equal' to its policy learning rate.
-    ``rows``: columns row, learning_rate, critic_learning_rate and ``score`` (and, if
-    present, regret_per_episode_mean, whose best row is named beside it, and seed_regrets,
-    for the interval of the best row's lead over the runner-up)."""
+def best_row_relation(section: str, text: str, rows: pd.DataFrame,
+                      relation: Literal["lower", "equal"], original: str = "–") -> Claim:
+    """Claim about the regret-optimal row: its critic learning rate is 'lower' than / 'equal'
+    to its policy learning rate. ``rows``: row, learning_rate, critic_learning_rate,
+    regret_mean, seed_regrets. The best row is taken by mean regret; the verdict needs its
+    lead over the runner-up decided too (confirmed or refuted by the relation of that best
+    row; inconclusive while the lead's interval includes 0)."""
     if rows.empty:
-        return Claim(section, text, None, "No rows to compare.", {})
-    ranked = rows.sort_values(score)
+        return missing_claim(section, text, "no rows", original)
+    ranked = rows.sort_values("regret_mean")
     best = ranked.iloc[0]
     lr, clr = float(best["learning_rate"]), float(best["critic_learning_rate"])
-    verdict = {"lower": clr < lr, "equal": math.isclose(clr, lr), "higher": clr > lr}[relation]
+    holds = clr < lr if relation == "lower" else math.isclose(clr, lr)
     rel = "lower than" if clr < lr else ("equal to" if math.isclose(clr, lr) else "higher than")
-    name = "regret per episode" if "per_episode" in score else "regret"
-    lead, evidence = "", ""
-    if len(ranked) > 1 and "seed_regrets" in rows:
-        per = "per_episode" in score
-        lead, evidence = _lead(best, ranked.iloc[1],
-                               float(best["episodes"]) if per else 1.0,
-                               float(ranked.iloc[1]["episodes"]) if per else 1.0)
-    sentence = (f"The row with the lowest {name} is row {int(best['row'])} "
-                f"({fmt_number(float(best[score]))}){lead}; its critic learning rate {clr:g} is {rel} "
-                f"its policy learning rate {lr:g}.")
-    other = "regret_per_episode_mean"
-    if score != other and other in rows:
-        alt = rows.loc[rows[other].idxmin()]
-        sentence += (f" By regret per episode (rows ran for different numbers of episodes) the "
-                     f"best is row {int(alt['row'])} ({fmt_number(float(alt[other]))} per episode).")
-    return Claim(section, text, bool(verdict), sentence,
-                 {"best row": int(best["row"]), "learning_rate": lr, "critic_learning_rate": clr},
-                 evidence)
+    lead: Comparison | None = None
+    if len(ranked) > 1:
+        lead = compare_means(np.asarray(best["seed_regrets"]),
+                             np.asarray(ranked.iloc[1]["seed_regrets"]))
+    decided = lead is not None and lead.verdict == "confirmed"
+    verdict: Verdict = ("confirmed" if holds else "refuted") if decided else "inconclusive"
+    sentence = (f"Best row {int(best['row'])} ({fmt_regret(best['regret_mean'])}): critic "
+                f"{fmt_lr(clr)} is {rel} policy {fmt_lr(lr)}"
+                + (f"; its lead over row {int(ranked.iloc[1]['row'])} is "
+                   f"{'decided' if decided else 'not decided'}." if lead is not None else "."))
+    return Claim(section, text, verdict, sentence,
+                 f"lead {interval_text(lead.diff, fmt_regret)}" if lead else "–", original,
+                 lead.p_value if lead else math.nan,
+                 numbers={"best row": int(best["row"]), "learning_rate": lr,
+                          "critic_learning_rate": clr})
 
 
-def short_rows_lowest_regret_per_episode(section: str, text: str, rows: pd.DataFrame) -> Claim:
-    """Claim 'the rows the seed ran for fewer episodes (they converged fast) are the best':
-    within each table, the row(s) with the fewest episodes have the lowest regret per
-    episode. ``rows``: columns table, row, episodes, regret_per_episode_mean (and
-    seed_regrets, for the interval of each table's best-short minus best-long difference)."""
-    ok, parts, all_resolved, sizes, decided = True, [], True, [], False
+def short_rows_best(section: str, text: str, rows: pd.DataFrame, original: str = "–") -> Claim:
+    """Claim 'the rows run for fewer episodes (they converged fast) have the lowest regret
+    per episode': in each table, the best shortest row against the best longer row, per-seed
+    regret per episode, decided per table, all tables together. ``rows``: table, row,
+    episodes, regret_per_episode_mean, seed_regrets."""
+    verdicts, parts, estimates, ps = [], [], [], []
     for table, g in rows.groupby("table", sort=True):
         if g["episodes"].nunique() < 2:
-            parts.append(f"Table {int(table)}: every row has {int(g['episodes'].iloc[0])} episodes")
             continue
         short = g[g["episodes"] == g["episodes"].min()]
         long = g[g["episodes"] > g["episodes"].min()]
         bs = short.loc[short["regret_per_episode_mean"].idxmin()]
         bl = long.loc[long["regret_per_episode_mean"].idxmin()]
-        best_short, best_long = float(bs["regret_per_episode_mean"]), float(bl["regret_per_episode_mean"])
-        ok &= best_short < best_long
-        decided = True
-        part = (f"Table {int(table)}: best {int(short['episodes'].iloc[0])}-episode row "
-                f"{fmt_number(best_short)} per episode vs best longer row {fmt_number(best_long)}")
-        a, b = _regrets(bs), _regrets(bl)
-        if a is not None and b is not None:
-            c = compare_means(a / float(bs["episodes"]), b / float(bl["episodes"]))
-            all_resolved &= c.resolved
-            sizes += [c.n_a, c.n_b]
-            part += f" (difference {interval_text(c.diff)}: {c.evidence})"
-        parts.append(part)
-    verdict: bool | None = bool(ok) if decided else None
-    evidence = evidence_text(all_resolved, min(sizes), max(sizes)) if sizes else ""
-    return Claim(section, text, verdict, "; ".join(parts) + ".", {}, evidence)
+        c = compare_means(np.asarray(bs["seed_regrets"]) / float(bs["episodes"]),
+                          np.asarray(bl["seed_regrets"]) / float(bl["episodes"]))
+        verdicts.append(c.verdict)
+        ps.append(c.p_value)
+        parts.append(f"Table {int(table)}: row {int(bs['row'])} {fmt_return(c.mean_a)} vs row "
+                     f"{int(bl['row'])} {fmt_return(c.mean_b)} per episode")
+        estimates.append(f"Table {int(table)} {interval_text(c.diff, fmt_return)}")
+    if not verdicts:
+        return missing_claim(section, text, "no table has rows of different lengths", original)
+    return Claim(section, text, combine(verdicts, "all"), "; ".join(parts) + ".",
+                 "; ".join(estimates), original,
+                 max(ps) if all(math.isfinite(p) for p in ps) else math.nan)
 
 
 def roughness(matrix: np.ndarray) -> float:
@@ -443,226 +292,320 @@ def roughness(matrix: np.ndarray) -> float:
     return float(np.abs(np.diff(mean)).mean()) if mean.size > 1 else 0.0
 
 
-def _subset_roughness(matrix: np.ndarray, k: int, draws: int = MATRIX_BOOT,
+def _subset_roughness(matrix: np.ndarray, k: int, draws: int = MATRIX_DRAWS,
                       seed: int = 0) -> np.ndarray:
-    """Roughness of the mean curve of ``draws`` random k-seed subsets of matrix[S, E]
-    (seeds drawn without replacement): [draws]."""
+    """Roughness of the mean curve of ``draws`` random k-seed subsets of matrix[S, E]."""
     rng = np.random.default_rng(seed)
     idx = np.argsort(rng.random((draws, matrix.shape[0])), axis=1)[:, :k]
-    means = matrix[idx].mean(axis=1)  # [draws, E]
+    means = matrix[idx].mean(axis=1)
     return np.abs(np.diff(means, axis=-1)).mean(axis=-1)
 
 
 def smoother_with_more_seeds(section: str, text: str, few: Mapping[str, np.ndarray],
-                             many: Mapping[str, np.ndarray]) -> Claim:
-    """Claim 'averaging over more seeds gives a smoother mean curve': for each label in both
-    maps, the roughness of the mean curve with more seeds is lower. maps: label -> [S, E].
-
-    Evidence: the many-seed run's k-seed subsets (k: the few-seed run's seeds, drawn
-    without replacement) show how rough a k-seed mean of the same runs is; resolved when
-    the smoother of the two runs is below the central 95% of them."""
+                             many: Mapping[str, np.ndarray], original: str = "–") -> Claim:
+    """Claim 'averaging over more seeds gives a smoother mean curve' (label -> [S, E] maps):
+    per label, the many-seed run's mean curve against the central 95% of the roughness of
+    its own k-seed subsets (k: the few-seed run's seeds): below it confirmed, above it
+    refuted, inside inconclusive; all labels together."""
     labels = [k for k in few if k in many]
-    if not labels:
-        return Claim(section, text, None, "No variant has both a few-seed and a many-seed run.", {})
-    ok, parts, nums, resolved = True, [], {}, True
+    verdicts, parts = [], []
     for k in labels:
         f, m = np.asarray(few[k], np.float64), np.asarray(many[k], np.float64)
-        rf, rm = roughness(f), roughness(m)
-        ok &= rm < rf
-        nums[f"roughness {k} ({f.shape[0]} seeds)"] = rf
-        nums[f"roughness {k} ({m.shape[0]} seeds)"] = rm
-        part = (f"{k}: {fmt_number(rf)} with {f.shape[0]} seeds vs {fmt_number(rm)} with "
-                f"{m.shape[0]} seeds")
-        if f.shape[0] < m.shape[0]:
-            sub = _subset_roughness(m, f.shape[0])
-            lo, hi = np.quantile(sub, [0.025, 0.975])
-            # for: smoother than k-seed means of the same runs; against: the few-seed run is
-            # smoother than those k-seed means
-            resolved &= bool(rm < lo) if rm < rf else bool(rf < lo)
-            part += (f" ({f.shape[0]}-seed subsets of the {m.shape[0]}-seed run: "
-                     f"{fmt_number(float(np.median(sub)))} [{fmt_number(lo)}, {fmt_number(hi)}])")
-        else:
-            resolved = False
-        parts.append(part)
-    n_few = min(np.asarray(few[k]).shape[0] for k in labels)
-    n_many = min(np.asarray(many[k]).shape[0] for k in labels)
-    ev = evidence_text(bool(resolved), n_few, n_many)
-    sentence = ("Mean absolute episode-to-episode change of the mean curve: " + "; ".join(parts)
-                + f" (median and central 95% of {MATRIX_BOOT} random subsets: {ev}).")
-    return Claim(section, text, bool(ok), sentence, nums, ev)
+        if f.shape[0] >= m.shape[0]:
+            verdicts.append("inconclusive")
+            continue
+        sub = _subset_roughness(m, f.shape[0])
+        ci = Interval(roughness(m), *np.quantile(sub, [0.025, 0.975]))
+        rm = ci.estimate
+        verdicts.append("confirmed" if rm < ci.low else "refuted" if rm > ci.high
+                        else "inconclusive")
+        parts.append(f"{k}: {rm:.2f} with {m.shape[0]} seeds, {f.shape[0]}-seed means "
+                     f"{ci.low:.2f}–{ci.high:.2f}")
+    if not parts:
+        return missing_claim(section, text, "no variant has a few-seed and a many-seed run",
+                             original)
+    return Claim(section, text, combine(verdicts, "all"),
+                 "Mean episode-to-episode change of the mean curve: " + "; ".join(parts) + ".",
+                 "; ".join(parts), original)
 
 
-def wall_time_relation(section: str, text: str, time_a: float, time_b: float, label_a: str,
-                       label_b: str, relation: str) -> Claim:
-    """Claim about wall times per seed-episode: a 'longer' than b, or 'similar' (ratio < 1.5)."""
+def wall_time(section: str, text: str, time_a: float, time_b: float, label_a: str,
+              label_b: str, relation: Literal["similar", "longer"], original: str = "–"
+              ) -> Claim:
+    """Claim about wall time per seed and episode: a 'longer' than b (ratio above 1.1) or
+    'similar' (ratio within [1/1.5, 1.5]). One timing per run: decided on the ratio itself."""
     ratio = time_a / time_b if time_b > 0 else math.inf
-    if relation == "longer":
-        verdict = time_a > time_b
-    else:
-        verdict = max(ratio, 1 / ratio if ratio > 0 else math.inf) < SIMILAR_RATIO
-    sentence = (f"Wall time per seed and episode: {label_a} {time_a * 1000:,.1f} ms, {label_b} "
-                f"{time_b * 1000:,.1f} ms ({label_a} / {label_b} = {ratio:.2f}; one measured "
-                f"run each, so no interval).")
-    return Claim(section, text, bool(verdict), sentence,
-                 {f"s per seed-episode {label_a}": time_a, f"s per seed-episode {label_b}": time_b,
-                  "ratio": ratio}, "")
+    point = Interval(ratio, ratio, ratio)
+    verdict: Verdict = (within(point, 1 / SIMILAR_RATIO, SIMILAR_RATIO) if relation == "similar"
+                        else "confirmed" if ratio > 1.1 else "refuted" if ratio < 1 / 1.1
+                        else "inconclusive")
+    sentence = (f"{label_a} {time_a * 1000:,.1f} ms, {label_b} {time_b * 1000:,.1f} ms per seed "
+                f"and episode (one timing per run).")
+    return Claim(section, text, verdict, sentence, f"{ratio:.2f} (ratio)", original)
 
 
-def _per_seed_episode_time(row: pd.Series) -> float:
-    """Wall seconds per (seed, episode); a run derived from a wider one is timed there."""
+# --------------------------------------------------------------------------- the wiring
+
+def _num(x: Any) -> float:
+    """A number from a table cell, nan for None."""
+    return float(x) if x is not None and x == x else math.nan
+
+
+def _time(row: pd.Series) -> float:
     t = row["time_per_seed_episode_s"]
     return float(t) if t is not None and t == t else math.nan
 
 
-def convergence_window(episodes: int) -> int:
-    """Trailing window for 'converged': 100 episodes (gymnasium's), less for short runs."""
-    return int(min(100, max(5, episodes // 5)))
+def _published(rows: pd.DataFrame) -> pd.Series:
+    """Published regret per table row, keyed by (table, row)."""
+    return rows.set_index(["table", "row"])["published_regret"]
 
 
-def check_claims(store: RunStore) -> list[Claim]:
-    """Every inference of the seed (sections 1.3 and 2.3), checked against ``store``."""
+def _row_name(table: int, row: int) -> str:
+    return f"T{table}.{row}"
+
+
+class _Wiring:
+    """Builds one section's claims from a store (the study or one variant's runs)."""
+
+    def __init__(self, store: RunStore, series: str | None, section: str, algo: str, env: str,
+                 tables: tuple[int, ...], figures: tuple[int, ...]) -> None:
+        self.store, self.series, self.section = store, series, section
+        self.algo, self.env, self.tables, self.figures = algo, env, tables, figures
+        self.fig = figures[0]
+        self.pair = figure_pair(store, self.fig, series)
+        self.rows = pd.concat([table_rows(store, t, series) for t in tables])
+        self.threshold = SEED_SOLVED[env]
+        self.out: list[Claim] = []
+
+    def add(self, text: str, build: Callable[[], Claim], needs: bool, missing: str,
+            original: str = "–") -> None:
+        """Append the claim ``build`` makes, or an inconclusive one when ``needs`` fails."""
+        claim = build() if needs else missing_claim(self.section, text, missing, original)
+        self.out.append(claim)
+
+    def m(self, k: int) -> np.ndarray:
+        assert self.pair is not None
+        return self.store.matrix(self.pair[k].name)
+
+    def r(self, k: int, episodes: int | None = None) -> np.ndarray:
+        assert self.pair is not None
+        return self.store.seed_regrets(self.pair[k].name, episodes)
+
+    def common(self) -> int:
+        assert self.pair is not None
+        return int(min(p["episodes_run"] for p in self.pair))
+
+    def published_pair(self) -> str:
+        """'T1.1 160.2k vs T2.1 167.4k': the original's regrets of the figure's two rows."""
+        if self.pair is None:
+            return "–"
+        p = [(int(x["table"]), int(x["row"]), x["published_regret"]) for x in self.pair
+             if x["table"] == x["table"] and x["table"] is not None]
+        if len(p) < 2 or not all(v == v and v is not None for *_, v in p):
+            return "–"
+        return " vs ".join(f"{_row_name(t, r)} {fmt_regret(v)}" for t, r, v in p)
+
+
+def _dqn_claims(w: _Wiring) -> None:
+    s, fig, (t_a, t_b) = w.section, w.fig, w.tables
+    la, lb = "type 1", "type 2"
+    miss = f"Figure {fig} lacks one of its two runs"
+    pairs = []
+    for t, g in w.rows.groupby("table", sort=True):
+        for _, sr in g[g["policy"] == "softmax"].iterrows():
+            for _, er in g[g["policy"] == "epsilon_greedy"].iterrows():
+                pairs.append((f"T{int(t)}", compare_means(sr["seed_regrets"], er["seed_regrets"])))
+    pub = w.rows.assign(p=w.rows["published_regret"].map(_num)) if not w.rows.empty else w.rows
+    won = sum(int(sr.p < er.p) for t, g in pub.groupby("table")
+              for _, sr in g[g["policy"] == "softmax"].iterrows()
+              for _, er in g[g["policy"] == "epsilon_greedy"].iterrows())
+    text = f"In general softmax has lower regret than epsilon-greedy (Tables {t_a}, {t_b})."
+    w.add(text, lambda: pairs_claim(s, text, pairs, "softmax", "epsilon-greedy",
+                                    f"softmax lower in {won}/{len(pairs)} pairs"),
+          bool(pairs), f"Tables {t_a} and {t_b} have no softmax/epsilon-greedy pairs")
+    text = f"Both types vary about equally across seeds (Figure {fig})."
+    w.add(text, lambda: similar_spread(s, text, w.r(0), w.r(1), la, lb,
+                                       f"said of Figure {fig}"), w.pair is not None, miss)
+    if w.env == "CartPole-v1":
+        text = f"Type 1 converges sooner than type 2 (Figure {fig})."
+        w.add(text, lambda: sooner(s, text, w.m(0), w.m(1), la, lb, w.threshold, 100,
+                                   f"said of Figure {fig}"), w.pair is not None, miss)
+        text = "Both types converge to an episodic return of about 250 (Figure 2)."
+        w.add(text, lambda: about(s, text, {la: w.m(0)[:, -100:].mean(axis=1),
+                                            lb: w.m(1)[:, -100:].mean(axis=1)}, 250.0,
+                                  "return over the last 100 episodes", fmt_return,
+                                  "about 250, read from Figure 2"), w.pair is not None, miss)
+        text = (f"Both types solve CartPole-v1: a last-100 mean return above "
+                f"{w.threshold:g} (Figure {fig}).")
+        w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
+                                   evaluation=_evaluations(w), original="solved, from Figure 2"),
+              w.pair is not None, miss)
+    else:
+        text = "Both types converge after about 600 episodes (Figure 3)."
+        w.add(text, lambda: about(s, text, {la: converged_at(w.m(0), 500.0),
+                                            lb: converged_at(w.m(1), 500.0)}, 600.0,
+                                  "episode where the 100-episode mean reaches its final level "
+                                  "(within 25)", fmt_episodes,
+                                  "about 600 episodes, read from Figure 3"),
+              w.pair is not None, miss)
+    text = f"Type 1 has lower regret than type 2 (Figure {fig}'s rows)."
+    w.add(text, lambda: lower_values(s, text, w.r(0, w.common()), w.r(1, w.common()), la, lb,
+                                     original=w.published_pair()), w.pair is not None, miss)
+    ra = table_runs(w.store, t_a, w.series).set_index("row")
+    rb = table_runs(w.store, t_b, w.series).set_index("row")
+    common = sorted(set(ra.index) & set(rb.index))
+    rowpairs = [(f"row {int(r)}", compare_means(w.store.seed_regrets(ra.loc[r, "run_id"]),
+                                                w.store.seed_regrets(rb.loc[r, "run_id"])))
+                for r in common]
+    won = sum(int(_num(ra.loc[r, "published_regret"]) < _num(rb.loc[r, "published_regret"]))
+              for r in common)
+    text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
+    w.add(text, lambda: pairs_claim(s, text, rowpairs, la, lb,
+                                    f"type 1 lower in {won}/{len(common)} rows"),
+          bool(common), f"Tables {t_a} and {t_b} share no rows")
+    text = "Both types take about the same wall time."
+    w.add(text, lambda: wall_time(s, text, _time(w.pair[0]), _time(w.pair[1]), la, lb,
+                                  "similar", "about 20 min each" if w.env == "CartPole-v1"
+                                  else "30–40 min each"), w.pair is not None, miss)
+    if w.env == "Acrobot-v1":
+        many = figure_pair(w.store, 4, w.series)
+        text = "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3)."
+        w.add(text, lambda: smoother_with_more_seeds(
+            s, text, {la: w.m(0), lb: w.m(1)},
+            {la: w.store.matrix(many[0].name), lb: w.store.matrix(many[1].name)},
+            "Figure 4 slightly smoother"), w.pair is not None and many is not None,
+            "Figure 3 or 4 lacks a run")
+
+
+def _evaluations(w: _Wiring) -> dict[str, np.ndarray] | None:
+    """label -> per-seed greedy evaluation means of the figure's two runs (if evaluated)."""
+    if w.pair is None:
+        return None
+    labels = ("type 1", "type 2") if w.algo == "dqn" else ("without baseline", "with baseline")
+    out = {}
+    for label, row in zip(labels, w.pair):
+        ev = w.store.evaluation.get(row.name)
+        if ev is not None and not ev.empty:
+            out[label] = ev.groupby("seed")["return"].mean().to_numpy()
+    return out or None
+
+
+def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
+    s, fig, (t_a, t_b) = w.section, w.fig, w.tables
+    la, lb = "without baseline", "with baseline"
+    miss = f"Figure {fig} lacks one of its two runs"
+    text = (f"The 32-neuron rows, run for fewer episodes, have the lowest regret per episode "
+            f"(Tables {t_a}, {t_b}).")
+    w.add(text, lambda: short_rows_best(s, text, w.rows, "the 500-episode rows converge fast"),
+          not w.rows.empty, "no table rows")
+    relation: Literal["lower", "equal"] = "lower" if w.env == "CartPole-v1" else "equal"
+    rb = table_rows(w.store, t_b, w.series)
+    best_pub = rb.loc[rb["published_regret"].idxmin()] if not rb.empty else None
+    text = (f"The lowest-regret with-baseline row has a critic learning rate "
+            f"{'lower than' if relation == 'lower' else 'equal to'} the policy's (Table {t_b}).")
+    w.add(text, lambda: best_row_relation(
+        s, text, rb, relation,
+        f"row {int(best_pub['row'])}: critic {fmt_lr(best_pub['critic_learning_rate'])}, policy "
+        f"{fmt_lr(best_pub['learning_rate'])}" if best_pub is not None else "–"),
+        not rb.empty, f"Table {t_b} has no runs")
+    text = f"The baseline lowers the variance across seeds (Figure {fig})."
+    w.add(text, lambda: lower_spread(s, text, w.r(1), w.r(0), lb, la, f"said of Figure {fig}"),
+          w.pair is not None, miss)
+    text = f"The baseline variant converges faster (Figure {fig})."
+    w.add(text, lambda: sooner(s, text, w.m(1), w.m(0), lb, la, w.threshold, 100,
+                               f"said of Figure {fig}"), w.pair is not None, miss)
+    if w.env == "Acrobot-v1":
+        for k, label, target in ((1, lb, 200.0), (0, la, 400.0)):
+            text = (f"{label.capitalize()} reaches a return of −100 by about episode "
+                    f"{target:.0f} (Figure 6).")
+            w.add(text, lambda k=k, label=label, target=target, text=text: about(
+                s, text, {label: first_reaching(w.m(k), -100.0, 20)}, target,
+                "first episode with a 20-episode mean ≥ −100", fmt_episodes,
+                f"about episode {target:.0f}, read from Figure 6"), w.pair is not None, miss)
+    text = f"The baseline variant has lower regret (Figure {fig}'s rows)."
+    w.add(text, lambda: lower_values(s, text, w.r(1, w.common()), w.r(0, w.common()), lb, la,
+                                     original=w.published_pair()), w.pair is not None, miss)
+    if matched is not None:
+        with_b, without = matched
+        text = (f"The baseline variant has lower regret, at the same policy step size "
+                f"(Figure {fig}'s setting, ablation).")
+        e = int(min(w.store.runs.loc[with_b, "episodes_run"],
+                    w.store.runs.loc[without, "episodes_run"]))
+        w.add(text, lambda: lower_values(s, text, w.store.seed_regrets(with_b, e),
+                                         w.store.seed_regrets(without, e), lb, la,
+                                         original="not run in the original"), True, "")
+    many = many_seed_runs(w.store, fig, w.series)
+    m0, m1 = many[many["variant_key"] == 0], many[many["variant_key"] == 1]
+    if not m0.empty and not m1.empty:
+        a, b = m1.index[0], m0.index[0]
+        n = int(many["n_seeds"].min())
+        text = f"The baseline lowers the variance across seeds (Figure {fig}, {n} seeds)."
+        w.add(text, lambda: lower_spread(s, text, w.store.seed_regrets(a),
+                                         w.store.seed_regrets(b), lb, la,
+                                         f"said of Figure {fig}"), True, "")
+        text = f"The baseline variant has lower regret (Figure {fig}, {n} seeds)."
+        w.add(text, lambda: lower_values(s, text, w.store.seed_regrets(a),
+                                         w.store.seed_regrets(b), lb, la,
+                                         original=w.published_pair()), True, "")
+    text = (f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
+            f"(Figure {fig}).")
+    w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
+                               evaluation=_evaluations(w), original=f"solved, from Figure {fig}"),
+          w.pair is not None, miss)
+    text = "The baseline variant takes longer to train (it also trains a critic)."
+    w.add(text, lambda: wall_time(s, text, _time(w.pair[1]), _time(w.pair[0]), lb, la, "longer",
+                                  "2.6 vs 1.2 min" if w.env == "CartPole-v1" else "1.2 vs 1 min"),
+          w.pair is not None, miss)
+
+
+def check_claims(store: RunStore, series: str | None = None,
+                 matched: Mapping[str, tuple[str, str]] | None = None) -> list[Claim]:
+    """Every inference of the original report, checked on the study's runs (``series``
+    None) or on a variant's (e.g. 'replica'), with Holm's adjustment over the list.
+    ``matched``: env -> (with-baseline run, without-baseline run) at the same policy step
+    size (the ablation), for the baseline claim at a matched step size."""
     out: list[Claim] = []
     for title, algo, env, tables, figures in SECTIONS:
-        thr, gym = SEED_SOLVED[env], solved_threshold(env)  # the seed's criterion, gymnasium's
-        fig = figures[0]
-        pair = figure_pair(store, fig)
-        win = convergence_window(min(int(p["episodes_run"]) for p in pair)) if pair else 100
-        miss = f"Figure {fig} lacks one of its two runs"
-        t_a, t_b = tables
-        rows = pd.concat([table_rows(store, t) for t in tables])
+        w = _Wiring(store, series, title, algo, env, tables, figures)
         if algo == "dqn":
-            la, lb = "type 1", "type 2"
-            text = (f"In general softmax has lower regret than epsilon-greedy "
-                    f"(Tables {t_a}, {t_b}).")
-            out.append(softmax_beats_epsilon(title, text, rows) if not rows.empty
-                       else missing_claim(title, text, f"Tables {t_a} and {t_b} have no runs"))
-            text = f"Both types vary about equally across seeds (Figure {fig})."
-            out.append(similar_variance(title, text, store.matrix(pair[0].name),
-                                          store.matrix(pair[1].name), la, lb)
-                       if pair else missing_claim(title, text, miss))
-            if env == "CartPole-v1":
-                text = f"Type 1 converges sooner than type 2 (Figure {fig})."
-                out.append(converges_sooner(title, text, store.matrix(pair[0].name),
-                                              store.matrix(pair[1].name), la, lb, thr, win)
-                           if pair else missing_claim(title, text, miss))
-            text = f"Type 1 has lower regret than type 2 (Figure {fig} runs)."
-            out.append(lower_regret(title, text, store.seed_regrets(pair[0].name),
-                                      store.seed_regrets(pair[1].name), la, lb)
-                       if pair else missing_claim(title, text, miss))
-            text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
-            out.append(_rowwise_regret(store, title, text, t_a, t_b, la, lb))
-            text = (f"Both types solve {env} (the seed's criterion: mean of the last 100 "
-                    f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
-            if pair:
-                out.append(solved(title, text, {la: store.matrix(pair[0].name),
-                                                   lb: store.matrix(pair[1].name)}, thr,
-                                    also=gym if gym != thr else None))
-            else:
-                out.append(missing_claim(title, text, miss))
-            text = "Both types take about the same wall time."
-            out.append(wall_time_relation(title, text, _per_seed_episode_time(pair[0]),
-                                            _per_seed_episode_time(pair[1]), la, lb, "similar")
-                       if pair else missing_claim(title, text, miss))
-            if env == "Acrobot-v1":
-                text = ("Averaging over more seeds gives a smoother learning curve "
-                        "(Figure 4 against Figure 3).")
-                many = figure_pair(store, 4)
-                if pair and many:
-                    out.append(smoother_with_more_seeds(
-                        title, text, {la: store.matrix(pair[0].name), lb: store.matrix(pair[1].name)},
-                        {la: store.matrix(many[0].name), lb: store.matrix(many[1].name)}))
-                else:
-                    out.append(missing_claim(title, text, "Figure 3 or 4 lacks a run"))
+            _dqn_claims(w)
         else:
-            la, lb = "without baseline", "with baseline"
-            text = (f"The rows run for fewer episodes (32 neurons, they converge fast) have the "
-                    f"lowest regret per episode (Tables {t_a}, {t_b}).")
-            out.append(short_rows_lowest_regret_per_episode(title, text, rows)
-                       if not rows.empty else missing_claim(title, text, "no table rows"))
-            relation = "lower" if env == "CartPole-v1" else "equal"
-            text = (f"The regret-optimal with-baseline configuration has a critic learning rate "
-                    f"{relation} {'than' if relation == 'lower' else 'to'} the policy learning rate "
-                    f"(Table {t_b}).")
-            rb = table_rows(store, t_b)
-            out.append(best_row_relation(title, text, rb, relation) if not rb.empty
-                       else missing_claim(title, text, f"Table {t_b} has no runs"))
-            text = f"The baseline lowers the variance across seeds (Figure {fig})."
-            out.append(lower_variance(title, text, store.matrix(pair[1].name),
-                                        store.matrix(pair[0].name), lb, la)
-                       if pair else missing_claim(title, text, miss))
-            text = f"The baseline variant converges faster (Figure {fig})."
-            out.append(converges_sooner(title, text, store.matrix(pair[1].name),
-                                          store.matrix(pair[0].name), lb, la, thr, win)
-                       if pair else missing_claim(title, text, miss))
-            text = f"The baseline variant has lower regret (Figure {fig} runs)."
-            out.append(lower_regret(title, text, store.seed_regrets(pair[1].name),
-                                      store.seed_regrets(pair[0].name), lb, la)
-                       if pair else missing_claim(title, text, miss))
-            text = (f"Both variants solve {env} (the seed's criterion: mean of the last 100 "
-                    f"episodes ≥ {thr:g}; gymnasium's threshold {gym:g} is given beside it).")
-            out.append(solved(title, text, {la: store.matrix(pair[0].name),
-                                              lb: store.matrix(pair[1].name)}, thr,
-                               also=gym if gym != thr else None)
-                       if pair else missing_claim(title, text, miss))
-            many = many_seed_runs(store, fig)
-            m0, m1 = many[many["variant_key"] == 0], many[many["variant_key"] == 1]
-            n = int(many["n_seeds"].min()) if not many.empty else 0
-            text = f"The baseline lowers the variance across seeds (Figure {fig}, {n} seeds)."
-            if not m0.empty and not m1.empty:
-                a, b = m1.index[0], m0.index[0]
-                out.append(lower_variance(title, text, store.matrix(a), store.matrix(b), lb, la))
-                text = f"The baseline variant has lower regret (Figure {fig}, {n} seeds)."
-                out.append(lower_regret(title, text, store.seed_regrets(a),
-                                          store.seed_regrets(b), lb, la))
-            text = "The baseline variant takes longer to train (it also trains a critic)."
-            out.append(wall_time_relation(title, text, _per_seed_episode_time(pair[1]),
-                                            _per_seed_episode_time(pair[0]), lb, la, "longer")
-                       if pair else missing_claim(title, text, miss))
-    return out
+            pair = (matched or {}).get(env)
+            ok = pair is not None and all(r in store.runs.index for r in pair)
+            _reinforce_claims(w, pair if ok else None)
+        out += w.out
+    return with_holm(out)
 
 
-def _rowwise_regret(store: RunStore, title: str, text: str, t_a: int, t_b: int, la: str,
-                    lb: str) -> Claim:
-    """Matched rows of two tables (same row number): in how many is a's regret lower?"""
-    ra = table_runs(store, t_a).set_index("row")
-    rb = table_runs(store, t_b).set_index("row")
-    common = sorted(set(ra.index) & set(rb.index))
-    if not common:
-        return missing_claim(title, text, f"Tables {t_a} and {t_b} share no rows")
-    parts, wins, res_a, res_b, n = [], 0, 0, 0, []
-    for r in common:
-        c = compare_means(store.seed_regrets(ra.loc[r, "run_id"]),
-                            store.seed_regrets(rb.loc[r, "run_id"]))
-        wins += c.diff.estimate < 0
-        res_a += c.resolved and c.diff.high < 0
-        res_b += c.resolved and c.diff.low > 0
-        n += [c.n_a, c.n_b]
-        parts.append(f"row {int(r)}: {fmt_number(c.mean_a)} vs {fmt_number(c.mean_b)}, "
-                     f"difference {interval_text(c.diff)} ({c.evidence})")
-    verdict = wins * 2 > len(common)
-    sentence = (f"{la} has the lower mean regret in {wins} of {len(common)} matched rows ("
-                + "; ".join(parts) + f"); resolved (95% bootstrap CI excludes 0): {res_a} rows "
-                f"for {la}, {res_b} for {lb}.")
-    return Claim(title, text, verdict, sentence, {"wins": wins, "rows": len(common),
-                                                    "resolved wins": res_a, "resolved losses": res_b},
-                   evidence_text(2 * (res_a if verdict else res_b) > len(common), min(n), max(n)))
+def with_holm(claims: list[Claim]) -> list[Claim]:
+    """The claims with ``holm`` set: a decided verdict stays only while its Holm-adjusted
+    p-value (over every claim that has a p-value) is below 0.05; claims without a test keep
+    their verdict."""
+    adjusted = holm([c.p_value for c in claims])
+    return [replace(c, holm=(c.verdict if not math.isfinite(p) or p < 0.05
+                             else "inconclusive")) for c, p in zip(claims, adjusted)]
 
 
 def claims_table(claims: list[Claim]) -> pd.DataFrame:
-    """Display form of the claims: section, the seed's claim, verdict, evidence, finding."""
+    """One line per claim: claim, what the original says, our estimate [95% CI], P(improvement),
+    p, verdict and the verdict after Holm's adjustment."""
     return pd.DataFrame({
-        "section": [c.section for c in claims],
-        "the seed's claim": [c.text for c in claims],
-        "verdict": [c.verdict_text for c in claims],
-        "evidence": [c.evidence or "–" for c in claims],
-        "what our data show": [c.sentence for c in claims],
+        "Claim": [c.text for c in claims],
+        "The original": [c.original for c in claims],
+        "Our estimate [95% CI]": [c.estimate for c in claims],
+        "P(impr.)": [f"{c.poi:.2f}" if math.isfinite(c.poi) else "–" for c in claims],
+        "p": [("<0.001" if c.p_value < 0.001 else f"{c.p_value:.2g}")
+              if math.isfinite(c.p_value) else "–" for c in claims],
+        "Verdict": [c.verdict for c in claims],
+        "Holm": [c.holm or c.verdict for c in claims],
     })
 
 
 def claims_summary(claims: list[Claim]) -> pd.DataFrame:
-    """Counts of verdicts per section: section, supported, not supported, undecided."""
-    t = claims_table(claims)
-    out = pd.DataFrame({"section": list(dict.fromkeys(t["section"]))})
-    for v in ("supported", "not supported", "undecided"):
-        out[v] = [int(((t["section"] == s) & (t["verdict"] == v)).sum()) for s in out["section"]]
+    """Counts of verdicts per section: section, confirmed, refuted, inconclusive."""
+    sections = list(dict.fromkeys(c.section for c in claims))
+    out = pd.DataFrame({"Section": sections})
+    for v in VERDICTS:
+        out[v] = [sum(c.section == s and c.verdict == v for c in claims) for s in sections]
     return out

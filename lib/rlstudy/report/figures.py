@@ -1,20 +1,29 @@
-"""The original's figures from our runs: curves per figure, captions with the seed counts,
-and the matplotlib figures.
+"""The report's figures as matplotlib Figures with their captions: the original's Figures
+2-6 from our runs (mean over seeds with a 95% interval band), the scatter of ours and the
+replica's regret against the published, and the forest plot of the claims' effects.
+
+Each function returns (Figure or None when there is nothing to draw, caption text); the
+caption is also the image's alt text (:func:`rlstudy.report.html.figure_html`).
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
-from rlstudy.envs import solved_threshold
-from rlstudy.report.html import caption_html
-from rlstudy.report.original import SEED_FIGURES
+from rlstudy.report.claims import Claim
+from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
+from rlstudy.report.tables import reproduction
 
+__all__ = ["SMOOTH", "VERDICT_COLORS", "figure_label", "figure_curves", "figure_caption",
+           "figure_plot", "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
-__all__ = ["figure_label", "figure_curves", "figure_caption", "figure_plot", "many_seed_plot"]
+SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
+VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "inconclusive": "#8a8a8a"}
 
 
 def figure_label(row: pd.Series) -> str:
@@ -33,46 +42,116 @@ def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
     return out
 
 
+def _band_text(env: str) -> str:
+    return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
+            f"interval (bands that do not overlap differ); dotted: the original's solved bar "
+            f"({SEED_SOLVED[env]:g}).")
+
+
 def figure_caption(store: RunStore, figure: int) -> str:
-    """'Figure N: <seed caption>, mean over S seeds, band ±1 std.' with S from the data."""
+    """'Figure N: <the original's caption>, S seeds. Lines ..., bands ...' from the data."""
     runs = figure_runs(store, figure)
     seeds = sorted(set(int(s) for s in runs["n_seeds"])) if not runs.empty else []
     s = " / ".join(str(x) for x in seeds) if seeds else "no"
-    return (f"Figure {figure}: {SEED_FIGURES[figure].caption}; mean over {s} seeds, "
-            f"shaded band ±1 std across seeds.")
+    return (f"Figure {figure}: {SEED_FIGURES[figure].caption}, {s} seeds. "
+            f"{_band_text(SEED_FIGURES[figure].env)}")
 
 
-def _curves_plot(curves: dict[str, pd.DataFrame], env: str) -> Any:
-    """A matplotlib Figure of learning curves with the env's solved threshold dotted."""
+def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6) -> Any:
+    """A matplotlib Figure of learning curves (smoothed, 95% bands) with the original's
+    solved bar dotted."""
     import matplotlib.pyplot as plt
 
     from rlstudy.plots import plot_learning_curves
 
-    fig, ax = plt.subplots(figsize=(7.5, 3.9))
-    plot_learning_curves(curves, ax=ax, optimal=solved_threshold(env))
+    fig, ax = plt.subplots(figsize=(7.5, height))
+    plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED[env], smooth=SMOOTH, band="ci")
     ax.legend(loc="lower right", frameon=True, fontsize=8)
+    fig.tight_layout()
     return fig
 
 
-def figure_plot(store: RunStore, figure: int, env: str) -> tuple[Any, str]:
-    """(a matplotlib Figure of the seed figure's curves or None when it has no runs, its
-    caption as HTML). The dotted line is the env's solved threshold."""
-    caption = caption_html(figure_caption(store, figure)
-                           + f" Dotted line: the solved threshold ({solved_threshold(env):g}).")
+def figure_plot(store: RunStore, figure: int) -> tuple[Any, str]:
+    """(the original's Figure ``figure`` from our runs, or None without runs; its caption)."""
     curves = figure_curves(store, figure)
-    if not curves:
-        return None, "<p class='missing'>No runs for this figure.</p>" + caption
-    return _curves_plot(curves, env), caption
+    caption = figure_caption(store, figure)
+    return (curves_plot(curves, SEED_FIGURES[figure].env) if curves else None), caption
 
 
-def many_seed_plot(store: RunStore, figure: int, env: str) -> tuple[Any, str]:
-    """(Figure, caption HTML) of :func:`many_seed_runs`; (None, a notice) without them."""
+def many_seed_plot(store: RunStore, figure: int) -> tuple[Any, str]:
+    """(the wider runs behind Figure ``figure``, e.g. 20 seeds, or None; its caption)."""
     runs = many_seed_runs(store, figure)
+    env = SEED_FIGURES[figure].env
     if runs.empty:
-        return None, f"<p class='missing'>No many-seed runs for Figure {figure}.</p>"
+        return None, f"Figure {figure} has no wider runs."
     seeds = " / ".join(str(int(n)) for n in sorted(set(runs["n_seeds"])))
     curves = {figure_label(row): store.returns[i] for i, row in runs.iterrows()}
-    caption = caption_html(f"Figure {figure} with {seeds} seeds: {SEED_FIGURES[figure].caption};"
-                           f" the same configurations as Figure {figure} (its seeds 0–4 are "
-                           f"these runs' first five), shaded band ±1 std across seeds.")
-    return _curves_plot(curves, env), caption
+    caption = (f"Figure {figure}b: Figure {figure}'s configurations with {seeds} seeds (its "
+               f"seeds 0–4 are these runs' first five). {_band_text(env)}")
+    return curves_plot(curves, env), caption
+
+
+def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
+    """Figure ``number``: our regret and the replica's against the published, every table
+    row named (T1.1 ...), 95% t intervals as bars, log axes, the line y = x."""
+    import matplotlib.pyplot as plt
+
+    from rlstudy.plots import plot_scatter
+
+    rep = reproduction(store)
+    if rep.empty:
+        return None, f"Figure {number}: no table rows yet."
+    rep = rep[np.isfinite(rep["published"].astype(float))]
+
+    def frame(prefix: str) -> pd.DataFrame:
+        ok = rep[f"{prefix}_ci"].map(lambda c: c is not None)
+        r = rep[ok]
+        return pd.DataFrame({"x": r["published"], "y": r[f"{prefix}_mean"],
+                             "low": [c.low for c in r[f"{prefix}_ci"]],
+                             "high": [c.high for c in r[f"{prefix}_ci"]], "name": r["name"]})
+
+    fig, ax = plt.subplots(figsize=(7.2, 6.2))
+    points = {"ours (corrected code)": frame("ours")}
+    if rep["replica_ci"].map(lambda c: c is not None).any():
+        points["replica (the original's code)"] = frame("replica")
+    plot_scatter(points, ax=ax, xlabel="published regret (the original report)",
+                 ylabel="our regret (mean over seeds, 95% interval)")
+    fig.tight_layout()
+    caption = (f"Figure {number}: regret of every table row, ours and the replica's against "
+               f"the published value (log axes). Points on the dashed line y = x match the "
+               f"original; a bar that crosses it is within the published value.")
+    return fig, caption
+
+
+def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[Any, str]:
+    """Figure ``number``: every claim with a relative effect, its estimate and 95% interval,
+    coloured by verdict; right of zero is the direction the original claims."""
+    import matplotlib.pyplot as plt
+
+    from rlstudy.plots import plot_forest
+
+    shown = [c for c in claims if c.effect is not None and math.isfinite(c.effect.estimate)]
+    if not shown:
+        return None, f"Figure {number}: no claim has an effect to draw."
+    clip = 1.5
+    fig, ax = plt.subplots(figsize=(7.5, 0.3 * len(shown) + 1.0))
+    plot_forest([_short(c) for c in shown],
+                [float(np.clip(c.effect.estimate, -clip, clip)) for c in shown],
+                [float(np.clip(c.effect.low, -clip, clip)) for c in shown],
+                [float(np.clip(c.effect.high, -clip, clip)) for c in shown],
+                [VERDICT_COLORS[c.verdict] for c in shown], ax=ax,
+                xlabel="effect in the direction the original claims (fraction of the other "
+                       "side's mean)")
+    ax.set_xlim(-clip * 1.05, clip * 1.05)
+    fig.tight_layout()
+    caption = (f"Figure {number}: {title or 'the original claims'} that compare two groups: "
+               f"the estimated effect (dot) and its 95% interval (bar), as a fraction of the "
+               f"other group's mean, clipped at ±{clip:g}; green confirmed, red refuted, grey "
+               f"inconclusive. Right of 0: as the original claims.")
+    return fig, caption
+
+
+def _short(c: Claim, width: int = 70) -> str:
+    text = c.text if len(c.text) <= width else c.text[: width - 1] + "…"
+    return text
+

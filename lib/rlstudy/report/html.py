@@ -1,29 +1,57 @@
-"""HTML fragments of the report: tables, captions, sections, lists, claims and equations,
-escaped. The page's CSS is :mod:`rlstudy.report.page`'s.
+"""HTML fragments of the report, every text escaped: tables (a newline in a cell is a line
+break), captions, figures as embedded PNGs whose alt text is their caption, sections,
+lists, the claims' table with coloured verdicts, and equations. The page's CSS is
+:mod:`rlstudy.report.page`'s.
 """
 
 from __future__ import annotations
 
+import base64
 import html
-from collections.abc import Iterable
+import io
+from collections.abc import Iterable, Sequence
+from typing import Any
 
 import pandas as pd
 
-from rlstudy.report.claims import Claim
+from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.original import SEED_TABLES
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import format_table, table_rows
+from rlstudy.report.tables import format_table
+
+__all__ = ["html_table", "caption_html", "figure_html", "tables_html", "section_html",
+           "paragraph_html", "bullets_html", "missing_html", "claims_html", "equation_html"]
 
 
-__all__ = ["html_table", "caption_html", "tables_html", "section_html", "bullets_html",
-           "missing_html", "claims_html", "equation_html"]
+def _cell(value: Any) -> str:
+    text = "–" if value is None or (isinstance(value, float) and value != value) else str(value)
+    return html.escape(text).replace("\n", "<br>")
 
 
-def html_table(df: pd.DataFrame, wrap: bool = False) -> str:
-    """A plain, print-friendly HTML table (escaped, no index); ``wrap``: cells may wrap
-    at spaces in print (for wide tables)."""
-    classes = "rl-table rl-wrap" if wrap else "rl-table"
-    return df.to_html(index=False, classes=classes, border=0, escape=True, na_rep="–")
+def html_table(df: pd.DataFrame, classes: str = "", widths: Sequence[float] | None = None,
+               cell_classes: dict[str, Sequence[str]] | None = None) -> str:
+    """A plain, print-friendly HTML table (escaped, no index). ``widths``: the columns'
+    shares of the width (they wrap within them); ``cell_classes``: column -> one CSS class
+    per row (e.g. a verdict's colour)."""
+    cols = list(df.columns)
+    colgroup = ""
+    if widths is not None:
+        total = float(sum(widths))
+        colgroup = "<colgroup>" + "".join(f'<col style="width:{100 * w / total:.1f}%">'
+                                          for w in widths) + "</colgroup>"
+    head = "".join(f"<th>{_cell(c)}</th>" for c in cols)
+    body = []
+    for i, (_, row) in enumerate(df.iterrows()):
+        cells = []
+        for c in cols:
+            cls = (cell_classes or {}).get(c)
+            attr = f' class="{html.escape(cls[i])}"' if cls is not None else ""
+            cells.append(f"<td{attr}>{_cell(row[c])}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    names = " ".join(["rl-table"] + (["rl-fixed"] if widths is not None else []) +
+                     ([classes] if classes else []))
+    return (f'<table class="{names}">{colgroup}<thead><tr>{head}</tr></thead>'
+            f'<tbody>{"".join(body)}</tbody></table>')
 
 
 def caption_html(text: str) -> str:
@@ -32,16 +60,36 @@ def caption_html(text: str) -> str:
     return f'<p class="caption"><b>{html.escape(head)}:</b>{html.escape(rest)}</p>'
 
 
+def figure_html(fig: Any, caption: str, dpi: int = 110) -> str:
+    """A matplotlib Figure as an embedded PNG (closed afterwards) whose alt text is its
+    caption, with the caption below; only the caption when ``fig`` is None."""
+    if fig is None:
+        return f"<p class='missing'>{html.escape(caption)}</p>"
+    import matplotlib.pyplot as plt
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight",
+                metadata={"Software": None})
+    plt.close(fig)
+    data = base64.b64encode(buf.getvalue()).decode()
+    return (f'<figure class="rl-figure"><img alt="{html.escape(caption)}" '
+            f'src="data:image/png;base64,{data}">{caption_html(caption)}</figure>')
+
+
 def tables_html(store: RunStore, tables: Iterable[int]) -> str:
-    """Each seed table's caption and our rows beside the published ones, as HTML."""
+    """Each original table: its caption, then our rows beside the replica's and the
+    published ones."""
     parts = []
     for t in tables:
-        rows, spec = table_rows(store, t), SEED_TABLES[t]
-        parts.append(caption_html(f"Table {t}: {spec.caption} ({spec.algorithm}, {spec.variant}). "
-                                  "Our regret is mean ± std over seeds; the seed's published "
-                                  "regret is beside it."))
-        parts.append("<p class='missing'>No runs for this table.</p>" if rows.empty
-                     else html_table(format_table(rows, t)))
+        spec = SEED_TABLES[t]
+        df = format_table(store, t)
+        parts.append(caption_html(
+            f"Table {t}: {spec.caption}. Regret is mean ± std over seeds with the 95% interval "
+            f"of the mean below it, for our corrected code and for the replica of the "
+            f"original's code; the published regret is beside them, and ✓ marks it inside an "
+            f"interval."))
+        parts.append("<p class='missing'>No runs for this table.</p>" if df.empty else
+                     html_table(df, widths=[4, 20, 10, 15, 15, 8, 13, 15]))
     return "".join(parts)
 
 
@@ -51,9 +99,15 @@ def section_html(heading: str, text: str = "", level: int = 3) -> str:
     return f"<h{level}>{html.escape(heading)}</h{level}>{para}"
 
 
-def bullets_html(items: Iterable[str]) -> str:
-    """An escaped bullet list."""
-    return "<ul>" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + "</ul>"
+def paragraph_html(text: str) -> str:
+    """One escaped paragraph."""
+    return f"<p>{html.escape(text)}</p>"
+
+
+def bullets_html(items: Iterable[str], ordered: bool = False) -> str:
+    """An escaped bullet (or numbered) list."""
+    tag = "ol" if ordered else "ul"
+    return f"<{tag}>" + "".join(f"<li>{html.escape(t)}</li>" for t in items) + f"</{tag}>"
 
 
 def missing_html(missing: pd.DataFrame) -> str:
@@ -68,22 +122,20 @@ def missing_html(missing: pd.DataFrame) -> str:
             f"<ul>{items}</ul></div>")
 
 
-def claims_html(claims: list[Claim]) -> str:
-    """The claims as a list: the seed's claim, the verdict (coloured), evidence, finding."""
-    items = []
-    for c in claims:
-        cls = "verdict-" + c.verdict_text.replace(" ", "-")
-        ev = f" ({c.evidence})" if c.evidence else ""
-        items.append(f'<li><p><i>Seed: {html.escape(c.text)}</i><br><span class="{cls}">'
-                     f"{c.verdict_text.capitalize()}</span>{html.escape(ev)}. "
-                     f"{html.escape(c.sentence)}</p></li>")
-    return f'<ol class="claims">{"".join(items)}</ol>'
+def claims_html(claims: list[Claim], sentences: bool = True) -> str:
+    """The claims as one table (claim, the original, our estimate, P(improvement), p,
+    verdict, Holm), verdicts coloured; with ``sentences`` each claim's finding below it."""
+    df = claims_table(claims)
+    if sentences:
+        df["Claim"] = [f"{c.text}\n→ {c.sentence}" for c in claims]
+    classes = {"Verdict": [f"verdict-{v}" for v in df["Verdict"]],
+               "Holm": [f"verdict-{v}" for v in df["Holm"]]}
+    return html_table(df, widths=[40, 14, 18, 6, 6, 9, 9], cell_classes=classes)
 
 
 def equation_html(name: str, tex: str, scale: float = 0.5) -> str:
     """One equation as an embedded PNG (matplotlib mathtext) with its name; ``scale``
     maps the PNG's pixels (drawn at 200 dpi) to CSS pixels, so all equations share a size."""
-    import base64
     import struct
 
     from rlstudy.plots import render_math
@@ -93,4 +145,3 @@ def equation_html(name: str, tex: str, scale: float = 0.5) -> str:
     data = base64.b64encode(png).decode()
     return (f'<p class="equation"><b>{html.escape(name)}</b>:<br><img alt="{html.escape(tex)}" '
             f'src="data:image/png;base64,{data}" style="width:{width * scale:.0f}px"></p>')
-

@@ -12,7 +12,7 @@ from rlstudy.report.original import EQUATIONS
 from rlstudy.report.store import RunStore, study_runs
 
 
-__all__ = ["method_settings", "equations", "method_text"]
+__all__ = ["verdict_rule", "method_settings", "equations", "method_text"]
 
 
 _DQN_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per episode (cap)"),
@@ -75,15 +75,30 @@ def method_text(store: RunStore, algorithm: str) -> str:
     if algorithm == "dqn":
         return (f"A shared layer of {g('shared_hidden', '?')} ReLU units feeds a value stream of "
                 f"{g('value_hidden', '?')} and an advantage stream of {g('advantage_hidden', '?')}"
-                f" ReLU units; the aggregation is taken per state over the actions "
-                f"({g('aggregation_scope', '?')}). TD(0) targets from a target network updated "
-                f"by '{g('target_update', '?')}' every {g('target_update_every', '?')} gradient "
-                f"steps; replay buffer {g('buffer_size', '?')} transitions, batch "
-                f"{g('batch_size', '?')}, γ = {g('gamma', '?')}, at most {g('max_steps', '?')} "
-                f"steps per episode; bootstrapping continues on truncation.")
+                f" ReLU units; the mean or max of the advantages is taken per state, over its "
+                f"actions. TD(0) targets come from a target network copied every "
+                f"{g('target_update_every', '?')} gradient steps; the replay buffer holds "
+                f"{g('buffer_size', '?')} transitions, a batch has {g('batch_size', '?')}, "
+                f"γ = {g('gamma', '?')}, an episode lasts at most {g('max_steps', '?')} steps and "
+                f"an episode cut by that limit still bootstraps.")
     return (f"A policy network with one hidden ReLU layer (widths {g('policy_hidden', '?')}) "
             f"gives action probabilities; the with-baseline variant adds a critic of "
-            f"{g('critic_hidden', '?')} hidden ReLU units trained with a "
-            f"{g('critic_target', '?')} target and detached in the actor's loss. "
-            f"γ = {g('gamma', '?')}, at most {g('max_steps', '?')} steps per episode, per-episode "
-            f"standardisation of the weights: {g('normalize', '?')}.")
+            f"{g('critic_hidden', '?')} hidden ReLU units that learns by TD(0) and is detached "
+            f"in the actor's loss. γ = {g('gamma', '?')}, at most {g('max_steps', '?')} steps "
+            f"per episode, and the weights G − V are standardised within each episode.")
+
+
+def verdict_rule(n_claims: int, n_tests: int) -> str:
+    """The report's one verdict rule, stated once, with the number of comparisons."""
+    return (f"Every claim of the original is decided by one rule, on a 95% interval whose "
+            f"coverage holds at 5 seeds: Welch's t interval for a difference of two means, "
+            f"Student's t interval for one mean, the F interval for a ratio of spreads. "
+            f"Confirmed: the whole interval lies on the side the original claims; refuted: it "
+            f"lies on the other side; inconclusive: it reaches both (for “about x” claims, the "
+            f"sides are inside and outside ±25% of x; for “about the same”, a ratio within "
+            f"1/1.5–1.5). P(improvement), the chance that a random seed of one side beats one "
+            f"of the other, and the p-value are shown beside the interval and never decide on "
+            f"their own. The report checks {n_claims} claims, {n_tests} of them by a test with a "
+            f"p-value; by chance alone about one in twenty such tests would come out decided, "
+            f"so each verdict is also given after Holm's adjustment over those {n_tests} tests "
+            f"(family-wise error 5%).")

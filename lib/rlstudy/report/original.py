@@ -1,5 +1,6 @@
-"""The original report's layout as data: its Tables 1-8 and Figures 2-6, the episodes each
-row ran, its sections, its solved criterion and its equations. No numbers of ours here.
+"""The original report as data: its citation, its Tables 1-8 and Figures 2-6, the episodes
+each row ran, its sections, its solved criterion, its equations and the defects of its code
+(each with what we do instead). No numbers of ours here.
 """
 
 from __future__ import annotations
@@ -7,13 +8,69 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-__all__ = ["TableSpec", "FigureSpec", "SEED_TABLES", "SEED_FIGURES", "seed_episodes",
-           "SEED_SOLVED", "SECTIONS", "EQUATIONS"]
+__all__ = ["CITATION", "Defect", "DEFECTS", "TableSpec", "FigureSpec", "SEED_TABLES",
+           "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS"]
+
+#: The original report, as its title page gives it.
+CITATION = ("S. B. Gadipudi and S. S. Ramanujam, \u201cCS6700: Reinforcement Learning, "
+            "Programming Assignment 2\u201d (Dueling DQN and Monte-Carlo REINFORCE on CartPole-v1 "
+            "and Acrobot-v1), course report, April 6, 2024")
+
+
+@dataclass(frozen=True)
+class Defect:
+    """One defect of the original's code: what its listing does, what we do instead, and
+    the config option that switches it back on (for the replica and the ablations)."""
+
+    number: int
+    name: str
+    original: str
+    ours: str
+    option: str  # the config field = value that turns it on (appendix only)
+
+
+DEFECTS: tuple[Defect, ...] = (
+    Defect(1, "batch-wide aggregation",
+           "the dueling head subtracts the mean (type 1) or max (type 2) of the advantages over "
+           "the whole batch, so a state's Q-values depend on the other states sampled with it",
+           "the mean or max is taken per state, over its actions",
+           "aggregation_scope: batch"),
+    Defect(2, "target sync by episode",
+           "its text copies the target network every 20 steps, its code at every update of "
+           "every 20th episode and never in between",
+           "the target is copied every 20 gradient steps",
+           "target_sync: seed_episodes"),
+    Defect(3, "time limit as termination",
+           "the old gym API's one done flag ends the 500-step time limit like a failure, so the "
+           "last step of a cut episode does not bootstrap",
+           "a cut episode bootstraps; only a real termination stops it",
+           "time_limit_as_termination: true"),
+    Defect(4, "an untrained, mis-scaled baseline",
+           "the critic's loss reaches a copy of its outputs, so the critic never learns, and its "
+           "raw value is subtracted from standardised returns",
+           "the critic learns by TD(0) as the text says, and the baseline is subtracted before "
+           "standardising, detached in the actor's loss",
+           "critic_trained: false, baseline_scale: raw"),
+    Defect(5, "the same start state every episode",
+           "the env is reset with the same seed at every episode",
+           "each env is seeded once, at its first reset",
+           "reset_seed_every_episode: true"),
+    Defect(6, "weights built before seeding",
+           "the REINFORCE networks are built before the seed is set, so their initial weights "
+           "are not reproducible",
+           "every network is built after seeding, from its seed alone",
+           "(not an option: it only changes which initial weights a seed gets)"),
+    Defect(7, "totals over runs of different lengths",
+           "Tables 5-8 compare total regret of 500- and 1000-episode rows",
+           "regret per episode is shown beside the total, and rows of different lengths are "
+           "compared over their common episodes",
+           "(the report's, not a run's)"),
+)
 
 
 @dataclass(frozen=True)
 class TableSpec:
-    """One of the seed's hyper-parameter tables."""
+    """One of the original's hyper-parameter tables."""
 
     algorithm: str
     env: str
@@ -24,7 +81,7 @@ class TableSpec:
 
 @dataclass(frozen=True)
 class FigureSpec:
-    """One of the seed's learning-curve figures."""
+    """One of the original's learning-curve figures."""
 
     algorithm: str
     env: str

@@ -16,7 +16,7 @@ from rlstudy.report.store import RunStore
 from rlstudy.results import package_versions
 
 
-__all__ = ["timing_table", "elapsed_s", "provenance_table"]
+__all__ = ["timing_table", "timing_summary", "elapsed_s", "provenance_table"]
 
 
 def timing_table(store: RunStore) -> pd.DataFrame:
@@ -88,3 +88,26 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
              if k in ("python", "rlstudy", "pandas", "matplotlib", "seaborn", "nbconvert",
                       "papermill", "weasyprint")]
     return pd.DataFrame(rows, columns=["item", "value"])
+
+
+def timing_summary(store: RunStore) -> pd.DataFrame:
+    """Training time per part of the study (algorithm, env; the replica and the ablations
+    apart): runs, seeds trained, minutes of training summed, and env steps per second summed
+    over a run's seeds (runs that take their seeds from a wider run are not counted twice)."""
+    r = store.runs[store.runs["results_from"].isna()].copy()
+    if r.empty:
+        return pd.DataFrame(columns=["Part", "Runs", "Seeds", "Training (min)", "Steps/s"])
+    part = np.where(r["run_id"].str.startswith("ablations/"), "ablations",
+                    np.where(r["series"].notna(), r["series"].fillna(""), "study"))
+    r["part"] = [f"{'Dueling DQN' if a == 'dqn' else 'REINFORCE'}, {e} ({p})"
+                 for a, e, p in zip(r["algorithm"], r["env"], part)]
+    g = r.groupby("part", sort=True)
+    return pd.DataFrame({
+        "Part": list(g.groups),
+        "Runs": g.size().to_numpy(),
+        "Seeds": g["n_seeds"].sum().to_numpy(),
+        "Training (min)": [f"{w / 60:,.1f}" for w in g["wall_time_s"].sum().to_numpy(float)],
+        "Steps/s": [f"{n / w:,.0f}" if w else "–" for n, w in
+                    zip(g["seed_steps"].sum().to_numpy(float),
+                        g["wall_time_s"].sum().to_numpy(float))],
+    })

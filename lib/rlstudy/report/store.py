@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass, field
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -18,8 +19,8 @@ from rlstudy.results import load_evaluation, load_run
 
 
 
-__all__ = ["discover_runs", "variant_label", "RunStore", "load_runs", "table_runs", "study_runs",
-           "figure_runs", "figure_pair", "many_seed_runs"]
+__all__ = ["discover_runs", "variant_label", "series_of", "RunStore", "load_runs", "table_runs",
+           "study_runs", "other_runs", "figure_runs", "figure_pair", "many_seed_runs"]
 
 
 log = logging.getLogger(__name__)
@@ -66,15 +67,30 @@ class RunStore:
     def config(self, run_id: str) -> dict[str, Any]:
         return self.meta[run_id]["config"]
 
-    def seed_regrets(self, run_id: str) -> np.ndarray:
-        """Per-seed regret of one run: [S], sorted by seed."""
-        return np.asarray(self.runs.loc[run_id, "seed_regrets"], np.float64)
+    def seed_regrets(self, run_id: str, episodes: int | None = None) -> np.ndarray:
+        """Per-seed regret of one run: [S], sorted by seed; over its first ``episodes``
+        episodes only when given (to compare runs of different lengths)."""
+        if episodes is None:
+            return np.asarray(self.runs.loc[run_id, "seed_regrets"], np.float64)
+        optimal = float(self.config(run_id)["optimal_return"])
+        return (optimal - self.matrix(run_id)[:, :episodes]).sum(axis=1)
+
+    def series_of(self, run_id: str) -> str | None:
+        """The variant a run belongs to (e.g. 'replica'), None for the study itself."""
+        value = self.runs.loc[run_id, "series"]
+        return value if isinstance(value, str) else None
 
 
 _RUN_FIELDS = ["algorithm", "env", "table", "row", "figure", "label", "episodes", "policy",
                "temperature", "epsilon", "epsilon_min", "epsilon_decay", "learning_rate",
                "aggregation", "baseline", "policy_hidden", "critic_hidden",
                "critic_learning_rate", "optimal_return", "published_regret"]
+
+
+def series_of(meta: dict[str, Any]) -> str | None:
+    """The variant (e.g. 'replica') a run's meta.json says it belongs to; None: the study."""
+    value = (meta.get("inputs") or {}).get("variant")
+    return value if isinstance(value, str) else None
 
 
 def _stray(run_id: str, meta: dict[str, Any]) -> str | None:
@@ -85,6 +101,8 @@ def _stray(run_id: str, meta: dict[str, Any]) -> str | None:
         return None
     expected = Path(params_file).with_suffix("").as_posix()
     expected = expected[len("params/"):] if expected.startswith("params/") else expected
+    if series_of(meta):
+        expected = f"{series_of(meta)}/{expected}"
     if expected != run_id:
         return f"it was trained from {params_file}, whose run folder is {expected}"
     return None
@@ -118,7 +136,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
             continue
         rm, rs = mean_std(r)
         pm, ps = mean_std(rpe)
-        row = {"run_id": run_id, "path": str(d), "name": d.name}
+        row = {"run_id": run_id, "path": str(d), "name": d.name, "series": series_of(meta)}
         row.update({k: cfg.get(k) for k in _RUN_FIELDS})
         n_ep = int(ret.groupby("seed")["episode"].count().max())
         source = meta.get("results_from") or {}
@@ -144,7 +162,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
         metas[run_id] = meta
         if ev is not None:
             evaluations[run_id] = ev
-    runs = pd.DataFrame(rows, columns=["run_id", "path", "name", *_RUN_FIELDS, "variant",
+    runs = pd.DataFrame(rows, columns=["run_id", "path", "name", "series", *_RUN_FIELDS, "variant",
                                        "variant_key", "n_seeds", "episodes_run", "regret_mean",
                                        "regret_std", "seed_regrets", "regret_per_episode_mean",
                                        "regret_per_episode_std", "wall_time_s", "seed_steps",
@@ -154,9 +172,16 @@ def load_runs(runs_root: str | Path) -> RunStore:
     return RunStore(root, runs, returns, metas, skipped, evaluations)
 
 
-def table_runs(store: RunStore, table: int) -> pd.DataFrame:
-    """The runs of one table, one per row (duplicates: the one with fewest seeds), by row."""
+def _series(store: RunStore, series: str | None) -> pd.DataFrame:
+    """The runs of the study (``series`` None) or of one variant, e.g. 'replica'."""
     runs = store.runs
+    return runs[runs["series"].isna()] if series is None else runs[runs["series"] == series]
+
+
+def table_runs(store: RunStore, table: int, series: str | None = None) -> pd.DataFrame:
+    """The runs of one table, one per row (duplicates: the one with fewest seeds), by row;
+    of the study, or of a variant (``series``, e.g. 'replica')."""
+    runs = _series(store, series)
     t = runs[runs["table"] == table]
     if t.empty:
         return t
@@ -169,35 +194,47 @@ def table_runs(store: RunStore, table: int) -> pd.DataFrame:
 
 
 def study_runs(store: RunStore) -> list[str]:
-    """Run ids of the study itself: every run but the ablations (which change its settings)."""
-    return [i for i in store.runs.index if not str(i).startswith("ablations/")]
+    """Run ids of the study itself: every run but the ablations (which change its settings)
+    and the variants' runs (the replica)."""
+    return [i for i in _series(store, None).index if not str(i).startswith("ablations/")]
 
 
-def figure_runs(store: RunStore, figure: int) -> pd.DataFrame:
+def other_runs(store: RunStore, read: Iterable[str] = ()) -> list[str]:
+    """The study's runs that belong to no table or figure: a user's own params files (not
+    the ablations, nor the wider runs behind a figure, fig<N>-..., nor the runs in ``read``,
+    which other sections show)."""
+    r = store.runs.loc[study_runs(store)]
+    keep = r["table"].isna() & r["figure"].isna() & ~r["name"].str.match(r"fig\d+-") & \
+        ~r.index.isin(list(read))
+    return list(r.index[keep])
+
+
+def figure_runs(store: RunStore, figure: int, series: str | None = None) -> pd.DataFrame:
     """The runs drawn in one figure: those whose config.figure equals it; if none, the
-    seed's (table, row) pairs for it. Ordered type 1 / without baseline first."""
-    runs = store.runs
+    original's (table, row) pairs for it. Ordered type 1 / without baseline first."""
+    runs = _series(store, series)
     f = runs[runs["figure"] == figure]
     if f.empty:
         spec = SEED_FIGURES[figure]
-        picks = [table_runs(store, t).query("row == @r") for t, r in spec.default_rows]
+        picks = [table_runs(store, t, series).query("row == @r") for t, r in spec.default_rows]
         picks = [p for p in picks if not p.empty]
         f = pd.concat(picks) if picks else runs.iloc[0:0]
     return f.sort_values(["variant_key", "run_id"])
 
 
-def figure_pair(store: RunStore, figure: int) -> tuple[pd.Series, pd.Series] | None:
+def figure_pair(store: RunStore, figure: int, series: str | None = None
+                ) -> tuple[pd.Series, pd.Series] | None:
     """(type 1 / without-baseline run, type 2 / with-baseline run) of a figure, or None."""
-    f = figure_runs(store, figure)
+    f = figure_runs(store, figure, series)
     a, b = f[f["variant_key"] == 0], f[f["variant_key"] == 1]
     if a.empty or b.empty:
         return None
     return a.iloc[0], b.iloc[0]
 
 
-def many_seed_runs(store: RunStore, figure: int) -> pd.DataFrame:
+def many_seed_runs(store: RunStore, figure: int, series: str | None = None) -> pd.DataFrame:
     """The wider runs behind a figure (params named fig<N>-…, not themselves in a figure or
     table), e.g. Figures 5-6's 20-seed runs; ordered without baseline / type 1 first."""
-    r = store.runs
+    r = _series(store, series)
     pick = r[r["name"].str.startswith(f"fig{figure}-") & r["figure"].isna() & r["table"].isna()]
     return pick.sort_values(["variant_key", "run_id"])

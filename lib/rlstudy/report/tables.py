@@ -1,28 +1,51 @@
-"""The report's tables as data: each original table's rows beside ours, the greedy
-evaluation, and what is missing.
+"""The report's tables as data: each original table's rows beside ours and the replica's,
+the reproduction of every row (for the summary and the scatter), the seeds that never
+learn, the greedy evaluation against both solved bars, the other runs, and what is missing.
+
+Intervals of a mean over seeds are Student's t intervals (their coverage holds at 5
+seeds); a row is *within* the published value when our interval contains it.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from rlstudy.metrics import evaluation_means
-from rlstudy.report.original import SEED_FIGURES, SEED_TABLES, seed_episodes
-from rlstudy.report.store import RunStore, figure_runs, study_runs, table_runs
-from rlstudy.report.text import bounds_text, fmt_pm, fmt_value, interval_text
-from rlstudy.stats import final_returns, mean_ci
+from rlstudy.envs import solved_threshold
+from rlstudy.layout import SETTINGS_FOLDERS
+from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
+from rlstudy.report.store import RunStore, figure_runs, other_runs, study_runs, table_runs
+from rlstudy.report.text import fmt_lr, fmt_pm, fmt_regret, fmt_return, interval_text
+from rlstudy.report.verdicts import at_least
+from rlstudy.stats import Interval, t_interval
+
+__all__ = ["defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
+           "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
+           "study_table_ids", "REPLICA"]
+
+REPLICA = "replica"  # the variant that runs the original's code, defects and all
 
 
-__all__ = ["table_rows", "format_table", "missing_runs", "evaluation_table"]
+def defects_table(options: bool = False) -> pd.DataFrame:
+    """The original's defects, numbered: what its code does and what ours does instead, or
+    (``options``) the config option that switches each back on."""
+    if options:
+        return pd.DataFrame({"#": [d.number for d in DEFECTS], "Defect": [d.name for d in DEFECTS],
+                             "Option": [d.option for d in DEFECTS]})
+    return pd.DataFrame({"#": [d.number for d in DEFECTS], "Defect": [d.name for d in DEFECTS],
+                         "The original's code": [d.original for d in DEFECTS],
+                         "Ours": [d.ours for d in DEFECTS]})
 
 
-def table_rows(store: RunStore, table: int) -> pd.DataFrame:
+def table_rows(store: RunStore, table: int, series: str | None = None) -> pd.DataFrame:
     """Numbers of one table, one row per run: configuration, our regret (mean, std over
-    seeds), regret per episode, the seed's published regret and published per episode."""
-    t = table_runs(store, table).copy()
+    seeds), regret per episode, the published regret and published per episode."""
+    t = table_runs(store, table, series).copy()
     if t.empty:
         return t
     t["published_per_episode"] = t["published_regret"] / [
@@ -30,50 +53,211 @@ def table_rows(store: RunStore, table: int) -> pd.DataFrame:
     return t.reset_index(drop=True)
 
 
-def format_table(rows: pd.DataFrame, table: int) -> pd.DataFrame:
-    """The display form of :func:`table_rows`: strings, the seed's columns first."""
-    spec = SEED_TABLES[table]
-    out = pd.DataFrame({"Row": rows["row"].astype(int)})
-    if spec.algorithm == "dqn":
-        eps = rows["policy"] == "epsilon_greedy"
-        out["Policy"] = np.where(eps, "epsilon-greedy", "softmax")
-        out["Epsilon / tau"] = [fmt_value(e if g else t) for e, t, g in
-                                zip(rows["epsilon"], rows["temperature"], eps)]
-        out["Epsilon min"] = [fmt_value(v) if g else "–" for v, g in zip(rows["epsilon_min"], eps)]
-        out["Epsilon decay"] = [fmt_value(v) if g else "–" for v, g in zip(rows["epsilon_decay"], eps)]
-        out["Learning rate"] = rows["learning_rate"].map(fmt_value)
-    else:
-        out["Policy hidden"] = rows["policy_hidden"].map(fmt_value)
-        out["Policy learning rate"] = rows["learning_rate"].map(fmt_value)
-        if spec.variant == "with baseline":
-            out["Critic hidden"] = rows["critic_hidden"].map(fmt_value)
-            out["Critic learning rate"] = rows["critic_learning_rate"].map(fmt_value)
-    out["Episodes"] = rows["episodes_run"].astype(int)
-    out["Seeds"] = rows["n_seeds"].astype(int)
-    out["Our regret (mean ± std)"] = [fmt_pm(m, s) for m, s in
-                                      zip(rows["regret_mean"], rows["regret_std"])]
-    out["95% CI of the mean"] = [bounds_text(mean_ci(r)) for r in rows["seed_regrets"]]
-    out["Our regret / episode"] = [fmt_pm(m, s, 2) for m, s in zip(
-        rows["regret_per_episode_mean"], rows["regret_per_episode_std"])]
-    out["Published regret"] = [f"{v:,.1f}" if v == v and v is not None else "–"
-                               for v in rows["published_regret"]]
-    out["Published / episode"] = [f"{v:,.2f}" if v == v and v is not None else "–"
-                                  for v in rows["published_per_episode"]]
-    return out
+def configuration_text(row: pd.Series | dict[str, Any]) -> str:
+    """A row's settings in plain words: 'softmax τ = 1, lr 1e-4' or 'policy 32 units, lr
+    1e-2; critic 16 units, lr 5e-3'."""
+    if row.get("algorithm") == "dqn":
+        if row.get("policy") == "epsilon_greedy":
+            head = (f"ε-greedy ε = {row['epsilon']:g} → {fmt_lr(row['epsilon_min'])} "
+                    f"(×{row['epsilon_decay']:g})")
+        else:
+            head = f"softmax τ = {row['temperature']:g}"
+        return f"{head}, lr {fmt_lr(row['learning_rate'])}"
+    text = f"policy {int(row['policy_hidden'])} units, lr {fmt_lr(row['learning_rate'])}"
+    if row.get("baseline"):
+        text += (f"; critic {int(row['critic_hidden'])} units, lr "
+                 f"{fmt_lr(row['critic_learning_rate'])}")
+    return text
+
+
+def position(ci: Interval, value: float) -> str:
+    """Where ``value`` lies against our interval: 'within', or our run is 'below'/'above' it."""
+    if not math.isfinite(value):
+        return "–"
+    return "below" if ci.high < value else "above" if ci.low > value else "within"
+
+
+def reproduction(store: RunStore) -> pd.DataFrame:
+    """One line per table row with both our run and the published value: the row's name
+    (T1.1), env, algorithm, configuration, published regret, ours and the replica's mean,
+    std and t interval, ours and the replica's position against the published value, the
+    seeds that never learn, and regret per episode."""
+    out = []
+    for t in SEED_TABLES:
+        ours, rep = table_rows(store, t), table_rows(store, t, REPLICA).set_index("row")
+        for _, r in ours.iterrows():
+            pub = float(r["published_regret"]) if r["published_regret"] == r["published_regret"] \
+                and r["published_regret"] is not None else math.nan
+            ci = t_interval(r["seed_regrets"])
+            line = {"name": f"T{t}.{int(r['row'])}", "table": t, "row": int(r["row"]),
+                    "env": r["env"], "algorithm": r["algorithm"], "variant": r["variant"],
+                    "configuration": configuration_text(r), "run_id": r["run_id"],
+                    "episodes": int(r["episodes_run"]), "seeds": int(r["n_seeds"]),
+                    "published": pub, "published_per_episode": r["published_per_episode"],
+                    "ours_mean": r["regret_mean"], "ours_std": r["regret_std"], "ours_ci": ci,
+                    "ours_position": position(ci, pub),
+                    "ours_per_episode": r["regret_per_episode_mean"],
+                    "never_learned": int(never_learned(store, r["run_id"]).sum()),
+                    "replica_mean": math.nan, "replica_std": math.nan, "replica_ci": None,
+                    "replica_position": "–", "replica_run_id": None}
+            if int(r["row"]) in rep.index:
+                q = rep.loc[int(r["row"])]
+                rci = t_interval(q["seed_regrets"])
+                line.update(replica_mean=q["regret_mean"], replica_std=q["regret_std"],
+                            replica_ci=rci, replica_position=position(rci, pub),
+                            replica_run_id=q["run_id"])
+            out.append(line)
+    return pd.DataFrame(out)
+
+
+def _cell(mean: float, std: float, ci: Interval | None) -> str:
+    """'130.9k ± 12.3k\n[115.6k, 146.2k]' (the newline becomes a line break in HTML)."""
+    if ci is None or not math.isfinite(mean):
+        return "–"
+    return f"{fmt_pm(mean, std)}\n{interval_text(ci, fmt_regret).split(' ', 1)[1]}"
+
+
+_MARK = {"within": "✓ within", "below": "below", "above": "above", "–": "–"}
+
+
+def format_table(store: RunStore, table: int) -> pd.DataFrame:
+    """Display form of one original table: row, configuration, episodes × seeds, our regret
+    and the replica's (mean ± std over seeds, 95% t interval below it), the published
+    regret, where it lies against each interval, and regret per episode (ours / published)."""
+    rep = reproduction(store)
+    rep = rep[rep["table"] == table] if not rep.empty else rep
+    if rep.empty:
+        return pd.DataFrame()
+    return pd.DataFrame({
+        "Row": rep["row"].astype(int),
+        "Configuration": rep["configuration"],
+        "Episodes × seeds": [f"{e:,} × {s}" for e, s in zip(rep["episodes"], rep["seeds"])],
+        "Ours: regret\n[95% CI]": [_cell(m, s, c) for m, s, c in
+                                   zip(rep["ours_mean"], rep["ours_std"], rep["ours_ci"])],
+        "Replica: regret\n[95% CI]": [_cell(m, s, c) for m, s, c in
+                                      zip(rep["replica_mean"], rep["replica_std"],
+                                          rep["replica_ci"])],
+        "Published": rep["published"].map(fmt_regret),
+        "Published vs ours / replica": [f"{_MARK[a]} / {_MARK[b]}" for a, b in
+                                        zip(rep["ours_position"], rep["replica_position"])],
+        "Per episode: ours / published": [f"{fmt_return(a)} / {fmt_return(b)}" for a, b in
+                                          zip(rep["ours_per_episode"],
+                                              rep["published_per_episode"])],
+    }).reset_index(drop=True)
+
+
+def _floor(config: dict[str, Any]) -> float:
+    """The worst episodic return with unit rewards per step: optimal - max_steps
+    (CartPole-v1: 0, Acrobot-v1: -500)."""
+    return float(config["optimal_return"]) - float(config.get("max_steps") or 500)
+
+
+def never_learned(store: RunStore, run_id: str, window: int = 20) -> np.ndarray:
+    """Per seed (sorted), True when no trailing ``window``-episode mean return ever rises
+    more than 5% of the return range above the env's floor: [S] bool."""
+    cfg = store.config(run_id)
+    m = store.matrix(run_id)
+    w = min(window, m.shape[1])
+    kernel = np.ones(w) / w
+    best = np.array([np.convolve(x, kernel, mode="valid").max() for x in m])
+    span = float(cfg["optimal_return"]) - _floor(cfg)
+    return best <= _floor(cfg) + 0.05 * span
+
+
+def failure_table(store: RunStore) -> pd.DataFrame:
+    """Per table row with a seed that never learns: how many of its seeds, our regret with
+    and without them, beside the published regret."""
+    rows = []
+    for _, r in reproduction(store).iterrows():
+        dead = never_learned(store, r["run_id"])
+        if not dead.any():
+            continue
+        regrets = store.seed_regrets(r["run_id"])
+        alive = regrets[~dead]
+        rows.append({
+            "Row": r["name"], "Configuration": r["configuration"],
+            "Seeds that never learn": f"{int(dead.sum())} of {dead.size}",
+            "Ours: all seeds": fmt_regret(regrets.mean()),
+            "Ours: without them": fmt_regret(alive.mean()) if alive.size else "–",
+            "Published": fmt_regret(r["published"]),
+        })
+    return pd.DataFrame(rows, columns=["Row", "Configuration", "Seeds that never learn",
+                                       "Ours: all seeds", "Ours: without them", "Published"])
+
+
+def _bar(ci: Interval, threshold: float) -> str:
+    return {"confirmed": "yes", "refuted": "no", "inconclusive": "unclear"}[at_least(ci, threshold)]
+
+
+def solved_table(store: RunStore) -> pd.DataFrame:
+    """Is each figure's run solved? The mean over seeds of the last 100 training returns and
+    of the greedy evaluation returns (95% t intervals), against the original's bar and
+    gymnasium's, side by side: yes (the interval is above the bar), no (below), unclear."""
+    rows = []
+    for f in SEED_FIGURES:
+        for run_id, r in figure_runs(store, f).iterrows():
+            env = r["env"]
+            train = t_interval(store.matrix(run_id)[:, -100:].mean(axis=1))
+            ev = store.evaluation.get(run_id)
+            greedy = (t_interval(ev.groupby("seed")["return"].mean().to_numpy())
+                      if ev is not None and not ev.empty else None)
+            bars = {"original": SEED_SOLVED[env], "gymnasium": solved_threshold(env)}
+            row = {"Figure": f, "Run": r["label"] or r["variant"],
+                   "Seeds": int(r["n_seeds"]),
+                   "Training, last 100": interval_text(train, fmt_return),
+                   "Greedy evaluation": interval_text(greedy, fmt_return)}
+            for who, bar in bars.items():
+                row[f"{who.capitalize()}'s bar"] = (
+                    f"{bar:g}: {_bar(train, bar)} / " +
+                    (_bar(greedy, bar) if greedy is not None else "–"))
+            rows.append(row)
+    return pd.DataFrame(rows, columns=["Figure", "Run", "Seeds", "Training, last 100",
+                                       "Greedy evaluation", "Original's bar", "Gymnasium's bar"])
+
+
+def other_runs_table(store: RunStore, read: Iterable[str] = ()) -> pd.DataFrame:
+    """Every finished run that belongs to no table or figure (a user's own params files) and
+    is not in ``read`` (the runs other sections show): its env, algorithm, configuration,
+    episodes × seeds and regret."""
+    rows = []
+    for run_id in other_runs(store, read):
+        r = store.runs.loc[run_id]
+        rows.append({"Run": r["label"] or r["name"], "Env": r["env"],
+                     "Algorithm": "Dueling DQN" if r["algorithm"] == "dqn" else "REINFORCE",
+                     "Configuration": f"{r['variant']}; {configuration_text(r)}",
+                     "Episodes × seeds": f"{int(r['episodes_run']):,} × {int(r['n_seeds'])}",
+                     "Regret [95% CI]": interval_text(t_interval(store.seed_regrets(run_id)),
+                                                      fmt_regret),
+                     "run_id": run_id})
+    return pd.DataFrame(rows, columns=["Run", "Env", "Algorithm", "Configuration",
+                                       "Episodes × seeds", "Regret [95% CI]", "run_id"])
 
 
 def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.DataFrame:
-    """What the report lacks: table rows with no run, figures with fewer than two curves,
-    params files (params/<algo>/<env>/<name>.yaml) without a finished run, and run folders
+    """What the report lacks: table rows with no run (of the study or of the replica),
+    figures with fewer than two curves, params files without a finished run, and run folders
     left out (stray or unreadable)."""
     out = []
-    runs = store.runs
-    for t, spec in SEED_TABLES.items():
-        have = set(int(r) for r in runs.loc[runs["table"] == t, "row"].dropna())
-        for r in range(1, spec.n_rows + 1):
-            if r not in have:
-                out.append({"what": f"Table {t}, row {r}", "detail": f"no run has table: {t}, "
-                            f"row: {r} ({spec.algorithm}, {spec.env}, {spec.variant})"})
+    for series in (None, REPLICA):
+        runs = store.runs[store.runs["series"].isna()] if series is None else \
+            store.runs[store.runs["series"] == series]
+        if series is not None and runs.empty and not store.runs.empty and \
+                not _replica_expected(params_dir):
+            continue
+        lacking = []
+        for t, spec in SEED_TABLES.items():
+            have = set(int(r) for r in runs.loc[runs["table"] == t, "row"].dropna())
+            lacking += [(t, r, spec) for r in range(1, spec.n_rows + 1) if r not in have]
+        if series is not None and lacking:  # one line for the variant's rows
+            out.append({"what": f"The {series}",
+                        "detail": f"{len(lacking)} of {sum(s.n_rows for s in SEED_TABLES.values())}"
+                                  f" table rows have no finished run: "
+                                  + ", ".join(f"T{t}.{r}" for t, r, _ in lacking)})
+            continue
+        for t, r, spec in lacking:
+            out.append({"what": f"Table {t}, row {r}",
+                        "detail": f"no finished run ({spec.algorithm}, {spec.env}, "
+                                  f"{spec.variant})"})
     for f in SEED_FIGURES:
         n = len(figure_runs(store, f))
         if n < 2:
@@ -82,7 +266,7 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
         pdir = Path(params_dir)
         for y in sorted(pdir.rglob("*.yaml")):
             rel = y.relative_to(pdir)
-            if rel.parts[0] == "profiles" or len(rel.parts) < 3:
+            if rel.parts[0] in SETTINGS_FOLDERS or len(rel.parts) < 3:
                 continue
             run_dir = store.root / rel.with_suffix("")
             if not (run_dir / "meta.json").is_file():
@@ -93,30 +277,13 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
     return pd.DataFrame(out, columns=["what", "detail"])
 
 
-def evaluation_table(store: RunStore) -> pd.DataFrame:
-    """Greedy evaluation of the trained agents, one row per run with evaluation.csv (but
-    the ablations, which have their own tables): evaluation return mean over seeds [95%
-    CI] beside the training return over the last 100 episodes [95% CI]."""
-    rows = []
-    r = store.runs.loc[study_runs(store)].sort_values(["algorithm", "env", "table", "row", "figure", "run_id"], na_position="last")
-    for run_id, row in r.iterrows():
-        ev = store.evaluation.get(run_id)
-        if ev is None or ev.empty:
-            continue
-        cfg = store.config(run_id)
-        how = ("greedy" if cfg.get("algorithm") == "dqn"
-               else "sampled policy" if cfg.get("eval_sample") else "policy's mode")
-        per_seed = evaluation_means(ev).to_numpy()
-        train = final_returns(store.matrix(run_id), 100).mean(axis=1)
-        rows.append({
-            "run": run_id,
-            "table": (f"{int(row['table'])}.{int(row['row'])}" if row["table"] == row["table"]
-                      and row["table"] is not None else "–"),
-            "seeds": int(row["n_seeds"]), "episodes per seed": int(ev.groupby("seed").size().max()),
-            "acting": how,
-            "evaluation return [95% CI]": interval_text(mean_ci(per_seed)),
-            "training, last 100 episodes [95% CI]": interval_text(mean_ci(train)),
-        })
-    return pd.DataFrame(rows, columns=["run", "table", "seeds", "episodes per seed", "acting",
-                                       "evaluation return [95% CI]",
-                                       "training, last 100 episodes [95% CI]"])
+def _replica_expected(params_dir: str | Path | None) -> bool:
+    return params_dir is not None and (Path(params_dir) / "variants" / f"{REPLICA}.yaml").is_file()
+
+
+def study_table_ids(store: RunStore) -> list[str]:
+    """The study's run ids in reading order (algorithm, env, table, row, figure)."""
+    r = store.runs.loc[study_runs(store)]
+    return list(r.sort_values(["algorithm", "env", "table", "row", "figure", "run_id"],
+                              na_position="last").index)
+

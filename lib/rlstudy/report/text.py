@@ -1,45 +1,106 @@
 """Number formats, one per quantity, and intervals as text.
+
+Regret is printed in thousands with one decimal ("160.2k"), regret per episode and returns
+with one decimal, learning rates as "1e-3", episodes as whole numbers, probabilities and
+p-values with two digits. Every table and sentence of the report formats through here.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from rlstudy.stats import Interval
 
+__all__ = ["fmt_value", "fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr",
+           "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "interval_text", "bounds_text"]
 
-__all__ = ["fmt_value", "fmt_pm", "fmt_number", "interval_text", "bounds_text"]
+Fmt = Callable[[float], str]
+
+
+def _finite(x: Any) -> bool:
+    return x is not None and isinstance(x, (int, float, np.integer, np.floating)) and \
+        math.isfinite(float(x))
 
 
 def fmt_value(x: Any) -> str:
-    if x is None or (isinstance(x, float) and not np.isfinite(x)):
+    """A config value as a reader writes it: 1e-3 for small numbers, plain integers."""
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if not _finite(x):
         return "–"
     if isinstance(x, (int, np.integer)):
         return f"{x:d}"
     x = float(x)
-    if x != 0 and (abs(x) < 1e-2 or abs(x) >= 1e5):
-        return f"{x:.2e}".replace("e-0", "e-").replace("e+0", "e")
+    if x != 0 and abs(x) < 1e-2:
+        return fmt_lr(x)
     return f"{x:g}"
 
 
-def fmt_pm(m: float, s: float, digits: int = 1) -> str:
-    return f"{m:,.{digits}f} ± {s:,.{digits}f}"
+def fmt_lr(x: Any) -> str:
+    """A learning rate: 1e-3, 5e-3, 0.01 -> 1e-2."""
+    if not _finite(x):
+        return "–"
+    mant, exp = f"{float(x):.0e}".split("e")
+    return f"{mant}e{int(exp)}"
 
 
-def fmt_number(x: float) -> str:
-    """Numbers as the report prints them: thousands separators, 1 decimal (3 if small)."""
-    if x is None or not np.isfinite(x):
-        return "n/a"
+def fmt_regret(x: Any) -> str:
+    """Regret (and differences of regret) in thousands: 160.2k."""
+    return f"{float(x) / 1000:,.1f}k" if _finite(x) else "–"
+
+
+def fmt_return(x: Any) -> str:
+    """A return or regret per episode: one decimal."""
+    return f"{float(x):,.1f}" if _finite(x) else "–"
+
+
+def fmt_number(x: Any) -> str:
+    """A plain measured number: thousands separators, one decimal (three digits if small)."""
+    if not _finite(x):
+        return "–"
+    x = float(x)
     return f"{x:,.1f}" if abs(x) >= 10 else f"{x:,.3g}"
 
 
-def interval_text(ci: Interval, fmt: Any = None) -> str:
-    """'12.3 [10.1, 14.2]' with the report's number format."""
-    return ci.format(fmt or fmt_number)
+def fmt_episodes(x: Any) -> str:
+    """An episode count or index."""
+    return f"{float(x):,.0f}" if _finite(x) else "–"
 
 
-def bounds_text(ci: Interval) -> str:
+def fmt_p(p: Any) -> str:
+    """A p-value: 0.03, <0.001; '–' when there is none."""
+    if not _finite(p):
+        return "–"
+    return "<0.001" if float(p) < 0.001 else f"{float(p):.2g}"
+
+
+def fmt_prob(x: Any) -> str:
+    """A probability: 0.85."""
+    return f"{float(x):.2f}" if _finite(x) else "–"
+
+
+def fmt_pct(x: Any) -> str:
+    """A fraction as a signed percentage: +12%."""
+    return f"{float(x) * 100:+.0f}%" if _finite(x) else "–"
+
+
+def fmt_pm(m: float, s: float, fmt: Fmt = fmt_regret) -> str:
+    """'mean ± std' in one format."""
+    return f"{fmt(m)} ± {fmt(s)}"
+
+
+def interval_text(ci: Interval | None, fmt: Fmt = fmt_number) -> str:
+    """'12.3 [10.1, 14.2]' in one format; an unbounded side prints as ∞."""
+    if ci is None:
+        return "–"
+    side = lambda v: fmt(v) if _finite(v) else ("−∞" if v < 0 else "∞")  # noqa: E731
+    return f"{side(ci.estimate)} [{side(ci.low)}, {side(ci.high)}]"
+
+
+def bounds_text(ci: Interval, fmt: Fmt = fmt_number) -> str:
     """'[10.1, 14.2]': the interval alone."""
-    return f"[{fmt_number(ci.low)}, {fmt_number(ci.high)}]"
+    return interval_text(ci, fmt).split(" ", 1)[1]

@@ -1,0 +1,94 @@
+"""What explains the original's numbers: per table row, published against the replica (the
+original's code, every defect on) and our corrected code; for a row the replica misses,
+the single defect that moves our run closest to the published value (the ablations); and
+the original's claims re-checked on the replica, beside ours.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from rlstudy.report.ablations import ABLATIONS
+from rlstudy.report.claims import Claim
+from rlstudy.report.store import RunStore
+from rlstudy.report.tables import reproduction
+from rlstudy.report.text import fmt_regret
+
+__all__ = ["single_defects", "explain_table", "claims_compared", "changed_claims"]
+
+
+def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
+    """Run id of a corrected table-row run -> [(label, run id)] of the ablation runs that
+    change one thing of it (those whose reference is that run, or whose group quotes it
+    as its published row)."""
+    out: dict[str, list[tuple[str, str]]] = {}
+    for ab in ABLATIONS:
+        for g in ab.groups:
+            for v in g.variants[1:]:
+                if v.against is None or v.run not in store.returns:
+                    continue
+                ref = next(r for r in g.variants if r.label == (v.against or g.variants[0].label))
+                base = g.published_row if ref is g.variants[0] and g.published_row else ref.run
+                out.setdefault(base, []).append((f"{ab.title.split(':')[0]}: {v.label}", v.run))
+    return out
+
+
+def _per_episode(store: RunStore, run_id: str) -> float:
+    return float(store.seed_regrets(run_id).mean() / store.matrix(run_id).shape[1])
+
+
+def explain_table(store: RunStore) -> pd.DataFrame:
+    """One line per table row: published, replica and corrected regret (mean ± std over
+    seeds), whether the published value lies in the replica's 95% interval, and for a row
+    it does not: the single-defect run closest to the published value (per episode) and the
+    gap that remains."""
+    rep = reproduction(store)
+    if rep.empty:
+        return pd.DataFrame()
+    singles = single_defects(store)
+    rows = []
+    for _, r in rep.iterrows():
+        line = {"Row": r["name"], "Configuration": r["configuration"],
+                "Published": fmt_regret(r["published"]),
+                "Replica": (f"{fmt_regret(r['replica_mean'])} ± {fmt_regret(r['replica_std'])}"
+                            if math.isfinite(r["replica_mean"]) else "not run yet"),
+                "Corrected": f"{fmt_regret(r['ours_mean'])} ± {fmt_regret(r['ours_std'])}",
+                "Replica holds it?": {"within": "yes", "below": "no (lower)",
+                                      "above": "no (higher)", "–": "–"}[r["replica_position"]]}
+        closest = "–"
+        if r["replica_position"] in ("below", "above"):
+            options = singles.get(r["run_id"], [])
+            if options and math.isfinite(r["published_per_episode"]):
+                pub = float(r["published_per_episode"])
+                best = min(options, key=lambda o: abs(_per_episode(store, o[1]) - pub))
+                moved = _per_episode(store, best[1])
+                closest = (f"{best[0]}: {moved:,.1f} per episode vs published {pub:,.1f} "
+                           f"(gap {moved - pub:+,.1f})")
+            else:
+                closest = "no single-defect run of this row"
+        line["Closest single defect (per episode)"] = closest
+        rows.append(line)
+    return pd.DataFrame(rows)
+
+
+def claims_compared(ours: list[Claim], replica: list[Claim]) -> pd.DataFrame:
+    """The original's claims decided on our corrected runs and on the replica's, side by side
+    (matched by section and text)."""
+    by = {(c.section, c.text): c for c in replica}
+    rows = []
+    for c in ours:
+        q = by.get((c.section, c.text))
+        rows.append({"Claim": c.text, "Section": c.section, "Corrected code": c.verdict,
+                     "Original's code (replica)": q.verdict if q else "–",
+                     "Replica's estimate [95% CI]": q.estimate if q else "–"})
+    return pd.DataFrame(rows)
+
+
+def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim, Claim]]:
+    """(ours, replica's) pairs whose verdicts differ, both decided or one decided."""
+    by = {(c.section, c.text): c for c in replica}
+    return [(c, by[(c.section, c.text)]) for c in ours
+            if (c.section, c.text) in by and by[(c.section, c.text)].verdict != c.verdict]
+

@@ -1,0 +1,129 @@
+"""The report's first page: a few generated sentences and one small table of what was found
+(rows against the published values, by interval; the claims' verdicts; the replica; seeds
+that never learn; the largest single-defect effect; wall time), all from the data.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from rlstudy.report.ablations import ablation_effects
+from rlstudy.report.claims import Claim
+from rlstudy.report.explain import changed_claims
+from rlstudy.report.original import SECTIONS
+from rlstudy.report.provenance import elapsed_s
+from rlstudy.report.store import RunStore
+from rlstudy.report.tables import reproduction
+from rlstudy.report.text import fmt_pct
+
+__all__ = ["summary_table", "summary_sentences", "limitations"]
+
+
+def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
+    return tuple(int((rep[column] == k).sum()) for k in ("below", "within", "above"))  # type: ignore[return-value]
+
+
+def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
+    """One line per part of the study (and a total): table rows with ours below / within /
+    above the published value, rows whose published value lies in the replica's interval,
+    and the claims confirmed / refuted / inconclusive."""
+    rep = reproduction(store)
+    rows = []
+    for title, algo, env, tables, _ in SECTIONS + [("All", None, None, (), ())]:
+        part = rep if algo is None or rep.empty else rep[rep["table"].isin(tables)]
+        mine = [c for c in claims if algo is None or c.section == title]
+        b, w, a = _counts(part, "ours_position") if not part.empty else (0, 0, 0)
+        replicated = int((part["replica_position"] == "within").sum()) if not part.empty else 0
+        run = int(part["replica_ci"].map(lambda c: c is not None).sum()) if not part.empty else 0
+        rows.append({"Part": title, "Rows": len(part),
+                     "Ours: below / within / above published": f"{b} / {w} / {a}",
+                     "Replica holds the published value": f"{replicated} of {run}",
+                     "Claims: confirmed / refuted / inconclusive":
+                         " / ".join(str(sum(c.verdict == v for c in mine))
+                                    for v in ("confirmed", "refuted", "inconclusive"))})
+    return pd.DataFrame(rows)
+
+
+def summary_sentences(store: RunStore, claims: list[Claim],
+                      replica_claims: list[Claim] | None = None) -> list[str]:
+    """5-8 sentences, each generated from the numbers: the reproduction per algorithm, the
+    replica, the claims, the seeds that never learn, the largest defect, the wall time."""
+    rep = reproduction(store)
+    out: list[str] = []
+    if rep.empty:
+        return ["No table row has a finished run yet: every section below says what is missing."]
+    b, w, a = _counts(rep, "ours_position")
+    seeds = sorted(set(int(s) for s in rep["seeds"]))
+    out.append(f"We re-ran {len(rep)} table rows of the original report with corrected code "
+               f"({' or '.join(map(str, seeds))} seeds each): our regret is below the published "
+               f"value on {b} rows, holds it within its 95% interval on {w} and is above it "
+               f"on {a}.")
+    for algo, name in (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE")):
+        part = rep[rep["algorithm"] == algo]
+        if part.empty:
+            continue
+        ratio = (part["ours_mean"] / part["published"]).astype(float)
+        ratio = ratio[ratio.map(math.isfinite)]
+        pb, pw, pa = _counts(part, "ours_position")
+        if not ratio.empty:
+            out.append(f"{name}: our regret is {ratio.min():.2f}–{ratio.max():.2f}× the "
+                       f"published value over its {len(part)} rows ({pb} below, {pw} within, "
+                       f"{pa} above).")
+    run = rep[rep["replica_ci"].map(lambda c: c is not None)]
+    if not run.empty:
+        held = int((run["replica_position"] == "within").sum())
+        out.append(f"Run as the original's code ran, all its defects at once, the replica holds "
+                   f"the published value within its interval on {held} of {len(run)} rows.")
+    if claims:
+        n = {v: sum(c.verdict == v for c in claims) for v in ("confirmed", "refuted",
+                                                               "inconclusive")}
+        holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
+        text = (f"Of the original's {len(claims)} claims we confirm {n['confirmed']}, refute "
+                f"{n['refuted']} and cannot decide {n['inconclusive']} with these seeds "
+                f"({holm} stay decided after Holm's adjustment).")
+        if replica_claims:
+            changed = len(changed_claims(claims, replica_claims))
+            text += f" Under the original's own code (the replica) {changed} verdicts differ."
+        out.append(text)
+    dead = rep[rep["never_learned"] > 0]
+    if not dead.empty:
+        worst = dead.sort_values("never_learned", ascending=False).iloc[0]
+        out.append(f"{int(dead['never_learned'].sum())} seeds in {len(dead)} rows never learn "
+                   f"(most in {worst['name']}, {worst['never_learned']} of {worst['seeds']}), "
+                   f"which raises those rows' mean regret (see the failure analysis).")
+    eff = ablation_effects(store)
+    if not eff.empty:
+        biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
+        out.append(f"The largest single change is {biggest['label']}: regret "
+                   f"{fmt_pct(biggest['effect'].estimate)} ({biggest['direction']}).")
+    span = elapsed_s(store.meta.values())
+    if span is not None:
+        total = sum(float(m.get("wall_time_s") or 0.0) for m in store.meta.values())
+        out.append(f"The {len(store.meta)} runs took {span / 60:,.0f} min from the first start to "
+                   f"the last finish ({total / 60:,.0f} min of training summed), two at a time "
+                   f"on a 2-core machine.")
+    return out
+
+
+def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
+    """What the numbers above cannot say, with the numbers that bound it."""
+    rep = reproduction(store)
+    seeds = sorted(set(int(s) for s in rep["seeds"])) if not rep.empty else []
+    undecided = sum(c.verdict == "inconclusive" for c in claims)
+    out = [f"Seeds: each table row has {' or '.join(map(str, seeds)) or 'no'} seeds, as in the "
+           f"original; {undecided} of {len(claims)} claims stay inconclusive at that count, and "
+           f"the intervals of Tables 1–8 are wide where seeds disagree (a seed that never "
+           f"learns widens its row's interval most).",
+           "The published values come from one run per row of the original's code, whose "
+           "REINFORCE networks were built before seeding (defect 6): its seeds cannot be "
+           "re-run, so a published value is compared with our interval, not seed by seed.",
+           "The replica follows the original's listings; where they are cut off (the line that "
+           "standardises the returns) or leave a choice open, the replica's params file says "
+           "what it does.",
+           "One machine and one precision: every run trained on a 2-core CPU in float32; the "
+           "wall-time claims compare runs of this machine, not the original's.",
+           "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
+           "training return stays below its greedy evaluation (Table 11)."]
+    return out

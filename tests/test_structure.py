@@ -1,0 +1,104 @@
+"""The house: imports point down (no circle), no private name crosses a module, and the three
+sides keep apart: training knows no sweep and no report, the sweep no report, the report no
+agent and no torch."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+LIB = Path(__file__).resolve().parents[1] / "lib"
+TRAINING = ("config", "envs", "nets", "stacked", "buffers", "exploration", "agents", "train",
+            "results", "metrics", "stats", "layout")
+
+
+def _modules() -> dict[str, Path]:
+    out = {}
+    for path in sorted((LIB / "rlstudy").rglob("*.py")):
+        parts = path.relative_to(LIB).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        out[name] = path
+    return out
+
+
+MODULES = _modules()
+
+
+def _imports(path: Path) -> list[tuple[str, list[str]]]:
+    """(module, names) of every rlstudy import in a file, at any depth (lazy imports too)."""
+    out = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("rlstudy"):
+            out.append((node.module, [a.name for a in node.names]))
+        elif isinstance(node, ast.Import):
+            out += [(a.name, []) for a in node.names if a.name.startswith("rlstudy")]
+    return out
+
+
+def _targets(module: str, names: list[str]) -> set[str]:
+    """The rlstudy modules an import reaches: 'from rlstudy import report' reaches
+    rlstudy.report; 'from rlstudy.report.claims import Claim' reaches rlstudy.report.claims."""
+    out = {f"{module}.{n}" for n in names if f"{module}.{n}" in MODULES}
+    return out or ({module} if module in MODULES else set())
+
+
+def _side(module: str) -> str:
+    parts = module.split(".")
+    if len(parts) < 2:
+        return "package"
+    return {"sweep": "sweep", "report": "report"}.get(parts[1],
+                                                     "training" if parts[1] in TRAINING else parts[1])
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_no_private_name_crosses_a_module(name):
+    for module, names in _imports(MODULES[name]):
+        private = [n for n in names if n.startswith("_")]
+        assert not private, f"{name} imports {private} from {module}"
+
+
+@pytest.mark.parametrize("name", sorted(MODULES))
+def test_the_sides_keep_apart(name):
+    side = _side(name)
+    for module, names in _imports(MODULES[name]):
+        for target in _targets(module, names):
+            other = _side(target)
+            if side == "training":
+                assert other not in ("sweep", "report", "runfiles", "cli"), (name, target)
+            if side == "sweep":
+                assert other != "report", (name, target)
+            if side == "report":
+                assert target.split(".")[1] not in ("sweep", "train", "agents", "stacked", "nets",
+                                                    "buffers", "exploration", "runfiles"), \
+                    (name, target)
+
+
+def test_no_import_circle():
+    graph = {name: set() for name in MODULES}
+    for name, path in MODULES.items():
+        for module, names in _imports(path):
+            graph[name] |= {t for t in _targets(module, names) if t != name and
+                            not name.startswith(t + ".") and t != "rlstudy"}
+    state: dict[str, int] = {}
+
+    def visit(node: str, trail: list[str]) -> None:
+        state[node] = 1
+        for nxt in graph[node]:
+            if state.get(nxt) == 1:
+                raise AssertionError(" -> ".join(trail + [node, nxt]))
+            if nxt not in state:
+                visit(nxt, trail + [node])
+        state[node] = 2
+
+    for name in graph:
+        if name not in state:
+            visit(name, [])
+
+
+def test_the_report_imports_no_torch():
+    for name, path in MODULES.items():
+        if _side(name) == "report":
+            text = path.read_text()
+            assert "import torch" not in text, name
