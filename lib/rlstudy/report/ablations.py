@@ -50,7 +50,7 @@ class Group:
 
     env: str
     variants: tuple[Variant, ...]
-    published_row: str | None = None  # run id of the seed's table row this config is
+    published_row: str | None = None  # run id of the original's table row this config is
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ class Ablation:
     key: str  # folder under params/ablations/
     title: str
     what: str  # what the seed did, and what we compare
-    question: str  # the seed's conclusion at stake: "type", "variance", "solved" or "gap"
+    question: str  # the original's conclusion at stake: "type", "variance", "solved" or "gap"
     groups: tuple[Group, ...]
 
 
@@ -88,7 +88,7 @@ _ROW_AC = "reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2"  # Table 8 row 4: seed
 
 ABLATIONS: tuple[Ablation, ...] = (
     Ablation("aggregation-scope", "The dueling head's aggregation: per state or over the batch",
-             "The seed's head subtracts the mean (type 1) or max (type 2) of the advantages over "
+             "The original's head subtracts the mean (type 1) or max (type 2) of the advantages over "
              "the whole batch, so a state's Q-values depend on the other states sampled with it "
              "(defect 1). Ours reduces over the actions of each state.", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
@@ -101,8 +101,8 @@ ABLATIONS: tuple[Ablation, ...] = (
                     ("type 1, batch-wide", f"{_A}/aggregation-scope/acrobot-type1-batch"),
                     Variant("type 2, batch-wide", f"{_A}/aggregation-scope/acrobot-type2-batch",
                             "type 2, per state")))),
-    Ablation("target-sync", "Target network sync: every 20 steps or the seed's every 20th episode",
-             "The seed's text copies the target every 20 steps; its listing copies it at every "
+    Ablation("target-sync", "Target network sync: every 20 steps or the original's every 20th episode",
+             "The original's text copies the target every 20 steps; its listing copies it at every "
              "update of every 20th episode (defect 2). Type 1 runs with each.", "solved", (
                  _g("CartPole-v1", ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     ("every update of every 20th episode",
@@ -110,19 +110,19 @@ ABLATIONS: tuple[Ablation, ...] = (
                  _g("Acrobot-v1", ("every 20 gradient steps", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
                     ("every update of every 20th episode",
                      f"{_A}/target-sync/acrobot-type1-seed-episodes")))),
-    Ablation("critic", "The REINFORCE baseline: a trained critic, the seed's frozen one, or none",
-             "The seed's critic is a fresh leaf tensor each episode, so it is used as a baseline "
+    Ablation("critic", "The REINFORCE baseline: a trained critic, the original's frozen one, or none",
+             "The original's critic loss reaches a copy of its outputs, so the critic is used as a baseline "
              "but never trained (defect 4). We compare a trained critic, a frozen (randomly "
              "initialised) one and no baseline at the same policy step size.",
              "variance", (
                  _g("CartPole-v1", ("trained critic", _RF_CP),
-                    ("frozen critic (the seed's)", f"{_A}/critic/cartpole-frozen"),
+                    ("frozen critic (the original's)", f"{_A}/critic/cartpole-frozen"),
                     ("no baseline", f"{_A}/critic/cartpole-none")),
                  _g("Acrobot-v1", ("trained critic", _RF_AC),
-                    ("frozen critic (the seed's)", f"{_A}/critic/acrobot-frozen"),
+                    ("frozen critic (the original's)", f"{_A}/critic/acrobot-frozen"),
                     ("no baseline", f"{_A}/critic/acrobot-none")))),
     Ablation("reset-seed", "Seeding the env once, or resetting it with the same seed every episode",
-             "The seed calls env.reset(seed=seed) at every episode, so every episode starts from "
+             "The original resets the env with the same seed at every episode, so every episode starts from "
              "the same state (defect 5). REINFORCE with baseline, Figures 5-6's configurations.", "gap", (
                  _g("CartPole-v1", ("seeded once", _RF_CP),
                     ("same seed every episode", f"{_A}/reset-seed/cartpole-baseline"),
@@ -130,8 +130,8 @@ ABLATIONS: tuple[Ablation, ...] = (
                  _g("Acrobot-v1", ("seeded once", _RF_AC),
                     ("same seed every episode", f"{_A}/reset-seed/acrobot-baseline"),
                     published_row=_ROW_AC))),
-    Ablation("reinforce-choices", "What the seed left open: the critic's target and normalisation",
-             "The seed's text does not fix whether G − V is standardised per episode nor what "
+    Ablation("reinforce-choices", "What the original left open: the critic's target and normalisation",
+             "The original's text does not fix whether G − V is standardised per episode nor what "
              "the critic regresses on. Our default: TD(0) critic (as its text says), "
              "standardised G − V. REINFORCE with baseline, Figures 5-6's configurations.", "gap", (
                  _g("CartPole-v1", ("TD(0) critic, standardised", _RF_CP),
@@ -148,7 +148,7 @@ ABLATIONS: tuple[Ablation, ...] = (
 
 
 def ablation_runs() -> set[str]:
-    """Every run id an ablation reads (its variants and the seed's rows it quotes)."""
+    """Every run id an ablation reads (its variants and the original's rows it quotes)."""
     runs = {v.run for a in ABLATIONS for g in a.groups for v in g.variants}
     return runs | {g.published_row for a in ABLATIONS for g in a.groups if g.published_row}
 

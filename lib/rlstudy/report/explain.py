@@ -87,8 +87,9 @@ def claims_compared(ours: list[Claim], replica: list[Claim]) -> pd.DataFrame:
 
 
 def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim, Claim]]:
-    """(ours, replica's) pairs whose verdicts differ, both decided or one decided."""
-    by = {(c.section, c.text): c for c in replica}
+    """(ours, replica's) pairs whose verdicts differ; a claim the replica cannot check (its
+    runs are missing) is not a difference."""
+    by = {(c.section, c.text): c for c in replica if "missing" not in c.numbers}
     return [(c, by[(c.section, c.text)]) for c in ours
             if (c.section, c.text) in by and by[(c.section, c.text)].verdict != c.verdict]
 
