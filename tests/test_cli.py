@@ -39,6 +39,50 @@ def test_help_lists_every_command(tmp_path):
     assert "run" in sub.choices
     for name in sub.choices:
         assert f"    {name} " in proc.stdout, name
+    assert "``" not in proc.stdout  # plain text, no reST markup
+
+
+@pytest.mark.parametrize("command", ["run", "sweep", "report", "bench"])
+def test_every_command_and_option_has_help(command):
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    parser = sub.choices[command]
+    assert parser.description, command
+    for action in parser._actions:
+        assert action.help, (command, action.dest)
+
+
+def test_run_help_shows_what_each_field_means(tmp_path):
+    proc = rlstudy("run", "--help", cwd=tmp_path)
+    assert proc.returncode == 0
+    assert "aggregation_scope" in proc.stdout and "per state" in proc.stdout
+    assert "time_limit_as_termination" in proc.stdout and "--threads" in proc.stdout
+
+
+def test_run_writes_into_an_ignored_scratch_folder_by_default(tmp_path):
+    (tmp_path / "tiny.yaml").write_text(TINY)
+    proc = rlstudy("run", "tiny.yaml", "--episodes", "2", "--seeds", "0", "--quiet", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "reports/scratch/latest/curve.png").is_file()
+    assert (tmp_path / "reports/scratch/latest/meta.json").is_file()
+    root = Path(__file__).resolve().parents[1]
+    ignored = subprocess.run(["git", "check-ignore", "-q", "reports/scratch/latest/meta.json"],
+                             cwd=root)
+    assert ignored.returncode == 0
+
+
+@pytest.mark.skipif(__import__("torch").cuda.is_available(), reason="a GPU is present")
+def test_cuda_without_a_gpu_is_one_line_naming_the_file(tmp_path):
+    (tmp_path / "gpu.yaml").write_text(TINY.replace("device: cpu", "device: cuda"))
+    proc = rlstudy("run", "gpu.yaml", "--episodes", "2", "--quiet", cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.count("\n") == 1
+    assert proc.stderr.startswith("error: gpu.yaml: field 'device': 'cuda'")
+    assert "use device: auto" in proc.stderr
+
+
+def test_a_reversed_seed_range_says_so():
+    with pytest.raises(ValueError, match="the range 3-1 is reversed; write 1-3"):
+        parse_seeds("3-1")
 
 
 def test_run_writes_the_runs_files(tmp_path):

@@ -1,4 +1,6 @@
-"""Command line: ``python -m rlstudy {run,sweep,report,bench} ...``."""
+"""Command line of rlstudy: python -m rlstudy COMMAND (run, sweep, report, bench).
+
+Each command has its own --help; every error a user can cause prints one line and exits 2."""
 
 from __future__ import annotations
 
@@ -51,11 +53,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     matplotlib.use("Agg")
     import rlstudy
+    from rlstudy.config import ConfigError
     from rlstudy.runfiles import regret_line, write_run
 
     cfg = rlstudy.load_config(args.params, episodes=args.episodes, seeds=args.seeds,
                               device=args.device)
-    result = rlstudy.train(cfg, progress=not args.quiet, threads=args.threads)
+    try:
+        result = rlstudy.train(cfg, progress=not args.quiet, threads=args.threads)
+    except ConfigError as err:  # e.g. device: cuda without a GPU: name the file
+        raise ConfigError(f"{args.params}: {err}") from None
     write_run(result, cfg, args.out, str(args.params), {})
     speed = result.seed_steps / max(result.wall_time_s, 1e-9)
     print(f"{args.out}: {regret_line(result.returns, float(cfg.optimal_return))} "  # type: ignore[arg-type]

@@ -281,7 +281,11 @@ def _cmd(args: argparse.Namespace) -> int:
 
 def add_parser(sub: Any) -> None:
     p = sub.add_parser("report", help="execute notebooks/report.ipynb on a profile's runs and "
-                                      "write report.ipynb, report.html and report.pdf")
+                                      "write report.ipynb, report.html and report.pdf",
+                       description="Build the report of a profile's finished runs (the full "
+                                   "profile: reports/runs -> reports/report.{ipynb,html,pdf}; "
+                                   "the replica's runs are read from the same runs folder). "
+                                   "Missing runs do not stop it: the report lists them.")
     p.add_argument("--profile", default="full",
                    help="profile whose runs to report (default full: reports/runs -> reports/; "
                         "other: reports/profiles/NAME/)")
