@@ -11,6 +11,7 @@ import pytest
 
 from rlstudy.report import ablations as A
 from rlstudy.config import load_config
+from rlstudy.report.original import seed_episodes
 
 PARAMS = Path(__file__).resolve().parents[1] / "params"
 OPTIMAL = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
@@ -28,9 +29,13 @@ class FakeStore:
                                         columns=["seed", "episode", "return"])
                         for k, (_, m) in mats.items()}
         regrets = [(OPTIMAL[env] - m).sum(axis=1) for env, m in mats.values()]
+        rows = {k: load_config(PARAMS / f"{k}.yaml") if (published or {}).get(k) else None
+                for k in mats}
         self.runs = pd.DataFrame({"seed_regrets": regrets,
                                   "published_regret": [(published or {}).get(k) for k in mats],
-                                  "episodes": [m.shape[1] for _, m in mats.values()]},
+                                  "episodes": [m.shape[1] for _, m in mats.values()],
+                                  "table": [c.table if c else None for c in rows.values()],
+                                  "row": [c.row if c else None for c in rows.values()]},
                                  index=list(mats))
         self.evaluation: dict[str, pd.DataFrame] = {}
 
@@ -66,7 +71,9 @@ def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] 
                                            (noise or {}).get(v.label, 1.0), seed=k))
         if g.published_row:  # the seed's row: 5 of the default's seeds, the seed's regret
             mats[g.published_row] = (g.env, mats[g.variants[0].run][1][:5])
-            published[g.published_row] = levels.get("published", 0.0) * 120
+            cfg = load_config(PARAMS / f"{g.published_row}.yaml")  # the original's episodes
+            published[g.published_row] = levels.get("published", 0.0) * seed_episodes(
+                cfg.table, cfg.row)
     return FakeStore(mats, published)
 
 
@@ -173,4 +180,4 @@ def test_one_seed_decides_nothing():
     store._m = {k: m[:1] for k, m in store._m.items()}  # keep one seed of every run
     store.runs["seed_regrets"] = [np.asarray(r)[:1] for r in store.runs["seed_regrets"]]
     s = A.ablation_sentences(store, ab)[0]
-    assert "type 1 lower" not in s and s.count("(undecided)") == 2
+    assert "type 1 lower" not in s and s.count("(inconclusive)") == 2

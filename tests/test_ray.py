@@ -208,7 +208,8 @@ def test_a_sweep_on_a_ray_head_matches_the_local_sweep(tmp_path: Path, capsys, r
         mine, theirs = (tmp / root / "profiles/tiny/runs" / name for root in ("ray", "local"))
         want = RUN_FILES if name != "dqn/cartpole/c" else [
             f for f in RUN_FILES if f != "run.ipynb"]  # a derived run executes no notebook
-        assert sorted(p.name for p in mine.iterdir()) == want, name
+        files = sorted(p.name for p in mine.iterdir() if p.name != ".run.lock")  # the sweep's lock
+        assert files == want, name
         for f in ("returns.csv", "evaluation.csv"):
             pd.testing.assert_frame_equal(pd.read_csv(mine / f), pd.read_csv(theirs / f))
         meta, ref = (json.loads((d / "meta.json").read_text()) for d in (mine, theirs))

@@ -270,7 +270,7 @@ def test_a_replica_that_holds_the_published_value_is_marked(tmp_path):
         store = R.load_runs(root)
         rep = R.reproduction(store).iloc[0]
         return rep["replica_position"], R.format_table(store, 1).iloc[0][
-            "Published vs ours / replica"], R.explain_table(store).iloc[0]["Replica holds it?"]
+            "Ours / replica vs published"], R.explain_table(store).iloc[0]["Replica holds it?"]
 
     store_mean = None
     probe = tmp_path / "probe"

@@ -1,10 +1,12 @@
 """Honest statistics over seeds, in the manner of rliable (Agarwal et al. 2021), in numpy.
 
 Every function takes per-seed values (``[S]``) or per-seed returns (``[S, E]``) and gives a
-point estimate with a percentile-bootstrap confidence interval (:class:`Interval`).
-The bootstrap is *stratified*: each group (a config's seeds; for a comparison, each side)
-is resampled on its own, seeds with replacement, so a group never borrows another's seeds.
-Resampling is seeded (``seed``), so a report's intervals are reproducible.
+point estimate with a confidence interval (:class:`Interval`). The report decides on the
+t-based intervals (:func:`welch_interval`, :func:`t_interval`) and the F interval
+(:func:`variance_ratio_interval`), whose coverage holds at 5 seeds; the percentile
+bootstrap (:func:`bootstrap` and the ``*_ci`` functions, rliable's interval estimates, stratified:
+each group resampled on its own, seeded) is too narrow to decide on at 5 seeds (tested) and
+stays for exploring many-seed runs.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from scipy import stats as sp_stats
 
 __all__ = ["Interval", "bootstrap", "iqm", "final_returns", "mean_ci", "iqm_ci",
            "difference_ci", "probability_of_improvement", "poi_ci", "welch_p_value",
-           "welch_interval", "t_interval", "variance_ratio_interval", "holm", "N_BOOT",
+           "welch_interval", "t_interval", "variance_ratio_interval", "f_test_p", "holm", "N_BOOT",
            "CONFIDENCE"]
 
 N_BOOT = 5000  # bootstrap resamples per interval
@@ -185,6 +187,17 @@ def variance_ratio_interval(a: Values, b: Values, confidence: float = CONFIDENCE
     lo_q = float(sp_stats.f.ppf(0.5 + confidence / 2, x.size - 1, y.size - 1))
     hi_q = float(sp_stats.f.ppf(0.5 - confidence / 2, x.size - 1, y.size - 1))
     return Interval(math.sqrt(r), math.sqrt(r / lo_q), math.sqrt(r / hi_q), confidence)
+
+
+def f_test_p(a: Values, b: Values) -> float:
+    """Two-sided F-test p-value for equal variances of a[S_a] and b[S_b]; nan with fewer
+    than 2 seeds a side or no spread."""
+    x, y = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    if x.size < 2 or y.size < 2 or x.var() == 0 or y.var() == 0:
+        return math.nan
+    f = x.var(ddof=1) / y.var(ddof=1)
+    cdf = float(sp_stats.f.cdf(f, x.size - 1, y.size - 1))
+    return 2 * min(cdf, 1 - cdf)
 
 
 def holm(p_values: Sequence[float]) -> np.ndarray:

@@ -90,7 +90,7 @@ def train(cfg: Config, progress: Any = False, threads: int | None = 1) -> RunRes
 
     ``progress``: False (silent), True (a tqdm.auto bar over episodes) or a tqdm-like factory.
     ``threads``: torch threads while training (default 1: the networks are tiny, and more
-    threads than free cores made a run 25x slower on a busy 2-core machine; None: torch's
+    threads than free cores made a run 20-25x slower on a busy 2-core machine; None: torch's
     own setting). Returns do not depend on it.
     """
     device = resolve_device(cfg.device)

@@ -16,7 +16,7 @@ re-exports.
 from rlstudy.report.ablations import (ABLATIONS, ablation_effects, ablation_figure,
                                       ablation_sentences, ablation_table, effects_forest)
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
-from rlstudy.report.claims import Claim, check_claims, claims_summary, claims_table
+from rlstudy.report.claims import Claim, check_claims, claims_table
 from rlstudy.report.explain import changed_claims, claims_compared, explain_table
 from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves, figure_label,
                                     figure_plot, many_seed_plot, scatter_plot)
@@ -37,7 +37,7 @@ from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format
 
 __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",
-           "self_contained_html", "Claim", "check_claims", "claims_summary", "claims_table",
+           "self_contained_html", "Claim", "check_claims", "claims_table",
            "changed_claims", "claims_compared", "explain_table", "claims_forest",
            "figure_caption", "figure_curves", "figure_label", "figure_plot", "many_seed_plot",
            "scatter_plot", "bullets_html", "caption_html", "claims_html", "equation_html",

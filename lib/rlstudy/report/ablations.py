@@ -20,7 +20,7 @@ import pandas as pd
 
 from rlstudy.metrics import evaluation_means
 from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
-from rlstudy.report.original import SEED_SOLVED
+from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
 from rlstudy.report.text import fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
@@ -28,7 +28,7 @@ from rlstudy.stats import Interval, final_returns, t_interval, variance_ratio_in
 
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
-           "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
+           "reference", "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
            "direction", "ablation_sentences"]
 
 
@@ -42,6 +42,7 @@ class Variant:
     label: str
     run: str  # run id, e.g. "dqn/cartpole/type1-softmax-t1-lr1e-4"
     against: str | None = ""  # label of the run it is compared with; "": the group's
+    defect: int | None = None  # the original's defect it switches on alone (None: not one)
 
 
 @dataclass(frozen=True)
@@ -93,42 +94,44 @@ ABLATIONS: tuple[Ablation, ...] = (
              "(defect 1). Ours reduces over the actions of each state.", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4", None),
-                    ("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch"),
+                    Variant("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch", "", 1),
                     Variant("type 2, batch-wide", f"{_A}/aggregation-scope/cartpole-type2-batch",
-                            "type 2, per state")),
+                            "type 2, per state", 1)),
                  _g("Acrobot-v1", ("type 1, per state", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
                     Variant("type 2, per state", f"{_DQN_AC}/type2-egreedy-e0.1-lr1e-3", None),
-                    ("type 1, batch-wide", f"{_A}/aggregation-scope/acrobot-type1-batch"),
+                    Variant("type 1, batch-wide", f"{_A}/aggregation-scope/acrobot-type1-batch", "", 1),
                     Variant("type 2, batch-wide", f"{_A}/aggregation-scope/acrobot-type2-batch",
-                            "type 2, per state")))),
+                            "type 2, per state", 1)))),
     Ablation("target-sync", "Target network sync: every 20 steps or the original's every 20th episode",
              "The original's text copies the target every 20 steps; its listing copies it at every "
              "update of every 20th episode (defect 2). Type 1 runs with each.", "solved", (
                  _g("CartPole-v1", ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
-                    ("every update of every 20th episode",
-                     f"{_A}/target-sync/cartpole-type1-seed-episodes")),
+                    Variant("every update of every 20th episode",
+                            f"{_A}/target-sync/cartpole-type1-seed-episodes", "", 2)),
                  _g("Acrobot-v1", ("every 20 gradient steps", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
-                    ("every update of every 20th episode",
-                     f"{_A}/target-sync/acrobot-type1-seed-episodes")))),
+                    Variant("every update of every 20th episode",
+                            f"{_A}/target-sync/acrobot-type1-seed-episodes", "", 2)))),
     Ablation("critic", "The REINFORCE baseline: a trained critic, the original's frozen one, or none",
              "The original's critic loss reaches a copy of its outputs, so the critic is used as a baseline "
              "but never trained (defect 4). We compare a trained critic, a frozen (randomly "
              "initialised) one and no baseline at the same policy step size.",
              "variance", (
                  _g("CartPole-v1", ("trained critic", _RF_CP),
-                    ("frozen critic (the original's)", f"{_A}/critic/cartpole-frozen"),
-                    ("no baseline", f"{_A}/critic/cartpole-none")),
+                    Variant("frozen critic (the original's)", f"{_A}/critic/cartpole-frozen",
+                            "", 4),
+                    ("no baseline", f"{_A}/critic/cartpole-none"), published_row=_ROW_CP),
                  _g("Acrobot-v1", ("trained critic", _RF_AC),
-                    ("frozen critic (the original's)", f"{_A}/critic/acrobot-frozen"),
-                    ("no baseline", f"{_A}/critic/acrobot-none")))),
+                    Variant("frozen critic (the original's)", f"{_A}/critic/acrobot-frozen",
+                            "", 4),
+                    ("no baseline", f"{_A}/critic/acrobot-none"), published_row=_ROW_AC))),
     Ablation("reset-seed", "Seeding the env once, or resetting it with the same seed every episode",
              "The original resets the env with the same seed at every episode, so every episode starts from "
              "the same state (defect 5). REINFORCE with baseline, Figures 5-6's configurations.", "gap", (
                  _g("CartPole-v1", ("seeded once", _RF_CP),
-                    ("same seed every episode", f"{_A}/reset-seed/cartpole-baseline"),
+                    Variant("same seed every episode", f"{_A}/reset-seed/cartpole-baseline", "", 5),
                     published_row=_ROW_CP),
                  _g("Acrobot-v1", ("seeded once", _RF_AC),
-                    ("same seed every episode", f"{_A}/reset-seed/acrobot-baseline"),
+                    Variant("same seed every episode", f"{_A}/reset-seed/acrobot-baseline", "", 5),
                     published_row=_ROW_AC))),
     Ablation("reinforce-choices", "What the original left open: the critic's target and normalisation",
              "The original's text does not fix whether G − V is standardised per episode nor what "
@@ -171,7 +174,7 @@ def _eval(store: RunStore, run: str) -> Interval | None:
     return t_interval(evaluation_means(ev).to_numpy())
 
 
-def _reference(g: Group, v: Variant) -> Variant | None:
+def reference(g: Group, v: Variant) -> Variant | None:
     """The variant ``v`` is compared with (None for the default and other references)."""
     if v is g.variants[0] or v.against is None:
         return None
@@ -186,19 +189,19 @@ def _compare(store: RunStore, v: Variant, ref: Variant) -> Comparison:
 
 
 def direction(c: Comparison) -> str:
-    """'better' / 'worse' (a decided difference, lower regret better) or 'undecided'."""
-    return {"confirmed": "better", "refuted": "worse", "inconclusive": "undecided"}[c.verdict]
+    """'better' / 'worse' (a decided difference, lower regret better) or 'inconclusive'."""
+    return {"confirmed": "better", "refuted": "worse", "inconclusive": "inconclusive"}[c.verdict]
 
 
 def ablation_effects(store: RunStore) -> pd.DataFrame:
     """Every compared variant of every ablation whose runs are finished: the ablation, env,
     label, the effect on regret (variant − the run it changes, Welch's 95% interval) as a
-    fraction of that run's mean regret, and the direction (better / worse / undecided)."""
+    fraction of that run's mean regret, and the direction (better / worse / inconclusive)."""
     rows = []
     for ab in ABLATIONS:
         for g in ab.groups:
             for v in g.variants:
-                ref = _reference(g, v)
+                ref = reference(g, v)
                 if ref is None or not (_have(store, v.run) and _have(store, ref.run)):
                     continue
                 c = _compare(store, v, ref)
@@ -221,7 +224,7 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
     if eff.empty:
         return None, f"Figure {number}: no ablation has finished runs yet."
     colors = {"better": VERDICT_COLORS["confirmed"], "worse": VERDICT_COLORS["refuted"],
-              "undecided": VERDICT_COLORS["inconclusive"]}
+              "inconclusive": VERDICT_COLORS["inconclusive"]}
     clip = 2.0
     fig, ax = plt.subplots(figsize=(7.5, 0.3 * len(eff) + 1.0))
     plot_forest(list(eff["label"]), [min(e.estimate, clip) for e in eff["effect"]],
@@ -233,7 +236,7 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
     return fig, (f"Figure {number}: what each defect or open choice does to regret: the "
                  f"change against the run it alters (dot) with Welch's 95% interval (bar), as a "
                  f"fraction of that run's mean regret, clipped at +{clip:g}; red: decided worse, "
-                 f"green: decided better, grey: undecided.")
+                 f"green: decided better, grey: inconclusive.")
 
 
 def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
@@ -249,7 +252,7 @@ def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
             r = store.seed_regrets(v.run)
             row = {"Env": g.env, "Variant": f"{v.label}\n{r.size} seeds",
                    "Regret [95% CI]": interval_text(t_interval(r), fmt_regret)}
-            ref = _reference(g, v)
+            ref = reference(g, v)
             if ref is None:
                 row["Effect [95% CI]"] = "reference"
             elif not _have(store, ref.run):
@@ -258,13 +261,13 @@ def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
                 c = _compare(store, v, ref)
                 row["Effect [95% CI]"] = (f"{interval_text(c.diff, fmt_regret)}\n"
                                           f"vs {ref.label}: {direction(c)}")
-                row["P(lower) · p"] = f"{fmt_prob(c.poi)} · {fmt_p(c.p_value)}"
+                row["P(impr.) · p"] = f"{fmt_prob(c.poi)} · {fmt_p(c.p_value)}"
             ev = _eval(store, v.run)
             row["Return: last 100 · greedy"] = (
                 f"{fmt_return(_final(store, v.run).mean())} · "
                 f"{fmt_return(ev.estimate) if ev else '–'}")
             rows.append(row)
-    columns = ["Env", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(lower) · p",
+    columns = ["Env", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(impr.) · p",
                "Return: last 100 · greedy"]
     return pd.DataFrame(rows, columns=columns).fillna("–")
 
@@ -309,7 +312,7 @@ def _type_sentence(store: RunStore, g: Group) -> str:
     """Does 'type 1 has lower regret than type 2' come out the same with each head?"""
     t1, t2, b1, b2 = g.variants
     ours, seeds = _compare(store, t1, t2), _compare(store, b1, b2)
-    word = {"better": "type 1 lower", "worse": "type 2 lower", "undecided": "undecided"}
+    word = {"better": "type 1 lower", "worse": "type 2 lower", "inconclusive": "inconclusive"}
     same = direction(ours) == direction(seeds)
     return (f"type 1 − type 2 is {interval_text(seeds.diff, fmt_regret)} with the batch-wide "
             f"head ({word[direction(seeds)]}) and {interval_text(ours.diff, fmt_regret)} per "
@@ -324,7 +327,7 @@ def _solved(store: RunStore, run: str, env: str) -> Verdict:
 def _solved_sentence(store: RunStore, g: Group) -> str:
     """Is the env still solved (the original's bar) with the defect?"""
     ref, var = g.variants[0], g.variants[1]
-    word = {"confirmed": "solved", "refuted": "not solved", "inconclusive": "undecided"}
+    word = {"confirmed": "solved", "refuted": "not solved", "inconclusive": "inconclusive"}
     a, b = word[_solved(store, var.run, g.env)], word[_solved(store, ref.run, g.env)]
     c = _compare(store, var, ref)
     return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
@@ -338,7 +341,7 @@ def _variance_sentence(store: RunStore, g: Group) -> str:
     parts, states = [], []
     for v, name in ((trained, "trained"), (frozen, "frozen")):
         ci = variance_ratio_interval(store.seed_regrets(v.run), store.seed_regrets(none.run))
-        st = ("lower" if ci.high < 1 else "higher" if ci.low > 1 else "undecided")
+        st = ("lower" if ci.high < 1 else "higher" if ci.low > 1 else "inconclusive")
         states.append(st)
         parts.append(f"{name} critic / none {interval_text(ci, '{:.2f}'.format)} ({st})")
     return ("spread of the per-seed regret, " + "; ".join(parts) + ": the original's frozen "
@@ -349,9 +352,13 @@ def _variance_sentence(store: RunStore, g: Group) -> str:
 def _gap_sentence(store: RunStore, g: Group) -> str:
     """Does any variant reach the published regret (per episode)?"""
     row = g.published_row
-    if row is None or not _have(store, row) or not store.runs.loc[row, "published_regret"]:
+    if row is None or not _have(store, row):
         return "no published row to compare with."
-    pub = float(store.runs.loc[row, "published_regret"]) / float(store.runs.loc[row, "episodes"])
+    published = store.runs.loc[row, "published_regret"]
+    if published is None or published != published:
+        return "no published row to compare with."
+    pub = float(published) / seed_episodes(int(store.runs.loc[row, "table"]),
+                                           int(store.runs.loc[row, "row"]))
     per_ep = {v.label: t_interval(store.seed_regrets(v.run) / store.matrix(v.run).shape[1])
               for v in g.variants}
     inside = [k for k, ci in per_ep.items() if ci.low <= pub <= ci.high]

@@ -17,22 +17,22 @@ from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
-from scipy import stats as sp_stats
 
-from rlstudy.metrics import first_solved_episode
+from rlstudy.metrics import evaluation_means, first_solved_episode
 from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import table_rows
-from rlstudy.report.text import (fmt_episodes, fmt_lr, fmt_regret, fmt_return, interval_text)
-from rlstudy.report.verdicts import (VERDICTS, Comparison, Verdict, at_least, combine,
+from rlstudy.report.text import (fmt_episodes, fmt_lr, fmt_p, fmt_prob, fmt_regret, fmt_return,
+                                 interval_text)
+from rlstudy.report.verdicts import (Comparison, Verdict, at_least, combine,
                                      compare_means, directional, within)
-from rlstudy.stats import Interval, holm, t_interval, variance_ratio_interval
+from rlstudy.stats import Interval, f_test_p, holm, t_interval, variance_ratio_interval
 
 __all__ = ["SIMILAR_RATIO", "ABOUT", "Claim", "missing_claim", "lower_values",
            "similar_spread", "lower_spread", "sooner", "about", "solved", "pairs_claim",
            "best_row_relation", "short_rows_best", "roughness", "smoother_with_more_seeds",
            "wall_time", "first_reaching", "converged_at", "check_claims", "with_holm", "claims_table",
-           "claims_summary", "MATRIX_DRAWS"]
+           "MATRIX_DRAWS"]
 
 SIMILAR_RATIO = 1.5  # "about the same": a ratio within [1/1.5, 1.5]
 ABOUT = 0.25  # "about x": within ±25% of x
@@ -76,23 +76,13 @@ def lower_values(section: str, text: str, a: Sequence[float], b: Sequence[float]
 
 
 def _said(verdict: Verdict, yes: str, no: str) -> str:
-    return {"confirmed": yes, "refuted": no, "inconclusive": "the interval includes no difference"
-            }[verdict]
+    return {"confirmed": yes, "refuted": no, "inconclusive": "the interval includes zero"}[verdict]
 
 
 def _numbers(c: Comparison) -> dict[str, Any]:
     return {"mean a": c.mean_a, "mean b": c.mean_b, "std a": c.std_a, "std b": c.std_b,
             "difference": c.diff.estimate, "low": c.diff.low, "high": c.diff.high,
             "P(improvement)": c.poi, "p": c.p_value}
-
-
-def _f_p(a: np.ndarray, b: np.ndarray) -> float:
-    """Two-sided F-test p-value for equal variances; nan with < 2 seeds a side."""
-    if a.size < 2 or b.size < 2 or b.var() == 0 or a.var() == 0:
-        return math.nan
-    f = a.var(ddof=1) / b.var(ddof=1)
-    cdf = sp_stats.f.cdf(f, a.size - 1, b.size - 1)
-    return float(2 * min(cdf, 1 - cdf))
 
 
 def similar_spread(section: str, text: str, a: Sequence[float], b: Sequence[float],
@@ -107,8 +97,7 @@ def similar_spread(section: str, text: str, a: Sequence[float], b: Sequence[floa
     sentence = (f"std of the per-seed regret {label_a} / {label_b} = {ci.estimate:.2f}; "
                 f"'about the same' is {1 / SIMILAR_RATIO:.2f}–{SIMILAR_RATIO:.2f}.")
     return Claim(section, text, verdict, sentence, f"{interval_text(ci, _ratio)} (ratio)",
-                 original, _f_p(x, y), numbers={"ratio": ci.estimate, "low": ci.low,
-                                                "high": ci.high})
+                 original, numbers={"ratio": ci.estimate, "low": ci.low, "high": ci.high})
 
 
 def _ratio(x: float) -> str:
@@ -128,7 +117,7 @@ def lower_spread(section: str, text: str, a: Sequence[float], b: Sequence[float]
                 f"{fmt_regret(y.std(ddof=1))} ({x.size} vs {y.size} seeds).")
     effect = Interval(1 - ci.estimate, 1 - ci.high, 1 - ci.low)
     return Claim(section, text, verdict, sentence, f"{interval_text(ci, _ratio)} (ratio)",
-                 original, _f_p(x, y), effect=effect,
+                 original, f_test_p(x, y), effect=effect,
                  numbers={"ratio": ci.estimate, "low": ci.low, "high": ci.high})
 
 
@@ -167,6 +156,11 @@ def sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray, label_
     claim = lower_values(section, text, ea, eb, label_a, label_b,
                          f"first episode with a {window}-episode mean ≥ {threshold:g}",
                          fmt_episodes, original)
+    na = int((ea >= np.asarray(mat_a).shape[1]).sum())
+    nb = int((eb >= np.asarray(mat_b).shape[1]).sum())
+    if na or nb:
+        claim.sentence += (f" Seeds that never reach it (counted at the run's length): "
+                           f"{label_a} {na} of {ea.size}, {label_b} {nb} of {eb.size}.")
     return claim
 
 
@@ -232,26 +226,30 @@ def best_row_relation(section: str, text: str, rows: pd.DataFrame,
                       relation: Literal["lower", "equal"], original: str = "–") -> Claim:
     """Claim about the regret-optimal row: its critic learning rate is 'lower' than / 'equal'
     to its policy learning rate. ``rows``: row, learning_rate, critic_learning_rate,
-    regret_mean, seed_regrets. The best row is taken by mean regret; the verdict needs its
-    lead over the runner-up decided too (confirmed or refuted by the relation of that best
-    row; inconclusive while the lead's interval includes 0)."""
+    regret_mean, seed_regrets (and, to compare rows of different lengths fairly,
+    common_regret / common_regrets: regret over the rows' common episodes, used instead).
+    The best row is taken by mean regret; the verdict needs its lead over the runner-up
+    decided too (confirmed or refuted by the relation of that best row; inconclusive while
+    the lead's interval includes 0)."""
     if rows.empty:
         return missing_claim(section, text, "no rows", original)
-    ranked = rows.sort_values("regret_mean")
+    ranked = rows.sort_values("common_regret" if "common_regret" in rows else "regret_mean")
     best = ranked.iloc[0]
+    score = "common_regrets" if "common_regrets" in rows else "seed_regrets"
     lr, clr = float(best["learning_rate"]), float(best["critic_learning_rate"])
     holds = clr < lr if relation == "lower" else math.isclose(clr, lr)
     rel = "lower than" if clr < lr else ("equal to" if math.isclose(clr, lr) else "higher than")
     lead: Comparison | None = None
     if len(ranked) > 1:
-        lead = compare_means(np.asarray(best["seed_regrets"]),
-                             np.asarray(ranked.iloc[1]["seed_regrets"]))
+        lead = compare_means(np.asarray(best[score]), np.asarray(ranked.iloc[1][score]))
     decided = lead is not None and lead.verdict == "confirmed"
     verdict: Verdict = ("confirmed" if holds else "refuted") if decided else "inconclusive"
-    sentence = (f"Best row {int(best['row'])} ({fmt_regret(best['regret_mean'])}): critic "
+    over = (f" over the first {int(rows['episodes'].min()):,} episodes"
+            if "common_regret" in rows else "")
+    sentence = (f"Best row{over} {int(best['row'])} ({fmt_regret(best.get('common_regret', best['regret_mean']))}): critic "
                 f"{fmt_lr(clr)} is {rel} policy {fmt_lr(lr)}"
                 + (f"; its lead over row {int(ranked.iloc[1]['row'])} is "
-                   f"{'decided' if decided else 'not decided'}." if lead is not None else "."))
+                   f"{'decided' if decided else 'inconclusive'}." if lead is not None else "."))
     return Claim(section, text, verdict, sentence,
                  f"lead {interval_text(lead.diff, fmt_regret)}" if lead else "–", original,
                  lead.p_value if lead else math.nan,
@@ -264,7 +262,7 @@ def short_rows_best(section: str, text: str, rows: pd.DataFrame, original: str =
     per episode': in each table, the best shortest row against the best longer row, per-seed
     regret per episode, decided per table, all tables together. ``rows``: table, row,
     episodes, regret_per_episode_mean, seed_regrets."""
-    verdicts, parts, estimates, ps = [], [], [], []
+    verdicts, parts, estimates = [], [], []
     for table, g in rows.groupby("table", sort=True):
         if g["episodes"].nunique() < 2:
             continue
@@ -272,18 +270,18 @@ def short_rows_best(section: str, text: str, rows: pd.DataFrame, original: str =
         long = g[g["episodes"] > g["episodes"].min()]
         bs = short.loc[short["regret_per_episode_mean"].idxmin()]
         bl = long.loc[long["regret_per_episode_mean"].idxmin()]
-        c = compare_means(np.asarray(bs["seed_regrets"]) / float(bs["episodes"]),
-                          np.asarray(bl["seed_regrets"]) / float(bl["episodes"]))
+        key = "common_regrets" if "common_regrets" in g else "seed_regrets"
+        e = float(g["episodes"].min()) if key == "common_regrets" else None
+        c = compare_means(np.asarray(bs[key]) / (e or float(bs["episodes"])),
+                          np.asarray(bl[key]) / (e or float(bl["episodes"])))
         verdicts.append(c.verdict)
-        ps.append(c.p_value)
         parts.append(f"Table {int(table)}: row {int(bs['row'])} {fmt_return(c.mean_a)} vs row "
                      f"{int(bl['row'])} {fmt_return(c.mean_b)} per episode")
         estimates.append(f"Table {int(table)} {interval_text(c.diff, fmt_return)}")
     if not verdicts:
         return missing_claim(section, text, "no table has rows of different lengths", original)
     return Claim(section, text, combine(verdicts, "all"), "; ".join(parts) + ".",
-                 "; ".join(estimates), original,
-                 max(ps) if all(math.isfinite(p) for p in ps) else math.nan)
+                 "; ".join(estimates), original)  # several tests decide it: no single p
 
 
 def roughness(matrix: np.ndarray) -> float:
@@ -352,13 +350,7 @@ def _num(x: Any) -> float:
 
 
 def _time(row: pd.Series) -> float:
-    t = row["time_per_seed_episode_s"]
-    return float(t) if t is not None and t == t else math.nan
-
-
-def _published(rows: pd.DataFrame) -> pd.Series:
-    """Published regret per table row, keyed by (table, row)."""
-    return rows.set_index(["table", "row"])["published_regret"]
+    return _num(row["time_per_seed_episode_s"])
 
 
 def _row_name(table: int, row: int) -> str:
@@ -378,11 +370,23 @@ class _Wiring:
         self.threshold = SEED_SOLVED[env]
         self.out: list[Claim] = []
 
-    def add(self, text: str, build: Callable[[], Claim], needs: bool, missing: str,
-            original: str = "–") -> None:
+    def add(self, text: str, build: Callable[[], Claim], needs: bool, missing: str) -> None:
         """Append the claim ``build`` makes, or an inconclusive one when ``needs`` fails."""
-        claim = build() if needs else missing_claim(self.section, text, missing, original)
+        claim = build() if needs else missing_claim(self.section, text, missing)
         self.out.append(claim)
+
+    def with_common(self, rows: pd.DataFrame) -> pd.DataFrame:
+        """``rows`` with common_regrets [S] and common_regret: each run's regret over the
+        first E episodes, E the shortest row of its table (a fair comparison of lengths)."""
+        if rows.empty:
+            return rows
+        rows = rows.copy()
+        shortest = rows.groupby("table")["episodes_run"].transform("min").astype(int)
+        rows["common_regrets"] = [self.store.seed_regrets(r, int(e))
+                                  for r, e in zip(rows["run_id"], shortest)]
+        rows["common_regret"] = [float(np.mean(v)) for v in rows["common_regrets"]]
+        rows["episodes"] = rows["episodes_run"].astype(int)
+        return rows
 
     def m(self, k: int) -> np.ndarray:
         assert self.pair is not None
@@ -487,7 +491,7 @@ def _evaluations(w: _Wiring) -> dict[str, np.ndarray] | None:
     for label, row in zip(labels, w.pair):
         ev = w.store.evaluation.get(row.name)
         if ev is not None and not ev.empty:
-            out[label] = ev.groupby("seed")["return"].mean().to_numpy()
+            out[label] = evaluation_means(ev).to_numpy()
     return out or None
 
 
@@ -497,10 +501,11 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     miss = f"Figure {fig} lacks one of its two runs"
     text = (f"The 32-neuron rows, run for fewer episodes, have the lowest regret per episode "
             f"(Tables {t_a}, {t_b}).")
-    w.add(text, lambda: short_rows_best(s, text, w.rows, "the 500-episode rows converge fast"),
+    w.add(text, lambda: short_rows_best(s, text, w.with_common(w.rows),
+                                        "the 500-episode rows converge fast"),
           not w.rows.empty, "no table rows")
     relation: Literal["lower", "equal"] = "lower" if w.env == "CartPole-v1" else "equal"
-    rb = table_rows(w.store, t_b, w.series)
+    rb = w.with_common(table_rows(w.store, t_b, w.series))
     best_pub = rb.loc[rb["published_regret"].idxmin()] if not rb.empty else None
     text = (f"The lowest-regret with-baseline row has a critic learning rate "
             f"{'lower than' if relation == 'lower' else 'equal to'} the policy's (Table {t_b}).")
@@ -594,18 +599,8 @@ def claims_table(claims: list[Claim]) -> pd.DataFrame:
         "Claim": [c.text for c in claims],
         "The original": [c.original for c in claims],
         "Our estimate [95% CI]": [c.estimate for c in claims],
-        "P(impr.)": [f"{c.poi:.2f}" if math.isfinite(c.poi) else "–" for c in claims],
-        "p": [("<0.001" if c.p_value < 0.001 else f"{c.p_value:.2g}")
-              if math.isfinite(c.p_value) else "–" for c in claims],
+        "P(impr.)": [fmt_prob(c.poi) for c in claims],
+        "p": [fmt_p(c.p_value) for c in claims],
         "Verdict": [c.verdict for c in claims],
         "Holm": [c.holm or c.verdict for c in claims],
     })
-
-
-def claims_summary(claims: list[Claim]) -> pd.DataFrame:
-    """Counts of verdicts per section: section, confirmed, refuted, inconclusive."""
-    sections = list(dict.fromkeys(c.section for c in claims))
-    out = pd.DataFrame({"Section": sections})
-    for v in VERDICTS:
-        out[v] = [sum(c.section == s and c.verdict == v for c in claims) for s in sections]
-    return out

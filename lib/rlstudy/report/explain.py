@@ -10,7 +10,7 @@ import math
 
 import pandas as pd
 
-from rlstudy.report.ablations import ABLATIONS
+from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
@@ -20,18 +20,19 @@ __all__ = ["single_defects", "explain_table", "claims_compared", "changed_claims
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
-    """Run id of a corrected table-row run -> [(label, run id)] of the ablation runs that
-    change one thing of it (those whose reference is that run, or whose group quotes it
-    as its published row)."""
+    """Run id of a corrected table-row run -> [(label, run id)] of the finished ablation runs
+    that switch on one defect of the original's code alone in it (not the open choices, not
+    "no baseline"): defects 1, 2, 4a and 5 (3 and 4b have no single-defect run; the replica
+    holds them)."""
     out: dict[str, list[tuple[str, str]]] = {}
     for ab in ABLATIONS:
         for g in ab.groups:
-            for v in g.variants[1:]:
-                if v.against is None or v.run not in store.returns:
+            for v in g.variants:
+                ref = reference(g, v)
+                if v.defect is None or ref is None or v.run not in store.returns:
                     continue
-                ref = next(r for r in g.variants if r.label == (v.against or g.variants[0].label))
                 base = g.published_row if ref is g.variants[0] and g.published_row else ref.run
-                out.setdefault(base, []).append((f"{ab.title.split(':')[0]}: {v.label}", v.run))
+                out.setdefault(base, []).append((f"defect {v.defect}, {v.label}", v.run))
     return out
 
 
@@ -67,7 +68,7 @@ def explain_table(store: RunStore) -> pd.DataFrame:
                 closest = (f"{best[0]}: {moved:,.1f} per episode vs published {pub:,.1f} "
                            f"(gap {moved - pub:+,.1f})")
             else:
-                closest = "no single-defect run of this row"
+                closest = "no single-defect run of this row (the replica has them all)"
         line["Closest single defect (per episode)"] = closest
         rows.append(line)
     return pd.DataFrame(rows)

@@ -59,13 +59,13 @@ def figure_caption(store: RunStore, figure: int) -> str:
 
 def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6) -> Any:
     """A matplotlib Figure of learning curves (smoothed, 95% bands) with the original's
-    solved bar dotted."""
+    solved bar dotted (none for an env the original did not run)."""
     import matplotlib.pyplot as plt
 
     from rlstudy.plots import plot_learning_curves
 
     fig, ax = plt.subplots(figsize=(7.5, height))
-    plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED[env], smooth=SMOOTH, band="ci")
+    plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH, band="ci")
     ax.legend(loc="lower right", frameon=True, fontsize=8)
     fig.tight_layout()
     return fig
@@ -146,8 +146,9 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
     fig.tight_layout()
     caption = (f"Figure {number}: {title or 'the original claims'} that compare two groups: "
                f"the estimated effect (dot) and its 95% interval (bar), as a fraction of the "
-               f"other group's mean, clipped at ±{clip:g}; green confirmed, red refuted, grey "
-               f"inconclusive. Right of 0: as the original claims.")
+               f"other group's mean (for a claim about spread: 1 − the ratio of the spreads), "
+               f"clipped at ±{clip:g}; green confirmed, red refuted, grey inconclusive. Right of "
+               f"0: as the original claims.")
     return fig, caption
 
 

@@ -33,6 +33,17 @@ _REINFORCE_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per
                        ("normalize", "weights standardised per episode")]
 
 
+def _value(v: object) -> str:
+    """A setting as a reader writes it: 50,000; 0.99; yes / no; text as it is."""
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return f"{v:,}"
+    if isinstance(v, float):
+        return f"{v:g}"
+    return str(v) if isinstance(v, str) else json.dumps(v)
+
+
 def method_settings(store: RunStore, algorithm: str) -> pd.DataFrame:
     """The settings of every run of ``algorithm`` (but the ablations), as read from the
     configs: one row per setting with its value(s) over runs (several values are listed,
@@ -46,19 +57,19 @@ def method_settings(store: RunStore, algorithm: str) -> pd.DataFrame:
     for key, desc in fields:
         pool = with_b if algorithm == "reinforce" and key in ("critic_hidden", "critic_target",
                                                                "critic_trained") else cfgs
-        vals = pd.Series([json.dumps(c.get(key)) if not isinstance(c.get(key), str)
-                          else c.get(key) for c in pool if key in c], dtype=object)
+        vals = pd.Series([_value(c.get(key)) for c in pool if key in c], dtype=object)
         if vals.empty:
             continue
         counts = vals.value_counts()
-        text = ", ".join(v if len(counts) == 1 else f"{v} ({n} runs)" for v, n in counts.items())
+        text = ", ".join(v if len(counts) == 1 else f"{v} ({n} run{'s' if n > 1 else ''})"
+                         for v, n in counts.items())
         rows.append({"setting": desc, "field": key, "value": text})
     return pd.DataFrame(rows, columns=["setting", "field", "value"])
 
 
 def equations(store: RunStore, algorithm: str) -> list[tuple[str, str]]:
     """(name, mathtext) of the update/aggregation equation of every variant present in the
-    runs of ``algorithm`` (aggregation for DQN, baseline for REINFORCE), in the seed's order."""
+    runs of ``algorithm`` (aggregation for DQN, baseline for REINFORCE), in the original's order."""
     key = "aggregation" if algorithm == "dqn" else "baseline"
     present = {store.config(i).get(key) for i in study_runs(store)
                if store.config(i).get("algorithm") == algorithm}
@@ -98,7 +109,12 @@ def verdict_rule(n_claims: int, n_tests: int) -> str:
             f"sides are inside and outside ±25% of x; for “about the same”, a ratio within "
             f"1/1.5–1.5). P(improvement), the chance that a random seed of one side beats one "
             f"of the other, and the p-value are shown beside the interval and never decide on "
-            f"their own. The report checks {n_claims} claims, {n_tests} of them by a test with a "
+            f"their own. The report makes {n_claims} checks of the original's claims (some "
+            f"claims are checked on several sets of runs), {n_tests} of them by a test with a "
             f"p-value; by chance alone about one in twenty such tests would come out decided, "
             f"so each verdict is also given after Holm's adjustment over those {n_tests} tests "
-            f"(family-wise error 5%).")
+            f"(family-wise error 5%). Three kinds of claim are decided another way, said so in "
+            f"their rows: a claim “in general” or “row for row” by the majority of its pairs "
+            f"(each decided by the rule), a claim about smoothness against random subsets of "
+            f"the wider runs' seeds, and a claim about wall time on the ratio of one timing per "
+            f"run (no interval).")

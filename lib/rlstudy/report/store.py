@@ -19,7 +19,7 @@ from rlstudy.results import load_evaluation, load_run
 
 
 
-__all__ = ["discover_runs", "variant_label", "series_of", "RunStore", "load_runs", "table_runs",
+__all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
            "study_runs", "other_runs", "figure_runs", "figure_pair", "many_seed_runs"]
 
 
@@ -75,7 +75,7 @@ class RunStore:
         optimal = float(self.config(run_id)["optimal_return"])
         return (optimal - self.matrix(run_id)[:, :episodes]).sum(axis=1)
 
-    def series_of(self, run_id: str) -> str | None:
+    def series(self, run_id: str) -> str | None:
         """The variant a run belongs to (e.g. 'replica'), None for the study itself."""
         value = self.runs.loc[run_id, "series"]
         return value if isinstance(value, str) else None
@@ -87,7 +87,7 @@ _RUN_FIELDS = ["algorithm", "env", "table", "row", "figure", "label", "episodes"
                "critic_learning_rate", "optimal_return", "published_regret"]
 
 
-def series_of(meta: dict[str, Any]) -> str | None:
+def meta_series(meta: dict[str, Any]) -> str | None:
     """The variant (e.g. 'replica') a run's meta.json says it belongs to; None: the study."""
     value = (meta.get("inputs") or {}).get("variant")
     return value if isinstance(value, str) else None
@@ -101,8 +101,8 @@ def _stray(run_id: str, meta: dict[str, Any]) -> str | None:
         return None
     expected = Path(params_file).with_suffix("").as_posix()
     expected = expected[len("params/"):] if expected.startswith("params/") else expected
-    if series_of(meta):
-        expected = f"{series_of(meta)}/{expected}"
+    if meta_series(meta):
+        expected = f"{meta_series(meta)}/{expected}"
     if expected != run_id:
         return f"it was trained from {params_file}, whose run folder is {expected}"
     return None
@@ -136,7 +136,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
             continue
         rm, rs = mean_std(r)
         pm, ps = mean_std(rpe)
-        row = {"run_id": run_id, "path": str(d), "name": d.name, "series": series_of(meta)}
+        row = {"run_id": run_id, "path": str(d), "name": d.name, "series": meta_series(meta)}
         row.update({k: cfg.get(k) for k in _RUN_FIELDS})
         n_ep = int(ret.groupby("seed")["episode"].count().max())
         source = meta.get("results_from") or {}

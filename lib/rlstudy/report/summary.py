@@ -18,7 +18,7 @@ from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_pct
 
-__all__ = ["summary_table", "summary_sentences", "limitations"]
+__all__ = ["summary_table", "summary_sentences", "part_times", "limitations"]
 
 
 def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
@@ -42,8 +42,33 @@ def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
                      "Replica holds the published value": f"{replicated} of {run}",
                      "Claims: confirmed / refuted / inconclusive":
                          " / ".join(str(sum(c.verdict == v for c in mine))
-                                    for v in ("confirmed", "refuted", "inconclusive"))})
+                                    for v in ("confirmed", "refuted", "inconclusive")),
+                     "Largest gap (ours / published)": _largest_gap(part)})
     return pd.DataFrame(rows)
+
+
+def _largest_gap(part: pd.DataFrame) -> str:
+    """'T1.2: 0.33×': the row whose regret is furthest from the published value, by ratio."""
+    if part.empty:
+        return "–"
+    ratio = (part["ours_mean"] / part["published"]).astype(float)
+    ratio = ratio[ratio.map(lambda r: math.isfinite(r) and r > 0)]
+    if ratio.empty:
+        return "–"
+    k = ratio.map(lambda r: abs(math.log(r))).idxmax()
+    return f"{part.loc[k, 'name']}: {ratio[k]:.2f}×"
+
+
+def part_times(store: RunStore) -> list[tuple[str, int, float | None, float]]:
+    """(part, runs, elapsed seconds from first start to last finish, training seconds summed)
+    for the study, the replica and the ablations, each timed on its own."""
+    parts: dict[str, list[dict]] = {"the study": [], "the replica": [], "the ablations": []}
+    for run_id, meta in store.meta.items():
+        key = ("the ablations" if run_id.startswith("ablations/") else
+               "the replica" if store.series(run_id) else "the study")
+        parts[key].append(meta)
+    return [(k, len(v), elapsed_s(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
+            for k, v in parts.items() if v]
 
 
 def summary_sentences(store: RunStore, claims: list[Claim],
@@ -80,9 +105,9 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         n = {v: sum(c.verdict == v for c in claims) for v in ("confirmed", "refuted",
                                                                "inconclusive")}
         holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
-        text = (f"Of the original's {len(claims)} claims we confirm {n['confirmed']}, refute "
-                f"{n['refuted']} and cannot decide {n['inconclusive']} with these seeds "
-                f"({holm} stay decided after Holm's adjustment).")
+        text = (f"Of {len(claims)} checks of the original's claims we confirm "
+                f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
+                f"with these seeds ({holm} stay decided after Holm's adjustment).")
         if replica_claims:
             changed = len(changed_claims(claims, replica_claims))
             text += f" Under the original's own code (the replica) {changed} verdicts differ."
@@ -98,12 +123,13 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
         out.append(f"The largest single change is {biggest['label']}: regret "
                    f"{fmt_pct(biggest['effect'].estimate)} ({biggest['direction']}).")
-    span = elapsed_s(store.meta.values())
-    if span is not None:
-        total = sum(float(m.get("wall_time_s") or 0.0) for m in store.meta.values())
-        out.append(f"The {len(store.meta)} runs took {span / 60:,.0f} min from the first start to "
-                   f"the last finish ({total / 60:,.0f} min of training summed), two at a time "
-                   f"on a 2-core machine.")
+    times = [f"{part} {span / 60:,.0f} min ({n} runs)" for part, n, span, _ in
+             part_times(store) if span is not None]
+    if times:
+        cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
+                       if (m.get("machine") or {}).get("cpus")})
+        out.append(f"Training took, from first start to last finish: {'; '.join(times)}, on a "
+                   f"{'/'.join(cpus) or '?'}-core machine.")
     return out
 
 
@@ -122,8 +148,10 @@ def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
            "The replica follows the original's listings; where they are cut off (the line that "
            "standardises the returns) or leave a choice open, the replica's params file says "
            "what it does.",
-           "One machine and one precision: every run trained on a 2-core CPU in float32; the "
-           "wall-time claims compare runs of this machine, not the original's.",
+           f"One machine and one precision: every run trained on "
+           f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
+           f"in float32; the wall-time claims compare runs of this machine, not the "
+           f"original's.",
            "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
            "training return stays below its greedy evaluation (Table 11)."]
     return out

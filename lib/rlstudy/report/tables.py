@@ -17,16 +17,18 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.envs import solved_threshold
-from rlstudy.layout import SETTINGS_FOLDERS
+from rlstudy.metrics import evaluation_means
+from rlstudy import layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
-from rlstudy.report.store import RunStore, figure_runs, other_runs, study_runs, table_runs
-from rlstudy.report.text import fmt_lr, fmt_pm, fmt_regret, fmt_return, interval_text
+from rlstudy.report.store import RunStore, figure_runs, other_runs, table_runs
+from rlstudy.report.text import (bounds_text, fmt_lr, fmt_pm, fmt_regret, fmt_return,
+                                 interval_text)
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
 
 __all__ = ["defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
            "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
-           "study_table_ids", "REPLICA"]
+           "REPLICA"]
 
 REPLICA = "replica"  # the variant that runs the original's code, defects and all
 
@@ -114,7 +116,7 @@ def _cell(mean: float, std: float, ci: Interval | None) -> str:
     """'130.9k ± 12.3k\n[115.6k, 146.2k]' (the newline becomes a line break in HTML)."""
     if ci is None or not math.isfinite(mean):
         return "–"
-    return f"{fmt_pm(mean, std)}\n{interval_text(ci, fmt_regret).split(' ', 1)[1]}"
+    return f"{fmt_pm(mean, std)}\n{bounds_text(ci, fmt_regret)}"
 
 
 _MARK = {"within": "✓ within", "below": "below", "above": "above", "–": "–"}
@@ -138,7 +140,7 @@ def format_table(store: RunStore, table: int) -> pd.DataFrame:
                                       zip(rep["replica_mean"], rep["replica_std"],
                                           rep["replica_ci"])],
         "Published": rep["published"].map(fmt_regret),
-        "Published vs ours / replica": [f"{_MARK[a]} / {_MARK[b]}" for a, b in
+        "Ours / replica vs published": [f"{_MARK[a]} / {_MARK[b]}" for a, b in
                                         zip(rep["ours_position"], rep["replica_position"])],
         "Per episode: ours / published": [f"{fmt_return(a)} / {fmt_return(b)}" for a, b in
                                           zip(rep["ours_per_episode"],
@@ -185,21 +187,30 @@ def failure_table(store: RunStore) -> pd.DataFrame:
                                        "Ours: all seeds", "Ours: without them", "Published"])
 
 
+def _clip(ci: Interval, low: float, high: float) -> Interval:
+    """An interval of returns kept within the returns an episode can have."""
+    return Interval(ci.estimate, max(ci.low, low), min(ci.high, high), ci.confidence)
+
+
 def _bar(ci: Interval, threshold: float) -> str:
-    return {"confirmed": "yes", "refuted": "no", "inconclusive": "unclear"}[at_least(ci, threshold)]
+    return {"confirmed": "yes", "refuted": "no", "inconclusive": "inconclusive"}[
+        at_least(ci, threshold)]
 
 
 def solved_table(store: RunStore) -> pd.DataFrame:
     """Is each figure's run solved? The mean over seeds of the last 100 training returns and
     of the greedy evaluation returns (95% t intervals), against the original's bar and
-    gymnasium's, side by side: yes (the interval is above the bar), no (below), unclear."""
+    gymnasium's, side by side: yes (the interval is above the bar), no (below),
+    inconclusive (it straddles the bar). Intervals are clipped to the possible returns."""
     rows = []
     for f in SEED_FIGURES:
         for run_id, r in figure_runs(store, f).iterrows():
             env = r["env"]
-            train = t_interval(store.matrix(run_id)[:, -100:].mean(axis=1))
+            cfg = store.config(run_id)
+            lo, hi = _floor(cfg), float(cfg["optimal_return"])
+            train = _clip(t_interval(store.matrix(run_id)[:, -100:].mean(axis=1)), lo, hi)
             ev = store.evaluation.get(run_id)
-            greedy = (t_interval(ev.groupby("seed")["return"].mean().to_numpy())
+            greedy = (_clip(t_interval(evaluation_means(ev).to_numpy()), lo, hi)
                       if ev is not None and not ev.empty else None)
             bars = {"original": SEED_SOLVED[env], "gymnasium": solved_threshold(env)}
             row = {"Figure": f, "Run": r["label"] or r["variant"],
@@ -264,13 +275,10 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
             out.append({"what": f"Figure {f}", "detail": f"{n} run(s) found, two variants needed"})
     if params_dir is not None and Path(params_dir).is_dir():
         pdir = Path(params_dir)
-        for y in sorted(pdir.rglob("*.yaml")):
-            rel = y.relative_to(pdir)
-            if rel.parts[0] in SETTINGS_FOLDERS or len(rel.parts) < 3:
-                continue
-            run_dir = store.root / rel.with_suffix("")
+        for y in layout.params_files(pdir):
+            run_dir = store.root / layout.run_id(y, pdir)
             if not (run_dir / "meta.json").is_file():
-                out.append({"what": f"params/{rel.as_posix()}",
+                out.append({"what": f"params/{y.relative_to(pdir).as_posix()}",
                             "detail": f"no finished run in {run_dir}"})
     for run_id, why in store.skipped.items():
         out.append({"what": f"run folder {run_id}", "detail": f"left out: {why}"})
@@ -279,11 +287,3 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
 
 def _replica_expected(params_dir: str | Path | None) -> bool:
     return params_dir is not None and (Path(params_dir) / "variants" / f"{REPLICA}.yaml").is_file()
-
-
-def study_table_ids(store: RunStore) -> list[str]:
-    """The study's run ids in reading order (algorithm, env, table, row, figure)."""
-    r = store.runs.loc[study_runs(store)]
-    return list(r.sort_values(["algorithm", "env", "table", "row", "figure", "run_id"],
-                              na_position="last").index)
-

@@ -15,7 +15,7 @@ import numpy as np
 
 from rlstudy.stats import Interval
 
-__all__ = ["fmt_value", "fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr",
+__all__ = ["fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr",
            "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "interval_text", "bounds_text"]
 
 Fmt = Callable[[float], str]
@@ -26,26 +26,12 @@ def _finite(x: Any) -> bool:
         math.isfinite(float(x))
 
 
-def fmt_value(x: Any) -> str:
-    """A config value as a reader writes it: 1e-3 for small numbers, plain integers."""
-    if isinstance(x, bool):
-        return "yes" if x else "no"
-    if not _finite(x):
-        return "–"
-    if isinstance(x, (int, np.integer)):
-        return f"{x:d}"
-    x = float(x)
-    if x != 0 and abs(x) < 1e-2:
-        return fmt_lr(x)
-    return f"{x:g}"
-
-
 def fmt_lr(x: Any) -> str:
-    """A learning rate: 1e-3, 5e-3, 0.01 -> 1e-2."""
+    """A learning rate: 1e-3, 5e-3, 0.01 -> 1e-2, 2.5e-4 (two significant digits at most)."""
     if not _finite(x):
         return "–"
-    mant, exp = f"{float(x):.0e}".split("e")
-    return f"{mant}e{int(exp)}"
+    mant, exp = f"{float(x):.1e}".split("e")
+    return f"{mant.rstrip('0').rstrip('.')}e{int(exp)}"
 
 
 def fmt_regret(x: Any) -> str:
