@@ -5,9 +5,10 @@ ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
 Modules, each one concept, imports pointing down the list: ``original`` (the original
 report as data: citation, tables, figures, sections, defects), ``text`` (number formats),
 ``verdicts`` (the one verdict rule), ``store`` (finding and loading runs), ``tables``,
-``method``, ``provenance``, ``claims``, ``figures``, ``ablations``, ``explain`` (what
-explains the original's numbers), ``summary`` (the first page), ``html`` (fragments),
-``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs where
+``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
+reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
+``summary`` (the first page), ``html`` (fragments), ``page`` (the CSS), ``build``
+(papermill -> nbconvert -> WeasyPrint). Which run belongs where
 comes from each run's meta.json config: ``table`` and ``row`` place it in one of Tables
 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file only
 re-exports.
@@ -16,7 +17,8 @@ re-exports.
 from rlstudy.report.ablations import (ABLATIONS, ablation_effects, ablation_figure,
                                       ablation_sentences, ablation_table, effects_forest)
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
-from rlstudy.report.claims import Claim, check_claims, claims_table
+from rlstudy.report.checks import check_claims
+from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.explain import changed_claims, claims_compared, explain_table
 from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves, figure_label,
                                     figure_plot, many_seed_plot, scatter_plot)
