@@ -123,13 +123,14 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
         out.append(f"The largest single change is {biggest['label']}: regret "
                    f"{fmt_pct(biggest['effect'].estimate)} ({biggest['direction']}).")
-    times = [f"{part} {span / 60:,.0f} min ({n} runs)" for part, n, span, _ in
-             part_times(store) if span is not None]
+    times = [f"{part} {span / 60:,.0f} min ({n} runs)" if span is not None and span <= total
+             else f"{part} {total / 60:,.0f} min of training summed ({n} runs, trained in "
+                  f"several sweeps)" for part, n, span, total in part_times(store)]
     if times:
         cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
                        if (m.get("machine") or {}).get("cpus")})
-        out.append(f"Training took, from first start to last finish: {'; '.join(times)}, on a "
-                   f"{'/'.join(cpus) or '?'}-core machine.")
+        out.append(f"Training took, from a part's first start to its last finish: "
+                   f"{'; '.join(times)}, on a {'/'.join(cpus) or '?'}-core machine.")
     return out
 
 
