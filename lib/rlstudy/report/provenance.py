@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.report.store import RunStore
+from rlstudy.report.store import RunStore, part_of
 from rlstudy.results import package_versions
 
 
@@ -97,8 +97,7 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
     r = store.runs[store.runs["results_from"].isna()].copy()
     if r.empty:
         return pd.DataFrame(columns=["Part", "Runs", "Seeds", "Training (min)", "Steps/s"])
-    part = np.where(r["run_id"].str.startswith("ablations/"), "ablations",
-                    np.where(r["series"].notna(), r["series"].fillna(""), "study"))
+    part = [part_of(store, i) for i in r.index]
     r["part"] = [f"{'Dueling DQN' if a == 'dqn' else 'REINFORCE'}, {e} ({p})"
                  for a, e, p in zip(r["algorithm"], r["env"], part)]
     g = r.groupby("part", sort=True)

@@ -20,7 +20,7 @@ from rlstudy.results import load_evaluation, load_run
 
 
 __all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
-           "study_runs", "other_runs", "figure_runs", "figure_pair", "many_seed_runs"]
+           "study_runs", "other_runs", "series_runs", "part_of", "figure_runs", "figure_pair", "many_seed_runs"]
 
 
 log = logging.getLogger(__name__)
@@ -172,16 +172,23 @@ def load_runs(runs_root: str | Path) -> RunStore:
     return RunStore(root, runs, returns, metas, skipped, evaluations)
 
 
-def _series(store: RunStore, series: str | None) -> pd.DataFrame:
+def series_runs(store: RunStore, series: str | None) -> pd.DataFrame:
     """The runs of the study (``series`` None) or of one variant, e.g. 'replica'."""
     runs = store.runs
     return runs[runs["series"].isna()] if series is None else runs[runs["series"] == series]
 
 
+def part_of(store: RunStore, run_id: str) -> str:
+    """Which part of the study a run belongs to: 'study', 'ablations' or its variant's name."""
+    if run_id.startswith("ablations/"):
+        return "ablations"
+    return store.series(run_id) or "study"
+
+
 def table_runs(store: RunStore, table: int, series: str | None = None) -> pd.DataFrame:
     """The runs of one table, one per row (duplicates: the one with fewest seeds), by row;
     of the study, or of a variant (``series``, e.g. 'replica')."""
-    runs = _series(store, series)
+    runs = series_runs(store, series)
     t = runs[runs["table"] == table]
     if t.empty:
         return t
@@ -196,7 +203,7 @@ def table_runs(store: RunStore, table: int, series: str | None = None) -> pd.Dat
 def study_runs(store: RunStore) -> list[str]:
     """Run ids of the study itself: every run but the ablations (which change its settings)
     and the variants' runs (the replica)."""
-    return [i for i in _series(store, None).index if not str(i).startswith("ablations/")]
+    return [i for i in series_runs(store, None).index if not str(i).startswith("ablations/")]
 
 
 def other_runs(store: RunStore, read: Iterable[str] = ()) -> list[str]:
@@ -212,7 +219,7 @@ def other_runs(store: RunStore, read: Iterable[str] = ()) -> list[str]:
 def figure_runs(store: RunStore, figure: int, series: str | None = None) -> pd.DataFrame:
     """The runs drawn in one figure: those whose config.figure equals it; if none, the
     original's (table, row) pairs for it. Ordered type 1 / without baseline first."""
-    runs = _series(store, series)
+    runs = series_runs(store, series)
     f = runs[runs["figure"] == figure]
     if f.empty:
         spec = SEED_FIGURES[figure]
@@ -235,6 +242,6 @@ def figure_pair(store: RunStore, figure: int, series: str | None = None
 def many_seed_runs(store: RunStore, figure: int, series: str | None = None) -> pd.DataFrame:
     """The wider runs behind a figure (params named fig<N>-…, not themselves in a figure or
     table), e.g. Figures 5-6's 20-seed runs; ordered without baseline / type 1 first."""
-    r = _series(store, series)
+    r = series_runs(store, series)
     pick = r[r["name"].str.startswith(f"fig{figure}-") & r["figure"].isna() & r["table"].isna()]
     return pick.sort_values(["variant_key", "run_id"])

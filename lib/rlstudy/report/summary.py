@@ -14,7 +14,7 @@ from rlstudy.report.claims import Claim
 from rlstudy.report.explain import changed_claims
 from rlstudy.report.original import SECTIONS
 from rlstudy.report.provenance import elapsed_s
-from rlstudy.report.store import RunStore
+from rlstudy.report.store import RunStore, part_of
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_pct
 
@@ -62,12 +62,10 @@ def _largest_gap(part: pd.DataFrame) -> str:
 def part_times(store: RunStore) -> list[tuple[str, int, float | None, float]]:
     """(part, runs, elapsed seconds from first start to last finish, training seconds summed)
     for the study, the replica and the ablations, each timed on its own."""
-    parts: dict[str, list[dict]] = {"the study": [], "the replica": [], "the ablations": []}
+    parts: dict[str, list[dict]] = {"study": [], "replica": [], "ablations": []}
     for run_id, meta in store.meta.items():
-        key = ("the ablations" if run_id.startswith("ablations/") else
-               "the replica" if store.series(run_id) else "the study")
-        parts[key].append(meta)
-    return [(k, len(v), elapsed_s(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
+        parts.setdefault(part_of(store, run_id), []).append(meta)
+    return [(f"the {k}", len(v), elapsed_s(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
             for k, v in parts.items() if v]
 
 

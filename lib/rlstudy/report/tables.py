@@ -20,7 +20,7 @@ from rlstudy.envs import solved_threshold
 from rlstudy.metrics import evaluation_means
 from rlstudy import layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
-from rlstudy.report.store import RunStore, figure_runs, other_runs, table_runs
+from rlstudy.report.store import RunStore, figure_runs, other_runs, series_runs, table_runs
 from rlstudy.report.text import (bounds_text, fmt_lr, fmt_pm, fmt_regret, fmt_return,
                                  interval_text)
 from rlstudy.report.verdicts import at_least
@@ -250,8 +250,7 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
     left out (stray or unreadable)."""
     out = []
     for series in (None, REPLICA):
-        runs = store.runs[store.runs["series"].isna()] if series is None else \
-            store.runs[store.runs["series"] == series]
+        runs = series_runs(store, series)
         if series is not None and runs.empty and not store.runs.empty and \
                 not _replica_expected(params_dir):
             continue
