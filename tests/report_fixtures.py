@@ -116,12 +116,15 @@ def write_run(run_dir: Path, raw: dict[str, Any], speed: float = 1.0, noise: flo
 
 def write_params_run(root: Path, run_id: str, episodes: int, seeds: list[int],
                      speed: float = 1.0, noise: float = 0.05, seed: int = 0) -> Path:
-    """A synthetic run of a real params file (params/<run_id>.yaml) on a small budget."""
-    cfg = load_config(PARAMS / f"{run_id}.yaml", episodes=episodes, seeds=seeds,
+    """A synthetic run of a real params file (params/<run_id>.yaml) on a small budget; a
+    ``replica/<id>`` run reads params/<id>.yaml and belongs to the replica."""
+    params = run_id.removeprefix("replica/")
+    cfg = load_config(PARAMS / f"{params}.yaml", episodes=episodes, seeds=seeds,
                       eval_episodes=3)
     raw = dict(config_to_dict(cfg), table=None, row=None, figure=None, results_from=None,
                published_regret=None)  # not a table row: the synthetic ROWS are
-    return write_run(root / run_id, raw, speed, noise, seed)
+    return write_run(root / run_id, raw, speed, noise, seed,
+                     variant="replica" if params != run_id else None)
 
 
 def extra_run_ids() -> list[str]:

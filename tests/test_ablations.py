@@ -79,14 +79,16 @@ def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] 
 
 def test_every_run_of_an_ablation_has_its_params_file():
     for ab in A.ABLATIONS:
-        assert len(ab.groups) == 2 and {g.env for g in ab.groups} == {"CartPole-v1", "Acrobot-v1"}
+        envs = [g.env for g in ab.groups]
+        assert envs and len(set(envs)) == len(envs) <= 2  # one group per env
         for g in ab.groups:
             assert not g.variants[0].run.startswith("ablations/")  # the default: a main run
-            mine = [v for v in g.variants if v.run.startswith(f"ablations/{ab.key}/")]
-            assert mine and all(v in mine or not v.run.startswith("ablations/")
-                                for v in g.variants)
+            assert any(v.run.startswith(f"ablations/{ab.key}/") for v in g.variants)
             for v in g.variants:
-                assert load_config(PARAMS / f"{v.run}.yaml").env == g.env
+                # a replica run reads its row's params file (the variant sets the defects)
+                params = v.run.removeprefix("replica/")
+                assert v.single == (params == v.run)
+                assert load_config(PARAMS / f"{params}.yaml").env == g.env
 
 
 @pytest.mark.parametrize("flip", [False, True])

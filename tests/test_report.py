@@ -46,7 +46,8 @@ def test_profile_layout():
 def test_every_table_row_and_figure_found(store):
     n_rows = len(ROWS) - 2  # Figure 4's runs have no table
     assert store.runs.loc[store.runs["series"].isna(), "table"].notna().sum() == n_rows
-    assert (store.runs["series"] == "replica").sum() == n_rows
+    replica = store.runs["series"] == "replica"
+    assert store.runs.loc[replica, "table"].notna().sum() == n_rows
     assert not store.skipped and len(store.runs) == len(ROWS) + len(extra_run_ids()) + n_rows
     for t, spec in R.SEED_TABLES.items():
         rows = R.table_rows(store, t)

@@ -293,7 +293,7 @@ def test_plan_of_the_real_tree_is_longest_first():
 def test_dry_run_only_and_force(tmp_path: Path, capsys):
     tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "reinforce/cartpole/b.yaml": REINFORCE})
     rc, out = _sweep(tmp, capsys, "--dry-run", "--only", "reinforce/*")
-    assert rc == 0 and "1 runs" in out and "would run reinforce/cartpole/b" in out
+    assert rc == 0 and "1 run: " in out and "would run reinforce/cartpole/b" in out
     assert "profiles/tiny/runs/reinforce/cartpole/b" in out and "dqn" not in out.split("\n", 1)[1]
     rc, out = _sweep(tmp, capsys, "--only", "nothing*")
     assert rc == 1
@@ -341,7 +341,7 @@ def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys)
     rc_, out = _sweep(tmp, capsys, "--dry-run", "--only", "replica/*")
     assert rc_ == 0 and "3 runs" in out and "would run dqn/" not in out
     rc_, out = _sweep(tmp, capsys, "--dry-run", "--only", "a")  # a params file's stem: not replica
-    assert rc_ == 0 and "1 runs" in out and "would run dqn/cartpole/a ->" in out
+    assert rc_ == 0 and "1 run: " in out and "would run dqn/cartpole/a ->" in out
 
 
 @pytest.mark.parametrize(("text", "says"), [

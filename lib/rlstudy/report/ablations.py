@@ -22,7 +22,7 @@ from rlstudy.metrics import evaluation_means
 from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
-from rlstudy.report.text import fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
+from rlstudy.report.text import fmt_count, fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
 from rlstudy.stats import Interval, final_returns, t_interval, variance_ratio_interval
 
@@ -43,6 +43,7 @@ class Variant:
     run: str  # run id, e.g. "dqn/cartpole/type1-softmax-t1-lr1e-4"
     against: str | None = ""  # label of the run it is compared with; "": the group's
     defect: int | None = None  # the original's defect it switches on alone (None: not one)
+    single: bool = True  # one change against its reference (False: the replica, all at once)
 
 
 @dataclass(frozen=True)
@@ -71,6 +72,11 @@ def _g(env: str, *variants: tuple[str, str] | Variant, published_row: str | None
                  published_row)
 
 
+def _replica(row: str) -> Variant:
+    """The replica's run of table row ``row``: every defect at once, beside the single ones."""
+    return Variant("all defects (the replica)", f"replica/{row}", "", None, single=False)
+
+
 _A = "ablations"
 _DQN_CP, _DQN_AC = "dqn/cartpole", "dqn/acrobot"
 
@@ -85,6 +91,19 @@ _ROW_CP = "reinforce/cartpole/baseline-h32-lr1e-2-clr5e-3"  # Table 6 row 5: see
 
 
 _ROW_AC = "reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2"  # Table 8 row 4: seeds 0-4 of _RF_AC
+
+
+# The rows the replica misses, and the single-defect runs made on them: (defect, label, file).
+_DQN_CP_ROW = f"{_DQN_CP}/type1-egreedy-e0.1-lr1e-3"  # Table 1 row 4
+_DQN_AC_ROW = f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"  # Table 3 row 3
+_RF_AC_ROW = "reinforce/acrobot/baseline-h24-lr1e-3-clr1e-2"  # Table 8 row 1
+_DQN_SINGLE = ((1, "batch-wide aggregation", "batch"), (2, "target sync by episode", "seed-episodes"),
+               (3, "time limit as termination", "time-limit"),
+               (5, "same start state every episode", "same-start"))
+_RF_SINGLE = ((3, "time limit as termination", "time-limit"),
+              (4, "critic never trained", "frozen-critic"),
+              (4, "raw baseline on standardised returns", "raw-baseline"),
+              (5, "same start state every episode", "same-start"))
 
 
 ABLATIONS: tuple[Ablation, ...] = (
@@ -133,6 +152,34 @@ ABLATIONS: tuple[Ablation, ...] = (
                  _g("Acrobot-v1", ("seeded once", _RF_AC),
                     Variant("same seed every episode", f"{_A}/reset-seed/acrobot-baseline", "", 5),
                     published_row=_ROW_AC))),
+    Ablation("dqn-defects", "One defect at a time on the Dueling DQN rows the replica misses",
+             "Table 1 row 4 (CartPole-v1) and Table 3 row 3 (Acrobot-v1) run as published by the "
+             "replica miss the published regret. Each variant switches on one defect of the "
+             "original's code alone; the replica (all of them at once) stands beside them.",
+             "gap", (
+                 _g("CartPole-v1", ("corrected", _DQN_CP_ROW),
+                    *(Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-{name}", "", d)
+                      for d, label, name in _DQN_SINGLE),
+                    _replica(_DQN_CP_ROW),
+                    published_row=_DQN_CP_ROW),
+                 _g("Acrobot-v1", ("corrected", _DQN_AC_ROW),
+                    Variant("batch-wide aggregation", f"{_A}/aggregation-scope/acrobot-type1-batch",
+                            "", 1),
+                    Variant("target sync by episode", f"{_A}/target-sync/acrobot-type1-seed-episodes",
+                            "", 2),
+                    *(Variant(label, f"{_A}/dqn-defects/acrobot-type1-egreedy-{name}", "", d)
+                      for d, label, name in _DQN_SINGLE if d in (3, 5)),
+                    _replica(_DQN_AC_ROW),
+                    published_row=_DQN_AC_ROW))),
+    Ablation("reinforce-defects", "One defect at a time on the REINFORCE row the replica misses",
+             "Table 8 row 1 (Acrobot-v1, with baseline, 1000 episodes) run by the replica misses "
+             "the published regret. Each variant switches on one defect of the original's code "
+             "alone (defect 4 in its two halves); the replica stands beside them.", "gap", (
+                 _g("Acrobot-v1", ("corrected", _RF_AC_ROW),
+                    *(Variant(label, f"{_A}/reinforce-defects/acrobot-baseline-h24-{name}", "", d)
+                      for d, label, name in _RF_SINGLE),
+                    _replica(_RF_AC_ROW),
+                    published_row=_RF_AC_ROW),)),
     Ablation("reinforce-choices", "What the original left open: the critic's target and normalisation",
              "The original's text does not fix whether G − V is standardised per episode nor what "
              "the critic regresses on. Our default: TD(0) critic (as its text says), "
@@ -195,23 +242,27 @@ def direction(c: Comparison) -> str:
 
 def ablation_effects(store: RunStore) -> pd.DataFrame:
     """Every compared variant of every ablation whose runs are finished: the ablation, env,
-    label, the effect on regret (variant − the run it changes, Welch's 95% interval) as a
-    fraction of that run's mean regret, and the direction (better / worse / inconclusive)."""
-    rows = []
+    label, whether it is one change (not the replica's all at once), the effect on regret (variant − the run it changes, Welch's 95% interval) as a
+    fraction of that run's mean regret, and the direction (better / worse / inconclusive);
+    a pair of runs two ablations share appears once."""
+    rows, seen = [], set()
     for ab in ABLATIONS:
         for g in ab.groups:
             for v in g.variants:
                 ref = reference(g, v)
-                if ref is None or not (_have(store, v.run) and _have(store, ref.run)):
+                if (ref is None or (v.run, ref.run) in seen
+                        or not (_have(store, v.run) and _have(store, ref.run))):
                     continue
+                seen.add((v.run, ref.run))
                 c = _compare(store, v, ref)
                 scale = abs(c.mean_b) or 1.0
-                rows.append({"ablation": ab.title, "env": g.env,
+                rows.append({"ablation": ab.title, "env": g.env, "single": v.single,
                              "label": f"{g.env}: {v.label} (vs {ref.label})",
                              "effect": Interval(c.diff.estimate / scale, c.diff.low / scale,
                                                 c.diff.high / scale),
                              "direction": direction(c), "p": c.p_value})
-    return pd.DataFrame(rows, columns=["ablation", "env", "label", "effect", "direction", "p"])
+    return pd.DataFrame(rows, columns=["ablation", "env", "single", "label", "effect",
+                                       "direction", "p"])
 
 
 def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
@@ -233,8 +284,8 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
                 [colors[d] for d in eff["direction"]], ax=ax,
                 xlabel="change in regret, as a fraction of the unchanged run's")
     fig.tight_layout()
-    return fig, (f"Figure {number}: what each defect or open choice does to regret: the "
-                 f"change against the run it alters (dot) with Welch's 95% interval (bar), as a "
+    return fig, (f"Figure {number}: what each defect or open choice does to regret (and the "
+                 f"replica's all defects at once): the change against the run it alters (dot) with Welch's 95% interval (bar), as a "
                  f"fraction of that run's mean regret, clipped at +{clip:g}; red: decided worse, "
                  f"green: decided better, grey: inconclusive.")
 
@@ -302,7 +353,8 @@ def ablation_sentences(store: RunStore, ablation: Ablation) -> list[str]:
     for g in ablation.groups:
         lost = [v.run for v in g.variants if not _have(store, v.run)]
         if lost:
-            out.append(f"{g.env}: cannot be decided yet, {len(lost)} run(s) not finished.")
+            out.append(f"{g.env}: cannot be decided yet, {fmt_count(len(lost), 'run')} not "
+                       "finished.")
             continue
         out.append(f"{g.env}: " + _SENTENCE[ablation.question](store, g))
     return out

@@ -22,8 +22,7 @@ __all__ = ["single_defects", "explain_table", "claims_compared", "changed_claims
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
     """Run id of a corrected table-row run -> [(label, run id)] of the finished ablation runs
     that switch on one defect of the original's code alone in it (not the open choices, not
-    "no baseline"): defects 1, 2, 4a and 5 (3 and 4b have no single-defect run; the replica
-    holds them)."""
+    "no baseline"), each run once."""
     out: dict[str, list[tuple[str, str]]] = {}
     for ab in ABLATIONS:
         for g in ab.groups:
@@ -32,7 +31,9 @@ def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
                 if v.defect is None or ref is None or v.run not in store.returns:
                     continue
                 base = g.published_row if ref is g.variants[0] and g.published_row else ref.run
-                out.setdefault(base, []).append((f"defect {v.defect}, {v.label}", v.run))
+                entry = (f"defect {v.defect}, {v.label}", v.run)
+                if entry not in out.setdefault(base, []):
+                    out[base].append(entry)
     return out
 
 

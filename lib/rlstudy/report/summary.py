@@ -16,7 +16,7 @@ from rlstudy.report.original import SECTIONS
 from rlstudy.report.provenance import elapsed_s
 from rlstudy.report.store import RunStore, part_of
 from rlstudy.report.tables import reproduction
-from rlstudy.report.text import fmt_pct
+from rlstudy.report.text import fmt_count, fmt_pct
 
 __all__ = ["summary_table", "summary_sentences", "part_times", "limitations"]
 
@@ -117,12 +117,14 @@ def summary_sentences(store: RunStore, claims: list[Claim],
                    f"(most in {worst['name']}, {worst['never_learned']} of {worst['seeds']}), "
                    f"which raises those rows' mean regret (see the failure analysis).")
     eff = ablation_effects(store)
+    eff = eff[eff["single"].astype(bool)]
     if not eff.empty:
         biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
         out.append(f"The largest single change is {biggest['label']}: regret "
                    f"{fmt_pct(biggest['effect'].estimate)} ({biggest['direction']}).")
-    times = [f"{part} {span / 60:,.0f} min ({n} runs)" if span is not None and span <= total
-             else f"{part} {total / 60:,.0f} min of training summed ({n} runs, trained in "
+    times = [f"{part} {span / 60:,.0f} min ({fmt_count(n, 'run')})"
+             if span is not None and span <= total
+             else f"{part} {total / 60:,.0f} min of training summed ({fmt_count(n, 'run')}, trained in "
                   f"several sweeps)" for part, n, span, total in part_times(store)]
     if times:
         cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()

@@ -271,7 +271,7 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
     for f in SEED_FIGURES:
         n = len(figure_runs(store, f))
         if n < 2:
-            out.append({"what": f"Figure {f}", "detail": f"{n} run(s) found, two variants needed"})
+            out.append({"what": f"Figure {f}", "detail": f"{fmt_count(n, 'run')} found, two variants needed"})
     if params_dir is not None and Path(params_dir).is_dir():
         pdir = Path(params_dir)
         for y in layout.params_files(pdir):

@@ -16,7 +16,8 @@ import numpy as np
 from rlstudy.stats import Interval
 
 __all__ = ["fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr",
-           "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "interval_text", "bounds_text"]
+           "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "fmt_count", "interval_text",
+           "bounds_text"]
 
 Fmt = Callable[[float], str]
 
@@ -55,6 +56,11 @@ def fmt_number(x: Any) -> str:
 def fmt_episodes(x: Any) -> str:
     """An episode count or index."""
     return f"{float(x):,.0f}" if _finite(x) else "–"
+
+
+def fmt_count(n: int, noun: str) -> str:
+    """A count with its noun: '1 run', '18 runs'."""
+    return f"{n:,} {noun}{'' if n == 1 else 's'}"
 
 
 def fmt_p(p: Any) -> str:

@@ -89,11 +89,16 @@ class _Chosen:
         return len(self.runs) - len(self.todo) - len(self.invalid)
 
 
+def _count(n: int, noun: str) -> str:
+    """'1 run', '2 runs'."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def _print_plan(chosen: _Chosen, profile: str, overrides: dict[str, Any], executor: Executor,
                 out: TextIO) -> None:
     """The header line, then each invalid run with why (at once, before anything starts)."""
     invalid = f", {len(chosen.invalid)} invalid" if chosen.invalid else ""
-    print(f"sweep: profile {profile} {overrides or '(as written)'}, {len(chosen.runs)} runs: "
+    print(f"sweep: profile {profile} {overrides or '(as written)'}, {_count(len(chosen.runs), 'run')}: "
           f"{chosen.up_to_date} up to date, {len(chosen.todo)} to run{invalid}, "
           f"{executor.describe()}", file=out, flush=True)
     for r in sorted(chosen.invalid, key=lambda r: r.name):
@@ -155,8 +160,9 @@ def _cmd(args: argparse.Namespace) -> int:
 def add_parser(sub: Any) -> None:
     """The ``sweep`` subcommand, on the subparsers ``sub`` of the command line."""
     p = sub.add_parser("sweep", help="run every params file through its notebook (cached, "
-                                     "parallel)", description=__doc__.split("\n\n")[0],
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+                                     "parallel)", description="Run every params file through its notebook, cached and parallel: "
+                                   "a run is skipped while its inputs (params, profile, "
+                                   "notebook, training code, environment) are unchanged.")
     p.add_argument("--profile", default=FULL_PROFILE,
                    help="profile name in params/profiles/ or a path to a profile YAML "
                         "(default full)")
