@@ -145,6 +145,21 @@ def test_best_row_relation():
     assert C.best_row_relation("s", "t", close, "lower").verdict == "inconclusive"
 
 
+def test_best_row_relation_compares_across_the_relation():
+    """Rows 1 and 2 both have equal rates and cannot be told apart; row 3 (unequal) is clearly
+    worse: 'the best row has equal rates' is confirmed against row 3, not left open by the
+    tie between 1 and 2 (which would hold the claim whichever won)."""
+    rows = pd.DataFrame({"row": [1, 2, 3], "learning_rate": [1e-2, 1e-3, 1e-2],
+                         "critic_learning_rate": [1e-2, 1e-3, 1e-3],
+                         "regret_mean": [np.mean(LOW), np.mean(LOW) + 1, np.mean(HIGH)],
+                         "seed_regrets": [np.asarray(LOW), np.asarray(LOW)[::-1] + 1,
+                                          np.asarray(HIGH)]})
+    claim = C.best_row_relation("s", "t", rows, "equal")
+    assert claim.verdict == "confirmed" and "row 3" in claim.sentence
+    assert claim.estimate.startswith(f"row {int(rows.sort_values('regret_mean').iloc[0]['row'])} − row 3")
+    assert C.best_row_relation("s", "t", rows, "lower").verdict == "refuted"
+
+
 def test_short_rows_best():
     rows = pd.DataFrame({"table": [5, 5], "row": [1, 2], "episodes": [1000, 500],
                          "regret_per_episode_mean": [np.mean(HIGH) / 1000, np.mean(LOW) / 500],

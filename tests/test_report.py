@@ -10,7 +10,6 @@ from pathlib import Path
 
 import pytest
 
-from html import escape as html_escape
 
 from rlstudy.report import ablations as A
 from rlstudy import layout
@@ -90,7 +89,7 @@ def test_missing_runs_are_listed(tmp_path, runs_root):
                                     "params/dqn/cartpole/type2_row1.yaml"}
     claims = R.check_claims(store)
     assert any(c.verdict == "inconclusive" and "Figure 2" in c.sentence for c in claims)
-    assert "3 item(s) missing" in R.missing_html(missing)
+    assert "3 items missing" in R.missing_html(missing)
 
 
 def test_figure_falls_back_to_the_seed_rows(tmp_path):

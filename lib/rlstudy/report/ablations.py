@@ -110,7 +110,9 @@ ABLATIONS: tuple[Ablation, ...] = (
     Ablation("aggregation-scope", "The dueling head's aggregation: per state or over the batch",
              "The original's head subtracts the mean (type 1) or max (type 2) of the advantages over "
              "the whole batch, so a state's Q-values depend on the other states sampled with it "
-             "(defect 1). Ours reduces over the actions of each state.", "type", (
+             "(defect 1). Ours reduces over the actions of each state. Configurations: Tables "
+             "1-2 row 1 on CartPole-v1 (softmax τ = 1, lr 1e-4; Figure 2), Tables 3-4 row 3 on "
+             "Acrobot-v1 (ε-greedy ε = 0.1, lr 1e-3).", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4", None),
                     Variant("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch", "", 1),
@@ -123,7 +125,8 @@ ABLATIONS: tuple[Ablation, ...] = (
                             "type 2, per state", 1)))),
     Ablation("target-sync", "Target network sync: every 20 steps or the original's every 20th episode",
              "The original's text copies the target every 20 steps; its listing copies it at every "
-             "update of every 20th episode (defect 2). Type 1 runs with each.", "solved", (
+             "update of every 20th episode (defect 2). Type 1 runs with each, in Table 1 row 1's "
+             "configuration on CartPole-v1 and Table 3 row 3's on Acrobot-v1.", "solved", (
                  _g("CartPole-v1", ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("every update of every 20th episode",
                             f"{_A}/target-sync/cartpole-type1-seed-episodes", "", 2)),
@@ -242,7 +245,8 @@ def direction(c: Comparison) -> str:
 
 def ablation_effects(store: RunStore) -> pd.DataFrame:
     """Every compared variant of every ablation whose runs are finished: the ablation, env,
-    label, whether it is one change (not the replica's all at once), the effect on regret (variant − the run it changes, Welch's 95% interval) as a
+    whether it is one change (not the replica's all at once), the defect it switches on (or
+    None), the variant's label, the run it changes, a plot label, the effect on regret (variant − the run it changes, Welch's 95% interval) as a
     fraction of that run's mean regret, and the direction (better / worse / inconclusive);
     a pair of runs two ablations share appears once."""
     rows, seen = [], set()
@@ -257,12 +261,13 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
                 c = _compare(store, v, ref)
                 scale = abs(c.mean_b) or 1.0
                 rows.append({"ablation": ab.title, "env": g.env, "single": v.single,
+                             "defect": v.defect, "variant": v.label, "reference": ref.run,
                              "label": f"{g.env}: {v.label} (vs {ref.label})",
                              "effect": Interval(c.diff.estimate / scale, c.diff.low / scale,
                                                 c.diff.high / scale),
                              "direction": direction(c), "p": c.p_value})
-    return pd.DataFrame(rows, columns=["ablation", "env", "single", "label", "effect",
-                                       "direction", "p"])
+    return pd.DataFrame(rows, columns=["ablation", "env", "single", "defect", "variant",
+                                       "reference", "label", "effect", "direction", "p"])
 
 
 def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:

@@ -32,7 +32,8 @@ def _num(x: Any) -> float:
 
 
 def _time(row: pd.Series) -> float:
-    return _num(row["time_per_seed_episode_s"])
+    """Training seconds per env step of one seed: longer episodes do not look slower."""
+    return _num(row["time_per_step_s"])
 
 
 def _row_name(table: int, row: int) -> str:

@@ -223,30 +223,41 @@ def best_row_relation(section: str, text: str, rows: pd.DataFrame,
     to its policy learning rate. ``rows``: row, learning_rate, critic_learning_rate,
     regret_mean, seed_regrets (and, to compare rows of different lengths fairly,
     common_regret / common_regrets: regret over the rows' common episodes, used instead).
-    The best row is taken by mean regret; the verdict needs its lead over the runner-up
-    decided too (confirmed or refuted by the relation of that best row; inconclusive while
-    the lead's interval includes 0)."""
+    The best row is taken by mean regret and compared with the best row on the other side of
+    the relation (a row that holds it against one that does not): confirmed or refuted by
+    the best row's relation once that lead is decided, inconclusive while its interval
+    includes 0."""
     if rows.empty:
         return missing_claim(section, text, "no rows", original)
     ranked = rows.sort_values("common_regret" if "common_regret" in rows else "regret_mean")
-    best = ranked.iloc[0]
     score = "common_regrets" if "common_regrets" in rows else "seed_regrets"
+
+    def holds(r: pd.Series) -> bool:
+        lr, clr = float(r["learning_rate"]), float(r["critic_learning_rate"])
+        return clr < lr if relation == "lower" else math.isclose(clr, lr)
+
+    best = ranked.iloc[0]
     lr, clr = float(best["learning_rate"]), float(best["critic_learning_rate"])
-    holds = clr < lr if relation == "lower" else math.isclose(clr, lr)
     rel = "lower than" if clr < lr else ("equal to" if math.isclose(clr, lr) else "higher than")
-    lead: Comparison | None = None
-    if len(ranked) > 1:
-        lead = compare_means(np.asarray(best[score]), np.asarray(ranked.iloc[1][score]))
+    others = ranked[[holds(r) != holds(best) for _, r in ranked.iterrows()]]
+    rival = others.iloc[0] if not others.empty else None
+    lead = (compare_means(np.asarray(best[score]), np.asarray(rival[score]))
+            if rival is not None else None)
     decided = lead is not None and lead.verdict == "confirmed"
-    verdict: Verdict = ("confirmed" if holds else "refuted") if decided else "inconclusive"
+    verdict: Verdict = ("confirmed" if holds(best) else "refuted") if decided else "inconclusive"
     over = (f" over the first {int(rows['episodes'].min()):,} episodes"
             if "common_regret" in rows else "")
-    sentence = (f"Best row{over} {int(best['row'])} ({fmt_regret(best.get('common_regret', best['regret_mean']))}): critic "
-                f"{fmt_lr(clr)} is {rel} policy {fmt_lr(lr)}"
-                + (f"; its lead over row {int(ranked.iloc[1]['row'])} is "
-                   f"{'decided' if decided else 'inconclusive'}." if lead is not None else "."))
-    return Claim(section, text, verdict, sentence,
-                 f"lead {interval_text(lead.diff, fmt_regret)}" if lead else "–", original,
+    if rival is None:
+        tail = f"; every row's critic rate is {rel} its policy's, so nothing to compare."
+    else:
+        tail = (f"; its lead over row {int(rival['row'])}, the best row whose critic rate is "
+                f"not {rel} its policy's, is {'decided' if decided else 'inconclusive'}.")
+    sentence = (f"Best row{over} {int(best['row'])} "
+                f"({fmt_regret(best.get('common_regret', best['regret_mean']))}): critic "
+                f"{fmt_lr(clr)} is {rel} policy {fmt_lr(lr)}" + tail)
+    estimate = (f"row {int(best['row'])} − row {int(rival['row'])}: "
+                f"{interval_text(lead.diff, fmt_regret)}" if lead and rival is not None else "–")
+    return Claim(section, text, verdict, sentence, estimate, original,
                  lead.p_value if lead else math.nan,
                  numbers={"best row": int(best["row"]), "learning_rate": lr,
                           "critic_learning_rate": clr})
@@ -270,9 +281,10 @@ def short_rows_best(section: str, text: str, rows: pd.DataFrame, original: str =
         c = compare_means(np.asarray(bs[key]) / (e or float(bs["episodes"])),
                           np.asarray(bl[key]) / (e or float(bl["episodes"])))
         verdicts.append(c.verdict)
+        over = f" over the first {int(e):,} episodes" if e else ""
         parts.append(f"Table {int(table)}: row {int(bs['row'])} {fmt_return(c.mean_a)} vs row "
-                     f"{int(bl['row'])} {fmt_return(c.mean_b)} per episode")
-        estimates.append(f"Table {int(table)} {interval_text(c.diff, fmt_return)}")
+                     f"{int(bl['row'])} {fmt_return(c.mean_b)} regret per episode{over}")
+        estimates.append(f"Table {int(table)}: {interval_text(c.diff, fmt_return)} per episode")
     if not verdicts:
         return missing_claim(section, text, "no table has rows of different lengths", original)
     return Claim(section, text, combine(verdicts, "all"), "; ".join(parts) + ".",
@@ -323,17 +335,20 @@ def smoother_with_more_seeds(section: str, text: str, few: Mapping[str, np.ndarr
 
 
 def wall_time(section: str, text: str, time_a: float, time_b: float, label_a: str,
-              label_b: str, relation: Literal["similar", "longer"], original: str = "–"
-              ) -> Claim:
-    """Claim about wall time per seed and episode: a 'longer' than b (ratio above 1.1) or
-    'similar' (ratio within [1/1.5, 1.5]). One timing per run: decided on the ratio itself."""
+              label_b: str, relation: Literal["similar", "longer"], original: str = "–",
+              per: str = "env step") -> Claim:
+    """Claim about training time per ``per`` (one seed): a 'longer' than b (ratio above
+    1.1; below 1/1.1 refuted; between inconclusive) or 'similar' (ratio within
+    [1/1.5, 1.5]). One timing per run: decided on the ratio itself, the band stated."""
     ratio = time_a / time_b if time_b > 0 else math.inf
     point = Interval(ratio, ratio, ratio)
     verdict: Verdict = (within(point, 1 / SIMILAR_RATIO, SIMILAR_RATIO) if relation == "similar"
                         else "confirmed" if ratio > 1.1 else "refuted" if ratio < 1 / 1.1
                         else "inconclusive")
-    sentence = (f"{label_a} {time_a * 1000:,.1f} ms, {label_b} {time_b * 1000:,.1f} ms per seed "
-                f"and episode (one timing per run).")
+    band = (f"similar within ×{SIMILAR_RATIO:g}" if relation == "similar"
+            else "longer above ×1.1, shorter below ×1/1.1")
+    sentence = (f"{label_a} {time_a * 1e6:,.0f} µs, {label_b} {time_b * 1e6:,.0f} µs per {per} "
+                f"of one seed (one timing per run; {band}).")
     return Claim(section, text, verdict, sentence, f"{ratio:.2f} (ratio)", original)
 
 

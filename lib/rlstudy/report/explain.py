@@ -75,23 +75,32 @@ def explain_table(store: RunStore) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def claims_compared(ours: list[Claim], replica: list[Claim]) -> pd.DataFrame:
+def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool = False
+                    ) -> pd.DataFrame:
     """The original's claims decided on our corrected runs and on the replica's, side by side
-    (matched by section and text)."""
-    by = {(c.section, c.text): c for c in replica}
+    (matched by section and text; "not checked" where the replica has no runs for it);
+    ``changed_only``: just those whose verdicts differ (:func:`changed_claims`)."""
+    by = _checked(replica)
     rows = []
     for c in ours:
         q = by.get((c.section, c.text))
+        if changed_only and (q is None or q.verdict == c.verdict):
+            continue
         rows.append({"Claim": c.text, "Section": c.section, "Corrected code": c.verdict,
-                     "Original's code (replica)": q.verdict if q else "–",
+                     "Original's code (replica)": q.verdict if q else "not checked",
                      "Replica's estimate [95% CI]": q.estimate if q else "–"})
     return pd.DataFrame(rows)
+
+
+def _checked(claims: list[Claim]) -> dict[tuple[str, str], Claim]:
+    """The claims that could be checked (their runs exist), by (section, text)."""
+    return {(c.section, c.text): c for c in claims if "missing" not in c.numbers}
 
 
 def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim, Claim]]:
     """(ours, replica's) pairs whose verdicts differ; a claim the replica cannot check (its
     runs are missing) is not a difference."""
-    by = {(c.section, c.text): c for c in replica if "missing" not in c.numbers}
+    by = _checked(replica)
     return [(c, by[(c.section, c.text)]) for c in ours
             if (c.section, c.text) in by and by[(c.section, c.text)].verdict != c.verdict]
 

@@ -115,11 +115,11 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
     if rep["replica_ci"].map(lambda c: c is not None).any():
         points["replica (the original's code)"] = frame("replica")
     plot_scatter(points, ax=ax, xlabel="published regret (the original report)",
-                 ylabel="our regret (mean over seeds, 95% interval)")
+                 ylabel="regret, ours and the replica's (mean, 95% interval)")
     fig.tight_layout()
     caption = (f"Figure {number}: regret of every table row, ours and the replica's against "
                f"the published value (log axes). Points on the dashed line y = x match the "
-               f"original; a bar that crosses it is within the published value.")
+               f"original; a bar that crosses it holds the published value.")
     return fig, caption
 
 

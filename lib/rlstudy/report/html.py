@@ -18,6 +18,7 @@ from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.original import SEED_TABLES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import format_table
+from rlstudy.report.text import fmt_count
 
 __all__ = ["html_table", "caption_html", "figure_html", "tables_html", "section_html",
            "paragraph_html", "bullets_html", "missing_html", "claims_html", "equation_html"]
@@ -113,11 +114,11 @@ def bullets_html(items: Iterable[str], ordered: bool = False) -> str:
 def missing_html(missing: pd.DataFrame) -> str:
     """A boxed notice listing the missing runs, or a line saying nothing is missing."""
     if missing.empty:
-        return "<p><b>All runs are present:</b> every row of Tables 1–8 and every curve of " \
-               "Figures 2–6 has a finished run.</p>"
+        return "<p><b>All runs are present:</b> every row of Tables 1–8, every curve of " \
+               "Figures 2–6 and every params file has a finished run.</p>"
     items = "".join(f"<li><b>{html.escape(w)}</b>: {html.escape(d)}</li>"
                     for w, d in zip(missing["what"], missing["detail"]))
-    return (f'<div class="missing"><p><b>{len(missing)} item(s) missing.</b> The report below '
+    return (f'<div class="missing"><p><b>{fmt_count(len(missing), "item")} missing.</b> The report below '
             f"is partial: tables, figures and claims that need these runs say so.</p>"
             f"<ul>{items}</ul></div>")
 

@@ -152,8 +152,11 @@ def load_runs(runs_root: str | Path) -> RunStore:
             "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
             "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
             "time_per_seed_episode_s": per_seed_episode,
+            "time_per_step_s": (float(wall) / float(meta["seed_steps"])
+                                if wall and meta.get("seed_steps") else None),
             "results_from": (Path(source["params_file"]).stem if source.get("params_file")
                              else None),
+            "results_from_dir": source.get("run_dir"),
             "device": meta.get("device"), "git_commit": meta.get("git_commit"),
             "finished_at": meta.get("finished_at"), "config_hash": meta.get("config_hash"),
         })
@@ -166,10 +169,23 @@ def load_runs(runs_root: str | Path) -> RunStore:
                                        "variant_key", "n_seeds", "episodes_run", "regret_mean",
                                        "regret_std", "seed_regrets", "regret_per_episode_mean",
                                        "regret_per_episode_std", "wall_time_s", "seed_steps",
-                                       "time_per_seed_episode_s", "results_from",
+                                       "time_per_seed_episode_s", "time_per_step_s",
+                                       "results_from", "results_from_dir",
                                        "device", "git_commit", "finished_at", "config_hash"])
     runs.index = pd.Index(runs["run_id"].to_numpy(), name=None)
+    _time_steps_at_source(runs)
     return RunStore(root, runs, returns, metas, skipped, evaluations)
+
+
+def _time_steps_at_source(runs: pd.DataFrame) -> None:
+    """A run that takes its seeds from a wider run has no wall time of its own: give it the
+    wider run's time per step (seconds per env step of one seed), when that run is loaded."""
+    for rid, src in runs["results_from_dir"].items():
+        if not src:
+            continue
+        match = runs[runs["path"].map(lambda p: Path(p).as_posix().endswith(str(src)))]
+        if not match.empty:
+            runs.loc[rid, "time_per_step_s"] = match["time_per_step_s"].iloc[0]
 
 
 def series_runs(store: RunStore, series: str | None) -> pd.DataFrame:

@@ -12,13 +12,14 @@ import pandas as pd
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import changed_claims
-from rlstudy.report.original import SECTIONS
-from rlstudy.report.provenance import elapsed_s
+from rlstudy.report.original import DEFECTS, SECTIONS
 from rlstudy.report.store import RunStore, part_of
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_count, fmt_pct
 
 __all__ = ["summary_table", "summary_sentences", "part_times", "limitations"]
+
+_DEFECT_NAMES = {d.number: d.name for d in DEFECTS}
 
 
 def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
@@ -28,7 +29,8 @@ def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
 def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
     """One line per part of the study (and a total): table rows with ours below / within /
     above the published value, rows whose published value lies in the replica's interval,
-    and the claims confirmed / refuted / inconclusive."""
+    the claims confirmed / refuted / inconclusive, the row furthest from the published value
+    and the minutes of training of the study's runs (the replica's and ablations' apart)."""
     rep = reproduction(store)
     rows = []
     for title, algo, env, tables, _ in SECTIONS + [("All", None, None, (), ())]:
@@ -43,8 +45,18 @@ def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
                      "Claims: confirmed / refuted / inconclusive":
                          " / ".join(str(sum(c.verdict == v for c in mine))
                                     for v in ("confirmed", "refuted", "inconclusive")),
-                     "Largest gap (ours / published)": _largest_gap(part)})
+                     "Largest gap (ours / published)": _largest_gap(part),
+                     "Training (min)": _training_min(store, algo, env)})
     return pd.DataFrame(rows)
+
+
+def _training_min(store: RunStore, algorithm: str | None, env: str | None) -> str:
+    """Minutes of training summed over the study's runs of one algorithm and env (all: None)."""
+    r = store.runs[store.runs["series"].isna() & store.runs["results_from"].isna()
+                   & ~store.runs.index.str.startswith("ablations/")]
+    if algorithm is not None:
+        r = r[(r["algorithm"] == algorithm) & (r["env"] == env)]
+    return f"{r['wall_time_s'].fillna(0).astype(float).sum() / 60:,.0f}" if len(r) else "–"
 
 
 def _largest_gap(part: pd.DataFrame) -> str:
@@ -59,13 +71,14 @@ def _largest_gap(part: pd.DataFrame) -> str:
     return f"{part.loc[k, 'name']}: {ratio[k]:.2f}×"
 
 
-def part_times(store: RunStore) -> list[tuple[str, int, float | None, float]]:
-    """(part, runs, elapsed seconds from first start to last finish, training seconds summed)
-    for the study, the replica and the ablations, each timed on its own."""
+def part_times(store: RunStore) -> list[tuple[str, int, float]]:
+    """(part, runs trained, training seconds summed) for the study, the replica and the
+    ablations; a run that takes its seeds from a wider run is not counted (timed there)."""
     parts: dict[str, list[dict]] = {"study": [], "replica": [], "ablations": []}
     for run_id, meta in store.meta.items():
-        parts.setdefault(part_of(store, run_id), []).append(meta)
-    return [(f"the {k}", len(v), elapsed_s(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
+        if not meta.get("results_from"):  # seeds taken from a wider run: timed there
+            parts.setdefault(part_of(store, run_id), []).append(meta)
+    return [(f"the {k}", len(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
             for k, v in parts.items() if v]
 
 
@@ -112,26 +125,48 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         out.append(text)
     dead = rep[rep["never_learned"] > 0]
     if not dead.empty:
-        worst = dead.sort_values("never_learned", ascending=False).iloc[0]
-        out.append(f"{int(dead['never_learned'].sum())} seeds in {len(dead)} rows never learn "
-                   f"(most in {worst['name']}, {worst['never_learned']} of {worst['seeds']}), "
-                   f"which raises those rows' mean regret (see the failure analysis).")
+        out.append(_never_learned(dead))
     eff = ablation_effects(store)
     eff = eff[eff["single"].astype(bool)]
     if not eff.empty:
         biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
-        out.append(f"The largest single change is {biggest['label']}: regret "
-                   f"{fmt_pct(biggest['effect'].estimate)} ({biggest['direction']}).")
-    times = [f"{part} {span / 60:,.0f} min ({fmt_count(n, 'run')})"
-             if span is not None and span <= total
-             else f"{part} {total / 60:,.0f} min of training summed ({fmt_count(n, 'run')}, trained in "
-                  f"several sweeps)" for part, n, span, total in part_times(store)]
+        d = biggest["defect"]
+        what = (f"defect {int(d)} ({_DEFECT_NAMES[int(d)]})" if d is not None and d == d
+                else f"the open choice '{biggest['variant']}'")
+        out.append(f"Of the ablations, switching on {what} alone changes regret most: "
+                   f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
+                   f"{_configuration(store, biggest['reference'])} ({biggest['direction']}).")
+    times = [f"{part} {total / 60:,.0f} min ({fmt_count(n, 'run')})"
+             for part, n, total in part_times(store)]
     if times:
         cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
                        if (m.get("machine") or {}).get("cpus")})
-        out.append(f"Training took, from a part's first start to its last finish: "
-                   f"{'; '.join(times)}, on a {'/'.join(cpus) or '?'}-core machine.")
+        out.append(f"Training time, summed over the runs trained (each on one core of a "
+                   f"{'/'.join(cpus) or '?'}-core machine): {'; '.join(times)}.")
     return out
+
+
+def _never_learned(dead: pd.DataFrame) -> str:
+    """'2 seeds in 2 rows never learn (1 of 5 each in T7.2 and T8.4) ...'."""
+    most = int(dead["never_learned"].max())
+    top = dead[dead["never_learned"] == most]
+    names = " and ".join(", ".join(top["name"]).rsplit(", ", 1))
+    where = (f"{most} of {int(top['seeds'].iloc[0])} each in {names}" if len(top) > 1
+             else f"most in {names}, {most} of {int(top['seeds'].iloc[0])}")
+    return (f"{fmt_count(int(dead['never_learned'].sum()), 'seed')} in "
+            f"{fmt_count(len(dead), 'row')} never learn ({where}), which raises those rows' "
+            f"mean regret (see the failure analysis).")
+
+
+def _configuration(store: RunStore, run_id: str) -> str:
+    """'Table 3 row 3's configuration' (or the run's label) for the run an ablation changes."""
+    if run_id in store.runs.index:
+        r = store.runs.loc[run_id]
+        if r["table"] == r["table"] and r["table"] is not None:
+            return f"Table {int(r['table'])} row {int(r['row'])}'s configuration"
+        if r["figure"] == r["figure"] and r["figure"] is not None:
+            return f"Figure {int(r['figure'])}'s configuration"
+    return "its configuration"
 
 
 def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
@@ -143,16 +178,20 @@ def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
            f"original; {undecided} of {len(claims)} claims stay inconclusive at that count, and "
            f"the intervals of Tables 1–8 are wide where seeds disagree (a seed that never "
            f"learns widens its row's interval most).",
-           "The published values come from one run per row of the original's code, whose "
-           "REINFORCE networks were built before seeding (defect 6): its seeds cannot be "
-           "re-run, so a published value is compared with our interval, not seed by seed.",
+           "Each published value is the mean of one 5-seed run of the original's code, whose "
+           "REINFORCE networks were built before seeding (defect 6) and whose seeds are not "
+           "given: they cannot be re-run, so a published value is compared with our interval, "
+           "not seed by seed.",
            "The replica follows the original's listings; where they are cut off (the line that "
-           "standardises the returns) or leave a choice open, the replica's params file says "
-           "what it does.",
+           "standardises the returns: we divide by the per-episode standard deviation, as the "
+           "rest of the line implies) or leave a choice open, it does what the listing does.",
            f"One machine and one precision: every run trained on "
            f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
            f"in float32; the wall-time claims compare runs of this machine, not the "
            f"original's.",
            "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
-           "training return stays below its greedy evaluation (Table 11)."]
+           "training return stays below its greedy evaluation (Table 11). The reverse can "
+           "happen to REINFORCE: its greedy evaluation takes the policy's most likely action, "
+           "which a policy trained by sampling need not make good (on Acrobot-v1 it often "
+           "scores below the last training episodes, Table 11)."]
     return out

@@ -21,7 +21,7 @@ from rlstudy.metrics import evaluation_means
 from rlstudy import layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
 from rlstudy.report.store import RunStore, figure_runs, other_runs, series_runs, table_runs
-from rlstudy.report.text import (bounds_text, fmt_lr, fmt_pm, fmt_regret, fmt_return,
+from rlstudy.report.text import (bounds_text, fmt_count, fmt_lr, fmt_pm, fmt_regret, fmt_return,
                                  interval_text)
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
