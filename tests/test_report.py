@@ -98,7 +98,8 @@ def test_figure_falls_back_to_the_seed_rows(tmp_path):
                   dict(algorithm="dqn", env="CartPole-v1", aggregation=agg, episodes=20,
                        table=table, row=1))
     store = R.load_runs(tmp_path)
-    assert list(R.figure_curves(store, 2)) == ["type 1 (mean)", "type 2 (max)"]
+    assert [k.split(",")[0] for k in R.figure_curves(store, 2)] == ["type 1 (mean)",
+                                                                     "type 2 (max)"]
 
 
 def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float, noise: float = 0.02,
@@ -220,7 +221,7 @@ def test_stray_and_broken_run_folders_are_left_out(tmp_path, runs_root):
 def test_timing_table_times_derived_runs_by_their_source(store):
     t = R.timing_table(store).set_index("run")
     assert all(not str(v).startswith("from") for v in t["wall time (min)"])
-    assert (t["seed-steps/s"].astype(float) > 0).all()
+    assert (t["env steps/s"].str.replace(",", "").astype(float) > 0).all()
 
 
 def test_elapsed_spans_first_start_to_last_finish():

@@ -82,26 +82,43 @@ def plot_forest(labels: Sequence[str], estimates: Sequence[float], lows: Sequenc
 def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
                  xlabel: str = "published", ylabel: str = "ours", log: bool = True) -> plt.Axes:
     """Ours against published, one colour per series (label -> frame with columns x, y,
-    low, high, name): each point with its interval as a vertical bar, named, and the line
-    y = x."""
+    low, high, name): each point with its interval as a vertical bar and the line y = x.
+    The first series' points are named; a later series' point is joined to the first
+    series' point of the same name by a thin line (same x), so each row is read once. A bar
+    cut at the axis ends in a triangle."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 6))
     palette = sns.color_palette("colorblind", n_colors=max(len(points), 1))
     frames = [df for df in points.values() if not df.empty]
+    lo = hi = 1.0
     if frames:
         values = np.concatenate([np.r_[df["x"].to_numpy(float), df["y"].to_numpy(float)]
                                  for df in frames])
         lo, hi = values.min() / 1.6, values.max() * 1.6
-    for color, (label, df) in zip(palette, points.items()):
+    first = next(iter(points.values()), pd.DataFrame())
+    anchor = dict(zip(first.get("name", []), first.get("y", [])))
+    for k, (color, (label, df)) in enumerate(zip(palette, points.items())):
         if df.empty:
             continue
-        low = np.clip(df["low"].to_numpy(float), lo if frames and log else -np.inf, None)
+        raw_low = df["low"].to_numpy(float)
+        floor = lo if log else -np.inf
+        low = np.clip(raw_low, floor, None)
         err = np.vstack([df["y"] - low, df["high"] - df["y"]])
         ax.errorbar(df["x"], df["y"], yerr=err, fmt="o", color=color, markersize=4,
-                    capsize=2, linewidth=1, label=label)
-        for x, yv, name in zip(df["x"], df["y"], df["name"]):
-            ax.annotate(name, (x, yv), xytext=(3, 2), textcoords="offset points", fontsize=6,
-                        color=color)
+                    capsize=2, linewidth=1, label=label, zorder=3)
+        cut = raw_low < floor
+        if cut.any():
+            ax.plot(df["x"][cut], low[cut], marker="v", linestyle="none", color=color,
+                    markersize=5, zorder=3)
+        for i, (x, yv, name) in enumerate(zip(df["x"], df["y"], df["name"])):
+            if k == 0:
+                left = i % 2 == 1  # alternate sides: neighbouring rows' names overlap less
+                ax.annotate(name, (x, yv), xytext=(-4 if left else 4, 2),
+                            textcoords="offset points", fontsize=6, color=color,
+                            ha="right" if left else "left")
+            elif name in anchor:
+                ax.plot([x, x], [anchor[name], yv], color="grey", linewidth=0.6, alpha=0.6,
+                        zorder=2)
     if frames:
         ax.plot([lo, hi], [lo, hi], color="grey", linestyle="--", linewidth=1, label="y = x")
         ax.set_xlim(lo, hi)

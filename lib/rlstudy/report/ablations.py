@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.metrics import evaluation_means
-from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
+from rlstudy.report.figures import SMOOTH, VERDICT_COLORS, below_axes_legend
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
 from rlstudy.report.text import fmt_count, fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
@@ -346,7 +346,7 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
         plot_learning_curves(curves, ax=ax, title=g.env, smooth=SMOOTH,
                              optimal=SEED_SOLVED[g.env], band="ci")
-        ax.legend(loc="lower right", fontsize=6, frameon=True)
+        below_axes_legend(ax, fontsize=6.5)
     fig.tight_layout()
     return fig, caption
 

@@ -17,9 +17,9 @@ import pandas as pd
 from rlstudy.report.claims import Claim
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
-from rlstudy.report.tables import reproduction
+from rlstudy.report.tables import reproduction, run_label
 
-__all__ = ["SMOOTH", "VERDICT_COLORS", "figure_label", "figure_curves", "figure_caption",
+__all__ = ["SMOOTH", "VERDICT_COLORS", "below_axes_legend", "figure_label", "figure_curves", "figure_caption",
            "figure_plot", "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
 SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
@@ -27,8 +27,8 @@ VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "inconclusive": 
 
 
 def figure_label(row: pd.Series) -> str:
-    """The curve's legend label: config.label, else the variant."""
-    return row["label"] if isinstance(row["label"], str) and row["label"] else row["variant"]
+    """The curve's legend label, in the tables' words (:func:`run_label`)."""
+    return run_label(row)
 
 
 def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
@@ -44,7 +44,7 @@ def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
 
 def _band_text(env: str) -> str:
     return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
-            f"interval (bands that do not overlap differ); dotted: the original's solved bar "
+            f"interval, episode by episode; dotted: the original's solved bar "
             f"({SEED_SOLVED[env]:g}).")
 
 
@@ -66,9 +66,15 @@ def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6) 
 
     fig, ax = plt.subplots(figsize=(7.5, height))
     plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH, band="ci")
-    ax.legend(loc="lower right", frameon=True, fontsize=8)
+    below_axes_legend(ax)
     fig.tight_layout()
     return fig
+
+
+def below_axes_legend(ax: Any, fontsize: float = 8) -> None:
+    """The legend under the plot, in two columns, so it never covers a curve."""
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False,
+              fontsize=fontsize)
 
 
 def figure_plot(store: RunStore, figure: int) -> tuple[Any, str]:
@@ -86,8 +92,8 @@ def many_seed_plot(store: RunStore, figure: int) -> tuple[Any, str]:
         return None, f"Figure {figure} has no wider runs."
     seeds = " / ".join(str(int(n)) for n in sorted(set(runs["n_seeds"])))
     curves = {figure_label(row): store.returns[i] for i, row in runs.iterrows()}
-    caption = (f"Figure {figure}b: Figure {figure}'s configurations with {seeds} seeds (its "
-               f"seeds 0–4 are these runs' first five). {_band_text(env)}")
+    caption = (f"Figure {figure}b: Figure {figure}'s configurations with {seeds} seeds (Figure "
+               f"{figure}'s 5 seeds are the first five of these). {_band_text(env)}")
     return curves_plot(curves, env), caption
 
 
@@ -119,7 +125,8 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
     fig.tight_layout()
     caption = (f"Figure {number}: regret of every table row, ours and the replica's against "
                f"the published value (log axes). Points on the dashed line y = x match the "
-               f"original; a bar that crosses it holds the published value.")
+               f"original; a bar that crosses it holds the published value. A thin line joins a row's two "
+               f"points; a triangle marks a bar cut at the axis.")
     return fig, caption
 
 

@@ -20,11 +20,12 @@ __all__ = ["timing_table", "timing_summary", "elapsed_s", "provenance_table"]
 
 
 def timing_table(store: RunStore) -> pd.DataFrame:
-    """Wall time per run (all its seeds train at once, as one stack)."""
+    """Wall time per run (all its seeds train at once, as one stack); env steps are summed
+    over the run's seeds."""
     r = store.runs.copy()
     if r.empty:
         return pd.DataFrame(columns=["run", "table", "figure", "seeds", "episodes", "device",
-                                     "wall time (min)", "seed-steps", "seed-steps/s"])
+                                     "wall time (min)", "env steps", "env steps/s"])
     r = r.sort_values(["algorithm", "env", "table", "row", "figure", "run_id"],
                       na_position="last")
     return pd.DataFrame({
@@ -32,13 +33,14 @@ def timing_table(store: RunStore) -> pd.DataFrame:
         "table": [f"{int(t)}.{int(w)}" if t == t and t is not None else "–"
                   for t, w in zip(r["table"], r["row"])],
         "figure": [str(int(f)) if f == f and f is not None else "–" for f in r["figure"]],
-        "seeds": r["n_seeds"], "episodes": r["episodes_run"], "device": r["device"],
+        "seeds": r["n_seeds"], "episodes": [f"{int(e):,}" for e in r["episodes_run"]],
+        "device": r["device"],
         "wall time (min)": [f"from {src}" if isinstance(src, str) else f"{w / 60:.2f}"
                             for w, src in zip(r["wall_time_s"].astype(float), r["results_from"])],
-        "seed-steps": r["seed_steps"],
-        "seed-steps/s": [None if isinstance(src, str) or not w else round(n / w)
-                         for n, w, src in zip(r["seed_steps"].astype(float),
-                                              r["wall_time_s"].astype(float), r["results_from"])],
+        "env steps": [f"{int(n):,}" if n == n else "–" for n in r["seed_steps"].astype(float)],
+        "env steps/s": ["–" if isinstance(src, str) or not w else f"{n / w:,.0f}"
+                        for n, w, src in zip(r["seed_steps"].astype(float),
+                                             r["wall_time_s"].astype(float), r["results_from"])],
     }).reset_index(drop=True)
 
 
@@ -79,8 +81,9 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
         ("elapsed, first run's start to last run's finish",
          "–" if span is None else f"{span / 60:,.1f} min (runs trained side by side)"),
         ("runs finished", f"{finished[0]} … {finished[-1]}" if finished else "–"),
-        ("git commit of the runs", uniq(m.get("git_commit") for m in metas)),
-        ("machine of the runs", uniq(m.get("machine") for m in metas)),
+        ("git commits of the runs (each run's is in its meta.json)",
+         uniq(m.get("git_commit") for m in metas)),
+        ("machines of the runs", uniq(_machine(m.get("machine")) for m in metas)),
         ("devices", uniq(m.get("device") for m in metas)),
     ]
     rows += [(f"version: {k} (runs)", "; ".join(sorted(v))) for k, v in sorted(versions.items())]
@@ -96,7 +99,7 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
     over a run's seeds (runs that take their seeds from a wider run are not counted twice)."""
     r = store.runs[store.runs["results_from"].isna()].copy()
     if r.empty:
-        return pd.DataFrame(columns=["Part", "Runs", "Seeds", "Training (min)", "Steps/s"])
+        return pd.DataFrame(columns=["Part", "Runs", "Seeds", "Training (min)", "Env steps/s"])
     part = [part_of(store, i) for i in r.index]
     r["part"] = [f"{'Dueling DQN' if a == 'dqn' else 'REINFORCE'}, {e} ({p})"
                  for a, e, p in zip(r["algorithm"], r["env"], part)]
@@ -106,7 +109,15 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
         "Runs": g.size().to_numpy(),
         "Seeds": g["n_seeds"].sum().to_numpy(),
         "Training (min)": [f"{w / 60:,.1f}" for w in g["wall_time_s"].sum().to_numpy(float)],
-        "Steps/s": [f"{n / w:,.0f}" if w else "–" for n, w in
+        "Env steps/s": [f"{n / w:,.0f}" if w else "–" for n, w in
                     zip(g["seed_steps"].sum().to_numpy(float),
                         g["wall_time_s"].sum().to_numpy(float))],
     })
+
+
+def _machine(machine: dict[str, Any] | None) -> str | None:
+    """'2 CPUs, x86_64, Linux-6.18...' from a run's machine record."""
+    if not machine:
+        return None
+    return ", ".join(str(x) for x in (f"{machine.get('cpus')} CPUs", machine.get("processor"),
+                                      machine.get("platform")) if x)

@@ -26,7 +26,7 @@ from rlstudy.report.text import (bounds_text, fmt_count, fmt_lr, fmt_pm, fmt_reg
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
 
-__all__ = ["defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
+__all__ = ["run_label", "defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
            "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
            "REPLICA"]
 
@@ -70,6 +70,11 @@ def configuration_text(row: pd.Series | dict[str, Any]) -> str:
         text += (f"; critic {int(row['critic_hidden'])} units, lr "
                  f"{fmt_lr(row['critic_learning_rate'])}")
     return text
+
+
+def run_label(row: pd.Series | dict[str, Any]) -> str:
+    """A study run in the tables' words: 'type 1 (mean), softmax τ = 1, lr 1e-4'."""
+    return f"{row['variant']}, {configuration_text(row)}"
 
 
 def position(ci: Interval, value: float) -> str:
@@ -213,7 +218,7 @@ def solved_table(store: RunStore) -> pd.DataFrame:
             greedy = (_clip(t_interval(evaluation_means(ev).to_numpy()), lo, hi)
                       if ev is not None and not ev.empty else None)
             bars = {"original": SEED_SOLVED[env], "gymnasium": solved_threshold(env)}
-            row = {"Figure": f, "Run": r["label"] or r["variant"],
+            row = {"Figure": f, "Run": run_label(r),
                    "Seeds": int(r["n_seeds"]),
                    "Training, last 100": interval_text(train, fmt_return),
                    "Greedy evaluation": interval_text(greedy, fmt_return)}
