@@ -130,7 +130,9 @@ def test_parse_seeds(text, seeds):
     assert parse_seeds(text) == seeds
 
 
-def test_bad_seeds_flag_is_a_usage_error():
+def test_bad_seeds_flag_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as info:
         build_parser().parse_args(["run", "x.yaml", "--seeds", "a,b"])
     assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--seeds" in err and "see python -m rlstudy run --help" in err

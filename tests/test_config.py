@@ -80,6 +80,7 @@ BAD = [
     ("unknown-device", DQN + "device: tpu\n", "device", "'cpu'"),
     ("malformed-yaml", DQN + "episodes: [1, 2\n", None, "malformed YAML"),
     ("not-a-mapping", "- algorithm\n- dqn\n", None, "expected a mapping"),
+    ("a-field-twice", DQN + "episodes: 5\nepisodes: 7\n", "episodes", "given twice"),
 ]
 
 

@@ -19,7 +19,12 @@ ABLATIONS = [p for p in ALL if p not in FILES]
 # what each ablation folder changes from the run it is compared with
 ABLATION_FIELDS = {"aggregation-scope": {"aggregation_scope"}, "target-sync": {"target_sync"},
                    "critic": {"critic_trained", "baseline"}, "reset-seed": {"reset_seed_every_episode"},
-                   "reinforce-choices": {"critic_target", "normalize"}}
+                   "reinforce-choices": {"critic_target", "normalize"},
+                   # one defect at a time: exactly one field, each a defect's option
+                   "dqn-defects": {"aggregation_scope", "target_sync", "time_limit_as_termination",
+                                   "reset_seed_every_episode"},
+                   "reinforce-defects": {"time_limit_as_termination", "critic_trained",
+                                         "baseline_scale", "reset_seed_every_episode"}}
 ROWS = {1: 4, 2: 4, 3: 3, 4: 3, 5: 2, 6: 5, 7: 2, 8: 4}  # rows per table in the seed
 FIGURES = {2: {(1, 1), (2, 1)}, 3: {(3, 1), (4, 1)}, 5: {(5, 2), (6, 5)}, 6: {(7, 2), (8, 4)}}
 # a few published regrets, transcribed independently of the params files
@@ -109,7 +114,9 @@ def test_an_ablation_changes_only_its_fields_from_the_run_it_names(path: Path):
     display = {"label", "table", "row", "figure", "published_regret"}
     changed = {k for k, v in config_to_dict(cfg).items()
                if config_to_dict(base).get(k) != v} - display
-    assert changed and changed <= ABLATION_FIELDS[_rel(path).split("/")[1]]
+    folder = _rel(path).split("/")[1]
+    assert changed and changed <= ABLATION_FIELDS[folder]
+    assert len(changed) == 1 or not folder.endswith("-defects")
     assert cfg.table is None and cfg.figure is None and cfg.results_from is None
     assert cfg.label and cfg.label != base.label
 

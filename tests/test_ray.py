@@ -240,7 +240,7 @@ def test_a_killed_worker_leaves_its_run_not_done(tmp_path: Path, ray_folder: Pat
     assert len(failed) == 1 and failed[0][0] == "dqn/cartpole/a" and "Worker" in failed[0][1], out
     assert not (runs / "dqn/cartpole/a/meta.json").exists()
     assert (runs / "reinforce/cartpole/b/meta.json").is_file()
-    assert "dqn/cartpole/a: ray: " in out.split("failed run(s):", 1)[1]
+    assert "dqn/cartpole/a: ray: " in out.split("failed run:", 1)[1]
 
     address, head_env, _ = ray_head
     rc, out, err = _outcome(_ray_sweep(tmp, head_env, "--address", address))

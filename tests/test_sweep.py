@@ -387,7 +387,7 @@ def test_invalid_params_files_are_listed_at_once_and_never_started(tmp_path: Pat
     first_done = next(i for i, ln in enumerate(lines) if ln.startswith("done"))
     assert [ln for ln in lines[:first_done] if ln.startswith("  invalid ")] == list(invalid.values())
     assert "total: 2 done, 0 failed, 3 invalid, 0 up to date" in out
-    tail = out.split("3 invalid params file(s), not run:\n", 1)[1]
+    tail = out.split("3 invalid params files, not run:\n", 1)[1]
     assert "  dqn/cartpole/bad: " in tail and "unknown field" in tail
     for name in ("dqn/cartpole/bad", "dqn/cartpole/c", "v/dqn/cartpole/r"):
         assert not (runs / name).exists(), name  # no run.ipynb, run.log or lock left behind
@@ -535,7 +535,7 @@ def test_a_bad_params_file_fails_alone(tmp_path: Path, capsys):
     said = out.index("  invalid dqn/cartpole/bad: ")
     assert said < out.index("done ") and "field 'learning_rat': unknown field" in out[said:]
     assert "total: 1 done, 0 failed, 1 invalid" in out
-    tail = out.split("1 invalid params file(s), not run:", 1)[1]
+    tail = out.split("1 invalid params file, not run:", 1)[1]
     assert "dqn/cartpole/bad: " in tail and "did you mean 'learning_rate'?" in tail
     assert not (tmp / "reports/profiles/tiny/runs/dqn/cartpole/bad").exists()
     assert (tmp / "reports/profiles/tiny/runs/reinforce/cartpole/b/meta.json").is_file()

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import typing
 from collections.abc import Sequence
 
 __all__ = ["main", "parse_seeds"]
@@ -88,8 +89,15 @@ def _fields_epilog() -> str:
     return "\n".join(lines)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: what is wrong and where the help is (exit 2)."""
+
+    def error(self, message: str) -> typing.NoReturn:
+        self.exit(2, f"error: {self.prog}: {message} (see {self.prog} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m rlstudy", description=__doc__)
+    parser = _Parser(prog="python -m rlstudy", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     run = sub.add_parser("run", help="train one params file (all its seeds at once) into --out",
@@ -107,7 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--threads", type=_threads_arg, default=1,
                      help="torch threads while training (default 1: the networks are tiny and "
                           "one thread is never much slower, while more threads than free cores "
-                          "can be 25x slower; 0: torch's own setting)")
+                          "made a run 20x slower; 0: torch's own setting)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=_cmd_run)
 

@@ -314,6 +314,28 @@ def make_config(raw: dict[str, Any], source: str = "<config>") -> Config:
     return cls(**values)
 
 
+class _DuplicateKey(yaml.YAMLError):
+    """A mapping names one key twice (YAML would silently keep the last)."""
+
+    def __init__(self, key: str, lines: tuple[int, int]) -> None:
+        super().__init__(f"duplicate key {key!r}")
+        self.key, self.lines = key, lines
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml's SafeLoader that refuses a key given twice in one mapping."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _DuplicateKey(str(key), (seen[key], line))
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+
 def load_config(path: str | Path, **overrides: Any) -> Config:
     """Read a params YAML file, apply ``overrides`` (same field names) and validate.
 
@@ -328,7 +350,10 @@ def load_config(path: str | Path, **overrides: Any) -> Config:
     except OSError as err:
         raise ConfigError(f"{source}: cannot read: {err.strerror}") from None
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader
+    except _DuplicateKey as err:
+        raise ConfigError(f"{source}: field {err.key!r} is given twice (lines {err.lines[0]} "
+                          f"and {err.lines[1]}); keep one") from None
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -13,12 +13,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["FULL_PROFILE", "SETTINGS_FOLDERS", "profile_root", "runs_root", "run_dir",
+__all__ = ["FULL_PROFILE", "SETTINGS_FOLDERS", "profile_names", "profile_root", "runs_root", "run_dir",
            "run_id", "params_files", "variant_run_id", "relative_path"]
 
 FULL_PROFILE = "full"
 #: Folders of params/ that hold settings (profiles, variants), not params files of runs.
 SETTINGS_FOLDERS = ("profiles", "variants")
+
+
+def profile_names(params_root: str | Path = "params") -> list[str]:
+    """The profiles a user may name: params/profiles/<name>.yaml, sorted."""
+    return sorted(q.stem for q in (Path(params_root) / "profiles").glob("*.yaml"))
 
 
 def profile_root(profile: str, reports: str | Path = "reports") -> Path:

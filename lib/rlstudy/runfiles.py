@@ -115,7 +115,8 @@ def write_run(result: RunResult, cfg: Config, out_dir: str | Path, params_file: 
 def regret_line(returns: pd.DataFrame, optimal: float) -> str:
     """'regret m ± s over N seeds' of returns[seed, episode, return, ...]."""
     m, s = mean_std(regret(returns, optimal))
-    return f"regret {m:,.1f} ± {s:,.1f} over {returns['seed'].nunique()} seeds"
+    n = returns["seed"].nunique()
+    return f"regret {m:,.1f} ± {s:,.1f} over {n} seed{'' if n == 1 else 's'}"
 
 
 def run_summary(result: RunResult, cfg: Config) -> tuple[str, pd.DataFrame]:

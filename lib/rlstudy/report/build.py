@@ -262,6 +262,12 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
 def _cmd(args: argparse.Namespace) -> int:
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     t = time.perf_counter()
+    known = layout.profile_names(args.params_dir or "params")
+    if args.runs_root is None and args.profile not in known:
+        print(f"error: --profile {args.profile!r}: no such profile; profiles in "
+              f"{Path(args.params_dir or 'params') / 'profiles'}: {', '.join(known) or 'none'} "
+              f"(or name a runs folder with --runs-root)", file=sys.stderr)
+        return 2
     runs = args.runs_root or layout.runs_root(args.profile, args.reports)
     out_dir = args.out_dir or layout.profile_root(args.profile, args.reports)
     n = len(discover_runs(runs))

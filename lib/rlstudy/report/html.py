@@ -29,11 +29,16 @@ def _cell(value: Any) -> str:
     return html.escape(text).replace("\n", "<br>")
 
 
+#: A table of at most this many rows is kept on one page in print (``rl-short``).
+SHORT_TABLE_ROWS = 12
+
+
 def html_table(df: pd.DataFrame, classes: str = "", widths: Sequence[float] | None = None,
                cell_classes: dict[str, Sequence[str]] | None = None) -> str:
     """A plain, print-friendly HTML table (escaped, no index). ``widths``: the columns'
     shares of the width (they wrap within them); ``cell_classes``: column -> one CSS class
-    per row (e.g. a verdict's colour)."""
+    per row (e.g. a verdict's colour). A short table (:data:`SHORT_TABLE_ROWS`) does not
+    break across pages in print."""
     cols = list(df.columns)
     colgroup = ""
     if widths is not None:
@@ -50,6 +55,7 @@ def html_table(df: pd.DataFrame, classes: str = "", widths: Sequence[float] | No
             cells.append(f"<td{attr}>{_cell(row[c])}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
     names = " ".join(["rl-table"] + (["rl-fixed"] if widths is not None else []) +
+                     (["rl-short"] if len(df) <= SHORT_TABLE_ROWS else []) +
                      ([classes] if classes else []))
     return (f'<table class="{names}">{colgroup}<thead><tr>{head}</tr></thead>'
             f'<tbody>{"".join(body)}</tbody></table>')

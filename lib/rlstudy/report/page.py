@@ -63,7 +63,8 @@ PRINT_CSS = """
     table.rl-table { font-size: 7pt; }
     table.rl-table th, table.rl-table td { padding: 1px 3px; }
     img, figure.rl-figure { break-inside: avoid; }
-    h1, h2, h3 { break-after: avoid; }
+    table.rl-table tr, table.rl-short { break-inside: avoid; }  /* no row or short table cut */
+    h1, h2, h3, p.caption { break-after: avoid; }  /* a caption stays with its table */
   }
 </style>
 """

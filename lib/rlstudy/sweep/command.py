@@ -113,13 +113,13 @@ def _report(outcomes: list[Outcome], chosen: _Chosen, wall_s: float, root: Path,
     print(f"total: {len(outcomes) - len(failed)} done, {len(failed)} failed, {invalid}"
           f"{chosen.up_to_date} up to date, {wall_s:.1f} s", file=out, flush=True)
     if failed:
-        print(f"{len(failed)} failed run(s):", file=out)
+        print(f"{_count(len(failed), 'failed run')}:", file=out)
         for o in failed:
             nb = relative_path(o.run.executed, root) if o.run.executed.is_file() else "(none)"
             print(f"  {o.run.name}: {o.message}\n    log {relative_path(o.run.log, root)}\n"
                   f"    notebook {nb}", file=out)
     if chosen.invalid:
-        print(f"{len(chosen.invalid)} invalid params file(s), not run:", file=out)
+        print(f"{_count(len(chosen.invalid), 'invalid params file')}, not run:", file=out)
         for r in sorted(chosen.invalid, key=lambda r: r.name):
             print(f"  {r.name}: {chosen.invalid[r]}", file=out)
     return 1 if failed or chosen.invalid else 0

@@ -35,7 +35,7 @@ from typing import Any, Literal
 import yaml
 
 from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config
-from rlstudy.layout import params_files, relative_path, run_dir, run_id, variant_run_id
+from rlstudy.layout import params_files, profile_names, relative_path, run_dir, run_id, variant_run_id
 from rlstudy.sweep.hashing import (canonical, file_digest, library_digest, notebook_digest,
                                    params_digest, sha)
 
@@ -71,7 +71,7 @@ def load_profile(spec: str, params_root: str | Path = "params") -> tuple[str, di
     else:
         path = profiles / f"{spec}.yaml"
     if not path.is_file():
-        have = ", ".join(sorted(q.stem for q in profiles.glob("*.yaml"))) or "none"
+        have = ", ".join(profile_names(params_root)) or "none"
         raise ConfigError(f"no such profile {spec!r} ({path}); profiles in {profiles}: {have}")
     source = str(path)
     try:
