@@ -100,9 +100,24 @@ def test_type_sentence_says_whether_the_head_changes_the_answer(flip):
     sentences = A.ablation_sentences(store_for(ab, levels), ab)
     assert len(sentences) == 2
     for s in sentences:
-        assert ("changes the answer" in s) is flip and ("does not change" in s) is (not flip)
+        assert ("reverses the answer" in s) is flip and ("does not change" in s) is (not flip)
         assert "per state (type 1 lower)" in s
         assert ("batch-wide head (type 2 lower)" in s) is flip
+
+
+def test_type_sentence_hedges_when_one_head_cannot_decide():
+    ab = ablation("aggregation-scope")
+    levels = {"type 1, per state": 400, "type 2, per state": 300,
+              "type 1, batch-wide": 350, "type 2, batch-wide": 350}
+    store = store_for(ab, levels)
+    for g in ab.groups:  # batch-wide: equal means, seeds spread far apart -> undecided
+        for v, sign in ((g.variants[2], 1.0), (g.variants[3], -1.0)):
+            m = store._m[v.run]
+            m = m.mean() + sign * 100.0 * np.linspace(-1, 1, m.shape[0])[:, None] + 0 * m
+            store._m[v.run] = m
+            store.runs.at[v.run, "seed_regrets"] = (OPTIMAL[store._env[v.run]] - m).sum(axis=1)
+    for s in A.ablation_sentences(store, ab):
+        assert "batch-wide head (inconclusive)" in s and "may change the answer" in s
 
 
 def test_variance_sentence_follows_the_spread():

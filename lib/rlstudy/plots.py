@@ -21,13 +21,15 @@ __all__ = ["plot_learning_curves", "plot_forest", "plot_scatter", "render_math"]
 def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
                          title: str | None = None, smooth: int = 1,
                          optimal: float | None = None,
-                         band: Literal["ci", "std"] = "ci") -> plt.Axes:
+                         band: Literal["ci", "std"] = "ci",
+                         limits: tuple[float, float] | None = None) -> plt.Axes:
     """One line per label: mean return over seeds with a band: ``ci`` the 95% t interval of
     the mean (two curves whose bands do not overlap differ), ``std`` ±1 std across seeds.
 
     ``curves`` maps a label to a tidy returns frame (seed, episode, return). ``smooth`` > 1
     applies a trailing moving average of that many episodes to each seed first.
-    ``optimal``: a horizontal dotted line (e.g. a solved bar).
+    ``optimal``: a horizontal dotted line (e.g. a solved bar). ``limits``: the returns an
+    episode can have (lowest, highest); bands are cut there.
     """
     from scipy import stats as sp_stats
 
@@ -47,7 +49,10 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
         if band == "ci" and m.shape[0] > 1:
             half = half / np.sqrt(m.shape[0]) * sp_stats.t.ppf(0.975, m.shape[0] - 1)
         sns.lineplot(x=episodes, y=mean, ax=ax, color=color, label=f"{label} ({len(seeds)} seeds)")
-        ax.fill_between(episodes, mean - half, mean + half, color=color, alpha=0.2, linewidth=0)
+        low, high = mean - half, mean + half
+        if limits is not None:
+            low, high = np.clip(low, *limits), np.clip(high, *limits)
+        ax.fill_between(episodes, low, high, color=color, alpha=0.2, linewidth=0)
     if optimal is not None:
         ax.axhline(optimal, color="grey", linestyle=":", linewidth=1)
     ax.set_xlabel("episode")

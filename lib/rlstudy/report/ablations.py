@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.metrics import evaluation_means
-from rlstudy.report.figures import SMOOTH, VERDICT_COLORS, below_axes_legend
+from rlstudy.report.figures import SMOOTH, VERDICT_COLORS, return_range
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
 from rlstudy.report.text import fmt_count, fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
@@ -337,17 +337,24 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
 
     groups = [g for g in ablation.groups if any(_have(store, v.run) for v in g.variants)]
     caption = (f"Figure {number}: {ablation.title}. Lines: mean over seeds of a "
-               f"{SMOOTH}-episode moving average; bands: its 95% interval; dotted: the "
+               f"{SMOOTH}-episode moving average; bands: its 95% interval (cut at the possible "
+               f"returns); dotted: the "
                f"original's solved bar.")
     if not groups:
         return None, caption + " No run is finished yet."
-    fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 3.4), squeeze=False)
+    fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 3.2), squeeze=False)
+    legend: dict[str, Any] = {}  # one legend for the panels: a variant has one colour in all
     for ax, g in zip(axes[0], groups):
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
         plot_learning_curves(curves, ax=ax, title=g.env, smooth=SMOOTH,
-                             optimal=SEED_SOLVED[g.env], band="ci")
-        below_axes_legend(ax, fontsize=6.5)
+                             optimal=SEED_SOLVED[g.env], band="ci", limits=return_range(g.env))
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(label, handle)
+        if ax.get_legend() is not None:
+            ax.get_legend().remove()
     fig.tight_layout()
+    fig.legend(list(legend.values()), list(legend), loc="upper center", ncol=2,
+               bbox_to_anchor=(0.5, 0.0), frameon=False, fontsize=7.5)
     return fig, caption
 
 
@@ -370,11 +377,17 @@ def _type_sentence(store: RunStore, g: Group) -> str:
     t1, t2, b1, b2 = g.variants
     ours, seeds = _compare(store, t1, t2), _compare(store, b1, b2)
     word = {"better": "type 1 lower", "worse": "type 2 lower", "inconclusive": "inconclusive"}
-    same = direction(ours) == direction(seeds)
+    a, b = direction(ours), direction(seeds)
+    if a == b:
+        effect = "the defect does not change the answer"
+    elif "inconclusive" in (a, b):
+        effect = (f"only the {'per-state' if b == 'inconclusive' else 'batch-wide'} head "
+                  f"decides it, so the defect may change the answer (more seeds would tell)")
+    else:
+        effect = "the defect reverses the answer"
     return (f"type 1 − type 2 is {interval_text(seeds.diff, fmt_regret)} with the batch-wide "
-            f"head ({word[direction(seeds)]}) and {interval_text(ours.diff, fmt_regret)} per "
-            f"state ({word[direction(ours)]}): the defect "
-            f"{'does not change' if same else 'changes'} the answer.")
+            f"head ({word[b]}) and {interval_text(ours.diff, fmt_regret)} per "
+            f"state ({word[a]}): {effect}.")
 
 
 def _solved(store: RunStore, run: str, env: str) -> Verdict:

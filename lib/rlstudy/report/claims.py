@@ -89,8 +89,9 @@ def similar_spread(section: str, text: str, a: Sequence[float], b: Sequence[floa
     if not math.isfinite(ci.estimate):
         return missing_claim(section, text, "a spread needs at least 2 seeds a side", original)
     verdict = within(ci, 1 / SIMILAR_RATIO, SIMILAR_RATIO)
-    sentence = (f"std of the per-seed regret {label_a} / {label_b} = {ci.estimate:.2f}; "
-                f"'about the same' is {1 / SIMILAR_RATIO:.2f}–{SIMILAR_RATIO:.2f}.")
+    sentence = (f"std of the per-seed regret (our measure of the curves' spread) {label_a} / "
+                f"{label_b} = {ci.estimate:.2f}; 'about the same' is "
+                f"{1 / SIMILAR_RATIO:.2f}–{SIMILAR_RATIO:.2f}.")
     return Claim(section, text, verdict, sentence, f"{interval_text(ci, _ratio)} (ratio)",
                  original, numbers={"ratio": ci.estimate, "low": ci.low, "high": ci.high})
 
@@ -108,8 +109,9 @@ def lower_spread(section: str, text: str, a: Sequence[float], b: Sequence[float]
     if not math.isfinite(ci.estimate):
         return missing_claim(section, text, "a spread needs at least 2 seeds a side", original)
     verdict = directional(ci, "below", 1.0)
-    sentence = (f"std of the per-seed regret: {label_a} {fmt_regret(x.std(ddof=1))}, {label_b} "
-                f"{fmt_regret(y.std(ddof=1))} ({x.size} vs {y.size} seeds).")
+    sentence = (f"std of the per-seed regret (our measure of the curves' spread): {label_a} "
+                f"{fmt_regret(x.std(ddof=1))}, {label_b} {fmt_regret(y.std(ddof=1))} "
+                f"({x.size} vs {y.size} seeds).")
     effect = Interval(1 - ci.estimate, 1 - ci.high, 1 - ci.low)
     return Claim(section, text, verdict, sentence, f"{interval_text(ci, _ratio)} (ratio)",
                  original, f_test_p(x, y), effect=effect,

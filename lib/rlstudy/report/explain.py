@@ -69,7 +69,8 @@ def explain_table(store: RunStore) -> pd.DataFrame:
                 closest = (f"{best[0]}: {moved:,.1f} per episode vs published {pub:,.1f} "
                            f"(gap {moved - pub:+,.1f})")
             else:
-                closest = "no single-defect run of this row (the replica has them all)"
+                closest = ("no single-defect run of this row (its defects only all at once, "
+                           "in the replica)")
         line["Closest single defect (per episode)"] = closest
         rows.append(line)
     return pd.DataFrame(rows)

@@ -14,16 +14,26 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from rlstudy.envs import OPTIMAL_RETURN, time_limit
 from rlstudy.report.claims import Claim
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
 from rlstudy.report.tables import reproduction, run_label
 
-__all__ = ["SMOOTH", "VERDICT_COLORS", "below_axes_legend", "figure_label", "figure_curves", "figure_caption",
+__all__ = ["SMOOTH", "VERDICT_COLORS", "return_range", "below_axes_legend", "figure_label", "figure_curves", "figure_caption",
            "figure_plot", "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
 SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
 VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "inconclusive": "#8a8a8a"}
+
+
+def return_range(env: str) -> tuple[float, float] | None:
+    """(worst, best) episodic return of a known env with one unit of reward per step
+    (CartPole-v1: 0 to 500, Acrobot-v1: -500 to 0); None for another env."""
+    if env not in OPTIMAL_RETURN:
+        return None
+    steps = float(time_limit(env) or 0)
+    return OPTIMAL_RETURN[env] - steps, OPTIMAL_RETURN[env]
 
 
 def figure_label(row: pd.Series) -> str:
@@ -44,7 +54,7 @@ def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
 
 def _band_text(env: str) -> str:
     return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
-            f"interval, episode by episode; dotted: the original's solved bar "
+            f"interval, episode by episode (cut at the possible returns); dotted: the original's solved bar "
             f"({SEED_SOLVED[env]:g}).")
 
 
@@ -65,7 +75,8 @@ def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6) 
     from rlstudy.plots import plot_learning_curves
 
     fig, ax = plt.subplots(figsize=(7.5, height))
-    plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH, band="ci")
+    plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH, band="ci",
+                         limits=return_range(env))
     below_axes_legend(ax)
     fig.tight_layout()
     return fig
