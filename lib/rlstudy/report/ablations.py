@@ -111,7 +111,7 @@ ABLATIONS: tuple[Ablation, ...] = (
              "The original's head subtracts the mean (type 1) or max (type 2) of the advantages over "
              "the whole batch, so a state's Q-values depend on the other states sampled with it "
              "(defect 1). Ours reduces over the actions of each state. Configurations: Tables "
-             "1-2 row 1 on CartPole-v1 (softmax τ = 1, lr 1e-4; Figure 2), Tables 3-4 row 3 on "
+             "1–2 row 1 on CartPole-v1 (softmax τ = 1, lr 1e-4; Figure 2), Tables 3–4 row 3 on "
              "Acrobot-v1 (ε-greedy ε = 0.1, lr 1e-3).", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4", None),
@@ -148,7 +148,7 @@ ABLATIONS: tuple[Ablation, ...] = (
                     ("no baseline", f"{_A}/critic/acrobot-none"), published_row=_ROW_AC))),
     Ablation("reset-seed", "Seeding the env once, or resetting it with the same seed every episode",
              "The original resets the env with the same seed at every episode, so every episode starts from "
-             "the same state (defect 5). REINFORCE with baseline, Figures 5-6's configurations.", "gap", (
+             "the same state (defect 5). REINFORCE with baseline, Figures 5–6's configurations.", "gap", (
                  _g("CartPole-v1", ("seeded once", _RF_CP),
                     Variant("same seed every episode", f"{_A}/reset-seed/cartpole-baseline", "", 5),
                     published_row=_ROW_CP),
@@ -186,7 +186,7 @@ ABLATIONS: tuple[Ablation, ...] = (
     Ablation("reinforce-choices", "What the original left open: the critic's target and normalisation",
              "The original's text does not fix whether G − V is standardised per episode nor what "
              "the critic regresses on. Our default: TD(0) critic (as its text says), "
-             "standardised G − V. REINFORCE with baseline, Figures 5-6's configurations.", "gap", (
+             "standardised G − V. REINFORCE with baseline, Figures 5–6's configurations.", "gap", (
                  _g("CartPole-v1", ("TD(0) critic, standardised", _RF_CP),
                     ("TD(0) critic, raw", f"{_A}/reinforce-choices/cartpole-td0-raw"),
                     ("Monte-Carlo critic, standardised", f"{_A}/reinforce-choices/cartpole-mc-normalized"),

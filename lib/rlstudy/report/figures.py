@@ -170,7 +170,14 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
     return fig, caption
 
 
-def _short(c: Claim, width: int = 70) -> str:
-    text = c.text if len(c.text) <= width else c.text[: width - 1] + "…"
-    return text
+def _short(c: Claim, width: int = 78) -> str:
+    """'CartPole-v1: The baseline … (Figure 5, 20 seeds).': the claim's env first; a long
+    claim loses its middle, never its closing parenthesis (which names the figure or table)."""
+    env = c.section.rsplit(" on ", 1)[-1]
+    text = f"{env}: {c.text}"
+    if len(text) <= width:
+        return text
+    cut = text.rfind(" (")
+    tail = text[cut:] if 0 < cut and len(text) - cut < width // 2 else ""
+    return text[: width - len(tail) - 1].rstrip() + "…" + tail
 

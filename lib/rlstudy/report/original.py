@@ -61,7 +61,7 @@ DEFECTS: tuple[Defect, ...] = (
            "every network is built after seeding, from its seed alone",
            "(not an option: it only changes which initial weights a seed gets)"),
     Defect(7, "totals over runs of different lengths",
-           "Tables 5-8 compare total regret of 500- and 1000-episode rows",
+           "Tables 5–8 compare total regret of 500- and 1000-episode rows",
            "regret per episode is shown beside the total, and rows of different lengths are "
            "compared over their common episodes",
            "(the report's, not a run's)"),
