@@ -337,9 +337,9 @@ def smoother_with_more_seeds(section: str, text: str, few: Mapping[str, np.ndarr
 
 
 def wall_time(section: str, text: str, time_a: float, time_b: float, label_a: str,
-              label_b: str, relation: Literal["similar", "longer"], original: str = "–",
-              per: str = "env step") -> Claim:
-    """Claim about training time per ``per`` (one seed): a 'longer' than b (ratio above
+              label_b: str, relation: Literal["similar", "longer"], original: str = "–"
+              ) -> Claim:
+    """Claim about training time per env step of one seed: a 'longer' than b (ratio above
     1.1; below 1/1.1 refuted; between inconclusive) or 'similar' (ratio within
     [1/1.5, 1.5]). One timing per run: decided on the ratio itself, the band stated."""
     ratio = time_a / time_b if time_b > 0 else math.inf
@@ -349,8 +349,8 @@ def wall_time(section: str, text: str, time_a: float, time_b: float, label_a: st
                         else "inconclusive")
     band = (f"similar within ×{SIMILAR_RATIO:g}" if relation == "similar"
             else "longer above ×1.1, shorter below ×1/1.1")
-    sentence = (f"{label_a} {time_a * 1e6:,.0f} µs, {label_b} {time_b * 1e6:,.0f} µs per {per} "
-                f"of one seed (one timing per run; {band}).")
+    sentence = (f"{label_a} {time_a * 1e6:,.0f} µs, {label_b} {time_b * 1e6:,.0f} µs per env "
+                f"step of one seed (one timing per run; {band}).")
     return Claim(section, text, verdict, sentence, f"{ratio:.2f} (ratio)", original)
 
 

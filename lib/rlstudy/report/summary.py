@@ -132,7 +132,7 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
         d = biggest["defect"]
         what = (f"defect {int(d)} ({_DEFECT_NAMES[int(d)]})" if d is not None and d == d
-                else f"the open choice '{biggest['variant']}'")
+                else f"'{biggest['variant']}' (a choice, not a defect)")
         out.append(f"Of the ablations, switching on {what} alone changes regret most: "
                    f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
                    f"{_configuration(store, biggest['reference'])} ({biggest['direction']}).")
