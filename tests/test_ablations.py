@@ -79,8 +79,8 @@ def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] 
 
 def test_every_run_of_an_ablation_has_its_params_file():
     for ab in A.ABLATIONS:
-        envs = [g.env for g in ab.groups]
-        assert envs and len(set(envs)) == len(envs) <= 2  # one group per env
+        titles = [g.title for g in ab.groups]
+        assert titles and len(set(titles)) == len(titles)  # each group named apart
         for g in ab.groups:
             assert not g.variants[0].run.startswith("ablations/")  # the default: a main run
             assert any(v.run.startswith(f"ablations/{ab.key}/") for v in g.variants)

@@ -48,16 +48,23 @@ class Variant:
 
 @dataclass(frozen=True)
 class Group:
-    """One env's comparison: ``variants[0]`` is our default, the rest change it."""
+    """One comparison (one env's, or one table row's): ``variants[0]`` is our default, the
+    rest change it."""
 
     env: str
     variants: tuple[Variant, ...]
     published_row: str | None = None  # run id of the original's table row this config is
+    name: str | None = None  # what the report calls it (default: the env)
+
+    @property
+    def title(self) -> str:
+        """Its name in the report: the env, or (several groups per env) 'CartPole-v1, T1.3'."""
+        return self.name or self.env
 
 
 @dataclass(frozen=True)
 class Ablation:
-    """One defect (or open choice) of the seed, compared on both envs."""
+    """One defect (or open choice) of the original's code, compared on one or more groups."""
 
     key: str  # folder under params/ablations/
     title: str
@@ -66,10 +73,10 @@ class Ablation:
     groups: tuple[Group, ...]
 
 
-def _g(env: str, *variants: tuple[str, str] | Variant, published_row: str | None = None
-       ) -> Group:
+def _g(env: str, *variants: tuple[str, str] | Variant, published_row: str | None = None,
+       name: str | None = None) -> Group:
     return Group(env, tuple(v if isinstance(v, Variant) else Variant(*v) for v in variants),
-                 published_row)
+                 published_row, name)
 
 
 def _replica(row: str) -> Variant:
@@ -94,6 +101,7 @@ _ROW_AC = "reinforce/acrobot/baseline-h32-lr1e-2-clr1e-2"  # Table 8 row 4: seed
 
 
 # The rows the replica misses, and the single-defect runs made on them: (defect, label, file).
+_DQN_CP_ROW3 = f"{_DQN_CP}/type1-egreedy-e0.01-lr1e-3"  # Table 1 row 3
 _DQN_CP_ROW = f"{_DQN_CP}/type1-egreedy-e0.1-lr1e-3"  # Table 1 row 4
 _DQN_AC_ROW = f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"  # Table 3 row 3
 _RF_AC_ROW = "reinforce/acrobot/baseline-h24-lr1e-3-clr1e-2"  # Table 8 row 1
@@ -156,15 +164,21 @@ ABLATIONS: tuple[Ablation, ...] = (
                     Variant("same seed every episode", f"{_A}/reset-seed/acrobot-baseline", "", 5),
                     published_row=_ROW_AC))),
     Ablation("dqn-defects", "One defect at a time on the Dueling DQN rows the replica misses",
-             "Table 1 row 4 (CartPole-v1) and Table 3 row 3 (Acrobot-v1) run as published by the "
-             "replica miss the published regret. Each variant switches on one defect of the "
-             "original's code alone; the replica (all of them at once) stands beside them.",
+             "Table 1 rows 3 and 4 (CartPole-v1, ε-greedy from ε = 0.01 and 0.1) and Table 3 row 3 "
+             "(Acrobot-v1, ε-greedy from ε = 0.1), run by the replica, miss the published regret. "
+             "Each variant switches on one defect of the original's code alone; the replica (all "
+             "of them at once) stands beside them.",
              "gap", (
+                 _g("CartPole-v1", ("corrected", _DQN_CP_ROW3),
+                    *(Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-e0.01-{name}", "", d)
+                      for d, label, name in _DQN_SINGLE),
+                    _replica(_DQN_CP_ROW3),
+                    published_row=_DQN_CP_ROW3, name="CartPole-v1, T1.3"),
                  _g("CartPole-v1", ("corrected", _DQN_CP_ROW),
                     *(Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-{name}", "", d)
                       for d, label, name in _DQN_SINGLE),
                     _replica(_DQN_CP_ROW),
-                    published_row=_DQN_CP_ROW),
+                    published_row=_DQN_CP_ROW, name="CartPole-v1, T1.4"),
                  _g("Acrobot-v1", ("corrected", _DQN_AC_ROW),
                     Variant("batch-wide aggregation", f"{_A}/aggregation-scope/acrobot-type1-batch",
                             "", 1),
@@ -173,7 +187,7 @@ ABLATIONS: tuple[Ablation, ...] = (
                     *(Variant(label, f"{_A}/dqn-defects/acrobot-type1-egreedy-{name}", "", d)
                       for d, label, name in _DQN_SINGLE if d in (3, 5)),
                     _replica(_DQN_AC_ROW),
-                    published_row=_DQN_AC_ROW))),
+                    published_row=_DQN_AC_ROW, name="Acrobot-v1, T3.3"))),
     Ablation("reinforce-defects", "One defect at a time on the REINFORCE row the replica misses",
              "Table 8 row 1 (Acrobot-v1, with baseline, 1000 episodes) run by the replica misses "
              "the published regret. Each variant switches on one defect of the original's code "
@@ -262,7 +276,7 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
                 scale = abs(c.mean_b) or 1.0
                 rows.append({"ablation": ab.title, "env": g.env, "single": v.single,
                              "defect": v.defect, "variant": v.label, "reference": ref.run,
-                             "label": f"{g.env}: {v.label} (vs {ref.label})",
+                             "label": f"{g.title}: {v.label} (vs {ref.label})",
                              "effect": Interval(c.diff.estimate / scale, c.diff.low / scale,
                                                 c.diff.high / scale),
                              "direction": direction(c), "p": c.p_value})
@@ -303,10 +317,10 @@ def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
     for g in ablation.groups:
         for v in g.variants:
             if not _have(store, v.run):
-                rows.append({"Env": g.env, "Variant": v.label, "Regret [95% CI]": "not run yet"})
+                rows.append({"Env": g.title, "Variant": v.label, "Regret [95% CI]": "not run yet"})
                 continue
             r = store.seed_regrets(v.run)
-            row = {"Env": g.env, "Variant": f"{v.label}\n{r.size} seeds",
+            row = {"Env": g.title, "Variant": f"{v.label}\n{r.size} seeds",
                    "Regret [95% CI]": interval_text(t_interval(r), fmt_regret)}
             ref = reference(g, v)
             if ref is None:
@@ -346,7 +360,7 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
     legend: dict[str, Any] = {}  # one legend for the panels: a variant has one colour in all
     for ax, g in zip(axes[0], groups):
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
-        plot_learning_curves(curves, ax=ax, title=g.env, smooth=SMOOTH,
+        plot_learning_curves(curves, ax=ax, title=g.title, smooth=SMOOTH,
                              optimal=SEED_SOLVED[g.env], band="ci", limits=return_range(g.env))
         for handle, label in zip(*ax.get_legend_handles_labels()):
             legend.setdefault(label, handle)
@@ -365,10 +379,10 @@ def ablation_sentences(store: RunStore, ablation: Ablation) -> list[str]:
     for g in ablation.groups:
         lost = [v.run for v in g.variants if not _have(store, v.run)]
         if lost:
-            out.append(f"{g.env}: cannot be decided yet, {fmt_count(len(lost), 'run')} not "
+            out.append(f"{g.title}: cannot be decided yet, {fmt_count(len(lost), 'run')} not "
                        "finished.")
             continue
-        out.append(f"{g.env}: " + _SENTENCE[ablation.question](store, g))
+        out.append(f"{g.title}: " + _SENTENCE[ablation.question](store, g))
     return out
 
 
