@@ -154,8 +154,9 @@ ABLATIONS: tuple[Ablation, ...] = (
                     Variant("frozen critic (the original's)", f"{_A}/critic/acrobot-frozen",
                             "", 4),
                     ("no baseline", f"{_A}/critic/acrobot-none"), published_row=_ROW_AC))),
-    Ablation("reset-seed", "Seeding the env once, or resetting it with the same seed every episode",
-             "The original resets the env with the same seed at every episode, so every episode starts from "
+    Ablation("reset-seed", "Seeding the environment once, or resetting it with the same seed every episode",
+             "The original resets the environment with the same seed at every episode, so every episode "
+             "starts from "
              "the same state (defect 5). REINFORCE with baseline, Figures 5–6's configurations.", "gap", (
                  _g("CartPole-v1", ("seeded once", _RF_CP),
                     Variant("same seed every episode", f"{_A}/reset-seed/cartpole-baseline", "", 5),
@@ -331,14 +332,14 @@ def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
                 c = _compare(store, v, ref)
                 row["Effect [95% CI]"] = (f"{interval_text(c.diff, fmt_regret)}\n"
                                           f"vs {ref.label}: {direction(c)}")
-                row["P(impr.) · p"] = f"{fmt_prob(c.poi)} · {fmt_p(c.p_value)}"
+                row["P(impr.) / p"] = f"{fmt_prob(c.poi)} / {fmt_p(c.p_value)}"
             ev = _eval(store, v.run)
-            row["Return: last 100 · greedy"] = (
-                f"{fmt_return(_final(store, v.run).mean())} · "
+            row["Return: last 100 / greedy"] = (
+                f"{fmt_return(_final(store, v.run).mean())} / "
                 f"{fmt_return(ev.estimate) if ev else '–'}")
             rows.append(row)
-    columns = ["Env", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(impr.) · p",
-               "Return: last 100 · greedy"]
+    columns = ["Env", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(impr.) / p",
+               "Return: last 100 / greedy"]
     return pd.DataFrame(rows, columns=columns).fillna("–")
 
 
@@ -416,7 +417,7 @@ def _solved_sentence(store: RunStore, g: Group) -> str:
     c = _compare(store, var, ref)
     return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
             f"({direction(c)}); {a} with it, {b} without: the defect "
-            f"{'does not change' if a == b else 'changes'} whether the env counts as solved.")
+            f"{'does not change' if a == b else 'changes'} whether the environment counts as solved.")
 
 
 def _variance_sentence(store: RunStore, g: Group) -> str:

@@ -349,8 +349,8 @@ def wall_time(section: str, text: str, time_a: float, time_b: float, label_a: st
                         else "inconclusive")
     band = (f"similar within ×{SIMILAR_RATIO:g}" if relation == "similar"
             else "longer above ×1.1, shorter below ×1/1.1")
-    sentence = (f"{label_a} {time_a * 1e6:,.0f} µs, {label_b} {time_b * 1e6:,.0f} µs per env "
-                f"step of one seed (one timing per run; {band}).")
+    sentence = (f"{label_a} {time_a * 1e6:,.0f} µs, {label_b} {time_b * 1e6:,.0f} µs per "
+                f"environment step of one seed (one timing per run; {band}).")
     return Claim(section, text, verdict, sentence, f"{ratio:.2f} (ratio)", original)
 
 

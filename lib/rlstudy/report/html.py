@@ -121,7 +121,7 @@ def missing_html(missing: pd.DataFrame) -> str:
     """A boxed notice listing the missing runs, or a line saying nothing is missing."""
     if missing.empty:
         return "<p><b>All runs are present:</b> every row of Tables 1–8, every curve of " \
-               "Figures 2–6 and every params file has a finished run.</p>"
+               "Figures 2–6 and every configuration file has a finished run.</p>"
     items = "".join(f"<li><b>{html.escape(w)}</b>: {html.escape(d)}</li>"
                     for w, d in zip(missing["what"], missing["detail"]))
     return (f'<div class="missing"><p><b>{fmt_count(len(missing), "item")} missing.</b> The report below '

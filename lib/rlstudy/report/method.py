@@ -5,6 +5,7 @@ equations and the architecture paragraph.
 from __future__ import annotations
 
 import json
+import re
 
 import pandas as pd
 
@@ -23,7 +24,9 @@ _DQN_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per episo
                  ("target_update", "target network update"),
                  ("target_update_every", "gradient steps between target copies"),
                  ("polyak_tau", "Polyak rate (if polyak)"),
-                 ("aggregation_scope", "aggregation over"), ("target_sync", "target sync counted in")]
+                 ("aggregation_scope", "aggregation over"), ("target_sync", "target sync counted in"),
+                 ("epsilon_decay", "ε factor per episode (ε-greedy)"),
+                 ("epsilon_min", "ε floor (ε-greedy)")]
 
 
 _REINFORCE_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per episode (cap)"),
@@ -78,11 +81,21 @@ def equations(store: RunStore, algorithm: str) -> list[tuple[str, str]]:
 
 
 def method_text(store: RunStore, algorithm: str) -> str:
-    """One paragraph describing the architecture, with every number read from the configs."""
+    """One paragraph describing the architecture and the training, every number read from the
+    configs (a setting with several values lists them: 'widths 24, 32 or 64')."""
     st = method_settings(store, algorithm).set_index("field")["value"]
     if st.empty:
         return f"No finished {algorithm} runs yet: the architecture is read from their configs."
-    g = st.get
+
+    def g(key: str, default: str = "?") -> str:
+        """A setting's values without their run counts: '24, 32 or 64'."""
+        text = st.get(key)
+        if text is None:
+            return default
+        vals = [re.sub(r" \(\d+ runs?\)$", "", v) for v in str(text).split(", ")]
+        vals = sorted(vals, key=lambda v: (len(v), v))
+        return vals[0] if len(vals) == 1 else f"{', '.join(vals[:-1])} or {vals[-1]}"
+
     if algorithm == "dqn":
         return (f"A shared layer of {g('shared_hidden', '?')} ReLU units feeds a value stream of "
                 f"{g('value_hidden', '?')} and an advantage stream of {g('advantage_hidden', '?')}"
@@ -91,12 +104,16 @@ def method_text(store: RunStore, algorithm: str) -> str:
                 f"{g('target_update_every', '?')} gradient steps; the replay buffer holds "
                 f"{g('buffer_size', '?')} transitions, a batch has {g('batch_size', '?')}, "
                 f"γ = {g('gamma', '?')}, an episode lasts at most {g('max_steps', '?')} steps and "
-                f"an episode cut by that limit still bootstraps.")
+                f"an episode cut by that limit still bootstraps. Adam minimises the mean squared "
+                f"TD error, one gradient step per environment step once the buffer holds more "
+                f"than one batch; on the ε-greedy rows ε is multiplied by "
+                f"{g('epsilon_decay', '?')} after every episode, down to {g('epsilon_min', '?')}.")
     return (f"A policy network with one hidden ReLU layer (widths {g('policy_hidden', '?')}) "
             f"gives action probabilities; the with-baseline variant adds a critic of "
             f"{g('critic_hidden', '?')} hidden ReLU units that learns by TD(0) and is detached "
             f"in the actor's loss. γ = {g('gamma', '?')}, at most {g('max_steps', '?')} steps "
-            f"per episode, and the weights G − V are standardised within each episode.")
+            f"per episode, and the weights G − V are standardised within each episode. Adam "
+            f"updates the policy (and the critic) once per episode, on the whole episode.")
 
 
 def verdict_rule(n_claims: int, n_tests: int) -> str:

@@ -52,8 +52,8 @@ DEFECTS: tuple[Defect, ...] = (
            "standardising, detached in the actor's loss",
            "critic_trained: false, baseline_scale: raw"),
     Defect(5, "the same start state every episode",
-           "the env is reset with the same seed at every episode",
-           "each env is seeded once, at its first reset",
+           "the environment is reset with the same seed at every episode",
+           "each environment is seeded once, at its first reset",
            "reset_seed_every_episode: true"),
     Defect(6, "weights built before seeding",
            "the REINFORCE networks are built before the seed is set, so their initial weights "
