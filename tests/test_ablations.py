@@ -122,14 +122,14 @@ def test_type_sentence_hedges_when_one_head_cannot_decide():
 
 def test_variance_sentence_follows_the_spread():
     ab = ablation("critic")
-    levels = {"trained critic": 450, "frozen critic (the original's)": 450, "no baseline": 450}
+    levels = {"trained critic": 450, "frozen critic (half of defect 4)": 450, "no baseline": 450}
 
     def spread(frozen: float) -> list[str]:
         mats = store_for(ab, levels)  # then give each seed its own level: a spread of regrets
         for k, (run, m) in enumerate(list(mats._m.items())):
             label = next(v.label for g in ab.groups for v in g.variants if v.run == run) \
                 if any(v.run == run for g in ab.groups for v in g.variants) else None
-            width = {"trained critic": 1.0, "frozen critic (the original's)": frozen,
+            width = {"trained critic": 1.0, "frozen critic (half of defect 4)": frozen,
                      "no baseline": 60.0}.get(label, 1.0)
             m = m + width * np.linspace(-1, 1, m.shape[0])[:, None]
             mats._m[run] = m

@@ -142,16 +142,17 @@ ABLATIONS: tuple[Ablation, ...] = (
                     Variant("every update of every 20th episode",
                             f"{_A}/target-sync/acrobot-type1-seed-episodes", "", 2)))),
     Ablation("critic", "The REINFORCE baseline: a trained critic, the original's frozen one, or none",
-             "The original's critic loss reaches a copy of its outputs, so the critic is used as a baseline "
-             "but never trained (defect 4). We compare a trained critic, a frozen (randomly "
-             "initialised) one and no baseline at the same policy step size.",
+             "The original's critic loss is computed on a new tensor made from the critic's "
+             "outputs, so no gradient reaches the critic: it is used as a baseline but never "
+             "trained (the first half of defect 4). We compare a trained critic, a frozen "
+             "(randomly initialised) one and no baseline at the same policy step size.",
              "variance", (
                  _g("CartPole-v1", ("trained critic", _RF_CP),
-                    Variant("frozen critic (the original's)", f"{_A}/critic/cartpole-frozen",
+                    Variant("frozen critic (half of defect 4)", f"{_A}/critic/cartpole-frozen",
                             "", 4),
                     ("no baseline", f"{_A}/critic/cartpole-none"), published_row=_ROW_CP),
                  _g("Acrobot-v1", ("trained critic", _RF_AC),
-                    Variant("frozen critic (the original's)", f"{_A}/critic/acrobot-frozen",
+                    Variant("frozen critic (half of defect 4)", f"{_A}/critic/acrobot-frozen",
                             "", 4),
                     ("no baseline", f"{_A}/critic/acrobot-none"), published_row=_ROW_AC))),
     Ablation("reset-seed", "Seeding the environment once, or resetting it with the same seed every episode",

@@ -46,8 +46,9 @@ DEFECTS: tuple[Defect, ...] = (
            "a cut episode bootstraps; only a real termination stops it",
            "time_limit_as_termination: true"),
     Defect(4, "an untrained, mis-scaled baseline",
-           "the critic's loss reaches a copy of its outputs, so the critic never learns, and its "
-           "raw value is subtracted from standardised returns",
+           "the critic's loss is computed on a new tensor made from its outputs, so no gradient "
+           "reaches the critic and it never learns; and its raw value is subtracted from "
+           "standardised returns",
            "the critic learns by TD(0) as the text says, and the baseline is subtracted before "
            "standardising, detached in the actor's loss",
            "critic_trained: false, baseline_scale: raw"),
