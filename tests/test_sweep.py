@@ -442,7 +442,14 @@ def test_sigterm_exits_143_and_ctrl_c_130(tmp_path: Path, capsys, monkeypatch, s
 
     monkeypatch.setattr(rlstudy.sweep.command, "LocalExecutor", local)
     before = signal.getsignal(signal.SIGTERM)
-    rc = main(["sweep", "--root", str(tmp), "--notebooks", str(NOTEBOOKS), "--profile", "tiny"])
+    # Ctrl-C as a terminal delivers it: a shell that starts pytest in the background (`&`)
+    # leaves SIGINT ignored, which would make this test depend on how it was started
+    before_int = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        rc = main(["sweep", "--root", str(tmp), "--notebooks", str(NOTEBOOKS), "--profile",
+                   "tiny"])
+    finally:
+        signal.signal(signal.SIGINT, before_int)
     assert rc == code and capsys.readouterr().err == f"{says}\n"
     assert executors[0].stopped and sorted(executors[0].started) == ["dqn/cartpole/a",
                                                                      "reinforce/cartpole/b"]
