@@ -19,9 +19,10 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.metrics import evaluation_means
-from rlstudy.report.figures import SMOOTH, VERDICT_COLORS, return_range
+from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
+from rlstudy.report.tables import return_range
 from rlstudy.report.text import fmt_count, fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
 from rlstudy.stats import Interval, final_returns, t_interval, variance_ratio_interval
@@ -191,7 +192,7 @@ ABLATIONS: tuple[Ablation, ...] = (
                     _replica(_DQN_AC_ROW),
                     published_row=_DQN_AC_ROW, name="Acrobot-v1, T3.3"))),
     Ablation("reinforce-defects", "One defect at a time on the REINFORCE row the replica misses",
-             "Table 8 row 1 (Acrobot-v1, with baseline, 1000 episodes) run by the replica misses "
+             "Table 8 row 1 (Acrobot-v1, with baseline, 1,000 episodes) run by the replica misses "
              "the published regret. Each variant switches on one defect of the original's code "
              "alone (defect 4 in its two halves); the replica stands beside them.", "gap", (
                  _g("Acrobot-v1", ("corrected", _RF_AC_ROW),
@@ -319,10 +320,11 @@ def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
     for g in ablation.groups:
         for v in g.variants:
             if not _have(store, v.run):
-                rows.append({"Env": g.title, "Variant": v.label, "Regret [95% CI]": "not run yet"})
+                rows.append({"Environment": g.title, "Variant": v.label,
+                             "Regret [95% CI]": "not run yet"})
                 continue
             r = store.seed_regrets(v.run)
-            row = {"Env": g.title, "Variant": f"{v.label}\n{r.size} seeds",
+            row = {"Environment": g.title, "Variant": f"{v.label}\n{r.size} seeds",
                    "Regret [95% CI]": interval_text(t_interval(r), fmt_regret)}
             ref = reference(g, v)
             if ref is None:
@@ -339,7 +341,7 @@ def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
                 f"{fmt_return(_final(store, v.run).mean())} / "
                 f"{fmt_return(ev.estimate) if ev else '–'}")
             rows.append(row)
-    columns = ["Env", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(impr.) / p",
+    columns = ["Environment", "Variant", "Regret [95% CI]", "Effect [95% CI]", "P(impr.) / p",
                "Return: last 100 / greedy"]
     return pd.DataFrame(rows, columns=columns).fillna("–")
 

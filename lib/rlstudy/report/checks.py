@@ -19,7 +19,7 @@ from rlstudy.report.claims import (Claim, about, best_row_relation, converged_at
                                    smoother_with_more_seeds, sooner, solved, wall_time, with_holm)
 from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
-from rlstudy.report.tables import table_rows
+from rlstudy.report.tables import return_range, table_rows
 from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_regret, fmt_return
 from rlstudy.report.verdicts import compare_means
 
@@ -122,11 +122,13 @@ def _dqn_claims(w: _Wiring) -> None:
         w.add(text, lambda: about(s, text, {la: w.m(0)[:, -100:].mean(axis=1),
                                             lb: w.m(1)[:, -100:].mean(axis=1)}, 250.0,
                                   "return over the last 100 episodes", fmt_return,
-                                  "about 250, read from Figure 2"), w.pair is not None, miss)
+                                  "about 250, read from Figure 2", return_range(w.env)),
+              w.pair is not None, miss)
         text = (f"Both types solve CartPole-v1: a last-100 mean return above "
                 f"{w.threshold:g} (Figure {fig}).")
         w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
-                                   evaluation=_evaluations(w), original="solved, from Figure 2"),
+                                   evaluation=_evaluations(w), original="solved, from Figure 2",
+                                   limits=return_range(w.env)),
               w.pair is not None, miss)
     else:
         text = "Both types converge after about 600 episodes (Figure 3)."
@@ -239,7 +241,8 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     text = (f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
             f"(Figure {fig}).")
     w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
-                               evaluation=_evaluations(w), original=f"solved, from Figure {fig}"),
+                               evaluation=_evaluations(w), original=f"solved, from Figure {fig}",
+                               limits=return_range(w.env)),
           w.pair is not None, miss)
     text = "The baseline variant takes longer to train (it also trains a critic)."
     w.add(text, lambda: wall_time(s, text, _time(w.pair[1]), _time(w.pair[0]), lb, la, "longer",

@@ -162,42 +162,51 @@ def sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray, label_
 
 
 def about(section: str, text: str, values: Mapping[str, Sequence[float]], target: float,
-          what: str, fmt: Fmt, original: str = "–") -> Claim:
+          what: str, fmt: Fmt, original: str = "–",
+          limits: tuple[float, float] | None = None) -> Claim:
     """Claim 'each group's mean is about ``target``' (within ±25%), on t intervals of the
-    per-seed values of each group (label -> [S])."""
+    per-seed values of each group (label -> [S]), cut at ``limits`` if given."""
     lo, hi = sorted((target * (1 - ABOUT), target * (1 + ABOUT)))
     verdicts, parts, estimates = [], [], []
     for label, v in values.items():
-        ci = t_interval(v)
+        ci = _within(t_interval(v), limits)
         verdicts.append(within(ci, lo, hi))
         parts.append(f"{label} {fmt(ci.estimate)}")
         estimates.append(f"{label} {interval_text(ci, fmt)}")
     verdict = combine(verdicts, "all")
-    sentence = f"Mean {what}: {', '.join(parts)}; 'about {fmt(target)}' is {fmt(lo)}–{fmt(hi)}."
+    sentence = f"Mean {what}: {', '.join(parts)}; 'about {target:g}' is {lo:g}–{hi:g}."
     return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
 
 
 def solved(section: str, text: str, matrices: Mapping[str, np.ndarray], threshold: float,
            window: int = 100, evaluation: Mapping[str, np.ndarray] | None = None,
-           original: str = "–") -> Claim:
+           original: str = "–", limits: tuple[float, float] | None = None) -> Claim:
     """Claim 'every variant solves the env': each seed's mean return over the last ``window``
     training episodes, t interval of their mean, at least ``threshold``. ``evaluation``
-    (label -> per-seed greedy evaluation means) is decided the same way and reported beside."""
+    (label -> per-seed greedy evaluation means) is decided the same way and reported beside.
+    ``limits``: the returns an episode can have; intervals are cut there (as in Table 11)."""
     verdicts, parts, estimates = [], [], []
     for label, m in matrices.items():
         m = np.asarray(m, np.float64)
         w = min(window, m.shape[1])
-        ci = t_interval(m[:, -w:].mean(axis=1))
+        ci = _within(t_interval(m[:, -w:].mean(axis=1)), limits)
         verdicts.append(at_least(ci, threshold))
         estimates.append(f"{label} {interval_text(ci, fmt_return)}")
         part = f"{label} {fmt_return(ci.estimate)}"
         if evaluation is not None and label in evaluation:
-            ev = t_interval(evaluation[label])
+            ev = _within(t_interval(evaluation[label]), limits)
             part += f" (greedy evaluation {fmt_return(ev.estimate)}: {at_least(ev, threshold)})"
         parts.append(part)
     verdict = combine(verdicts, "all")
     sentence = (f"Last-{window} training mean: {'; '.join(parts)}; the bar is {threshold:g}.")
     return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
+
+
+def _within(ci: Interval, limits: tuple[float, float] | None) -> Interval:
+    """A return's interval kept within the returns an episode can have (None: as it is)."""
+    if limits is None:
+        return ci
+    return Interval(ci.estimate, max(ci.low, limits[0]), min(ci.high, limits[1]), ci.confidence)
 
 
 def pairs_claim(section: str, text: str, pairs: Sequence[tuple[str, Comparison]],

@@ -12,11 +12,14 @@ import pandas as pd
 
 from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
+from rlstudy.report.original import DEFECTS
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret
 
 __all__ = ["single_defects", "explain_table", "claims_compared", "changed_claims"]
+
+_DEFECT_NAMES = {d.number: d.name for d in DEFECTS}
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -31,8 +34,10 @@ def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
                 if v.defect is None or ref is None or v.run not in store.returns:
                     continue
                 base = g.published_row if ref is g.variants[0] and g.published_row else ref.run
-                entry = (f"defect {v.defect}, {v.label}", v.run)
-                if entry not in out.setdefault(base, []):
+                entry = (f"defect {v.defect} ({_DEFECT_NAMES[v.defect]}, {v.label})"
+                         if v.label != _DEFECT_NAMES[v.defect] else
+                         f"defect {v.defect} ({v.label})", v.run)
+                if v.run not in {r for _, r in out.setdefault(base, [])}:
                     out[base].append(entry)
     return out
 
@@ -62,7 +67,9 @@ def explain_table(store: RunStore) -> pd.DataFrame:
         closest = "–"
         if r["replica_position"] in ("below", "above"):
             options = singles.get(r["run_id"], [])
-            if options and math.isfinite(r["published_per_episode"]):
+            if r["ours_position"] == "within":
+                closest = "none needed: our corrected run's interval holds the published value"
+            elif options and math.isfinite(r["published_per_episode"]):
                 pub = float(r["published_per_episode"])
                 best = min(options, key=lambda o: abs(_per_episode(store, o[1]) - pub))
                 moved = _per_episode(store, best[1])

@@ -14,26 +14,16 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.envs import OPTIMAL_RETURN, time_limit
 from rlstudy.report.claims import Claim
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
-from rlstudy.report.tables import reproduction, run_label
+from rlstudy.report.tables import return_range, reproduction, run_label
 
-__all__ = ["SMOOTH", "VERDICT_COLORS", "return_range", "below_axes_legend", "figure_label", "figure_curves", "figure_caption",
+__all__ = ["SMOOTH", "VERDICT_COLORS", "below_axes_legend", "figure_label", "figure_curves", "figure_caption",
            "figure_plot", "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
 SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
 VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "inconclusive": "#8a8a8a"}
-
-
-def return_range(env: str) -> tuple[float, float] | None:
-    """(worst, best) episodic return of a known env with one unit of reward per step
-    (CartPole-v1: 0 to 500, Acrobot-v1: -500 to 0); None for another env."""
-    if env not in OPTIMAL_RETURN:
-        return None
-    steps = float(time_limit(env) or 0)
-    return OPTIMAL_RETURN[env] - steps, OPTIMAL_RETURN[env]
 
 
 def figure_label(row: pd.Series) -> str:

@@ -141,8 +141,13 @@ def summary_sentences(store: RunStore, claims: list[Claim],
     if times:
         cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
                        if (m.get("machine") or {}).get("cpus")})
+        derived = sum(bool(m.get("results_from")) for m in store.meta.values())
+        reuse = ("" if not derived else
+                 "; 1 more run takes its seeds from a wider run and is timed there"
+                 if derived == 1 else
+                 f"; {derived} more runs take their seeds from wider runs and are timed there")
         out.append(f"Training time, summed over the runs trained (each on one core of a "
-                   f"{'/'.join(cpus) or '?'}-core machine): {'; '.join(times)}.")
+                   f"{'/'.join(cpus) or '?'}-core machine): {'; '.join(times)}{reuse}.")
     return out
 
 
@@ -155,7 +160,7 @@ def _never_learned(dead: pd.DataFrame) -> str:
              else f"most in {names}, {most} of {int(top['seeds'].iloc[0])}")
     return (f"{fmt_count(int(dead['never_learned'].sum()), 'seed')} in "
             f"{fmt_count(len(dead), 'row')} never learn ({where}), which raises those rows' "
-            f"mean regret (see the failure analysis).")
+            f"mean regret (section 8, Table 12).")
 
 
 def _configuration(store: RunStore, run_id: str) -> str:

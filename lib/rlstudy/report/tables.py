@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.envs import solved_threshold
+from rlstudy.envs import OPTIMAL_RETURN, solved_threshold, time_limit
 from rlstudy.metrics import evaluation_means
 from rlstudy import layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
@@ -26,7 +26,7 @@ from rlstudy.report.text import (bounds_text, fmt_count, fmt_lr, fmt_pm, fmt_reg
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
 
-__all__ = ["run_label", "defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
+__all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
            "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
            "REPLICA"]
 
@@ -190,6 +190,15 @@ def failure_table(store: RunStore) -> pd.DataFrame:
         })
     return pd.DataFrame(rows, columns=["Row", "Configuration", "Seeds that never learn",
                                        "Ours: all seeds", "Ours: without them", "Published"])
+
+
+def return_range(env: str) -> tuple[float, float] | None:
+    """(worst, best) episodic return of a known env with one unit of reward per step
+    (CartPole-v1: 0 to 500, Acrobot-v1: -500 to 0); None for another env."""
+    if env not in OPTIMAL_RETURN:
+        return None
+    steps = float(time_limit(env) or 0)
+    return OPTIMAL_RETURN[env] - steps, OPTIMAL_RETURN[env]
 
 
 def _clip(ci: Interval, low: float, high: float) -> Interval:
