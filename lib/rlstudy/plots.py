@@ -129,8 +129,15 @@ def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)
     if log:
+        from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
         ax.set_xscale("log")
         ax.set_yscale("log")
+        for axis in (ax.xaxis, ax.yaxis):  # ticks at 1, 2, 5 x 10^k, written 20k, 50k, 100k
+            axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v / 1000:g}k" if v >= 1000
+                                                   else f"{v:g}"))
+            axis.set_minor_formatter(NullFormatter())
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.legend(loc="upper left", frameon=True, fontsize=8)

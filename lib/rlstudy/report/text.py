@@ -64,10 +64,11 @@ def fmt_count(n: int, noun: str) -> str:
 
 
 def fmt_p(p: Any) -> str:
-    """A p-value: 0.03, <0.001; '–' when there is none."""
+    """A p-value with two significant digits, zeros kept: 0.50, 0.049, 0.0094, <0.001; '–'
+    when there is none."""
     if not _finite(p):
         return "–"
-    return "<0.001" if float(p) < 0.001 else f"{float(p):.2g}"
+    return "<0.001" if float(p) < 0.001 else f"{float(p):#.2g}"
 
 
 def fmt_prob(x: Any) -> str:
