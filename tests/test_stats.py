@@ -142,3 +142,10 @@ def test_variance_ratio_interval_covers_and_is_exact_for_normal_data():
 def test_holm_by_hand():
     adj = holm([0.01, 0.04, 0.03, math.nan])  # sorted 0.01, 0.03, 0.04: x3, x2, x1
     assert adj[:3].tolist() == pytest.approx([0.03, 0.06, 0.06]) and math.isnan(adj[3])
+
+
+def test_an_interval_is_clipped_to_what_the_quantity_can_take():
+    ci = Interval(407.9, 284.7, 531.1)
+    assert ci.clipped((0.0, 500.0)) == Interval(407.9, 284.7, 500.0)
+    assert Interval(-190.2, -405.5, 25.1).clipped((-500.0, 0.0)).high == 0.0
+    assert ci.clipped(None) is ci

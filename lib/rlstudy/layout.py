@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["FULL_PROFILE", "SETTINGS_FOLDERS", "profile_names", "profile_root", "runs_root", "run_dir",
-           "run_id", "params_files", "variant_run_id", "relative_path"]
+__all__ = ["FULL_PROFILE", "SETTINGS_FOLDERS", "profile_names", "profile_root", "runs_root",
+           "run_dir", "run_id", "params_files", "variant_run_id", "relative_path"]
 
 FULL_PROFILE = "full"
 #: Folders of params/ that hold settings (profiles, variants), not params files of runs.

@@ -45,6 +45,14 @@ class Interval:
         """'12.3 [10.1, 14.2]'."""
         return f"{fmt(self.estimate)} [{fmt(self.low)}, {fmt(self.high)}]"
 
+    def clipped(self, limits: tuple[float, float] | None) -> Interval:
+        """This interval cut at the values the quantity can take, (lowest, highest), e.g.
+        the returns an episode can have; None: unchanged."""
+        if limits is None:
+            return self
+        return Interval(self.estimate, max(self.low, limits[0]), min(self.high, limits[1]),
+                        self.confidence)
+
 
 Statistic = Callable[..., np.ndarray]  # resampled groups [B, S_k, ...] -> [B]
 

@@ -20,7 +20,7 @@ from rlstudy.report.build import add_parser, build_report, external_refs, self_c
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.explain import changed_claims, claims_compared, explain_table
-from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves, figure_label,
+from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves,
                                     figure_plot, many_seed_plot, scatter_plot)
 from rlstudy.report.html import (bullets_html, caption_html, claims_html, equation_html,
                                  figure_html, html_table, missing_html, paragraph_html,
@@ -35,13 +35,14 @@ from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_run
                                   variant_label)
 from rlstudy.report.summary import limitations, summary_sentences, summary_table
 from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format_table, missing_runs,
-                                   other_runs_table, reproduction, solved_table, table_rows)
+                                   other_runs_table, reproduction, run_label, solved_table,
+                                   table_rows)
 
 __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",
            "self_contained_html", "Claim", "check_claims", "claims_table",
            "changed_claims", "claims_compared", "explain_table", "claims_forest",
-           "figure_caption", "figure_curves", "figure_label", "figure_plot", "many_seed_plot",
+           "figure_caption", "figure_curves", "run_label", "figure_plot", "many_seed_plot",
            "scatter_plot", "bullets_html", "caption_html", "claims_html", "equation_html",
            "figure_html", "html_table", "missing_html", "paragraph_html", "section_html",
            "tables_html", "equations", "method_settings", "method_text", "verdict_rule",

@@ -12,6 +12,7 @@ Verdicts follow the report's one rule (:mod:`rlstudy.report.verdicts`). No torch
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -22,8 +23,9 @@ from rlstudy.metrics import evaluation_means
 from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import return_range
-from rlstudy.report.text import fmt_count, fmt_pct, fmt_prob, fmt_p, fmt_regret, fmt_return, interval_text
+from rlstudy.report.tables import REPLICA, return_range
+from rlstudy.report.text import (fmt_count, fmt_p, fmt_pct, fmt_prob, fmt_regret, fmt_return,
+                                 interval_text)
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
 from rlstudy.stats import Interval, final_returns, t_interval, variance_ratio_interval
 
@@ -44,7 +46,11 @@ class Variant:
     run: str  # run id, e.g. "dqn/cartpole/type1-softmax-t1-lr1e-4"
     against: str | None = ""  # label of the run it is compared with; "": the group's
     defect: int | None = None  # the original's defect it switches on alone (None: not one)
-    single: bool = True  # one change against its reference (False: the replica, all at once)
+
+    @property
+    def single(self) -> bool:
+        """One change against its reference; False for the replica's run (all at once)."""
+        return not self.run.startswith(f"{REPLICA}/")
 
 
 @dataclass(frozen=True)
@@ -80,9 +86,11 @@ def _g(env: str, *variants: tuple[str, str] | Variant, published_row: str | None
                  published_row, name)
 
 
-def _replica(row: str) -> Variant:
-    """The replica's run of table row ``row``: every defect at once, beside the single ones."""
-    return Variant("all defects (the replica)", f"replica/{row}", "", None, single=False)
+def _one_at_a_time(env: str, row: str, name: str | None, singles: Iterable[Variant]) -> Group:
+    """Table row ``row`` (run id) corrected, with each of ``singles`` (one defect switched on)
+    and the replica's run of it (every defect at once) beside it."""
+    return Group(env, (Variant("corrected", row), *singles,
+                       Variant("all defects (the replica)", f"{REPLICA}/{row}", "")), row, name)
 
 
 _A = "ablations"
@@ -106,7 +114,8 @@ _DQN_CP_ROW3 = f"{_DQN_CP}/type1-egreedy-e0.01-lr1e-3"  # Table 1 row 3
 _DQN_CP_ROW = f"{_DQN_CP}/type1-egreedy-e0.1-lr1e-3"  # Table 1 row 4
 _DQN_AC_ROW = f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"  # Table 3 row 3
 _RF_AC_ROW = "reinforce/acrobot/baseline-h24-lr1e-3-clr1e-2"  # Table 8 row 1
-_DQN_SINGLE = ((1, "batch-wide aggregation", "batch"), (2, "target sync by episode", "seed-episodes"),
+_DQN_SINGLE = ((1, "batch-wide aggregation", "batch"),
+               (2, "target sync by episode", "seed-episodes"),
                (3, "time limit as termination", "time-limit"),
                (5, "same start state every episode", "same-start"))
 _RF_SINGLE = ((3, "time limit as termination", "time-limit"),
@@ -124,12 +133,14 @@ ABLATIONS: tuple[Ablation, ...] = (
              "Acrobot-v1 (ε-greedy ε = 0.1, lr 1e-3).", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4", None),
-                    Variant("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch", "", 1),
+                    Variant("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch",
+                            "", 1),
                     Variant("type 2, batch-wide", f"{_A}/aggregation-scope/cartpole-type2-batch",
                             "type 2, per state", 1)),
                  _g("Acrobot-v1", ("type 1, per state", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
                     Variant("type 2, per state", f"{_DQN_AC}/type2-egreedy-e0.1-lr1e-3", None),
-                    Variant("type 1, batch-wide", f"{_A}/aggregation-scope/acrobot-type1-batch", "", 1),
+                    Variant("type 1, batch-wide", f"{_A}/aggregation-scope/acrobot-type1-batch",
+                            "", 1),
                     Variant("type 2, batch-wide", f"{_A}/aggregation-scope/acrobot-type2-batch",
                             "type 2, per state", 1)))),
     Ablation("target-sync", "Target network sync: every 20 steps or the original's every 20th episode",
@@ -156,10 +167,11 @@ ABLATIONS: tuple[Ablation, ...] = (
                     Variant("frozen critic (half of defect 4)", f"{_A}/critic/acrobot-frozen",
                             "", 4),
                     ("no baseline", f"{_A}/critic/acrobot-none"), published_row=_ROW_AC))),
-    Ablation("reset-seed", "Seeding the environment once, or resetting it with the same seed every episode",
-             "The original resets the environment with the same seed at every episode, so every episode "
-             "starts from "
-             "the same state (defect 5). REINFORCE with baseline, Figures 5–6's configurations.", "gap", (
+    Ablation("reset-seed",
+             "Seeding the environment once, or resetting it with the same seed every episode",
+             "The original resets the environment with the same seed at every episode, so every "
+             "episode starts from the same state (defect 5). REINFORCE with baseline, Figures "
+             "5–6's configurations.", "gap", (
                  _g("CartPole-v1", ("seeded once", _RF_CP),
                     Variant("same seed every episode", f"{_A}/reset-seed/cartpole-baseline", "", 5),
                     published_row=_ROW_CP),
@@ -172,34 +184,26 @@ ABLATIONS: tuple[Ablation, ...] = (
              "Each variant switches on one defect of the original's code alone; the replica (all "
              "of them at once) stands beside them.",
              "gap", (
-                 _g("CartPole-v1", ("corrected", _DQN_CP_ROW3),
-                    *(Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-e0.01-{name}", "", d)
-                      for d, label, name in _DQN_SINGLE),
-                    _replica(_DQN_CP_ROW3),
-                    published_row=_DQN_CP_ROW3, name="CartPole-v1, T1.3"),
-                 _g("CartPole-v1", ("corrected", _DQN_CP_ROW),
-                    *(Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-{name}", "", d)
-                      for d, label, name in _DQN_SINGLE),
-                    _replica(_DQN_CP_ROW),
-                    published_row=_DQN_CP_ROW, name="CartPole-v1, T1.4"),
-                 _g("Acrobot-v1", ("corrected", _DQN_AC_ROW),
-                    Variant("batch-wide aggregation", f"{_A}/aggregation-scope/acrobot-type1-batch",
-                            "", 1),
-                    Variant("target sync by episode", f"{_A}/target-sync/acrobot-type1-seed-episodes",
-                            "", 2),
-                    *(Variant(label, f"{_A}/dqn-defects/acrobot-type1-egreedy-{name}", "", d)
-                      for d, label, name in _DQN_SINGLE if d in (3, 5)),
-                    _replica(_DQN_AC_ROW),
-                    published_row=_DQN_AC_ROW, name="Acrobot-v1, T3.3"))),
+                 _one_at_a_time("CartPole-v1", _DQN_CP_ROW3, "CartPole-v1, T1.3", (
+                     Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-e0.01-{file}", "", d)
+                     for d, label, file in _DQN_SINGLE)),
+                 _one_at_a_time("CartPole-v1", _DQN_CP_ROW, "CartPole-v1, T1.4", (
+                     Variant(label, f"{_A}/dqn-defects/cartpole-type1-egreedy-{file}", "", d)
+                     for d, label, file in _DQN_SINGLE)),
+                 _one_at_a_time("Acrobot-v1", _DQN_AC_ROW, "Acrobot-v1, T3.3", (
+                     Variant("batch-wide aggregation",
+                             f"{_A}/aggregation-scope/acrobot-type1-batch", "", 1),
+                     Variant("target sync by episode",
+                             f"{_A}/target-sync/acrobot-type1-seed-episodes", "", 2),
+                     *(Variant(label, f"{_A}/dqn-defects/acrobot-type1-egreedy-{file}", "", d)
+                       for d, label, file in _DQN_SINGLE if d in (3, 5)))))),
     Ablation("reinforce-defects", "One defect at a time on the REINFORCE row the replica misses",
              "Table 8 row 1 (Acrobot-v1, with baseline, 1,000 episodes) run by the replica misses "
              "the published regret. Each variant switches on one defect of the original's code "
              "alone (defect 4 in its two halves); the replica stands beside them.", "gap", (
-                 _g("Acrobot-v1", ("corrected", _RF_AC_ROW),
-                    *(Variant(label, f"{_A}/reinforce-defects/acrobot-baseline-h24-{name}", "", d)
-                      for d, label, name in _RF_SINGLE),
-                    _replica(_RF_AC_ROW),
-                    published_row=_RF_AC_ROW),)),
+                 _one_at_a_time("Acrobot-v1", _RF_AC_ROW, None, (
+                     Variant(label, f"{_A}/reinforce-defects/acrobot-baseline-h24-{file}", "", d)
+                     for d, label, file in _RF_SINGLE)),)),
     Ablation("reinforce-choices", "What the original left open: the critic's target and normalisation",
              "The original's text does not fix whether G − V is standardised per episode nor what "
              "the critic regresses on. Our default: TD(0) critic (as its text says), "
@@ -263,9 +267,10 @@ def direction(c: Comparison) -> str:
 def ablation_effects(store: RunStore) -> pd.DataFrame:
     """Every compared variant of every ablation whose runs are finished: the ablation, env,
     whether it is one change (not the replica's all at once), the defect it switches on (or
-    None), the variant's label, the run it changes, a plot label, the effect on regret (variant − the run it changes, Welch's 95% interval) as a
-    fraction of that run's mean regret, and the direction (better / worse / inconclusive);
-    a pair of runs two ablations share appears once."""
+    None), the variant's label, the run it changes, a plot label, the effect on regret
+    (variant − the run it changes, Welch's 95% interval) as a fraction of that run's mean
+    regret, and the direction (better / worse / inconclusive); a pair of runs two ablations
+    share appears once."""
     rows, seen = [], set()
     for ab in ABLATIONS:
         for g in ab.groups:
@@ -307,7 +312,8 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
                 xlabel="change in regret, as a fraction of the unchanged run's")
     fig.tight_layout()
     return fig, (f"Figure {number}: what each defect or open choice does to regret (and the "
-                 f"replica's all defects at once): the change against the run it alters (dot) with Welch's 95% interval (bar), as a "
+                 f"replica's all defects at once): the change against the run it alters (dot) "
+                 f"with Welch's 95% interval (bar), as a "
                  f"fraction of that run's mean regret, clipped at +{clip:g}; red: decided worse, "
                  f"green: decided better, grey: inconclusive.")
 
@@ -356,8 +362,7 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
     groups = [g for g in ablation.groups if any(_have(store, v.run) for v in g.variants)]
     caption = (f"Figure {number}: {ablation.title}. Lines: mean over seeds of a "
                f"{SMOOTH}-episode moving average; bands: its 95% interval (cut at the possible "
-               f"returns); dotted: the "
-               f"original's solved bar.")
+               f"returns); dotted: the original's solved bar.")
     if not groups:
         return None, caption + " No run is finished yet."
     fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 3.2), squeeze=False)
@@ -420,7 +425,8 @@ def _solved_sentence(store: RunStore, g: Group) -> str:
     c = _compare(store, var, ref)
     return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
             f"({direction(c)}); {a} with it, {b} without: the defect "
-            f"{'does not change' if a == b else 'changes'} whether the environment counts as solved.")
+            f"{'does not change' if a == b else 'changes'} whether the environment counts as "
+            f"solved.")
 
 
 def _variance_sentence(store: RunStore, g: Group) -> str:

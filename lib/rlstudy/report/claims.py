@@ -169,7 +169,7 @@ def about(section: str, text: str, values: Mapping[str, Sequence[float]], target
     lo, hi = sorted((target * (1 - ABOUT), target * (1 + ABOUT)))
     verdicts, parts, estimates = [], [], []
     for label, v in values.items():
-        ci = _within(t_interval(v), limits)
+        ci = t_interval(v).clipped(limits)
         verdicts.append(within(ci, lo, hi))
         parts.append(f"{label} {fmt(ci.estimate)}")
         estimates.append(f"{label} {interval_text(ci, fmt)}")
@@ -189,24 +189,17 @@ def solved(section: str, text: str, matrices: Mapping[str, np.ndarray], threshol
     for label, m in matrices.items():
         m = np.asarray(m, np.float64)
         w = min(window, m.shape[1])
-        ci = _within(t_interval(m[:, -w:].mean(axis=1)), limits)
+        ci = t_interval(m[:, -w:].mean(axis=1)).clipped(limits)
         verdicts.append(at_least(ci, threshold))
         estimates.append(f"{label} {interval_text(ci, fmt_return)}")
         part = f"{label} {fmt_return(ci.estimate)}"
         if evaluation is not None and label in evaluation:
-            ev = _within(t_interval(evaluation[label]), limits)
+            ev = t_interval(evaluation[label]).clipped(limits)
             part += f" (greedy evaluation {fmt_return(ev.estimate)}: {at_least(ev, threshold)})"
         parts.append(part)
     verdict = combine(verdicts, "all")
     sentence = (f"Last-{window} training mean: {'; '.join(parts)}; the bar is {threshold:g}.")
     return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
-
-
-def _within(ci: Interval, limits: tuple[float, float] | None) -> Interval:
-    """A return's interval kept within the returns an episode can have (None: as it is)."""
-    if limits is None:
-        return ci
-    return Interval(ci.estimate, max(ci.low, limits[0]), min(ci.high, limits[1]), ci.confidence)
 
 
 def pairs_claim(section: str, text: str, pairs: Sequence[tuple[str, Comparison]],

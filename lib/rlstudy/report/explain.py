@@ -12,14 +12,12 @@ import pandas as pd
 
 from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
-from rlstudy.report.original import DEFECTS
+from rlstudy.report.original import DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret
 
 __all__ = ["single_defects", "explain_table", "claims_compared", "changed_claims"]
-
-_DEFECT_NAMES = {d.number: d.name for d in DEFECTS}
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -34,8 +32,8 @@ def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
                 if v.defect is None or ref is None or v.run not in store.returns:
                     continue
                 base = g.published_row if ref is g.variants[0] and g.published_row else ref.run
-                entry = (f"defect {v.defect} ({_DEFECT_NAMES[v.defect]}, {v.label})"
-                         if v.label != _DEFECT_NAMES[v.defect] else
+                entry = (f"defect {v.defect} ({DEFECT_NAMES[v.defect]}, {v.label})"
+                         if v.label != DEFECT_NAMES[v.defect] else
                          f"defect {v.defect} ({v.label})", v.run)
                 if v.run not in {r for _, r in out.setdefault(base, [])}:
                     out[base].append(entry)

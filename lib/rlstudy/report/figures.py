@@ -19,23 +19,18 @@ from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
 from rlstudy.report.tables import return_range, reproduction, run_label
 
-__all__ = ["SMOOTH", "VERDICT_COLORS", "below_axes_legend", "figure_label", "figure_curves", "figure_caption",
-           "figure_plot", "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
+__all__ = ["SMOOTH", "VERDICT_COLORS", "figure_curves", "figure_caption", "figure_plot",
+           "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
 SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
 VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "inconclusive": "#8a8a8a"}
-
-
-def figure_label(row: pd.Series) -> str:
-    """The curve's legend label, in the tables' words (:func:`run_label`)."""
-    return run_label(row)
 
 
 def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
     """label -> tidy returns of every run in one figure (for plots.plot_learning_curves)."""
     out: dict[str, pd.DataFrame] = {}
     for run_id, row in figure_runs(store, figure).iterrows():
-        label = figure_label(row)
+        label = run_label(row)
         if label in out:
             label = f"{label} [{row['name']}]"
         out[label] = store.returns[run_id]
@@ -44,8 +39,8 @@ def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
 
 def _band_text(env: str) -> str:
     return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
-            f"interval, episode by episode (cut at the possible returns); dotted: the original's solved bar "
-            f"({SEED_SOLVED[env]:g}).")
+            f"interval, episode by episode (cut at the possible returns); dotted: the "
+            f"original's solved bar ({SEED_SOLVED[env]:g}).")
 
 
 def figure_caption(store: RunStore, figure: int) -> str:
@@ -67,15 +62,10 @@ def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6) 
     fig, ax = plt.subplots(figsize=(7.5, height))
     plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH, band="ci",
                          limits=return_range(env))
-    below_axes_legend(ax)
+    # the legend under the plot, in two columns, so that it never covers a curve
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False, fontsize=8)
     fig.tight_layout()
     return fig
-
-
-def below_axes_legend(ax: Any, fontsize: float = 8) -> None:
-    """The legend under the plot, in two columns, so it never covers a curve."""
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False,
-              fontsize=fontsize)
 
 
 def figure_plot(store: RunStore, figure: int) -> tuple[Any, str]:
@@ -92,7 +82,7 @@ def many_seed_plot(store: RunStore, figure: int) -> tuple[Any, str]:
     if runs.empty:
         return None, f"Figure {figure} has no wider runs."
     seeds = " / ".join(str(int(n)) for n in sorted(set(runs["n_seeds"])))
-    curves = {figure_label(row): store.returns[i] for i, row in runs.iterrows()}
+    curves = {run_label(row): store.returns[i] for i, row in runs.iterrows()}
     caption = (f"Figure {figure}b: Figure {figure}'s configurations with {seeds} seeds (Figure "
                f"{figure}'s 5 seeds are the first five of these). {_band_text(env)}")
     return curves_plot(curves, env), caption
@@ -126,8 +116,8 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
     fig.tight_layout()
     caption = (f"Figure {number}: regret of every table row, ours and the replica's against "
                f"the published value (log axes). Points on the dashed line y = x match the "
-               f"original; a bar that crosses it holds the published value. A thin line joins a row's two "
-               f"points; a triangle marks a bar cut at the axis.")
+               f"original; a bar that crosses it holds the published value. A thin line joins "
+               f"a row's two points; a triangle marks a bar cut at the axis.")
     return fig, caption
 
 

@@ -124,8 +124,8 @@ def missing_html(missing: pd.DataFrame) -> str:
                "Figures 2–6 and every configuration file has a finished run.</p>"
     items = "".join(f"<li><b>{html.escape(w)}</b>: {html.escape(d)}</li>"
                     for w, d in zip(missing["what"], missing["detail"]))
-    return (f'<div class="missing"><p><b>{fmt_count(len(missing), "item")} missing.</b> The report below '
-            f"is partial: tables, figures and claims that need these runs say so.</p>"
+    return (f'<div class="missing"><p><b>{fmt_count(len(missing), "item")} missing.</b> The '
+            f"report below is partial: tables, figures and claims that need these runs say so.</p>"
             f"<ul>{items}</ul></div>")
 
 

@@ -5,12 +5,12 @@ equations and the architecture paragraph.
 from __future__ import annotations
 
 import json
-import re
 
 import pandas as pd
 
 from rlstudy.report.original import EQUATIONS
 from rlstudy.report.store import RunStore, study_runs
+from rlstudy.report.text import fmt_count
 
 
 __all__ = ["verdict_rule", "method_settings", "equations", "method_text"]
@@ -24,7 +24,8 @@ _DQN_SETTINGS = [("gamma", "discount factor γ"), ("max_steps", "steps per episo
                  ("target_update", "target network update"),
                  ("target_update_every", "gradient steps between target copies"),
                  ("polyak_tau", "Polyak rate (if polyak)"),
-                 ("aggregation_scope", "aggregation over"), ("target_sync", "target sync counted in"),
+                 ("aggregation_scope", "aggregation over"),
+                 ("target_sync", "target sync counted in"),
                  ("epsilon_decay", "ε factor per episode (ε-greedy)"),
                  ("epsilon_min", "ε floor (ε-greedy)")]
 
@@ -47,26 +48,31 @@ def _value(v: object) -> str:
     return str(v) if isinstance(v, str) else json.dumps(v)
 
 
-def method_settings(store: RunStore, algorithm: str) -> pd.DataFrame:
-    """The settings of every run of ``algorithm`` (but the ablations), as read from the
-    configs: one row per setting with its value(s) over runs (several values are listed,
-    with run counts)."""
+def _setting_values(store: RunStore, algorithm: str) -> list[tuple[str, str, pd.Series]]:
+    """(field, description, value -> number of runs) of every setting of ``algorithm``'s runs
+    (but the ablations), as read from their configs; the critic's only from runs with one."""
     fields = _DQN_SETTINGS if algorithm == "dqn" else _REINFORCE_SETTINGS
     cfgs = [store.config(i) for i in study_runs(store) if store.config(i).get("algorithm") ==
             algorithm]
-    if algorithm == "reinforce":
-        with_b = [c for c in cfgs if c.get("baseline")]
-    rows = []
+    with_b = [c for c in cfgs if c.get("baseline")]
+    out = []
     for key, desc in fields:
         pool = with_b if algorithm == "reinforce" and key in ("critic_hidden", "critic_target",
                                                                "critic_trained") else cfgs
         vals = pd.Series([_value(c.get(key)) for c in pool if key in c], dtype=object)
-        if vals.empty:
-            continue
-        counts = vals.value_counts()
-        text = ", ".join(v if len(counts) == 1 else f"{v} ({n} run{'s' if n > 1 else ''})"
-                         for v, n in counts.items())
-        rows.append({"setting": desc, "field": key, "value": text})
+        if not vals.empty:
+            out.append((key, desc, vals.value_counts()))
+    return out
+
+
+def method_settings(store: RunStore, algorithm: str) -> pd.DataFrame:
+    """The settings of every run of ``algorithm`` (but the ablations), as read from the
+    configs: one row per setting with its value(s) over runs (several values are listed,
+    with run counts)."""
+    rows = [{"setting": desc, "field": key,
+             "value": ", ".join(v if len(counts) == 1 else f"{v} ({fmt_count(n, 'run')})"
+                                for v, n in counts.items())}
+            for key, desc, counts in _setting_values(store, algorithm)]
     return pd.DataFrame(rows, columns=["setting", "field", "value"])
 
 
@@ -83,17 +89,16 @@ def equations(store: RunStore, algorithm: str) -> list[tuple[str, str]]:
 def method_text(store: RunStore, algorithm: str) -> str:
     """One paragraph describing the architecture and the training, every number read from the
     configs (a setting with several values lists them: 'widths 24, 32 or 64')."""
-    st = method_settings(store, algorithm).set_index("field")["value"]
-    if st.empty:
+    st = {key: sorted(counts.index, key=lambda v: (len(v), v))
+          for key, _, counts in _setting_values(store, algorithm)}
+    if not st:
         return f"No finished {algorithm} runs yet: the architecture is read from their configs."
 
     def g(key: str, default: str = "?") -> str:
-        """A setting's values without their run counts: '24, 32 or 64'."""
-        text = st.get(key)
-        if text is None:
+        """A setting's values: '64', or '24, 32 or 64' when the runs differ."""
+        vals = st.get(key)
+        if not vals:
             return default
-        vals = [re.sub(r" \(\d+ runs?\)$", "", v) for v in str(text).split(", ")]
-        vals = sorted(vals, key=lambda v: (len(v), v))
         return vals[0] if len(vals) == 1 else f"{', '.join(vals[:-1])} or {vals[-1]}"
 
     if algorithm == "dqn":
@@ -131,8 +136,8 @@ def verdict_rule(n_claims: int, n_tests: int) -> str:
             f"p-value; by chance alone about one in twenty such tests would come out decided, "
             f"so each verdict is also given after Holm's adjustment over those {n_tests} tests "
             f"(family-wise error 5%). The headline verdict is the plain one; Holm's column says "
-            f"which of them survive a correction for the number of tests. Three kinds of claim are decided another way, said so in "
-            f"their rows: a claim “in general” or “row for row” by the majority of its pairs "
+            f"which of them survive a correction for the number of tests. Three kinds of claim "
+            f"are decided another way, said so in their rows: a claim “in general” or “row for row” by the majority of its pairs "
             f"(each decided by the rule), a claim about smoothness against random subsets of "
             f"the wider runs' seeds, and a claim about wall time on the ratio of one timing per "
             f"run, per environment step (no interval; its band is stated in its row).")

@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-__all__ = ["CITATION", "Defect", "DEFECTS", "TableSpec", "FigureSpec", "SEED_TABLES",
+__all__ = ["CITATION", "Defect", "DEFECTS", "DEFECT_NAMES", "TableSpec", "FigureSpec", "SEED_TABLES",
            "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS"]
 
 #: The original report, as its title page gives it.
@@ -67,6 +67,9 @@ DEFECTS: tuple[Defect, ...] = (
            "compared over their common episodes",
            "(the report's, not a run's)"),
 )
+
+#: Defect number -> its short name, e.g. 2 -> "target sync by episode".
+DEFECT_NAMES: dict[int, str] = {d.number: d.name for d in DEFECTS}
 
 
 @dataclass(frozen=True)

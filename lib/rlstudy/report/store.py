@@ -20,7 +20,8 @@ from rlstudy.results import load_evaluation, load_run
 
 
 __all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
-           "study_runs", "other_runs", "series_runs", "part_of", "figure_runs", "figure_pair", "many_seed_runs"]
+           "study_runs", "other_runs", "series_runs", "part_of", "figure_runs", "figure_pair",
+           "many_seed_runs"]
 
 
 log = logging.getLogger(__name__)
@@ -141,17 +142,12 @@ def load_runs(runs_root: str | Path) -> RunStore:
         n_ep = int(ret.groupby("seed")["episode"].count().max())
         source = meta.get("results_from") or {}
         wall = meta.get("wall_time_s")
-        per_seed_episode = (float(wall) / (ret["seed"].nunique() * n_ep) if wall else None)
-        if source.get("wall_time_s"):  # seeds taken from a wider run: time them there
-            n_src = len(source.get("seeds") or []) or ret["seed"].nunique()
-            per_seed_episode = float(source["wall_time_s"]) / (n_src * n_ep)
         row.update({
             "variant": variant_label(cfg), "variant_key": _variant_key(cfg),
             "n_seeds": int(ret["seed"].nunique()), "episodes_run": n_ep,
             "regret_mean": rm, "regret_std": rs, "seed_regrets": r.to_numpy(),
             "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
             "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
-            "time_per_seed_episode_s": per_seed_episode,
             "time_per_step_s": (float(wall) / float(meta["seed_steps"])
                                 if wall and meta.get("seed_steps") else None),
             "results_from": (Path(source["params_file"]).stem if source.get("params_file")
@@ -169,7 +165,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
                                        "variant_key", "n_seeds", "episodes_run", "regret_mean",
                                        "regret_std", "seed_regrets", "regret_per_episode_mean",
                                        "regret_per_episode_std", "wall_time_s", "seed_steps",
-                                       "time_per_seed_episode_s", "time_per_step_s",
+                                       "time_per_step_s",
                                        "results_from", "results_from_dir",
                                        "device", "git_commit", "finished_at", "config_hash"])
     runs.index = pd.Index(runs["run_id"].to_numpy(), name=None)

@@ -12,14 +12,12 @@ import pandas as pd
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import changed_claims
-from rlstudy.report.original import DEFECTS, SECTIONS
-from rlstudy.report.store import RunStore, part_of
+from rlstudy.report.original import DEFECT_NAMES, SECTIONS
+from rlstudy.report.store import RunStore, part_of, study_runs
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_count, fmt_pct
 
 __all__ = ["summary_table", "summary_sentences", "part_times", "limitations"]
-
-_DEFECT_NAMES = {d.number: d.name for d in DEFECTS}
 
 
 def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
@@ -52,8 +50,8 @@ def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
 
 def _training_min(store: RunStore, algorithm: str | None, env: str | None) -> str:
     """Minutes of training summed over the study's runs of one algorithm and env (all: None)."""
-    r = store.runs[store.runs["series"].isna() & store.runs["results_from"].isna()
-                   & ~store.runs.index.str.startswith("ablations/")]
+    r = store.runs.loc[study_runs(store)]
+    r = r[r["results_from"].isna()]  # seeds taken from a wider run: timed there
     if algorithm is not None:
         r = r[(r["algorithm"] == algorithm) & (r["env"] == env)]
     return f"{r['wall_time_s'].fillna(0).astype(float).sum() / 60:,.0f}" if len(r) else "–"
@@ -131,7 +129,7 @@ def summary_sentences(store: RunStore, claims: list[Claim],
     if not eff.empty:
         biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
         d = biggest["defect"]
-        what = (f"defect {int(d)} ({_DEFECT_NAMES[int(d)]})" if d is not None and d == d
+        what = (f"defect {int(d)} ({DEFECT_NAMES[int(d)]})" if d is not None and d == d
                 else f"'{biggest['variant']}' (a choice, not a defect)")
         out.append(f"Of the ablations, switching on {what} alone changes regret most: "
                    f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "

@@ -26,8 +26,8 @@ from rlstudy.report.text import (bounds_text, fmt_count, fmt_lr, fmt_pm, fmt_reg
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
 
-__all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text", "position", "reproduction", "format_table",
-           "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
+__all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
+           "position", "reproduction", "format_table", "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
            "REPLICA"]
 
 REPLICA = "replica"  # the variant that runs the original's code, defects and all
@@ -201,11 +201,6 @@ def return_range(env: str) -> tuple[float, float] | None:
     return OPTIMAL_RETURN[env] - steps, OPTIMAL_RETURN[env]
 
 
-def _clip(ci: Interval, low: float, high: float) -> Interval:
-    """An interval of returns kept within the returns an episode can have."""
-    return Interval(ci.estimate, max(ci.low, low), min(ci.high, high), ci.confidence)
-
-
 def _bar(ci: Interval, threshold: float) -> str:
     return {"confirmed": "yes", "refuted": "no", "inconclusive": "inconclusive"}[
         at_least(ci, threshold)]
@@ -220,11 +215,10 @@ def solved_table(store: RunStore) -> pd.DataFrame:
     for f in SEED_FIGURES:
         for run_id, r in figure_runs(store, f).iterrows():
             env = r["env"]
-            cfg = store.config(run_id)
-            lo, hi = _floor(cfg), float(cfg["optimal_return"])
-            train = _clip(t_interval(store.matrix(run_id)[:, -100:].mean(axis=1)), lo, hi)
+            limits = return_range(env)
+            train = t_interval(store.matrix(run_id)[:, -100:].mean(axis=1)).clipped(limits)
             ev = store.evaluation.get(run_id)
-            greedy = (_clip(t_interval(evaluation_means(ev).to_numpy()), lo, hi)
+            greedy = (t_interval(evaluation_means(ev).to_numpy()).clipped(limits)
                       if ev is not None and not ev.empty else None)
             bars = {"original": SEED_SOLVED[env], "gymnasium": solved_threshold(env)}
             row = {"Figure": f, "Run": run_label(r),
@@ -285,7 +279,8 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
     for f in SEED_FIGURES:
         n = len(figure_runs(store, f))
         if n < 2:
-            out.append({"what": f"Figure {f}", "detail": f"{fmt_count(n, 'run')} found, two variants needed"})
+            out.append({"what": f"Figure {f}",
+                        "detail": f"{fmt_count(n, 'run')} found, two variants needed"})
     if params_dir is not None and Path(params_dir).is_dir():
         pdir = Path(params_dir)
         for y in layout.params_files(pdir):

@@ -98,7 +98,8 @@ def _print_plan(chosen: _Chosen, profile: str, overrides: dict[str, Any], execut
                 out: TextIO) -> None:
     """The header line, then each invalid run with why (at once, before anything starts)."""
     invalid = f", {len(chosen.invalid)} invalid" if chosen.invalid else ""
-    print(f"sweep: profile {profile} {overrides or '(as written)'}, {_count(len(chosen.runs), 'run')}: "
+    print(f"sweep: profile {profile} {overrides or '(as written)'}, "
+          f"{_count(len(chosen.runs), 'run')}: "
           f"{chosen.up_to_date} up to date, {len(chosen.todo)} to run{invalid}, "
           f"{executor.describe()}", file=out, flush=True)
     for r in sorted(chosen.invalid, key=lambda r: r.name):
@@ -160,9 +161,11 @@ def _cmd(args: argparse.Namespace) -> int:
 def add_parser(sub: Any) -> None:
     """The ``sweep`` subcommand, on the subparsers ``sub`` of the command line."""
     p = sub.add_parser("sweep", help="run every params file through its notebook (cached, "
-                                     "parallel)", description="Run every params file through its notebook, cached and parallel: "
-                                   "a run is skipped while its inputs (params, profile, "
-                                   "notebook, training code, environment) are unchanged.")
+                                     "parallel)",
+                       description="Run every params file through its notebook, cached and "
+                                   "parallel: a run is skipped while its inputs (params, "
+                                   "profile, notebook, training code, environment) are "
+                                   "unchanged.")
     p.add_argument("--profile", default=FULL_PROFILE,
                    help="profile name in params/profiles/ or a path to a profile YAML "
                         "(default full)")

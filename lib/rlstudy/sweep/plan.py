@@ -35,7 +35,8 @@ from typing import Any, Literal
 import yaml
 
 from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config
-from rlstudy.layout import params_files, profile_names, relative_path, run_dir, run_id, variant_run_id
+from rlstudy.layout import (params_files, profile_names, relative_path, run_dir, run_id,
+                            variant_run_id)
 from rlstudy.sweep.hashing import (canonical, file_digest, library_digest, notebook_digest,
                                    params_digest, sha)
 
