@@ -80,6 +80,30 @@ def test_cuda_without_a_gpu_is_one_line_naming_the_file(tmp_path):
     assert "use device: auto" in proc.stderr
 
 
+def test_run_trains_on_one_torch_thread_unless_told(tmp_path, monkeypatch):
+    """``run --threads`` defaults to 1 and reaches rlstudy.train (0: torch's own setting)."""
+    import rlstudy as package
+    from rlstudy.cli import main
+
+    run = next(a for a in build_parser()._actions if a.dest == "command").choices["run"]
+    assert run.get_default("threads") == 1
+    assert build_parser().parse_args(["run", "x.yaml"]).threads == 1
+    assert build_parser().parse_args(["run", "x.yaml", "--threads", "0"]).threads is None
+    seen = []
+    real = package.train
+
+    def spy(cfg, progress=False, **kwargs):
+        seen.append(kwargs)
+        return real(cfg, progress, **kwargs)
+
+    monkeypatch.setattr(package, "train", spy)
+    (tmp_path / "tiny.yaml").write_text(TINY)
+    for extra in ([], ["--threads", "2"]):
+        assert main(["run", str(tmp_path / "tiny.yaml"), "--episodes", "1", "--seeds", "0",
+                     "--out", str(tmp_path / "out"), "--quiet", *extra]) == 0
+    assert seen == [{"threads": 1}, {"threads": 2}]
+
+
 def test_a_reversed_seed_range_says_so():
     with pytest.raises(ValueError, match="the range 3-1 is reversed; write 1-3"):
         parse_seeds("3-1")

@@ -15,16 +15,19 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
 import rlstudy.sweep.command
 from rlstudy.cli import main
-from rlstudy.config import ConfigError, config_to_dict
+from rlstudy.config import ConfigError, config_to_dict, load_config, make_config, with_overrides
 from rlstudy.layout import FULL_PROFILE, run_dir
+from rlstudy.report.store import load_runs, study_runs, table_runs
 from rlstudy.sweep import (Ended, code_digest, library_digest, load_profile, module_digests,
                            module_file, notebook_digest, papermill_env, papermill_job,
                            params_digest, plan, run_sweep)
+from rlstudy.sweep.cost import COST_MODEL, CostModel, Timing, fit_cost_model
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -290,6 +293,67 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert all(k.startswith("reinforce/") for k in kinds[14:]) and len(kinds) == 27
 
 
+def _committed_timings() -> list[Timing]:
+    """Every trained run of the committed full profile: its meta.json's config and wall time."""
+    timings = []
+    for r in plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE, {}, ROOT):
+        if not r.derived:
+            meta = json.loads((r.out_dir / "meta.json").read_text())
+            timings.append(Timing(make_config(meta["config"]), r.variant, meta["wall_time_s"]))
+    return timings
+
+
+def test_the_cost_model_is_the_fit_of_the_committed_runs():
+    """A re-fit on the committed runs is within 25% of every committed coefficient (a retrain
+    under another load moves them by about 15%), and the fit stays about as good as the
+    docstring states (14% median, 115% worst), so the model cannot drift from the data
+    unnoticed."""
+    timings = _committed_timings()
+    assert len(timings) >= 80 and sum(t.variant == "replica" for t in timings) >= 20
+    fit = fit_cost_model(timings)
+    for have, want in ((COST_MODEL.per_episode, fit.per_episode),
+                       (COST_MODEL.seeds_exponent, fit.seeds_exponent),
+                       (COST_MODEL.variant_factor, fit.variant_factor)):
+        assert have.keys() == want.keys()
+        assert all(abs(have[k] / want[k] - 1) < 0.25 for k in want), (have, want)
+    off = sorted(abs(t.wall_s / COST_MODEL.estimate(t.cfg, t.variant) - 1) for t in timings)
+    assert off[len(off) // 2] < 0.2 and off[-1] < 1.5
+
+
+def test_fit_cost_model_recovers_a_model_it_generated():
+    cartpole = load_config(ROOT / "params/dqn/cartpole/type1-softmax-t1-lr1e-3.yaml")
+    reinforce = load_config(ROOT / "params/reinforce/acrobot/nobaseline-h24-lr1e-3.yaml")
+    truth = CostModel({("dqn", "CartPole-v1"): 0.5, ("reinforce", "Acrobot-v1"): 0.05},
+                      {"dqn": 1.0, "reinforce": 0.8}, {("replica", "dqn", "CartPole-v1"): 2.0})
+    cfgs = [cartpole, with_overrides(reinforce, seeds=(0, 1)), reinforce,
+            with_overrides(reinforce, seeds=tuple(range(20)), episodes=500)]
+    timings = [Timing(c, v, truth.estimate(c, v)) for c in cfgs for v in (None, "replica")
+               if v is None or c.algorithm == "dqn"]
+    fit = fit_cost_model(timings)
+    assert fit.per_episode == pytest.approx(truth.per_episode)
+    assert fit.variant_factor == pytest.approx(truth.variant_factor)
+    assert fit.seeds_exponent == pytest.approx(truth.seeds_exponent)  # dqn: 5 seeds only -> 1
+
+
+def test_the_cost_model_starts_what_takes_longest_first():
+    """The orders the committed timings show: Figure 4's 10-seed runs (~21 min) before any
+    replica DQN Acrobot row (10-14 min) and any 5-seed REINFORCE row (under 2 min); a replica
+    DQN Acrobot row (its agents rarely learn: 500-step episodes) before its corrected row; a
+    replica DQN CartPole row (its agents fail early: short episodes) after its corrected row."""
+    runs = {r.name: r for r in plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE,
+                                    {}, ROOT)}
+    fig4 = [r.cost for n, r in runs.items() if "/fig4-" in n]
+    replica_acrobot = [r.cost for n, r in runs.items() if n.startswith("replica/dqn/acrobot/")]
+    reinforce_rows = [r.cost for n, r in runs.items() if "reinforce/" in n and
+                      r.cfg.table is not None and len(r.cfg.seeds) == 5]
+    assert len(fig4) == 2 and len(replica_acrobot) == 6 and len(reinforce_rows) == 2 * 13
+    assert min(fig4) > max(replica_acrobot) > max(reinforce_rows)
+    for name in ("dqn/acrobot/type1-egreedy-e0.1-lr1e-3", "dqn/acrobot/type2-egreedy-e0.01-lr1e-3"):
+        assert runs["replica/" + name].cost > 2 * runs[name].cost
+    for name in ("dqn/cartpole/type1-egreedy-e0.1-lr1e-3", "dqn/cartpole/type2-softmax-t1-lr1e-3"):
+        assert runs["replica/" + name].cost < runs[name].cost
+
+
 def test_dry_run_only_and_force(tmp_path: Path, capsys):
     tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "reinforce/cartpole/b.yaml": REINFORCE})
     rc, out = _sweep(tmp, capsys, "--dry-run", "--only", "reinforce/*")
@@ -471,7 +535,7 @@ def test_a_closed_pipe_ends_the_sweep_without_a_traceback(tmp_path: Path):
 
 
 def test_the_sweep_package_imports_only_down_and_no_private_names():
-    order = ["hashing", "plan", "jobs", "local", "ray", "execute", "command"]
+    order = ["hashing", "cost", "plan", "jobs", "local", "ray", "execute", "command"]
     folder = ROOT / "lib/rlstudy/sweep"
     assert sorted(p.stem for p in folder.glob("*.py")) == sorted(order + ["__init__"])
     assert not (ROOT / "lib/rlstudy/sweep.py").exists()
@@ -558,6 +622,18 @@ def test_a_variant_run_trains_through_its_notebook_and_is_cached(tmp_path: Path,
                        ).read_text())
     assert meta["config"]["aggregation_scope"] == "batch" and meta["config"]["episodes"] == 2
     assert meta["params_file"] == "params/dqn/cartpole/a.yaml"
+    runs_root = tmp / "reports/profiles/tiny/runs"  # the report side finds it as the replica's
+    store = load_runs(runs_root)
+    assert sorted(store.runs.index) == ["dqn/cartpole/a", "replica/dqn/cartpole/a"]
+    assert not store.skipped and store.series("replica/dqn/cartpole/a") == "replica"
+    assert store.series("dqn/cartpole/a") is None and study_runs(store) == ["dqn/cartpole/a"]
+    assert list(table_runs(store, 1, "replica").index) == ["replica/dqn/cartpole/a"]
+    returns = pd.read_csv(runs_root / "replica/dqn/cartpole/a/returns.csv")
+    by_hand = (500.0 - returns["return"]).groupby(returns["seed"]).sum().sort_index()
+    assert len(by_hand) == 2
+    np.testing.assert_allclose(store.seed_regrets("replica/dqn/cartpole/a"), by_hand.to_numpy())
+    assert store.runs.loc["replica/dqn/cartpole/a", "regret_mean"] == pytest.approx(
+        by_hand.mean())
     rc, out = _sweep(tmp, capsys)
     assert rc == 0 and "2 up to date, 0 to run" in out
     (tmp / "params/variants/replica.yaml").write_text(REPLICA.replace("batch", "state"))

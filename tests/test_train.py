@@ -4,6 +4,7 @@ and short learning smoke tests (thresholds measured with margin, see each test).
 from __future__ import annotations
 
 import importlib
+import inspect
 
 import numpy as np
 import pandas as pd
@@ -17,6 +18,7 @@ from rlstudy.metrics import returns_matrix
 from rlstudy.train import resolve_device, train
 
 train_module = importlib.import_module("rlstudy.train")  # rlstudy.train is also the function
+dqn_module = importlib.import_module("rlstudy.agents.dqn")
 
 
 @pytest.fixture(autouse=True)
@@ -162,6 +164,42 @@ def test_time_limit_as_termination_stores_the_cut_step_as_terminal(monkeypatch):
     np.testing.assert_array_equal(flags[:, 1], flags[:, 0])
 
 
+@pytest.mark.parametrize("as_termination", [True, False])
+def test_the_dqn_target_at_the_time_limit_step(monkeypatch, as_termination):
+    """Defect 3 where it acts, in the TD target the agent trains on: at the step where
+    max_steps cuts an episode it is the reward alone with time_limit_as_termination, and
+    reward + gamma * max_a Q_target(s', a) without it; every other step bootstraps either way.
+    The cut steps are found by their replay slot (slot t holds step t), not by the stored flag."""
+    slots, seen = [], []
+
+    class SlotRecordingBuffer(ReplayBuffer):
+        def indices_from_uniforms(self, u):
+            idx = super().indices_from_uniforms(u)
+            slots.append(idx[0].copy())  # seed 0's slots of this batch, [B]
+            return idx
+
+    real = dqn_module.td_targets
+
+    def spy(reward, next_q, terminated, gamma):
+        y = real(reward, next_q, terminated, gamma)
+        seen.append((reward[0].clone(), next_q[0].amax(dim=-1), y[0].clone()))
+        return y
+
+    monkeypatch.setattr(train_module, "ReplayBuffer", SlotRecordingBuffer)
+    monkeypatch.setattr(dqn_module, "td_targets", spy)
+    c = cfg(TINY_DQN, episodes=3, seeds=[0], max_steps=8, batch_size=4,
+            time_limit_as_termination=as_termination)
+    df = train(c).returns
+    assert (df["length"] == 8).all() and not df["terminated"].any()  # every episode is cut
+    assert len(slots) == len(seen) > 0 and 3 * 8 < c.buffer_size  # the ring never wraps
+    cut = np.concatenate(slots) % 8 == 7  # [updates * B]: the last step of an episode
+    reward, best, y = (torch.cat(parts) for parts in zip(*seen))
+    assert cut.any() and (~cut).any() and (best[cut].abs() > 1e-3).all()  # the cases differ
+    bootstrap = reward + c.gamma * best
+    torch.testing.assert_close(y[cut], reward[cut] if as_termination else bootstrap[cut])
+    torch.testing.assert_close(y[~cut], bootstrap[~cut])
+
+
 def test_time_limit_as_termination_stops_the_critics_bootstrap(monkeypatch):
     """REINFORCE: the episode buffer marks a cut episode terminated only under defect 3."""
     seen = []
@@ -186,6 +224,26 @@ def test_threads_do_not_change_returns_and_are_restored(threads):
     assert torch.get_num_threads() == before
     b = train(cfg(TINY_DQN, episodes=3, seeds=[0])).returns
     pd.testing.assert_frame_equal(a, b)
+
+
+def test_training_runs_on_one_torch_thread_by_default(monkeypatch):
+    """``threads`` defaults to 1 (more threads than free cores made runs 20-25x slower): a
+    caller on 2 threads trains on 1 (seen from inside every DQN gradient step) and is back on 2
+    afterwards. This file's autouse fixture sets 1 thread, so the test sets 2 itself."""
+    assert inspect.signature(train).parameters["threads"].default == 1
+    seen: list[int] = []
+    real = train_module.DQNAgent.update
+
+    def spy(self, *args, **kwargs):
+        seen.append(torch.get_num_threads())
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(train_module.DQNAgent, "update", spy)
+    torch.set_num_threads(2)
+    assert torch.get_num_threads() == 2
+    train(cfg(TINY_DQN, episodes=2, seeds=[0], batch_size=4))
+    assert seen and set(seen) == {1}
+    assert torch.get_num_threads() == 2
 
 
 def test_reinforce_truncated_episodes_are_not_terminated():

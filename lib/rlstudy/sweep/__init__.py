@@ -3,8 +3,9 @@
 One concept per module, each importing only those above it in this list:
 
 - :mod:`~rlstudy.sweep.hashing`: content digests (params, notebook, the training modules' code),
+- :mod:`~rlstudy.sweep.cost`: the cost model (a run's rough seconds, fitted to measured runs),
 - :mod:`~rlstudy.sweep.plan`: profiles, variants, the runs with their inputs hash, validity,
-  selection, up-to-date, the cost model,
+  selection, up-to-date,
 - :mod:`~rlstudy.sweep.jobs`: a run's papermill job and the executor contract,
 - :mod:`~rlstudy.sweep.local` and :mod:`~rlstudy.sweep.ray`: the executors (Ray optional,
   imported only by ``--executor ray``),

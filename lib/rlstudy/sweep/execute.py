@@ -1,6 +1,6 @@
 """Executing a plan: the books of a sweep, whichever executor runs the notebooks.
 
-Order. The most expensive runs first (:func:`~rlstudy.sweep.plan.estimate_cost`), as many
+Order. The most expensive runs first (:func:`~rlstudy.sweep.cost.estimate_cost`), as many
 at a time as the executor has slots; a derived run (``results_from``) is made here, from its
 source's files (:func:`derive_run`), once its source is done.
 

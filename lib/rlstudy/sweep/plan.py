@@ -20,7 +20,8 @@ Validity. A run whose params file does not load (with the profile and its varian
 ``results_from`` cannot be honoured or whose notebook is missing is known invalid at plan
 time (:func:`why_invalid`): the sweep lists it and never starts it.
 
-Cost. A rough estimate of a run's seconds, so that the sweep can start the longest first.
+Cost. Each run's rough seconds (:func:`~rlstudy.sweep.cost.estimate_cost`, with its variant),
+so that the sweep can start the longest first.
 """
 
 from __future__ import annotations
@@ -37,21 +38,15 @@ import yaml
 from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config
 from rlstudy.layout import (params_files, profile_names, relative_path, run_dir, run_id,
                             variant_run_id)
+from rlstudy.sweep.cost import estimate_cost
 from rlstudy.sweep.hashing import (canonical, file_digest, library_digest, notebook_digest,
                                    params_digest, sha)
 
 __all__ = ["BUDGET_FIELDS", "load_profile", "Run", "Variant", "load_variants", "plan",
-           "select", "up_to_date", "why_invalid", "estimate_cost"]
+           "select", "up_to_date", "why_invalid"]
 
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
-
-# Rough cost model for longest-first scheduling: seconds per episode of a one-seed stack on
-# one core, fitted to the full profile's wall times of December 2026 (2-core Xeon, the
-# features-first DQN step); S seeds cost S**0.9 times as much (the stack amortises little
-# once the gradient step dominates).
-_SECONDS_PER_EPISODE = {("dqn", "CartPole-v1"): 0.18, ("dqn", "Acrobot-v1"): 0.07,
-                        ("reinforce", "CartPole-v1"): 0.006, ("reinforce", "Acrobot-v1"): 0.016}
 
 
 # --------------------------------------------------------------------------- profiles
@@ -204,16 +199,8 @@ def _variant_run(variant: Variant, base: Run, overrides: dict[str, Any], profile
         run.cfg = load_config(base.params, **overrides, **fields)
     except ConfigError as err:
         run.error = f"{err} (with variant {variant.path})"
-    run.cost = estimate_cost(run.cfg)
+    run.cost = estimate_cost(run.cfg, variant.name)
     return run
-
-
-def estimate_cost(cfg: Config | None) -> float:
-    """Rough seconds of a run on one core (0 for a file that does not load)."""
-    if cfg is None:
-        return 0.0
-    per_episode = _SECONDS_PER_EPISODE.get((cfg.algorithm, cfg.env), 0.3)
-    return cfg.episodes * len(cfg.seeds) ** 0.9 * per_episode
 
 
 # --------------------------------------------------------------------------- the plan
