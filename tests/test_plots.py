@@ -5,9 +5,11 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from rlstudy.plots import plot_learning_curves, render_math  # noqa: E402
+from rlstudy.plots import (plot_forest, plot_learning_curves, render_math,  # noqa: E402
+                           spread_labels)
 
 
 def _returns(level: float) -> pd.DataFrame:
@@ -29,3 +31,27 @@ def test_plot_learning_curves_one_line_and_band_per_label():
 def test_render_math_is_png():
     png = render_math(r"Q(s,a) = V(s) + A(s,a) - \max_{a'} A(s,a')")
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 500
+
+
+def test_spread_labels_leaves_no_two_labels_overlapping():
+    rng = np.random.default_rng(0)
+    xs, ys = rng.uniform(0, 30, 12), rng.uniform(0, 10, 12)  # a tight cluster
+    widths = np.full(12, 20.0)
+    cy = spread_labels(xs, ys, widths, height=7.0)
+    for i in range(12):
+        for j in range(i + 1, 12):
+            side_by_side = xs[i] + 20 <= xs[j] or xs[j] + 20 <= xs[i]
+            assert side_by_side or abs(cy[i] - cy[j]) >= 7.0 - 0.011  # the tolerance: 0.01 pt
+    # a label that overlaps nothing stays at its point
+    far = spread_labels(np.array([0.0, 500.0]), np.array([5.0, 5.0]), np.array([10.0, 10.0]), 7.0)
+    assert list(far) == [5.0, 5.0]
+
+
+def test_plot_forest_cuts_at_its_limits_and_marks_the_cut():
+    ax = plot_forest(["a", "b"], [0.5, 3.0], [0.2, 1.0], [0.8, 5.0], ["k", "r"],
+                     limits=(-1.0, 2.0))
+    cut = [ln for ln in ax.get_lines() if ln.get_marker() == ">"]
+    assert len(cut) == 1 and list(cut[0].get_xdata()) == [2.0]  # only b's bar is cut
+    assert max(max(ln.get_xdata()) for ln in ax.get_lines()) <= 2.0
+    assert ax.get_xlim()[1] > 2.0
+    plt.close("all")

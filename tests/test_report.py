@@ -241,6 +241,39 @@ def test_report_paths_are_shown_relative_to_the_working_directory(tmp_path, monk
     assert relative_path(outside, cwd) == str(outside.resolve())
 
 
+def test_busy_time_leaves_out_the_pauses_between_runs():
+    metas = [{"finished_at": "2026-01-01T00:10:00+00:00", "wall_time_s": 600.0},  # 00:00-00:10
+             {"finished_at": "2026-01-01T00:08:00+00:00", "wall_time_s": 300.0},  # 00:03-00:08
+             {"finished_at": "2026-01-01T00:25:00+00:00", "wall_time_s": 300.0},  # 00:20-00:25
+             {"wall_time_s": 5.0}]  # no timestamp: left out
+    assert R.busy_s(metas) == pytest.approx(15 * 60.0)
+    assert R.elapsed_s(metas) == pytest.approx(25 * 60.0)
+    assert R.busy_s([{"wall_time_s": 1.0}]) is None
+
+
+def test_the_summary_has_at_most_eight_sentences(store):
+    matched = R.check_claims(store)
+    sentences = R.summary_sentences(store, matched, R.check_claims(store, series=R.REPLICA))
+    assert 5 <= len(sentences) <= 8
+    for s in sentences:  # one sentence per bullet: no full stop before its end
+        assert not re.search(r"[a-z0-9)]\. [A-Z]", s), s
+    assert "min of wall time" in sentences[-1]
+
+
+def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store):
+    rep = R.reproduction(store)
+    missed = rep[rep["replica_position"].isin(["below", "above"])]
+    sentences = R.unexplained_sentences(store)
+    assert len(sentences) == len(missed) > 0
+    for (_, r), s in zip(missed.iterrows(), sentences):
+        assert s.startswith(f"{r['name']}: the replica's") and f"is {r['replica_position']}" in s
+        if r["ours_position"] == "within":
+            assert "none is needed" in s
+        else:
+            assert ("short of it" in s) == (r["replica_position"] == "below")
+            assert ("overshoot" in s) == (r["replica_position"] == "above")
+
+
 def test_reproduction_places_each_row_against_the_published_value(store):
     rep = R.reproduction(store).set_index("name")
     assert len(rep) == len(ROWS) - 2 and rep.loc["T1.1", "published"] == 160185.8
@@ -304,9 +337,28 @@ def test_failure_table_finds_a_seed_that_never_learns(tmp_path):
     returns.to_csv(run / "returns.csv", index=False)
     store = R.load_runs(tmp_path)
     failures = R.failure_table(store)
-    assert list(failures["Seeds that never learn"]) == ["1 of 3"]
-    alive = (-store.matrix("reinforce/acrobot/a")[[0, 2]]).sum(axis=1).mean()
-    assert failures.iloc[0]["Ours: without them"] == f"{alive / 1000:,.1f}k"
+    assert list(failures["Seeds that never learn: ours / replica"]) == ["1 of 3 / –"]
+    regrets = (-store.matrix("reinforce/acrobot/a")).sum(axis=1)
+    assert failures.iloc[0]["Ours: all seeds / without them"] == (
+        f"{regrets.mean() / 1000:,.1f}k / {regrets[[0, 2]].mean() / 1000:,.1f}k")
+
+
+def test_failure_table_lists_a_row_whose_replica_alone_never_learns(tmp_path):
+    raw = dict(algorithm="reinforce", env="Acrobot-v1", episodes=60, table=7, row=1,
+               published_regret=150000.0, seeds=[0, 1, 2])
+    write_run(tmp_path / "reinforce/acrobot/a", raw, speed=2.0, seed=3)
+    run = write_run(tmp_path / "replica/reinforce/acrobot/a", dict(raw, critic_trained=False),
+                    speed=2.0, seed=4, variant="replica")
+    import pandas as pd
+
+    store = R.load_runs(tmp_path)
+    assert R.failure_table(store).empty  # every seed of both runs learns
+    returns = pd.read_csv(run / "returns.csv")
+    returns.loc[returns["seed"] == 2, "return"] = -500.0
+    returns.to_csv(run / "returns.csv", index=False)
+    failures = R.failure_table(R.load_runs(tmp_path))
+    assert list(failures["Row"]) == ["T7.1"]
+    assert list(failures["Seeds that never learn: ours / replica"]) == ["0 of 3 / 1 of 3"]
 
 
 def test_other_runs_are_listed(tmp_path, runs_root):
@@ -330,3 +382,13 @@ def test_every_figure_has_alt_text_and_a_numbered_caption(store):
     fig, caption = R.claims_forest(R.check_claims(store), 8)
     assert fig is not None and caption.startswith("Figure 8:")
     fig.clf()
+
+
+def test_numbers_are_formatted_one_way_per_quantity():
+    from rlstudy.report import text as T
+
+    assert T.fmt_regret(-1234.0) == "\u22121.2k" and T.fmt_regret(160185.8) == "160.2k"
+    assert T.fmt_return(-100.0) == "\u2212100.0" and T.fmt_bar(-100.0) == "\u2212100"
+    assert T.fmt_bar(475.0) == "475" and T.fmt_pct(-0.5) == "\u221250%"
+    assert T.fmt_minutes(3732.0) == "62.2" and T.fmt_minutes(None) == "–"
+    assert T.fmt_lr(1e-3) == "1e-3"  # an exponent keeps its hyphen: 1e-3, as in the configs

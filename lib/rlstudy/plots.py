@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import io
 from collections.abc import Mapping, Sequence
-from typing import Literal
+from typing import Any, Literal
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -15,7 +15,7 @@ import seaborn as sns
 
 from rlstudy.metrics import returns_matrix
 
-__all__ = ["plot_learning_curves", "plot_forest", "plot_scatter", "render_math"]
+__all__ = ["plot_learning_curves", "plot_forest", "spread_labels", "plot_scatter", "render_math"]
 
 
 def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
@@ -65,23 +65,84 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
 
 def plot_forest(labels: Sequence[str], estimates: Sequence[float], lows: Sequence[float],
                 highs: Sequence[float], colors: Sequence[str], ax: plt.Axes | None = None,
-                xlabel: str = "effect", zero: float = 0.0) -> plt.Axes:
+                xlabel: str = "effect", zero: float = 0.0,
+                limits: tuple[float, float] | None = None, fontsize: float = 8) -> plt.Axes:
     """A forest plot: one row per label (top to bottom), its estimate as a dot and its
-    interval as a bar, coloured per row; a vertical line at ``zero`` (no effect)."""
+    interval as a bar, coloured per row; a vertical line at ``zero`` (no effect). With
+    ``limits`` (lo, hi) the x axis stops there and a value beyond it is drawn at the edge,
+    a bar cut there ending in a triangle that points on."""
     n = len(labels)
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 0.32 * n + 0.9))
+    lo_lim, hi_lim = limits if limits is not None else (-np.inf, np.inf)
     y = np.arange(n)[::-1]
     for yi, e, lo, hi, c in zip(y, estimates, lows, highs, colors):
-        ax.plot([lo, hi], [yi, yi], color=c, linewidth=2.2, solid_capstyle="butt")
-        ax.plot([e], [yi], "o", color=c, markersize=5)
+        e_, lo_, hi_ = (float(np.clip(v, lo_lim, hi_lim)) for v in (e, lo, hi))
+        ax.plot([lo_, hi_], [yi, yi], color=c, linewidth=2.2, solid_capstyle="butt")
+        ax.plot([e_], [yi], "o", color=c, markersize=5)
+        for cut, edge, marker in ((hi > hi_lim, hi_lim, ">"), (lo < lo_lim, lo_lim, "<")):
+            if cut:
+                ax.plot([edge], [yi], marker=marker, color=c, markersize=6)
     ax.axvline(zero, color="grey", linewidth=1)
     ax.set_yticks(y)
-    ax.set_yticklabels(labels, fontsize=8)
+    ax.set_yticklabels(labels, fontsize=fontsize)
     ax.set_ylim(-0.7, n - 0.3)
+    if limits is not None:
+        pad = 0.04 * (hi_lim - lo_lim)
+        ax.set_xlim(lo_lim - pad, hi_lim + pad)
     ax.set_xlabel(xlabel)
     ax.grid(axis="y", visible=False)
     return ax
+
+
+def spread_labels(xs: np.ndarray, ys: np.ndarray, widths: np.ndarray, height: float,
+                  gap: float = 4.0, rounds: int = 300) -> np.ndarray:
+    """Vertical positions for labels [n] that start right of their points (xs, ys in points,
+    each label ``widths[i]`` wide and ``height`` tall, its left edge ``gap`` right of its
+    point): overlapping labels are pushed apart vertically until none overlaps (or
+    ``rounds`` passes). Returns the labels' centre heights [n], in points."""
+    cy = np.asarray(ys, np.float64).copy()
+    left = np.asarray(xs, np.float64) + gap
+    right = left + np.asarray(widths, np.float64)
+    for _ in range(rounds):
+        moved = False
+        for i in range(cy.size):
+            for j in range(i + 1, cy.size):
+                if left[i] >= right[j] or left[j] >= right[i]:
+                    continue
+                overlap = height - abs(cy[i] - cy[j])
+                if overlap > 0.01:
+                    up, down = (i, j) if (cy[i], ys[i]) >= (cy[j], ys[j]) else (j, i)
+                    cy[up] += overlap / 2 + 0.01
+                    cy[down] -= overlap / 2 + 0.01
+                    moved = True
+        if not moved:
+            break
+    return cy
+
+
+def _label_points(ax: plt.Axes, x: np.ndarray, y: np.ndarray, names: Sequence[str],
+                  limits: tuple[float, float], log: bool, color: Any, fontsize: float = 6
+                  ) -> None:
+    """Name each point right of it, labels spread apart (:func:`spread_labels`) and joined
+    to their points by a thin line where they had to move."""
+    fig = ax.figure
+    box = ax.get_position()
+    w_pt, h_pt = (fig.get_size_inches() * 72) * np.array([box.width, box.height])
+    lo, hi = limits
+    scale = (lambda v: (np.log10(v) - np.log10(lo)) / (np.log10(hi) - np.log10(lo))) if log \
+        else (lambda v: (v - lo) / (hi - lo))
+    px, py = scale(x) * w_pt, scale(y) * h_pt
+    widths = np.array([0.6 * fontsize * len(n) for n in names])
+    cy = spread_labels(px, py, widths, height=fontsize * 1.15)
+    for xi, yi, name, dy in zip(x, y, names, cy - py):
+        moved = abs(dy) > 1.0
+        ax.annotate(name, (xi, yi), xytext=(4, dy), textcoords="offset points",
+                    fontsize=fontsize, color=color, ha="left", va="center", zorder=5,
+                    bbox={"boxstyle": "square,pad=0.05", "facecolor": "white",
+                          "edgecolor": "none", "alpha": 0.85},
+                    arrowprops={"arrowstyle": "-", "color": color, "linewidth": 0.4,
+                                "alpha": 0.7, "shrinkA": 0, "shrinkB": 2} if moved else None)
 
 
 def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
@@ -115,13 +176,11 @@ def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
         if cut.any():
             ax.plot(df["x"][cut], low[cut], marker="v", linestyle="none", color=color,
                     markersize=5, zorder=3)
-        for i, (x, yv, name) in enumerate(zip(df["x"], df["y"], df["name"])):
-            if k == 0:
-                left = i % 2 == 1  # alternate sides: neighbouring rows' names overlap less
-                ax.annotate(name, (x, yv), xytext=(-4 if left else 4, 2),
-                            textcoords="offset points", fontsize=6, color=color,
-                            ha="right" if left else "left")
-            elif name in anchor:
+        if k == 0:
+            _label_points(ax, df["x"].to_numpy(float), df["y"].to_numpy(float),
+                          list(df["name"]), (lo, hi), log, color)
+        for x, yv, name in zip(df["x"], df["y"], df["name"]):
+            if k > 0 and name in anchor:
                 ax.plot([x, x], [anchor[name], yv], color="grey", linewidth=0.6, alpha=0.6,
                         zorder=2)
     if frames:

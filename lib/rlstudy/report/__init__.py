@@ -19,7 +19,8 @@ from rlstudy.report.ablations import (ABLATIONS, ablation_effects, ablation_figu
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
-from rlstudy.report.explain import changed_claims, claims_compared, explain_table
+from rlstudy.report.explain import (changed_claims, claims_compared, explain_table,
+                                    unexplained_sentences)
 from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves,
                                     figure_plot, many_seed_plot, scatter_plot)
 from rlstudy.report.html import (bullets_html, caption_html, claims_html, equation_html,
@@ -29,7 +30,8 @@ from rlstudy.report.method import equations, method_settings, method_text, verdi
 from rlstudy.report.original import (CITATION, DEFECTS, SECTIONS, SEED_FIGURES, SEED_SOLVED,
                                      SEED_TABLES, FigureSpec, TableSpec, seed_episodes)
 from rlstudy.report.page import PRINT_CSS
-from rlstudy.report.provenance import elapsed_s, provenance_table, timing_summary, timing_table
+from rlstudy.report.provenance import (busy_s, elapsed_s, provenance_table, timing_summary,
+                                       timing_table)
 from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_runs,
                                   many_seed_runs, other_runs, study_runs, table_runs,
                                   variant_label)
@@ -41,13 +43,14 @@ from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format
 __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",
            "self_contained_html", "Claim", "check_claims", "claims_table",
-           "changed_claims", "claims_compared", "explain_table", "claims_forest",
+           "changed_claims", "claims_compared", "explain_table", "unexplained_sentences",
+           "claims_forest",
            "figure_caption", "figure_curves", "run_label", "figure_plot", "many_seed_plot",
            "scatter_plot", "bullets_html", "caption_html", "claims_html", "equation_html",
            "figure_html", "html_table", "missing_html", "paragraph_html", "section_html",
            "tables_html", "equations", "method_settings", "method_text", "verdict_rule",
            "CITATION", "DEFECTS", "SECTIONS", "SEED_FIGURES", "SEED_SOLVED", "SEED_TABLES",
-           "FigureSpec", "TableSpec", "seed_episodes", "PRINT_CSS", "elapsed_s",
+           "FigureSpec", "TableSpec", "seed_episodes", "PRINT_CSS", "elapsed_s", "busy_s",
            "provenance_table", "timing_table", "RunStore", "discover_runs", "figure_runs",
            "load_runs", "many_seed_runs", "other_runs", "study_runs", "table_runs",
            "variant_label", "limitations", "summary_sentences", "curves_plot", "timing_summary",

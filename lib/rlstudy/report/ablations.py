@@ -27,7 +27,7 @@ from rlstudy.report.tables import REPLICA, return_range
 from rlstudy.report.text import (fmt_count, fmt_p, fmt_pct, fmt_prob, fmt_regret, fmt_return,
                                  interval_text)
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
-from rlstudy.stats import Interval, final_returns, t_interval, variance_ratio_interval
+from rlstudy.stats import Interval, final_returns, holm, t_interval, variance_ratio_interval
 
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
@@ -304,18 +304,23 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
     colors = {"better": VERDICT_COLORS["confirmed"], "worse": VERDICT_COLORS["refuted"],
               "inconclusive": VERDICT_COLORS["inconclusive"]}
     clip = 2.0
-    fig, ax = plt.subplots(figsize=(7.5, 0.3 * len(eff) + 1.0))
-    plot_forest(list(eff["label"]), [min(e.estimate, clip) for e in eff["effect"]],
-                [max(min(e.low, clip), -1.0) for e in eff["effect"]],
-                [min(e.high, clip) for e in eff["effect"]],
-                [colors[d] for d in eff["direction"]], ax=ax,
-                xlabel="change in regret, as a fraction of the unchanged run's")
+    n = len(eff)
+    decided = int((eff["direction"] != "inconclusive").sum())
+    kept = int(np.sum(holm(list(eff["p"])) < 0.05))
+    fig, ax = plt.subplots(figsize=(7.5, 0.2 * n + 1.0))
+    plot_forest(list(eff["label"]), [e.estimate for e in eff["effect"]],
+                [e.low for e in eff["effect"]], [e.high for e in eff["effect"]],
+                [colors[d] for d in eff["direction"]], ax=ax, limits=(-1.0, clip), fontsize=7,
+                xlabel="change in regret ÷ the unchanged run's mean regret")
     fig.tight_layout()
     return fig, (f"Figure {number}: what each defect or open choice does to regret (and the "
                  f"replica's all defects at once): the change against the run it alters (dot) "
-                 f"with Welch's 95% interval (bar), as a "
-                 f"fraction of that run's mean regret, clipped at +{clip:g}; red: decided worse, "
-                 f"green: decided better, grey: inconclusive.")
+                 f"with Welch's 95% interval (bar), as a fraction of that run's mean regret, "
+                 f"cut at −1 and +{clip:g} (a triangle marks a cut bar); red: decided worse, "
+                 f"green: decided better, grey: inconclusive. {fmt_count(n, 'comparison')}, "
+                 f"{decided} decided, each at the 5% level and not adjusted for the others "
+                 f"(about {0.05 * n:.0f} could look decided by chance alone); "
+                 f"{kept} stay decided after Holm's adjustment over the {n}.")
 
 
 def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:

@@ -20,7 +20,7 @@ from rlstudy.report.claims import (Claim, about, best_row_relation, converged_at
 from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import return_range, table_rows
-from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_regret, fmt_return
+from rlstudy.report.text import fmt_bar, fmt_episodes, fmt_lr, fmt_regret, fmt_return
 from rlstudy.report.verdicts import compare_means
 
 __all__ = ["check_claims"]
@@ -125,7 +125,7 @@ def _dqn_claims(w: _Wiring) -> None:
                                   "about 250, read from Figure 2", return_range(w.env)),
               w.pair is not None, miss)
         text = (f"Both types solve CartPole-v1: a last-100 mean return above "
-                f"{w.threshold:g} (Figure {fig}).")
+                f"{fmt_bar(w.threshold)} (Figure {fig}).")
         w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
                                    evaluation=_evaluations(w), original="solved, from Figure 2",
                                    limits=return_range(w.env)),
@@ -238,7 +238,7 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
         w.add(text, lambda: lower_values(s, text, w.store.seed_regrets(a),
                                          w.store.seed_regrets(b), lb, la,
                                          original=w.published_pair()), True, "")
-    text = (f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
+    text = (f"Both variants solve {w.env}: a last-100 mean return above {fmt_bar(w.threshold)} "
             f"(Figure {fig}).")
     w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
                                evaluation=_evaluations(w), original=f"solved, from Figure {fig}",

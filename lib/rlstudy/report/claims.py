@@ -17,8 +17,8 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.metrics import first_solved_episode
-from rlstudy.report.text import (fmt_episodes, fmt_lr, fmt_p, fmt_prob, fmt_regret, fmt_return,
-                                 interval_text)
+from rlstudy.report.text import (fmt_bar, fmt_episodes, fmt_lr, fmt_p, fmt_prob, fmt_regret,
+                                 fmt_return, interval_text)
 from rlstudy.report.verdicts import (Comparison, Verdict, at_least, combine,
                                      compare_means, directional, within)
 from rlstudy.stats import Interval, f_test_p, holm, t_interval, variance_ratio_interval
@@ -149,15 +149,16 @@ def sooner(section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray, label_
     never = (ea >= np.asarray(mat_a).shape[1]).all() and (eb >= np.asarray(mat_b).shape[1]).all()
     if never:
         return missing_claim(section, text, f"no seed reaches a trailing {window}-episode mean "
-                                            f"of {threshold:g}", original)
+                                            f"of {fmt_bar(threshold)}", original)
     claim = lower_values(section, text, ea, eb, label_a, label_b,
-                         f"first episode with a {window}-episode mean ≥ {threshold:g}",
+                         f"first episode with a {window}-episode mean ≥ {fmt_bar(threshold)}",
                          fmt_episodes, original)
     na = int((ea >= np.asarray(mat_a).shape[1]).sum())
     nb = int((eb >= np.asarray(mat_b).shape[1]).sum())
     if na or nb:
-        claim.sentence += (f" Seeds that never reach it (counted at the run's length): "
-                           f"{label_a} {na} of {ea.size}, {label_b} {nb} of {eb.size}.")
+        claim.sentence = (claim.sentence.rstrip(".") + f"; seeds that never reach it (counted "
+                          f"at the run's length): {label_a} {na} of {ea.size}, {label_b} {nb} of "
+                          f"{eb.size}.")
     return claim
 
 
@@ -174,7 +175,8 @@ def about(section: str, text: str, values: Mapping[str, Sequence[float]], target
         parts.append(f"{label} {fmt(ci.estimate)}")
         estimates.append(f"{label} {interval_text(ci, fmt)}")
     verdict = combine(verdicts, "all")
-    sentence = f"Mean {what}: {', '.join(parts)}; 'about {target:g}' is {lo:g}–{hi:g}."
+    sentence = (f"Mean {what}: {', '.join(parts)}; 'about {fmt_bar(target)}' is "
+                f"{fmt_bar(lo)}–{fmt_bar(hi)}.")
     return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
 
 
@@ -198,7 +200,8 @@ def solved(section: str, text: str, matrices: Mapping[str, np.ndarray], threshol
             part += f" (greedy evaluation {fmt_return(ev.estimate)}: {at_least(ev, threshold)})"
         parts.append(part)
     verdict = combine(verdicts, "all")
-    sentence = (f"Last-{window} training mean: {'; '.join(parts)}; the bar is {threshold:g}.")
+    sentence = (f"Last-{window} training mean: {'; '.join(parts)}; the bar is "
+                f"{fmt_bar(threshold)}.")
     return Claim(section, text, verdict, sentence, "; ".join(estimates), original)
 
 

@@ -17,7 +17,8 @@ from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret
 
-__all__ = ["single_defects", "explain_table", "claims_compared", "changed_claims"]
+__all__ = ["single_defects", "explain_table", "unexplained_sentences", "claims_compared",
+           "changed_claims"]
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -79,6 +80,46 @@ def explain_table(store: RunStore) -> pd.DataFrame:
         line["Closest single defect (per episode)"] = closest
         rows.append(line)
     return pd.DataFrame(rows)
+
+
+def unexplained_sentences(store: RunStore) -> list[str]:
+    """One sentence per table row whose published value lies outside the replica's 95%
+    interval: how far the replica stays from it, which single defect moves our corrected
+    run most (and where to), and what no defect we know explains."""
+    rep = reproduction(store)
+    singles = single_defects(store)
+    out = []
+    for _, r in rep.iterrows() if not rep.empty else ():
+        side = r["replica_position"]
+        if side not in ("below", "above"):
+            continue
+        ci, pub = r["replica_ci"], float(r["published"])
+        gap = (ci.high if side == "below" else ci.low) - pub
+        head = (f"{r['name']}: the replica's {fmt_regret(r['replica_mean'])} "
+                f"[{fmt_regret(ci.low)}, {fmt_regret(ci.high)}] is {side} the published "
+                f"{fmt_regret(pub)}")
+        if r["ours_position"] == "within":
+            out.append(f"{head}, while our corrected run's interval holds it "
+                       f"({fmt_regret(r['ours_mean'])}): here the defects together move the "
+                       f"result away from the published value, so none is needed to explain it.")
+            continue
+        options = singles.get(r["run_id"], [])
+        if options:
+            base = float(r["ours_mean"])
+            label, run = max(options, key=lambda o: abs(store.seed_regrets(o[1]).mean() - base))
+            moved = float(store.seed_regrets(run).mean())
+            what = (f"; of the single defects, {label} moves our corrected run most, from "
+                    f"{fmt_regret(base)} to {fmt_regret(moved)}")
+        else:
+            what = "; no single-defect run of this row exists"
+        rest = (f"even all defects at once stay at least {fmt_regret(abs(gap))} short of it "
+                f"(the replica's interval to the published value): a gap no defect we know "
+                f"explains" if side == "below" else
+                f"all defects at once overshoot it by at least {fmt_regret(abs(gap))} (the "
+                f"replica's interval to the published value): the original's run did better "
+                f"than its own code does here")
+        out.append(f"{head}{what}; {rest}.")
+    return out
 
 
 def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool = False

@@ -9,6 +9,7 @@ caption is also the image's alt text (:func:`rlstudy.report.html.figure_html`).
 from __future__ import annotations
 
 import math
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -18,6 +19,7 @@ from rlstudy.report.claims import Claim
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
 from rlstudy.report.tables import return_range, reproduction, run_label
+from rlstudy.report.text import fmt_bar
 
 __all__ = ["SMOOTH", "VERDICT_COLORS", "figure_curves", "figure_caption", "figure_plot",
            "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
@@ -40,7 +42,7 @@ def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
 def _band_text(env: str) -> str:
     return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
             f"interval, episode by episode (cut at the possible returns); dotted: the "
-            f"original's solved bar ({SEED_SOLVED[env]:g}).")
+            f"original's solved bar ({fmt_bar(SEED_SOLVED[env])}).")
 
 
 def figure_caption(store: RunStore, figure: int) -> str:
@@ -132,32 +134,32 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
     if not shown:
         return None, f"Figure {number}: no claim has an effect to draw."
     clip = 1.5
-    fig, ax = plt.subplots(figsize=(7.5, 0.3 * len(shown) + 1.0))
-    plot_forest([_short(c) for c in shown],
-                [float(np.clip(c.effect.estimate, -clip, clip)) for c in shown],
-                [float(np.clip(c.effect.low, -clip, clip)) for c in shown],
-                [float(np.clip(c.effect.high, -clip, clip)) for c in shown],
-                [VERDICT_COLORS[c.verdict] for c in shown], ax=ax,
+    labels = [_short(c) for c in shown]
+    fig, ax = plt.subplots(figsize=(7.5, 0.17 * sum(1 + lab.count("\n") for lab in labels)
+                                    + 0.12 * len(labels) + 1.0))
+    plot_forest(labels, [c.effect.estimate for c in shown], [c.effect.low for c in shown],
+                [c.effect.high for c in shown], [VERDICT_COLORS[c.verdict] for c in shown],
+                ax=ax, limits=(-clip, clip), fontsize=7,
                 xlabel="effect in the direction the original claims (fraction of the other "
                        "side's mean)")
-    ax.set_xlim(-clip * 1.05, clip * 1.05)
     fig.tight_layout()
     caption = (f"Figure {number}: {title or 'the original claims'} that compare two groups: "
                f"the estimated effect (dot) and its 95% interval (bar), as a fraction of the "
                f"other group's mean (for a claim about spread: 1 − the ratio of the spreads), "
-               f"clipped at ±{clip:g}; green confirmed, red refuted, grey inconclusive. Right of "
-               f"0: as the original claims.")
+               f"cut at ±{clip:g} (a triangle marks a cut bar); green confirmed, red refuted, "
+               f"grey inconclusive. Right of 0: as the original claims.")
     return fig, caption
 
 
-def _short(c: Claim, width: int = 78) -> str:
-    """'CartPole-v1: The baseline … (Figure 5, 20 seeds).': the claim's env first; a long
-    claim loses its middle, never its closing parenthesis (which names the figure or table)."""
+def _short(c: Claim, width: int = 64) -> str:
+    """'CartPole-v1: The baseline … (Figure 5, 20 seeds).': the claim's env first, wrapped
+    at ``width`` characters onto at most two lines; a longer claim loses the end of its
+    second line, never its closing parenthesis (which names the figure or table)."""
     env = c.section.rsplit(" on ", 1)[-1]
-    text = f"{env}: {c.text}"
-    if len(text) <= width:
-        return text
-    cut = text.rfind(" (")
-    tail = text[cut:] if 0 < cut and len(text) - cut < width // 2 else ""
-    return text[: width - len(tail) - 1].rstrip() + "…" + tail
-
+    lines = textwrap.wrap(f"{env}: {c.text}", width)
+    if len(lines) <= 2:
+        return "\n".join(lines)
+    rest = " ".join(lines[1:])
+    cut = rest.rfind(" (")
+    tail = rest[cut:] if 0 < cut and len(rest) - cut < width // 2 else ""
+    return lines[0] + "\n" + rest[: width - len(tail) - 1].rstrip() + "…" + tail

@@ -65,6 +65,7 @@ PRINT_CSS = """
     img, figure.rl-figure { break-inside: avoid; }
     table.rl-table tr, table.rl-short { break-inside: avoid; }  /* no row or short table cut */
     h1, h2, h3, p.caption { break-after: avoid; }  /* a caption stays with its table */
+    figure.rl-figure p.caption { break-after: auto; }  /* below its figure: may end a page */
     p.caption { break-inside: avoid; }
   }
 </style>

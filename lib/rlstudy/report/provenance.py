@@ -13,10 +13,11 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.report.store import RunStore, part_of
+from rlstudy.report.text import fmt_minutes
 from rlstudy.results import package_versions
 
 
-__all__ = ["timing_table", "timing_summary", "elapsed_s", "provenance_table"]
+__all__ = ["timing_table", "timing_summary", "elapsed_s", "busy_s", "provenance_table"]
 
 
 def timing_table(store: RunStore) -> pd.DataFrame:
@@ -35,7 +36,7 @@ def timing_table(store: RunStore) -> pd.DataFrame:
         "figure": [str(int(f)) if f == f and f is not None else "–" for f in r["figure"]],
         "seeds": r["n_seeds"], "episodes": [f"{int(e):,}" for e in r["episodes_run"]],
         "device": r["device"],
-        "wall time (min)": [f"from {src}" if isinstance(src, str) else f"{w / 60:.2f}"
+        "wall time (min)": [f"from {src}" if isinstance(src, str) else fmt_minutes(w)
                             for w, src in zip(r["wall_time_s"].astype(float), r["results_from"])],
         "env steps": [f"{int(n):,}" if n == n else "–" for n in r["seed_steps"].astype(float)],
         "env steps/s": ["–" if isinstance(src, str) or not w else f"{n / w:,.0f}"
@@ -44,16 +45,39 @@ def timing_table(store: RunStore) -> pd.DataFrame:
     }).reset_index(drop=True)
 
 
+def _spans(metas: Iterable[dict[str, Any]]) -> list[tuple[float, float]]:
+    """(start, finish) in epoch seconds of every timed run: its finish minus its training."""
+    return sorted((datetime.fromisoformat(m["finished_at"]).timestamp()
+                   - float(m.get("wall_time_s") or 0.0),
+                   datetime.fromisoformat(m["finished_at"]).timestamp())
+                  for m in metas if m.get("finished_at"))
+
+
 def elapsed_s(metas: Iterable[dict[str, Any]]) -> float | None:
     """Seconds from the earliest run's start (its finish minus its training time) to the
     latest run's finish; None without timestamps. Counts no notebook start-up, so it reads
     a little under the sweep's own total."""
-    spans = [(datetime.fromisoformat(m["finished_at"]), float(m.get("wall_time_s") or 0.0))
-             for m in metas if m.get("finished_at")]
+    spans = _spans(metas)
     if not spans:
         return None
-    start = min(t.timestamp() - w for t, w in spans)
-    return max(t.timestamp() for t, _ in spans) - start
+    return max(b for _, b in spans) - spans[0][0]
+
+
+def busy_s(metas: Iterable[dict[str, Any]]) -> float | None:
+    """Wall-clock seconds during which at least one run trained (the union of the runs'
+    training spans): the elapsed time less the pauses between sweeps; None without
+    timestamps."""
+    spans = _spans(metas)
+    if not spans:
+        return None
+    total, (start, end) = 0.0, spans[0]
+    for a, b in spans[1:]:
+        if a > end:
+            total += end - start
+            start, end = a, b
+        else:
+            end = max(end, b)
+    return total + end - start
 
 
 def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
@@ -72,16 +96,18 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
             versions.setdefault(k, set()).add(str(v))
     finished = sorted(m.get("finished_at") for m in metas if m.get("finished_at"))
     total = float(np.nansum([m.get("wall_time_s") or 0.0 for m in metas]))
-    span = elapsed_s(metas)
+    span, busy = elapsed_s(metas), busy_s(metas)
     rows = [
-        ("profile", profile),
+        ("profile (the settings the runs were trained with)", profile),
         ("runs", str(len(metas))),
         ("training time summed over the runs (one core each)",
-         f"{total / 60:,.1f} min ({total / 3600:,.2f} h)"),
-        ("elapsed, first run's start to last run's finish",
-         "–" if span is None else f"{span / 60:,.1f} min (runs trained side by side)"),
+         f"{fmt_minutes(total)} min ({total / 3600:,.2f} h)"),
+        ("wall time while at least one run trained",
+         "–" if busy is None else f"{fmt_minutes(busy)} min (runs trained side by side)"),
+        ("first run's start to last run's finish",
+         "–" if span is None else f"{fmt_minutes(span)} min (pauses between sweeps included)"),
         ("runs finished", f"{finished[0]} … {finished[-1]}" if finished else "–"),
-        ("git commits of the runs (each run's is in its meta.json)",
+        ("git commits of the runs (each run's is in its record)",
          uniq(m.get("git_commit") for m in metas)),
         ("machines of the runs", uniq(_machine(m.get("machine")) for m in metas)),
         ("devices", uniq(m.get("device") for m in metas)),
@@ -108,7 +134,7 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
         "Part": list(g.groups),
         "Runs": g.size().to_numpy(),
         "Seeds": g["n_seeds"].sum().to_numpy(),
-        "Training (min)": [f"{w / 60:,.1f}" for w in g["wall_time_s"].sum().to_numpy(float)],
+        "Training (min)": [fmt_minutes(w) for w in g["wall_time_s"].sum().to_numpy(float)],
         "Env steps/s": [f"{n / w:,.0f}" if w else "–" for n, w in
                     zip(g["seed_steps"].sum().to_numpy(float),
                         g["wall_time_s"].sum().to_numpy(float))],

@@ -13,9 +13,10 @@ from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import changed_claims
 from rlstudy.report.original import DEFECT_NAMES, SECTIONS
+from rlstudy.report.provenance import busy_s
 from rlstudy.report.store import RunStore, part_of, study_runs
-from rlstudy.report.tables import reproduction
-from rlstudy.report.text import fmt_count, fmt_pct
+from rlstudy.report.tables import never_learned_regrets, reproduction
+from rlstudy.report.text import fmt_count, fmt_minutes, fmt_pct, fmt_regret
 
 __all__ = ["summary_table", "summary_sentences", "part_times", "limitations"]
 
@@ -54,7 +55,7 @@ def _training_min(store: RunStore, algorithm: str | None, env: str | None) -> st
     r = r[r["results_from"].isna()]  # seeds taken from a wider run: timed there
     if algorithm is not None:
         r = r[(r["algorithm"] == algorithm) & (r["env"] == env)]
-    return f"{r['wall_time_s'].fillna(0).astype(float).sum() / 60:,.0f}" if len(r) else "–"
+    return fmt_minutes(r["wall_time_s"].fillna(0).astype(float).sum()) if len(r) else "–"
 
 
 def _largest_gap(part: pd.DataFrame) -> str:
@@ -116,14 +117,15 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
         text = (f"Of {len(claims)} checks of the original's claims we confirm "
                 f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
-                f"with these seeds ({holm} stay decided after Holm's adjustment).")
+                f"with these seeds ({holm} stay decided after Holm's adjustment)")
         if replica_claims:
             changed = len(changed_claims(claims, replica_claims))
-            text += f" Under the original's own code (the replica) {changed} verdicts differ."
-        out.append(text)
+            text += (f", and under the original's own code (the replica) "
+                     f"{fmt_count(changed, 'verdict')} {'differs' if changed == 1 else 'differ'}")
+        out.append(text + ".")
     dead = rep[rep["never_learned"] > 0]
     if not dead.empty:
-        out.append(_never_learned(dead))
+        out.append(_never_learned(store, dead))
     eff = ablation_effects(store)
     eff = eff[eff["single"].astype(bool)]
     if not eff.empty:
@@ -134,31 +136,36 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         out.append(f"Of the ablations, switching on {what} alone changes regret most: "
                    f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
                    f"{_configuration(store, biggest['reference'])} ({biggest['direction']}).")
-    times = [f"{part} {total / 60:,.0f} min ({fmt_count(n, 'run')})"
-             for part, n, total in part_times(store)]
+    times = [f"{part.removeprefix('the ')} {fmt_minutes(total)}"
+             for part, _, total in part_times(store)]
     if times:
         cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
                        if (m.get("machine") or {}).get("cpus")})
-        derived = sum(bool(m.get("results_from")) for m in store.meta.values())
-        reuse = ("" if not derived else
-                 "; 1 more run takes its seeds from a wider run and is timed there"
-                 if derived == 1 else
-                 f"; {derived} more runs take their seeds from wider runs and are timed there")
-        out.append(f"Training time, summed over the runs trained (each on one core of a "
-                   f"{'/'.join(cpus) or '?'}-core machine): {'; '.join(times)}{reuse}.")
+        trained = [m for m in store.meta.values() if not m.get("results_from")]
+        busy = busy_s(trained)
+        total = sum(float(m.get("wall_time_s") or 0.0) for m in trained)
+        out.append(f"The {fmt_count(len(trained), 'trained run')} took {fmt_minutes(total)} "
+                   f"min of training, summed ({', '.join(times)}), and "
+                   f"{fmt_minutes(busy)} min of wall time, side by side on a "
+                   f"{'/'.join(cpus) or '?'}-core machine.")
     return out
 
 
-def _never_learned(dead: pd.DataFrame) -> str:
-    """'2 seeds in 2 rows never learn (1 of 5 each in T7.2 and T8.4) ...'."""
+def _never_learned(store: RunStore, dead: pd.DataFrame) -> str:
+    """'2 seeds in 2 rows never learn (1 of 5 each in T7.2 and T8.4); without them those
+    rows' regret falls from ... to ..., against the published ... (Table 12).'"""
     most = int(dead["never_learned"].max())
     top = dead[dead["never_learned"] == most]
     names = " and ".join(", ".join(top["name"]).rsplit(", ", 1))
     where = (f"{most} of {int(top['seeds'].iloc[0])} each in {names}" if len(top) > 1
              else f"most in {names}, {most} of {int(top['seeds'].iloc[0])}")
+    moves = [never_learned_regrets(store, r)[2:] for r in dead["run_id"]]
+    falls = " and ".join(", ".join(f"from {a} to {b}" for a, b in moves).rsplit(", ", 1))
+    published = " and ".join(", ".join(fmt_regret(p) for p in dead["published"]).rsplit(", ", 1))
     return (f"{fmt_count(int(dead['never_learned'].sum()), 'seed')} in "
-            f"{fmt_count(len(dead), 'row')} never learn ({where}), which raises those rows' "
-            f"mean regret (section 8, Table 12).")
+            f"{fmt_count(len(dead), 'row')} never learn ({where}); without them "
+            f"{'that row' if len(dead) == 1 else 'those rows'}' regret falls {falls}, against "
+            f"the published {published} (section 8, Table 12).")
 
 
 def _configuration(store: RunStore, run_id: str) -> str:

@@ -20,15 +20,16 @@ from rlstudy.envs import OPTIMAL_RETURN, solved_threshold, time_limit
 from rlstudy.metrics import evaluation_means
 from rlstudy import layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
-from rlstudy.report.store import RunStore, figure_runs, other_runs, series_runs, table_runs
-from rlstudy.report.text import (bounds_text, fmt_count, fmt_lr, fmt_pm, fmt_regret, fmt_return,
-                                 interval_text)
+from rlstudy.report.store import (RunStore, figure_runs, many_seed_runs, other_runs, series_runs,
+                                  table_runs)
+from rlstudy.report.text import (bounds_text, fmt_bar, fmt_count, fmt_lr, fmt_pm, fmt_regret,
+                                 fmt_return, interval_text)
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
-           "position", "reproduction", "format_table", "never_learned", "failure_table", "solved_table", "other_runs_table", "missing_runs",
-           "REPLICA"]
+           "position", "reproduction", "format_table", "never_learned", "never_learned_regrets",
+           "failure_table", "solved_table", "other_runs_table", "missing_runs", "REPLICA"]
 
 REPLICA = "replica"  # the variant that runs the original's code, defects and all
 
@@ -171,25 +172,44 @@ def never_learned(store: RunStore, run_id: str, window: int = 20) -> np.ndarray:
     return best <= _floor(cfg) + 0.05 * span
 
 
+def never_learned_regrets(store: RunStore, run_id: str | None) -> tuple[int, str, str, str]:
+    """(seeds that never learn, '1 of 5', mean regret of all seeds, mean regret without
+    those) of one run; 0 and dashes for a run that is not there."""
+    if run_id is None or run_id not in store.returns:
+        return 0, "–", "–", "–"
+    dead = never_learned(store, run_id)
+    regrets = store.seed_regrets(run_id)
+    alive = regrets[~dead]
+    return (int(dead.sum()), f"{int(dead.sum())} of {dead.size}", fmt_regret(regrets.mean()),
+            fmt_regret(alive.mean()) if alive.size else "–")
+
+
 def failure_table(store: RunStore) -> pd.DataFrame:
-    """Per table row with a seed that never learns: how many of its seeds, our regret with
-    and without them, beside the published regret."""
+    """Per table row (ours or the replica's) and per wider figure run with a seed that never
+    learns (:func:`never_learned`): how many seeds, and the mean regret with / without them,
+    for our run and the replica's, beside the published regret. [rows, 6]"""
     rows = []
     for _, r in reproduction(store).iterrows():
-        dead = never_learned(store, r["run_id"])
-        if not dead.any():
-            continue
-        regrets = store.seed_regrets(r["run_id"])
-        alive = regrets[~dead]
-        rows.append({
-            "Row": r["name"], "Configuration": r["configuration"],
-            "Seeds that never learn": f"{int(dead.sum())} of {dead.size}",
-            "Ours: all seeds": fmt_regret(regrets.mean()),
-            "Ours: without them": fmt_regret(alive.mean()) if alive.size else "–",
-            "Published": fmt_regret(r["published"]),
-        })
-    return pd.DataFrame(rows, columns=["Row", "Configuration", "Seeds that never learn",
-                                       "Ours: all seeds", "Ours: without them", "Published"])
+        ours, rep = (never_learned_regrets(store, r["run_id"]),
+                     never_learned_regrets(store, r["replica_run_id"]))
+        if ours[0] or rep[0]:
+            rows.append((r["name"], r["configuration"], ours, rep, fmt_regret(r["published"])))
+    for fig in (5, 6):
+        for run_id, r in many_seed_runs(store, fig).iterrows():
+            ours = never_learned_regrets(store, str(run_id))
+            if ours[0]:
+                seeds = ours[1].split(" of ")[1]
+                rows.append((f"Figure {fig} ({seeds} seeds)", run_label(r), ours,
+                             (0, "–", "–", "–"), "–"))
+    return pd.DataFrame(
+        [{"Row": name, "Configuration": conf,
+          "Seeds that never learn: ours / replica": f"{o[1]} / {q[1]}",
+          "Ours: all seeds / without them": f"{o[2]} / {o[3]}",
+          "Replica: all seeds / without them": f"{q[2]} / {q[3]}",
+          "Published": pub} for name, conf, o, q, pub in rows],
+        columns=["Row", "Configuration", "Seeds that never learn: ours / replica",
+                 "Ours: all seeds / without them", "Replica: all seeds / without them",
+                 "Published"])
 
 
 def return_range(env: str) -> tuple[float, float] | None:
@@ -227,7 +247,7 @@ def solved_table(store: RunStore) -> pd.DataFrame:
                    "Greedy evaluation": interval_text(greedy, fmt_return)}
             for who, bar in bars.items():
                 row[f"{who.capitalize()}'s bar"] = (
-                    f"{bar:g}: {_bar(train, bar)} / " +
+                    f"{fmt_bar(bar)}: {_bar(train, bar)} / " +
                     (_bar(greedy, bar) if greedy is not None else "–"))
             rows.append(row)
     return pd.DataFrame(rows, columns=["Figure", "Run", "Seeds", "Training, last 100",

@@ -1,8 +1,9 @@
 """Number formats, one per quantity, and intervals as text.
 
 Regret is printed in thousands with one decimal ("160.2k"), regret per episode and returns
-with one decimal, learning rates as "1e-3", episodes as whole numbers, probabilities and
-p-values with two digits. Every table and sentence of the report formats through here.
+with one decimal, learning rates as "1e-3", episodes as whole numbers, minutes with one
+decimal, probabilities and p-values with two digits; a negative number takes the minus
+sign (−), not a hyphen. Every table and sentence of the report formats through here.
 """
 
 from __future__ import annotations
@@ -15,9 +16,9 @@ import numpy as np
 
 from rlstudy.stats import Interval
 
-__all__ = ["fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr",
+__all__ = ["fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr", "fmt_minutes", "fmt_bar",
            "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "fmt_count", "interval_text",
-           "bounds_text"]
+           "bounds_text", "minus"]
 
 Fmt = Callable[[float], str]
 
@@ -25,6 +26,11 @@ Fmt = Callable[[float], str]
 def _finite(x: Any) -> bool:
     return x is not None and isinstance(x, (int, float, np.integer, np.floating)) and \
         math.isfinite(float(x))
+
+
+def minus(text: str) -> str:
+    """A formatted number with its hyphen-minus written as the minus sign: -1.5 -> −1.5."""
+    return text.replace("-", "\u2212")
 
 
 def fmt_lr(x: Any) -> str:
@@ -37,12 +43,22 @@ def fmt_lr(x: Any) -> str:
 
 def fmt_regret(x: Any) -> str:
     """Regret (and differences of regret) in thousands: 160.2k."""
-    return f"{float(x) / 1000:,.1f}k" if _finite(x) else "–"
+    return minus(f"{float(x) / 1000:,.1f}k") if _finite(x) else "–"
 
 
 def fmt_return(x: Any) -> str:
     """A return or regret per episode: one decimal."""
-    return f"{float(x):,.1f}" if _finite(x) else "–"
+    return minus(f"{float(x):,.1f}") if _finite(x) else "–"
+
+
+def fmt_minutes(seconds: Any) -> str:
+    """A duration in minutes, one decimal: 62.2."""
+    return f"{float(seconds) / 60:,.1f}" if _finite(seconds) else "–"
+
+
+def fmt_bar(x: Any) -> str:
+    """A return bar or target, as short as it is exact: −100, 475, 250."""
+    return minus(f"{float(x):g}") if _finite(x) else "–"
 
 
 def fmt_number(x: Any) -> str:
@@ -50,12 +66,12 @@ def fmt_number(x: Any) -> str:
     if not _finite(x):
         return "–"
     x = float(x)
-    return f"{x:,.1f}" if abs(x) >= 10 else f"{x:,.3g}"
+    return minus(f"{x:,.1f}" if abs(x) >= 10 else f"{x:,.3g}")
 
 
 def fmt_episodes(x: Any) -> str:
     """An episode count or index."""
-    return f"{float(x):,.0f}" if _finite(x) else "–"
+    return minus(f"{float(x):,.0f}") if _finite(x) else "–"
 
 
 def fmt_count(n: int, noun: str) -> str:
@@ -78,7 +94,7 @@ def fmt_prob(x: Any) -> str:
 
 def fmt_pct(x: Any) -> str:
     """A fraction as a signed percentage: +12%."""
-    return f"{float(x) * 100:+.0f}%" if _finite(x) else "–"
+    return minus(f"{float(x) * 100:+.0f}%") if _finite(x) else "–"
 
 
 def fmt_pm(m: float, s: float, fmt: Fmt = fmt_regret) -> str:
