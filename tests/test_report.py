@@ -164,7 +164,7 @@ def test_smoke_report_builds(tmp_path, runs_root):
     for heading in ("Summary", "1 Method", "6 Ours against the published values",
                     "7 The original's claims", "8 Greedy evaluation and seeds that never learn",
                     "9 What explains the original's numbers", "10 Ablations", "11 Other runs",
-                    "12 Limitations", "13 Timing and provenance", "Appendix"):
+                    "12 Discussion and limitations", "13 Timing and provenance", "Appendix"):
         assert f">{heading}" in text, heading
     for i, ab in enumerate(A.ABLATIONS):
         assert f"10.{i + 1} {ab.title}" in text and f"<b>Table {15 + i}:</b>" in html
@@ -258,6 +258,26 @@ def test_the_summary_has_at_most_eight_sentences(store):
     for s in sentences:  # one sentence per bullet: no full stop before its end
         assert not re.search(r"[a-z0-9)]\. [A-Z]", s), s
     assert "min of wall time" in sentences[-1]
+
+
+def test_the_discussion_follows_where_the_published_values_sit(tmp_path, runs_root, store):
+    """One sentence per algorithm and one for the claims; a replica that misses most rows
+    says its code does not account for the published numbers."""
+    claims = R.check_claims(store)
+    said = R.discussion(store, claims, R.check_claims(store, series=R.REPLICA))
+    assert [s.split(":")[0] for s in said[:2]] == ["Dueling DQN", "REINFORCE"] and len(said) == 3
+    rep = R.reproduction(store)
+    for s, algo in zip(said, ("dqn", "reinforce")):
+        part = rep[rep["algorithm"] == algo]
+        held = int((part["replica_position"] == "within").sum())
+        assert f"holds the published value on {held} of {len(part)} rows" in s
+        assert ("does not account" in s) == (2 * held <= len(part))
+    root = tmp_path / "runs"  # a replica far from every published value
+    shutil.copytree(runs_root, root, ignore=shutil.ignore_patterns("replica"))
+    write_replica_runs(root, speed=0.05)
+    far = R.load_runs(root)
+    said = R.discussion(far, R.check_claims(far), R.check_claims(far, series=R.REPLICA))
+    assert len(said) == 3 and all("does not account" in s for s in said[:2])
 
 
 def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store):

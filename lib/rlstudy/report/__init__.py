@@ -35,7 +35,7 @@ from rlstudy.report.provenance import (busy_s, elapsed_s, provenance_table, timi
 from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_runs,
                                   many_seed_runs, other_runs, study_runs, table_runs,
                                   variant_label)
-from rlstudy.report.summary import limitations, summary_sentences, summary_table
+from rlstudy.report.summary import discussion, limitations, summary_sentences, summary_table
 from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format_table, missing_runs,
                                    other_runs_table, reproduction, run_label, solved_table,
                                    table_rows)
@@ -53,7 +53,8 @@ __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentenc
            "FigureSpec", "TableSpec", "seed_episodes", "PRINT_CSS", "elapsed_s", "busy_s",
            "provenance_table", "timing_table", "RunStore", "discover_runs", "figure_runs",
            "load_runs", "many_seed_runs", "other_runs", "study_runs", "table_runs",
-           "variant_label", "limitations", "summary_sentences", "curves_plot", "timing_summary",
+           "variant_label", "discussion", "limitations", "summary_sentences", "curves_plot",
+           "timing_summary",
            "defects_table", "summary_table", "REPLICA", "failure_table",
            "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",
            "table_rows"]

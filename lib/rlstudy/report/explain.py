@@ -15,7 +15,7 @@ from rlstudy.report.claims import Claim
 from rlstudy.report.original import DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
-from rlstudy.report.text import fmt_regret
+from rlstudy.report.text import fmt_regret, minus
 
 __all__ = ["single_defects", "explain_table", "unexplained_sentences", "claims_compared",
            "changed_claims"]
@@ -73,7 +73,7 @@ def explain_table(store: RunStore) -> pd.DataFrame:
                 best = min(options, key=lambda o: abs(_per_episode(store, o[1]) - pub))
                 moved = _per_episode(store, best[1])
                 closest = (f"{best[0]}: {moved:,.1f} per episode vs published {pub:,.1f} "
-                           f"(gap {moved - pub:+,.1f})")
+                           f"(gap {minus(f'{moved - pub:+,.1f}')})")
             else:
                 closest = ("no single-defect run of this row (its defects only all at once, "
                            "in the replica)")

@@ -18,7 +18,7 @@ from rlstudy.report.store import RunStore, part_of, study_runs
 from rlstudy.report.tables import never_learned_regrets, reproduction
 from rlstudy.report.text import fmt_count, fmt_minutes, fmt_pct, fmt_regret
 
-__all__ = ["summary_table", "summary_sentences", "part_times", "limitations"]
+__all__ = ["summary_table", "summary_sentences", "part_times", "discussion", "limitations"]
 
 
 def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
@@ -112,43 +112,57 @@ def summary_sentences(store: RunStore, claims: list[Claim],
         out.append(f"Run as the original's code ran, all its defects at once, the replica holds "
                    f"the published value within its interval on {held} of {len(run)} rows.")
     if claims:
-        n = {v: sum(c.verdict == v for c in claims) for v in ("confirmed", "refuted",
-                                                               "inconclusive")}
-        holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
-        text = (f"Of {len(claims)} checks of the original's claims we confirm "
-                f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
-                f"with these seeds ({holm} stay decided after Holm's adjustment)")
-        if replica_claims:
-            changed = len(changed_claims(claims, replica_claims))
-            text += (f", and under the original's own code (the replica) "
-                     f"{fmt_count(changed, 'verdict')} {'differs' if changed == 1 else 'differ'}")
-        out.append(text + ".")
+        out.append(_claims_sentence(claims, replica_claims))
     dead = rep[rep["never_learned"] > 0]
     if not dead.empty:
         out.append(_never_learned(store, dead))
+    out += _ablation_sentence(store) + _timing_sentence(store)
+    return out
+
+
+def _claims_sentence(claims: list[Claim], replica_claims: list[Claim] | None) -> str:
+    """'Of 37 checks ... we confirm 8, refute 6 and cannot decide 23 ..., and under the
+    original's own code (the replica) 7 verdicts differ.'"""
+    n = {v: sum(c.verdict == v for c in claims) for v in ("confirmed", "refuted", "inconclusive")}
+    holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
+    text = (f"Of {len(claims)} checks of the original's claims we confirm "
+            f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
+            f"with these seeds ({holm} stay decided after Holm's adjustment)")
+    if replica_claims:
+        changed = len(changed_claims(claims, replica_claims))
+        text += (f", and under the original's own code (the replica) "
+                 f"{fmt_count(changed, 'verdict')} {'differs' if changed == 1 else 'differ'}")
+    return text + "."
+
+
+def _ablation_sentence(store: RunStore) -> list[str]:
+    """The single change of the ablations that moves regret most (none without ablations)."""
     eff = ablation_effects(store)
     eff = eff[eff["single"].astype(bool)]
-    if not eff.empty:
-        biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
-        d = biggest["defect"]
-        what = (f"defect {int(d)} ({DEFECT_NAMES[int(d)]})" if d is not None and d == d
-                else f"'{biggest['variant']}' (a choice, not a defect)")
-        out.append(f"Of the ablations, switching on {what} alone changes regret most: "
-                   f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
-                   f"{_configuration(store, biggest['reference'])} ({biggest['direction']}).")
+    if eff.empty:
+        return []
+    biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
+    d = biggest["defect"]
+    what = (f"defect {int(d)} ({DEFECT_NAMES[int(d)]})" if d is not None and d == d
+            else f"'{biggest['variant']}' (a choice, not a defect)")
+    return [f"Of the ablations, switching on {what} alone changes regret most: "
+            f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
+            f"{_configuration(store, biggest['reference'])} ({biggest['direction']})."]
+
+
+def _timing_sentence(store: RunStore) -> list[str]:
+    """Training summed per part and the wall time while runs trained (none without runs)."""
     times = [f"{part.removeprefix('the ')} {fmt_minutes(total)}"
              for part, _, total in part_times(store)]
-    if times:
-        cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
-                       if (m.get("machine") or {}).get("cpus")})
-        trained = [m for m in store.meta.values() if not m.get("results_from")]
-        busy = busy_s(trained)
-        total = sum(float(m.get("wall_time_s") or 0.0) for m in trained)
-        out.append(f"The {fmt_count(len(trained), 'trained run')} took {fmt_minutes(total)} "
-                   f"min of training, summed ({', '.join(times)}), and "
-                   f"{fmt_minutes(busy)} min of wall time, side by side on a "
-                   f"{'/'.join(cpus) or '?'}-core machine.")
-    return out
+    if not times:
+        return []
+    cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
+                   if (m.get("machine") or {}).get("cpus")})
+    trained = [m for m in store.meta.values() if not m.get("results_from")]
+    total = sum(float(m.get("wall_time_s") or 0.0) for m in trained)
+    return [f"The {fmt_count(len(trained), 'trained run')} took {fmt_minutes(total)} min of "
+            f"training, summed ({', '.join(times)}), and {fmt_minutes(busy_s(trained))} min of "
+            f"wall time, side by side on a {'/'.join(cpus) or '?'}-core machine."]
 
 
 def _never_learned(store: RunStore, dead: pd.DataFrame) -> str:
@@ -177,6 +191,52 @@ def _configuration(store: RunStore, run_id: str) -> str:
         if r["figure"] == r["figure"] and r["figure"] is not None:
             return f"Figure {int(r['figure'])}'s configuration"
     return "its configuration"
+
+
+def discussion(store: RunStore, claims: list[Claim],
+               replica_claims: list[Claim] | None = None) -> list[str]:
+    """What the numbers say, per algorithm and for the claims, generated: where the published
+    values sit against our corrected code and the replica, which single defects change
+    regret decidedly on their own, and how many conclusions change with the code."""
+    rep = reproduction(store)
+    if rep.empty:
+        return []
+    eff = ablation_effects(store)
+    eff = eff[eff["single"].astype(bool) & (eff["direction"] != "inconclusive")]
+    algo_of = {r: store.runs.loc[r, "algorithm"] for r in eff["reference"]
+               if r in store.runs.index}
+    out = []
+    for algo, name in (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE")):
+        part = rep[rep["algorithm"] == algo]
+        if part.empty:
+            continue
+        b, w, a = _counts(part, "ours_position")
+        held = int((part["replica_position"] == "within").sum())
+        mine = eff[eff["reference"].map(lambda r: algo_of.get(r) == algo).astype(bool)]
+        moved = []
+        for d in sorted({int(d) for d in mine["defect"] if d is not None and d == d}):
+            e = [x.estimate for x, k in zip(mine["effect"], mine["defect"]) if k == d]
+            span = fmt_pct(e[0]) if len(e) == 1 else f"{fmt_pct(min(e))} to {fmt_pct(max(e))}"
+            moved.append(f"defect {d} ({DEFECT_NAMES[d]}, {span})")
+        alone = (f"on its own only {' and '.join(moved)} "
+                 f"{'changes' if len(moved) == 1 else 'change'} regret decidedly"
+                 if moved else "no single defect changes regret decidedly on its own")
+        if 2 * held <= len(part):
+            whose = "its code as listed does not account for most of its published numbers"
+        elif 2 * w > len(part):
+            whose = "its numbers agree with both codes, so here its defects change little"
+        else:
+            whose = ("its published numbers are those of its own code, defects included, and "
+                     "correcting the code changes them")
+        out.append(f"{name}: the replica holds the published value on {held} of {len(part)} "
+                   f"rows and our corrected code on {w or 'none'} ({b} below, {a} above): "
+                   f"{whose}; {alone} (Figure 9).")
+    if replica_claims:
+        changed = len(changed_claims(claims, replica_claims))
+        out.append(f"{changed} of the {len(claims)} checks of the original's claims get another "
+                   f"verdict under its own code (Table 14): those conclusions depend on its "
+                   f"defects, not only on the methods it compares.")
+    return out
 
 
 def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
