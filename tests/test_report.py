@@ -262,25 +262,42 @@ def test_the_summary_has_at_most_eight_sentences(store):
 
 def test_the_discussion_follows_where_the_published_values_sit(tmp_path, runs_root, store):
     """One sentence per algorithm and one for the claims; a replica that misses most rows
-    says its code does not account for the published numbers."""
+    says its code does not account for the published numbers; a defect is said to change
+    regret after Holm's adjustment only where an adjusted comparison decides."""
     claims = R.check_claims(store)
     said = R.discussion(store, claims, R.check_claims(store, series=R.REPLICA))
     assert [s.split(":")[0] for s in said[:2]] == ["Dueling DQN", "REINFORCE"] and len(said) == 3
-    rep = R.reproduction(store)
+    rep, eff = R.reproduction(store), R.ablation_effects(store)
     for s, algo in zip(said, ("dqn", "reinforce")):
         part = rep[rep["algorithm"] == algo]
         held = int((part["replica_position"] == "within").sum())
         assert f"holds the published value on {held} of {len(part)} rows" in s
         assert ("does not account" in s) == (2 * held <= len(part))
-    root = tmp_path / "runs"  # a replica far from every published value
-    shutil.copytree(runs_root, root, ignore=shutil.ignore_patterns("replica"))
-    write_replica_runs(root, speed=0.05)
-    far = R.load_runs(root)
-    said = R.discussion(far, R.check_claims(far), R.check_claims(far, series=R.REPLICA))
-    assert len(said) == 3 and all("does not account" in s for s in said[:2])
+        mine = eff[eff["single"].astype(bool) & eff["reference"].map(
+            lambda r: store.runs.loc[r, "algorithm"] == algo).astype(bool)]
+        assert ("after Holm's adjustment (" in s) == bool(
+            (mine["holm_direction"] != "inconclusive").any())
+    assert said[2].startswith("Of the ") and "turn" in said[2]
 
 
-def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store):
+def test_the_discussion_and_summary_say_nothing_of_runs_that_are_not_there(tmp_path, runs_root):
+    root = tmp_path / "runs"  # the study alone: no replica, no ablation
+    shutil.copytree(runs_root, root, ignore=shutil.ignore_patterns("replica", "ablations"))
+    store = R.load_runs(root)
+    claims = R.check_claims(store)
+    replica = R.check_claims(store, series=R.REPLICA)
+    said = R.discussion(store, claims, replica)
+    assert len(said) == 2  # no claims sentence: the replica checks none
+    assert not any("replica" in s or "Figure 9" in s for s in said), said
+    rep = R.reproduction(store)
+    within = int((rep[rep["algorithm"] == "dqn"]["ours_position"] == "within").sum())
+    assert said[0].startswith(f"Dueling DQN: our corrected code holds the published value on "
+                              f"{within or 'none'} of {int((rep['algorithm'] == 'dqn').sum())}")
+    summary = " ".join(R.summary_sentences(store, claims, replica))
+    assert "replica" not in summary and "ablations" not in summary
+
+
+def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store, monkeypatch):
     rep = R.reproduction(store)
     missed = rep[rep["replica_position"].isin(["below", "above"])]
     sentences = R.unexplained_sentences(store)
@@ -288,10 +305,25 @@ def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store
     for (_, r), s in zip(missed.iterrows(), sentences):
         assert s.startswith(f"{r['name']}: the replica's") and f"is {r['replica_position']}" in s
         if r["ours_position"] == "within":
-            assert "none is needed" in s
+            assert "no defect is needed" in s
         else:
             assert ("short of it" in s) == (r["replica_position"] == "below")
             assert ("overshoot" in s) == (r["replica_position"] == "above")
+    # the single defect named is Table 13's: the one closest to the published value
+    from rlstudy.report import explain
+
+    row = missed[missed["ours_position"] != "within"].iloc[0]
+    others = [i for i in store.runs.index if i.startswith("dqn/") and i != row["run_id"]][:3]
+    singles = {row["run_id"]: [(f"defect {k + 1} (x)", run) for k, run in enumerate(others)]}
+    monkeypatch.setattr(explain, "single_defects", lambda _store: singles)
+    label, per_episode = explain.closest_single(store, row, singles)
+    pub = row["published_per_episode"]
+    assert all(abs(per_episode - pub) <= abs(store.seed_regrets(r).mean()
+                                              / store.matrix(r).shape[1] - pub) for r in others)
+    said = explain.unexplained_sentences(store)[list(missed["name"]).index(row["name"])]
+    assert f"{label} comes closest" in said
+    table = explain.explain_table(store).set_index("Row")
+    assert table.loc[row["name"], "Closest single defect (per episode)"].startswith(label)
 
 
 def test_reproduction_places_each_row_against_the_published_value(store):
@@ -412,3 +444,5 @@ def test_numbers_are_formatted_one_way_per_quantity():
     assert T.fmt_bar(475.0) == "475" and T.fmt_pct(-0.5) == "\u221250%"
     assert T.fmt_minutes(3732.0) == "62.2" and T.fmt_minutes(None) == "–"
     assert T.fmt_lr(1e-3) == "1e-3"  # an exponent keeps its hyphen: 1e-3, as in the configs
+    assert T.fmt_number(-1e-5) == "\u22121e-05" and T.fmt_return(2.5, signed=True) == "+2.5"
+    assert T.fmt_return(-2.5, signed=True) == "\u22122.5"

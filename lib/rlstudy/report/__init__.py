@@ -7,11 +7,11 @@ report as data: citation, tables, figures, sections, defects), ``text`` (number 
 ``verdicts`` (the one verdict rule), ``store`` (finding and loading runs), ``tables``,
 ``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
 reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
-``summary`` (the first page), ``html`` (fragments), ``page`` (the CSS), ``build``
-(papermill -> nbconvert -> WeasyPrint). Which run belongs where
-comes from each run's meta.json config: ``table`` and ``row`` place it in one of Tables
-1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file only
-re-exports.
+``summary`` (the first page), ``conclusions`` (discussion and limitations), ``html``
+(fragments), ``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which
+run belongs where comes from each run's meta.json config: ``table`` and ``row`` place it in
+one of Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
+only re-exports.
 """
 
 from rlstudy.report.ablations import (ABLATIONS, ablation_effects, ablation_figure,
@@ -35,8 +35,10 @@ from rlstudy.report.provenance import (busy_s, elapsed_s, provenance_table, timi
 from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_runs,
                                   many_seed_runs, other_runs, study_runs, table_runs,
                                   variant_label)
-from rlstudy.report.summary import discussion, limitations, summary_sentences, summary_table
-from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format_table, missing_runs,
+from rlstudy.report.conclusions import discussion, limitations
+from rlstudy.report.summary import summary_sentences, summary_table
+from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format_table,
+                                   missing_runs, never_learned_rule,
                                    other_runs_table, reproduction, run_label, solved_table,
                                    table_rows)
 
@@ -55,6 +57,6 @@ __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentenc
            "load_runs", "many_seed_runs", "other_runs", "study_runs", "table_runs",
            "variant_label", "discussion", "limitations", "summary_sentences", "curves_plot",
            "timing_summary",
-           "defects_table", "summary_table", "REPLICA", "failure_table",
+           "defects_table", "summary_table", "REPLICA", "failure_table", "never_learned_rule",
            "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",
            "table_rows"]

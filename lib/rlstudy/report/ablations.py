@@ -269,8 +269,9 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
     whether it is one change (not the replica's all at once), the defect it switches on (or
     None), the variant's label, the run it changes, a plot label, the effect on regret
     (variant − the run it changes, Welch's 95% interval) as a fraction of that run's mean
-    regret, and the direction (better / worse / inconclusive); a pair of runs two ablations
-    share appears once."""
+    regret, the direction (better / worse / inconclusive), the p-value, and the direction
+    after Holm's adjustment over every comparison with a p-value (``holm_direction``); a pair
+    of runs two ablations share appears once."""
     rows, seen = [], set()
     for ab in ABLATIONS:
         for g in ab.groups:
@@ -288,8 +289,12 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
                              "effect": Interval(c.diff.estimate / scale, c.diff.low / scale,
                                                 c.diff.high / scale),
                              "direction": direction(c), "p": c.p_value})
-    return pd.DataFrame(rows, columns=["ablation", "env", "single", "defect", "variant",
-                                       "reference", "label", "effect", "direction", "p"])
+    out = pd.DataFrame(rows, columns=["ablation", "env", "single", "defect", "variant",
+                                      "reference", "label", "effect", "direction", "p"])
+    adjusted = holm(list(out["p"]))
+    out["holm_direction"] = [d if q < 0.05 else "inconclusive"
+                             for d, q in zip(out["direction"], adjusted)]
+    return out
 
 
 def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
@@ -305,8 +310,9 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
               "inconclusive": VERDICT_COLORS["inconclusive"]}
     clip = 2.0
     n = len(eff)
+    tested = int(eff["p"].map(lambda p: p == p).sum())  # a comparison with a p-value
     decided = int((eff["direction"] != "inconclusive").sum())
-    kept = int(np.sum(holm(list(eff["p"])) < 0.05))
+    kept = int((eff["holm_direction"] != "inconclusive").sum())
     fig, ax = plt.subplots(figsize=(7.5, 0.2 * n + 1.0))
     plot_forest(list(eff["label"]), [e.estimate for e in eff["effect"]],
                 [e.low for e in eff["effect"]], [e.high for e in eff["effect"]],
@@ -317,10 +323,10 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
                  f"replica's all defects at once): the change against the run it alters (dot) "
                  f"with Welch's 95% interval (bar), as a fraction of that run's mean regret, "
                  f"cut at −1 and +{clip:g} (a triangle marks a cut bar); red: decided worse, "
-                 f"green: decided better, grey: inconclusive. {fmt_count(n, 'comparison')}, "
-                 f"{decided} decided, each at the 5% level and not adjusted for the others "
-                 f"(about {0.05 * n:.0f} could look decided by chance alone); "
-                 f"{kept} stay decided after Holm's adjustment over the {n}.")
+                 f"green: decided better, grey: inconclusive. {fmt_count(tested, 'comparison')} "
+                 f"with a p-value, {decided} decided, each at the 5% level and not adjusted "
+                 f"for the others (about {round(0.05 * tested)} could look decided by chance "
+                 f"alone); {kept} stay decided after Holm's adjustment over the {tested}.")
 
 
 def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:

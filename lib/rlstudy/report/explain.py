@@ -15,10 +15,10 @@ from rlstudy.report.claims import Claim
 from rlstudy.report.original import DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
-from rlstudy.report.text import fmt_regret, minus
+from rlstudy.report.text import fmt_regret, fmt_return
 
-__all__ = ["single_defects", "explain_table", "unexplained_sentences", "claims_compared",
-           "changed_claims"]
+__all__ = ["single_defects", "closest_single", "explain_table", "unexplained_sentences",
+           "claims_compared", "checked_claims", "changed_claims"]
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -45,6 +45,19 @@ def _per_episode(store: RunStore, run_id: str) -> float:
     return float(store.seed_regrets(run_id).mean() / store.matrix(run_id).shape[1])
 
 
+def closest_single(store: RunStore, row: pd.Series,
+                   singles: dict[str, list[tuple[str, str]]]) -> tuple[str, float] | None:
+    """For a row of :func:`~rlstudy.report.tables.reproduction`: (label, regret per episode)
+    of the single-defect run of its configuration whose mean regret per episode comes
+    closest to the published value; None without such a run or a published value."""
+    options = singles.get(row["run_id"], [])
+    if not options or not math.isfinite(row["published_per_episode"]):
+        return None
+    pub = float(row["published_per_episode"])
+    label, run = min(options, key=lambda o: abs(_per_episode(store, o[1]) - pub))
+    return label, _per_episode(store, run)
+
+
 def explain_table(store: RunStore) -> pd.DataFrame:
     """One line per table row: published, replica and corrected regret (mean ± std over
     seeds), whether the published value lies in the replica's 95% interval, and for a row
@@ -65,15 +78,13 @@ def explain_table(store: RunStore) -> pd.DataFrame:
                                       "above": "no (higher)", "–": "–"}[r["replica_position"]]}
         closest = "–"
         if r["replica_position"] in ("below", "above"):
-            options = singles.get(r["run_id"], [])
+            best = closest_single(store, r, singles)
+            pub = float(r["published_per_episode"])
             if r["ours_position"] == "within":
                 closest = "none needed: our corrected run's interval holds the published value"
-            elif options and math.isfinite(r["published_per_episode"]):
-                pub = float(r["published_per_episode"])
-                best = min(options, key=lambda o: abs(_per_episode(store, o[1]) - pub))
-                moved = _per_episode(store, best[1])
-                closest = (f"{best[0]}: {moved:,.1f} per episode vs published {pub:,.1f} "
-                           f"(gap {minus(f'{moved - pub:+,.1f}')})")
+            elif best is not None:
+                closest = (f"{best[0]}: {fmt_return(best[1])} per episode vs published "
+                           f"{fmt_return(pub)} (gap {fmt_return(best[1] - pub, signed=True)})")
             else:
                 closest = ("no single-defect run of this row (its defects only all at once, "
                            "in the replica)")
@@ -84,8 +95,8 @@ def explain_table(store: RunStore) -> pd.DataFrame:
 
 def unexplained_sentences(store: RunStore) -> list[str]:
     """One sentence per table row whose published value lies outside the replica's 95%
-    interval: how far the replica stays from it, which single defect moves our corrected
-    run most (and where to), and what no defect we know explains."""
+    interval: how far the replica's interval stays from it, the single defect that comes
+    closest (Table 13's choice), and the gap no defect we know explains."""
     rep = reproduction(store)
     singles = single_defects(store)
     out = []
@@ -99,19 +110,14 @@ def unexplained_sentences(store: RunStore) -> list[str]:
                 f"[{fmt_regret(ci.low)}, {fmt_regret(ci.high)}] is {side} the published "
                 f"{fmt_regret(pub)}")
         if r["ours_position"] == "within":
-            out.append(f"{head}, while our corrected run's interval holds it "
-                       f"({fmt_regret(r['ours_mean'])}): here the defects together move the "
-                       f"result away from the published value, so none is needed to explain it.")
+            oc = r["ours_ci"]
+            out.append(f"{head}, and our corrected run's interval [{fmt_regret(oc.low)}, "
+                       f"{fmt_regret(oc.high)}] holds it: no defect is needed to explain it.")
             continue
-        options = singles.get(r["run_id"], [])
-        if options:
-            base = float(r["ours_mean"])
-            label, run = max(options, key=lambda o: abs(store.seed_regrets(o[1]).mean() - base))
-            moved = float(store.seed_regrets(run).mean())
-            what = (f"; of the single defects, {label} moves our corrected run most, from "
-                    f"{fmt_regret(base)} to {fmt_regret(moved)}")
-        else:
-            what = "; no single-defect run of this row exists"
+        best = closest_single(store, r, singles)
+        what = (f"; of the single defects, {best[0]} comes closest, to "
+                f"{fmt_regret(best[1] * r['episodes'])}" if best is not None else
+                "; no single-defect run of this row exists")
         rest = (f"even all defects at once stay at least {fmt_regret(abs(gap))} short of it "
                 f"(the replica's interval to the published value): a gap no defect we know "
                 f"explains" if side == "below" else
@@ -127,7 +133,7 @@ def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool 
     """The original's claims decided on our corrected runs and on the replica's, side by side
     (matched by section and text; "not checked" where the replica has no runs for it);
     ``changed_only``: just those whose verdicts differ (:func:`changed_claims`)."""
-    by = _checked(replica)
+    by = checked_claims(replica)
     rows = []
     for c in ours:
         q = by.get((c.section, c.text))
@@ -139,7 +145,7 @@ def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool 
     return pd.DataFrame(rows)
 
 
-def _checked(claims: list[Claim]) -> dict[tuple[str, str], Claim]:
+def checked_claims(claims: list[Claim]) -> dict[tuple[str, str], Claim]:
     """The claims that could be checked (their runs exist), by (section, text)."""
     return {(c.section, c.text): c for c in claims if "missing" not in c.numbers}
 
@@ -147,7 +153,7 @@ def _checked(claims: list[Claim]) -> dict[tuple[str, str], Claim]:
 def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim, Claim]]:
     """(ours, replica's) pairs whose verdicts differ; a claim the replica cannot check (its
     runs are missing) is not a difference."""
-    by = _checked(replica)
+    by = checked_claims(replica)
     return [(c, by[(c.section, c.text)]) for c in ours
             if (c.section, c.text) in by and by[(c.section, c.text)].verdict != c.verdict]
 

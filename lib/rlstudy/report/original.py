@@ -9,7 +9,10 @@ from dataclasses import dataclass
 
 
 __all__ = ["CITATION", "Defect", "DEFECTS", "DEFECT_NAMES", "TableSpec", "FigureSpec", "SEED_TABLES",
-           "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS"]
+           "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS", "ALGORITHMS"]
+
+#: The study's two algorithms (config name, the report's words), in the report's order.
+ALGORITHMS = (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE"))
 
 #: The original report, as its title page gives it.
 CITATION = ("S. B. Gadipudi and S. S. Ramanujam, \u201cCS6700: Reinforcement Learning, "

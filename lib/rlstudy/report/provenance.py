@@ -101,7 +101,7 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
         ("profile (the settings the runs were trained with)", profile),
         ("runs", str(len(metas))),
         ("training time summed over the runs (one core each)",
-         f"{fmt_minutes(total)} min ({total / 3600:,.2f} h)"),
+         f"{fmt_minutes(total)} min"),
         ("wall time while at least one run trained",
          "–" if busy is None else f"{fmt_minutes(busy)} min (runs trained side by side)"),
         ("first run's start to last run's finish",

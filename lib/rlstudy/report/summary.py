@@ -11,14 +11,14 @@ import pandas as pd
 
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
-from rlstudy.report.explain import changed_claims
-from rlstudy.report.original import DEFECT_NAMES, SECTIONS
+from rlstudy.report.explain import changed_claims, checked_claims
+from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES, SECTIONS, SEED_FIGURES
 from rlstudy.report.provenance import busy_s
-from rlstudy.report.store import RunStore, part_of, study_runs
+from rlstudy.report.store import RunStore, many_seed_runs, part_of, study_runs
 from rlstudy.report.tables import never_learned_regrets, reproduction
-from rlstudy.report.text import fmt_count, fmt_minutes, fmt_pct, fmt_regret
+from rlstudy.report.text import and_list, fmt_count, fmt_minutes, fmt_pct, fmt_regret
 
-__all__ = ["summary_table", "summary_sentences", "part_times", "discussion", "limitations"]
+__all__ = ["summary_table", "summary_sentences", "part_times"]
 
 
 def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
@@ -77,13 +77,13 @@ def part_times(store: RunStore) -> list[tuple[str, int, float]]:
     for run_id, meta in store.meta.items():
         if not meta.get("results_from"):  # seeds taken from a wider run: timed there
             parts.setdefault(part_of(store, run_id), []).append(meta)
-    return [(f"the {k}", len(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
+    return [(k, len(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
             for k, v in parts.items() if v]
 
 
 def summary_sentences(store: RunStore, claims: list[Claim],
                       replica_claims: list[Claim] | None = None) -> list[str]:
-    """5-8 sentences, each generated from the numbers: the reproduction per algorithm, the
+    """At most 8 sentences, each generated from the numbers: the reproduction per algorithm, the
     replica, the claims, the seeds that never learn, the largest defect, the wall time."""
     rep = reproduction(store)
     out: list[str] = []
@@ -95,7 +95,7 @@ def summary_sentences(store: RunStore, claims: list[Claim],
                f"({' or '.join(map(str, seeds))} seeds each): our regret is below the published "
                f"value on {b} rows, holds it within its 95% interval on {w} and is above it "
                f"on {a}.")
-    for algo, name in (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE")):
+    for algo, name in ALGORITHMS:
         part = rep[rep["algorithm"] == algo]
         if part.empty:
             continue
@@ -121,17 +121,20 @@ def summary_sentences(store: RunStore, claims: list[Claim],
 
 
 def _claims_sentence(claims: list[Claim], replica_claims: list[Claim] | None) -> str:
-    """'Of 37 checks ... we confirm 8, refute 6 and cannot decide 23 ..., and under the
-    original's own code (the replica) 7 verdicts differ.'"""
+    """'Of 37 checks ... we confirm 8, refute 6 and cannot decide 23 ..., and 7 of the 30
+    that the replica can check get another verdict under the original's own code.'"""
     n = {v: sum(c.verdict == v for c in claims) for v in ("confirmed", "refuted", "inconclusive")}
     holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
     text = (f"Of {len(claims)} checks of the original's claims we confirm "
             f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
             f"with these seeds ({holm} stay decided after Holm's adjustment)")
-    if replica_claims:
-        changed = len(changed_claims(claims, replica_claims))
-        text += (f", and under the original's own code (the replica) "
-                 f"{fmt_count(changed, 'verdict')} {'differs' if changed == 1 else 'differ'}")
+    checkable = checked_claims(replica_claims or [])
+    can = sum((c.section, c.text) in checkable for c in claims)
+    if can:
+        changed = len(changed_claims(claims, replica_claims or []))
+        text += (f", and {changed} of the {can} that the replica can check "
+                 f"{'gets' if changed == 1 else 'get'} another verdict under the original's "
+                 f"own code")
     return text + "."
 
 
@@ -152,34 +155,42 @@ def _ablation_sentence(store: RunStore) -> list[str]:
 
 def _timing_sentence(store: RunStore) -> list[str]:
     """Training summed per part and the wall time while runs trained (none without runs)."""
-    times = [f"{part.removeprefix('the ')} {fmt_minutes(total)}"
-             for part, _, total in part_times(store)]
+    times = part_times(store)
     if not times:
         return []
     cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
                    if (m.get("machine") or {}).get("cpus")})
-    trained = [m for m in store.meta.values() if not m.get("results_from")]
-    total = sum(float(m.get("wall_time_s") or 0.0) for m in trained)
-    return [f"The {fmt_count(len(trained), 'trained run')} took {fmt_minutes(total)} min of "
-            f"training, summed ({', '.join(times)}), and {fmt_minutes(busy_s(trained))} min of "
-            f"wall time, side by side on a {'/'.join(cpus) or '?'}-core machine."]
+    busy = busy_s([m for m in store.meta.values() if not m.get("results_from")])
+    wall = (f", and {fmt_minutes(busy)} min of wall time, side by side on a "
+            f"{'/'.join(cpus) or '?'}-core machine" if busy is not None else "")
+    return [f"The {fmt_count(sum(n for _, n, _ in times), 'trained run')} took "
+            f"{fmt_minutes(sum(t for _, _, t in times))} min of training, summed "
+            f"({', '.join(f'{part} {fmt_minutes(t)}' for part, _, t in times)}){wall}."]
 
 
 def _never_learned(store: RunStore, dead: pd.DataFrame) -> str:
-    """'2 seeds in 2 rows never learn (1 of 5 each in T7.2 and T8.4); without them those
-    rows' regret falls from ... to ..., against the published ... (Table 12).'"""
+    """'2 seeds in 2 rows never learn (Table 12: 1 of 5 each in T7.2 and T8.4); without them
+    those rows' regret falls from ... to ..., against the published ...; in the wider figure
+    runs 5 of 20 do (Figure 6, without baseline) ...'."""
     most = int(dead["never_learned"].max())
     top = dead[dead["never_learned"] == most]
-    names = " and ".join(", ".join(top["name"]).rsplit(", ", 1))
-    where = (f"{most} of {int(top['seeds'].iloc[0])} each in {names}" if len(top) > 1
-             else f"most in {names}, {most} of {int(top['seeds'].iloc[0])}")
-    moves = [never_learned_regrets(store, r)[2:] for r in dead["run_id"]]
-    falls = " and ".join(", ".join(f"from {a} to {b}" for a, b in moves).rsplit(", ", 1))
-    published = " and ".join(", ".join(fmt_regret(p) for p in dead["published"]).rsplit(", ", 1))
+    where = (f"{most} of {int(top['seeds'].iloc[0])} each in {and_list(top['name'])}"
+             if len(top) > 1 else f"most in {top['name'].iloc[0]}, {most} of "
+             f"{int(top['seeds'].iloc[0])}")
+    fails = [never_learned_regrets(store, r) for r in dead["run_id"]]
+    falls = and_list(f"from {fmt_regret(f.regret_all)} to {fmt_regret(f.regret_alive)}"
+                     if f.regret_alive == f.regret_alive else
+                     f"from {fmt_regret(f.regret_all)} (no seed learns)"
+                     for f in fails if f is not None)
+    wide = [(fig, row["variant"], never_learned_regrets(store, str(r))) for fig in SEED_FIGURES
+            for r, row in many_seed_runs(store, fig).iterrows()]
+    wide = [(fig, v, f) for fig, v, f in wide if f is not None and f.dead]
+    more = ("" if not wide else "; in the wider figure runs " + and_list(
+        f"{f.dead} of {f.seeds} do (Figure {fig}, {v})" for fig, v, f in wide))
     return (f"{fmt_count(int(dead['never_learned'].sum()), 'seed')} in "
-            f"{fmt_count(len(dead), 'row')} never learn ({where}); without them "
+            f"{fmt_count(len(dead), 'row')} never learn (Table 12: {where}); without them "
             f"{'that row' if len(dead) == 1 else 'those rows'}' regret falls {falls}, against "
-            f"the published {published} (section 8, Table 12).")
+            f"the published {and_list(fmt_regret(p) for p in dead['published'])}{more}.")
 
 
 def _configuration(store: RunStore, run_id: str) -> str:
@@ -191,77 +202,3 @@ def _configuration(store: RunStore, run_id: str) -> str:
         if r["figure"] == r["figure"] and r["figure"] is not None:
             return f"Figure {int(r['figure'])}'s configuration"
     return "its configuration"
-
-
-def discussion(store: RunStore, claims: list[Claim],
-               replica_claims: list[Claim] | None = None) -> list[str]:
-    """What the numbers say, per algorithm and for the claims, generated: where the published
-    values sit against our corrected code and the replica, which single defects change
-    regret decidedly on their own, and how many conclusions change with the code."""
-    rep = reproduction(store)
-    if rep.empty:
-        return []
-    eff = ablation_effects(store)
-    eff = eff[eff["single"].astype(bool) & (eff["direction"] != "inconclusive")]
-    algo_of = {r: store.runs.loc[r, "algorithm"] for r in eff["reference"]
-               if r in store.runs.index}
-    out = []
-    for algo, name in (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE")):
-        part = rep[rep["algorithm"] == algo]
-        if part.empty:
-            continue
-        b, w, a = _counts(part, "ours_position")
-        held = int((part["replica_position"] == "within").sum())
-        mine = eff[eff["reference"].map(lambda r: algo_of.get(r) == algo).astype(bool)]
-        moved = []
-        for d in sorted({int(d) for d in mine["defect"] if d is not None and d == d}):
-            e = [x.estimate for x, k in zip(mine["effect"], mine["defect"]) if k == d]
-            span = fmt_pct(e[0]) if len(e) == 1 else f"{fmt_pct(min(e))} to {fmt_pct(max(e))}"
-            moved.append(f"defect {d} ({DEFECT_NAMES[d]}, {span})")
-        alone = (f"on its own only {' and '.join(moved)} "
-                 f"{'changes' if len(moved) == 1 else 'change'} regret decidedly"
-                 if moved else "no single defect changes regret decidedly on its own")
-        if 2 * held <= len(part):
-            whose = "its code as listed does not account for most of its published numbers"
-        elif 2 * w > len(part):
-            whose = "its numbers agree with both codes, so here its defects change little"
-        else:
-            whose = ("its published numbers are those of its own code, defects included, and "
-                     "correcting the code changes them")
-        out.append(f"{name}: the replica holds the published value on {held} of {len(part)} "
-                   f"rows and our corrected code on {w or 'none'} ({b} below, {a} above): "
-                   f"{whose}; {alone} (Figure 9).")
-    if replica_claims:
-        changed = len(changed_claims(claims, replica_claims))
-        out.append(f"{changed} of the {len(claims)} checks of the original's claims get another "
-                   f"verdict under its own code (Table 14): those conclusions depend on its "
-                   f"defects, not only on the methods it compares.")
-    return out
-
-
-def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
-    """What the numbers above cannot say, with the numbers that bound it."""
-    rep = reproduction(store)
-    seeds = sorted(set(int(s) for s in rep["seeds"])) if not rep.empty else []
-    undecided = sum(c.verdict == "inconclusive" for c in claims)
-    out = [f"Seeds: each table row has {' or '.join(map(str, seeds)) or 'no'} seeds, as in the "
-           f"original; {undecided} of {len(claims)} claims stay inconclusive at that count, and "
-           f"the intervals of Tables 1–8 are wide where seeds disagree (a seed that never "
-           f"learns widens its row's interval most).",
-           "Each published value is the mean of one 5-seed run of the original's code, whose "
-           "REINFORCE networks were built before seeding (defect 6) and whose seeds are not "
-           "given: they cannot be re-run, so a published value is compared with our interval, "
-           "not seed by seed.",
-           "The replica follows the original's listings; where they are cut off (the line that "
-           "standardises the returns: we divide by the per-episode standard deviation, as the "
-           "rest of the line implies) or leave a choice open, it does what the listing does.",
-           f"One machine and one precision: every run trained on "
-           f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
-           f"in float32; the wall-time claims compare runs of this machine, not the "
-           f"original's.",
-           "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
-           "training return stays below its greedy evaluation (Table 11). The reverse can "
-           "happen to REINFORCE: its greedy evaluation takes the policy's most likely action, "
-           "which a policy trained by sampling need not make good (on Acrobot-v1 it often "
-           "scores below the last training episodes, Table 11)."]
-    return out

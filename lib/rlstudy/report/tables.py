@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -28,8 +29,9 @@ from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
-           "position", "reproduction", "format_table", "never_learned", "never_learned_regrets",
-           "failure_table", "solved_table", "other_runs_table", "missing_runs", "REPLICA"]
+           "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
+           "Failures", "never_learned_regrets", "failure_table", "solved_table",
+           "other_runs_table", "missing_runs", "REPLICA"]
 
 REPLICA = "replica"  # the variant that runs the original's code, defects and all
 
@@ -160,28 +162,58 @@ def _floor(config: dict[str, Any]) -> float:
     return float(config["optimal_return"]) - float(config.get("max_steps") or 500)
 
 
-def never_learned(store: RunStore, run_id: str, window: int = 20) -> np.ndarray:
+#: "never learns": no trailing window of this many episodes ...
+NEVER_LEARNED_WINDOW = 20
+#: ... has a mean return this fraction of the return range above the worst return
+NEVER_LEARNED_RISE = 0.05
+
+
+def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WINDOW
+                  ) -> np.ndarray:
     """Per seed (sorted), True when no trailing ``window``-episode mean return ever rises
-    more than 5% of the return range above the env's floor: [S] bool."""
+    more than :data:`NEVER_LEARNED_RISE` of the return range above the env's floor: [S] bool."""
     cfg = store.config(run_id)
     m = store.matrix(run_id)
     w = min(window, m.shape[1])
     kernel = np.ones(w) / w
     best = np.array([np.convolve(x, kernel, mode="valid").max() for x in m])
     span = float(cfg["optimal_return"]) - _floor(cfg)
-    return best <= _floor(cfg) + 0.05 * span
+    return best <= _floor(cfg) + NEVER_LEARNED_RISE * span
 
 
-def never_learned_regrets(store: RunStore, run_id: str | None) -> tuple[int, str, str, str]:
-    """(seeds that never learn, '1 of 5', mean regret of all seeds, mean regret without
-    those) of one run; 0 and dashes for a run that is not there."""
+def never_learned_rule(envs: Iterable[str] = ("CartPole-v1", "Acrobot-v1")) -> str:
+    """The rule of :func:`never_learned` in words, with each env's worst return."""
+    worst = ", ".join(f"{fmt_bar(r[0])} on {e}" for e in envs if (r := return_range(e)))
+    return (f"no {NEVER_LEARNED_WINDOW}-episode stretch of returns rises "
+            f"{NEVER_LEARNED_RISE:.0%} of the return range above the worst return"
+            + (f" ({worst})" if worst else ""))
+
+
+@dataclass(frozen=True)
+class Failures:
+    """One run's seeds that never learn (:func:`never_learned`) and its mean regret with
+    and without them (nan when every seed fails)."""
+
+    dead: int
+    seeds: int
+    regret_all: float
+    regret_alive: float
+
+    def text(self) -> tuple[str, str]:
+        """('1 of 5', '128.6k / 98.2k')."""
+        return (f"{self.dead} of {self.seeds}",
+                f"{fmt_regret(self.regret_all)} / {fmt_regret(self.regret_alive)}")
+
+
+def never_learned_regrets(store: RunStore, run_id: str | None) -> Failures | None:
+    """The :class:`Failures` of one run, None for a run that is not there."""
     if run_id is None or run_id not in store.returns:
-        return 0, "–", "–", "–"
+        return None
     dead = never_learned(store, run_id)
     regrets = store.seed_regrets(run_id)
     alive = regrets[~dead]
-    return (int(dead.sum()), f"{int(dead.sum())} of {dead.size}", fmt_regret(regrets.mean()),
-            fmt_regret(alive.mean()) if alive.size else "–")
+    return Failures(int(dead.sum()), int(dead.size), float(regrets.mean()),
+                    float(alive.mean()) if alive.size else math.nan)
 
 
 def failure_table(store: RunStore) -> pd.DataFrame:
@@ -190,22 +222,22 @@ def failure_table(store: RunStore) -> pd.DataFrame:
     for our run and the replica's, beside the published regret. [rows, 6]"""
     rows = []
     for _, r in reproduction(store).iterrows():
-        ours, rep = (never_learned_regrets(store, r["run_id"]),
-                     never_learned_regrets(store, r["replica_run_id"]))
-        if ours[0] or rep[0]:
+        ours = never_learned_regrets(store, r["run_id"])
+        rep = never_learned_regrets(store, r["replica_run_id"])
+        if (ours and ours.dead) or (rep and rep.dead):
             rows.append((r["name"], r["configuration"], ours, rep, fmt_regret(r["published"])))
-    for fig in (5, 6):
+    for fig in SEED_FIGURES:
         for run_id, r in many_seed_runs(store, fig).iterrows():
-            ours = never_learned_regrets(store, str(run_id))
-            if ours[0]:
-                seeds = ours[1].split(" of ")[1]
-                rows.append((f"Figure {fig} ({seeds} seeds)", run_label(r), ours,
-                             (0, "–", "–", "–"), "–"))
+            wide = never_learned_regrets(store, str(run_id))
+            if wide and wide.dead:
+                rows.append((f"Figure {fig} ({wide.seeds} seeds)", run_label(r), wide, None, "–"))
+    none = ("–", "– / –")
     return pd.DataFrame(
         [{"Row": name, "Configuration": conf,
-          "Seeds that never learn: ours / replica": f"{o[1]} / {q[1]}",
-          "Ours: all seeds / without them": f"{o[2]} / {o[3]}",
-          "Replica: all seeds / without them": f"{q[2]} / {q[3]}",
+          "Seeds that never learn: ours / replica":
+              f"{(o.text() if o else none)[0]} / {(q.text() if q else none)[0]}",
+          "Ours: all seeds / without them": (o.text() if o else none)[1],
+          "Replica: all seeds / without them": (q.text() if q else none)[1],
           "Published": pub} for name, conf, o, q, pub in rows],
         columns=["Row", "Configuration", "Seeds that never learn: ours / replica",
                  "Ours: all seeds / without them", "Replica: all seeds / without them",

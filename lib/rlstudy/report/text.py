@@ -9,7 +9,7 @@ sign (−), not a hyphen. Every table and sentence of the report formats through
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
@@ -18,7 +18,7 @@ from rlstudy.stats import Interval
 
 __all__ = ["fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr", "fmt_minutes", "fmt_bar",
            "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "fmt_count", "interval_text",
-           "bounds_text", "minus"]
+           "bounds_text", "minus", "and_list"]
 
 Fmt = Callable[[float], str]
 
@@ -29,8 +29,9 @@ def _finite(x: Any) -> bool:
 
 
 def minus(text: str) -> str:
-    """A formatted number with its hyphen-minus written as the minus sign: -1.5 -> −1.5."""
-    return text.replace("-", "\u2212")
+    """A formatted number's leading hyphen-minus written as the minus sign: -1.5 -> −1.5
+    (an exponent keeps its hyphen: 1e-05)."""
+    return "\u2212" + text[1:] if text.startswith("-") else text
 
 
 def fmt_lr(x: Any) -> str:
@@ -46,9 +47,9 @@ def fmt_regret(x: Any) -> str:
     return minus(f"{float(x) / 1000:,.1f}k") if _finite(x) else "–"
 
 
-def fmt_return(x: Any) -> str:
-    """A return or regret per episode: one decimal."""
-    return minus(f"{float(x):,.1f}") if _finite(x) else "–"
+def fmt_return(x: Any, signed: bool = False) -> str:
+    """A return or regret per episode: one decimal (``signed``: with its sign, +1.5)."""
+    return minus(f"{float(x):{'+' if signed else ''},.1f}") if _finite(x) else "–"
 
 
 def fmt_minutes(seconds: Any) -> str:
@@ -77,6 +78,12 @@ def fmt_episodes(x: Any) -> str:
 def fmt_count(n: int, noun: str) -> str:
     """A count with its noun: '1 run', '18 runs'."""
     return f"{n:,} {noun}{'' if n == 1 else 's'}"
+
+
+def and_list(items: Iterable[str]) -> str:
+    """'a', 'a and b', 'a, b and c'."""
+    items = list(items)
+    return " and ".join([", ".join(items[:-1]), items[-1]] if len(items) > 2 else items)
 
 
 def fmt_p(p: Any) -> str:

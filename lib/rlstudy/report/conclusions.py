@@ -1,0 +1,148 @@
+"""Section 12 of the report: what the numbers say (per algorithm: where the published values
+sit against the replica's and our corrected code's intervals, which single defects change
+regret decidedly on their own; which claims change verdict with the code) and what they
+cannot say, every sentence generated from the data.
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from rlstudy.report.ablations import ablation_effects
+from rlstudy.report.claims import Claim
+from rlstudy.report.explain import changed_claims, checked_claims
+from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
+from rlstudy.report.store import RunStore
+from rlstudy.report.tables import reproduction
+from rlstudy.report.text import fmt_count, fmt_pct
+
+__all__ = ["discussion", "claims_changed_sentence", "limitations"]
+
+
+def _defects_alone(store: RunStore, algorithm: str) -> str | None:
+    """"Figure 9's single defects that change regret decidedly alone: defect 2 (target sync
+    by episode) in 2 of 4 comparisons after Holm's adjustment (+125% to +181%), 4 before it",
+    from one algorithm's single-defect ablations; None without any."""
+    eff = ablation_effects(store)
+    eff = eff[eff["single"].astype(bool)]
+    mine = eff["reference"].map(lambda r: r in store.runs.index
+                                and store.runs.loc[r, "algorithm"] == algorithm)
+    eff = eff[mine.astype(bool) & eff["defect"].map(lambda d: d is not None and d == d)]
+    if eff.empty:
+        return None
+
+    def span(rows: pd.DataFrame) -> str:
+        e = sorted(x.estimate for x in rows["effect"])
+        return fmt_pct(e[0]) if len(e) == 1 else f"{fmt_pct(e[0])} to {fmt_pct(e[-1])}"
+
+    items = []
+    for d, rows in eff.groupby(eff["defect"].astype(int)):
+        raw = rows[rows["direction"] != "inconclusive"]
+        kept = rows[rows["holm_direction"] != "inconclusive"]
+        name = f"defect {d} ({DEFECT_NAMES[int(d)]})"
+        if len(kept):
+            items.append(f"{name} in {len(kept)} of {len(rows)} comparisons after Holm's "
+                         f"adjustment ({span(kept)})"
+                         + (f", {len(raw)} before it" if len(raw) > len(kept) else ""))
+        elif len(raw):
+            items.append(f"{name} in {len(raw)} of {len(rows)}, only before Holm's "
+                         f"adjustment ({span(raw)})")
+    if not items:
+        return "in Figure 9 no single defect changes regret decidedly on its own"
+    return "Figure 9's single defects that change regret decidedly alone: " + "; ".join(items)
+
+
+def discussion(store: RunStore, claims: list[Claim],
+               replica_claims: list[Claim] | None = None) -> list[str]:
+    """One sentence per algorithm with table rows, and one on the claims when the replica's
+    runs can check any (:func:`claims_changed_sentence`)."""
+    rep = reproduction(store)
+    if rep.empty:
+        return []
+    out = []
+    for algo, name in ALGORITHMS:
+        part = rep[rep["algorithm"] == algo]
+        if part.empty:
+            continue
+        ours = int((part["ours_position"] == "within").sum())
+        b, a = int((part["ours_position"] == "below").sum()), \
+            int((part["ours_position"] == "above").sum())
+        run = part[part["replica_ci"].map(lambda c: c is not None)]
+        held = int((run["replica_position"] == "within").sum())
+        seeds = int(part["seeds"].min())
+        counts = f"({b} below, {a} above)"
+        parts = [f"our corrected code holds the published value on {ours or 'none'} of "
+                 f"{len(part)} rows {counts}"]
+        if not run.empty:
+            parts[0] = (f"the replica holds the published value on {held} of {len(run)} rows, "
+                        f"our corrected code on {ours or 'none'} {counts}")
+            if seeds < 2:
+                parts.append("with one seed a row has no interval, so neither code is tested")
+            elif 2 * held <= len(run):
+                parts.append("its code as listed does not account for most of its published "
+                             "numbers")
+            elif 2 * ours > len(part):
+                parts.append(f"the published values lie in both codes' intervals, so at "
+                             f"{seeds} seeds these rows do not tell the two codes apart")
+            else:
+                parts.append("its published numbers are those of its own code, defects "
+                             "included, and correcting the code changes them")
+        alone = _defects_alone(store, algo)
+        text = f"{name}: {parts[0]}" + (f": {parts[1]}" if len(parts) > 1 else "")
+        out.append(text + (f"; {alone}." if alone else "."))
+    said = claims_changed_sentence(claims, replica_claims)
+    return out + ([said] if said else [])
+
+
+def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | None
+                            ) -> str | None:
+    """How the verdicts of the claims the replica's runs can check move under the original's
+    own code: between confirmed and refuted (a conclusion that comes from the defects),
+    decided there only, or undecided there; None when the replica checks none."""
+    if not replica_claims:
+        return None
+    checkable = checked_claims(replica_claims)
+    n = sum((c.section, c.text) in checkable for c in claims)
+    if not n:
+        return None
+    pairs = changed_claims(claims, replica_claims)
+    flipped = sum(o.verdict != "inconclusive" and q.verdict != "inconclusive" for o, q in pairs)
+    gained = sum(o.verdict == "inconclusive" for o, _ in pairs)
+    lost = sum(q.verdict == "inconclusive" for _, q in pairs)
+    if not pairs:
+        return (f"All {n} claims the replica's runs can check keep their verdict under the "
+                f"original's own code: none of those conclusions comes from its defects.")
+    return (f"Of the {n} claims the replica's runs can check, under the original's own code "
+            f"{fmt_count(flipped, 'verdict')} {'turns' if flipped == 1 else 'turn'} between "
+            f"confirmed and refuted, {gained} {'is' if gained == 1 else 'are'} decided there "
+            f"only and {lost} {'becomes' if lost == 1 else 'become'} inconclusive there "
+            f"(Table 14): only a turn between decided verdicts shows a conclusion that comes "
+            f"from the defects.")
+
+
+def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
+    """What the numbers above cannot say, with the numbers that bound it."""
+    rep = reproduction(store)
+    seeds = sorted(set(int(s) for s in rep["seeds"])) if not rep.empty else []
+    undecided = sum(c.verdict == "inconclusive" for c in claims)
+    out = [f"Seeds: each table row has {' or '.join(map(str, seeds)) or 'no'} seeds, as in the "
+           f"original; {undecided} of {len(claims)} claims stay inconclusive at that count, and "
+           f"the intervals of Tables 1–8 are wide where seeds disagree (a seed that never "
+           f"learns widens its row's interval most).",
+           "Each published value is the mean of one 5-seed run of the original's code, whose "
+           "REINFORCE networks were built before seeding (defect 6) and whose seeds are not "
+           "given: they cannot be re-run, so a published value is compared with our interval, "
+           "not seed by seed.",
+           "The replica follows the original's listings; where they are cut off (the line that "
+           "standardises the returns: we divide by the per-episode standard deviation, as the "
+           "rest of the line implies) or leave a choice open, it does what the listing does.",
+           f"One machine and one precision: every run trained on "
+           f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
+           f"in float32; the wall-time claims compare runs of this machine, not the "
+           f"original's.",
+           "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
+           "training return stays below its greedy evaluation (Table 11). The reverse can "
+           "happen to REINFORCE: its greedy evaluation takes the policy's most likely action, "
+           "which a policy trained by sampling need not make good (on Acrobot-v1 it often "
+           "scores below the last training episodes, Table 11)."]
+    return out
