@@ -10,7 +10,7 @@ import pandas as pd
 
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
-from rlstudy.report.explain import changed_claims, checked_claims
+from rlstudy.report.explain import changed_claims, checkable_claims
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
@@ -19,11 +19,11 @@ from rlstudy.report.text import fmt_count, fmt_pct
 __all__ = ["discussion", "claims_changed_sentence", "limitations"]
 
 
-def _defects_alone(store: RunStore, algorithm: str) -> str | None:
+def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str) -> str | None:
     """"Figure 9's single defects that change regret decidedly alone: defect 2 (target sync
     by episode) in 2 of 4 comparisons after Holm's adjustment (+125% to +181%), 4 before it",
-    from one algorithm's single-defect ablations; None without any."""
-    eff = ablation_effects(store)
+    from one algorithm's single-defect ablations (``eff``: :func:`ablation_effects`); None
+    without any."""
     eff = eff[eff["single"].astype(bool)]
     mine = eff["reference"].map(lambda r: r in store.runs.index
                                 and store.runs.loc[r, "algorithm"] == algorithm)
@@ -59,6 +59,7 @@ def discussion(store: RunStore, claims: list[Claim],
     rep = reproduction(store)
     if rep.empty:
         return []
+    eff = ablation_effects(store)
     out = []
     for algo, name in ALGORITHMS:
         part = rep[rep["algorithm"] == algo]
@@ -87,7 +88,7 @@ def discussion(store: RunStore, claims: list[Claim],
             else:
                 parts.append("its published numbers are those of its own code, defects "
                              "included, and correcting the code changes them")
-        alone = _defects_alone(store, algo)
+        alone = _defects_alone(store, eff, algo)
         text = f"{name}: {parts[0]}" + (f": {parts[1]}" if len(parts) > 1 else "")
         out.append(text + (f"; {alone}." if alone else "."))
     said = claims_changed_sentence(claims, replica_claims)
@@ -101,8 +102,7 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
     decided there only, or undecided there; None when the replica checks none."""
     if not replica_claims:
         return None
-    checkable = checked_claims(replica_claims)
-    n = sum((c.section, c.text) in checkable for c in claims)
+    n = len(checkable_claims(claims, replica_claims))
     if not n:
         return None
     pairs = changed_claims(claims, replica_claims)

@@ -18,7 +18,7 @@ from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret, fmt_return
 
 __all__ = ["single_defects", "closest_single", "explain_table", "unexplained_sentences",
-           "claims_compared", "checked_claims", "changed_claims"]
+           "claims_compared", "checked_claims", "checkable_claims", "changed_claims"]
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -148,6 +148,13 @@ def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool 
 def checked_claims(claims: list[Claim]) -> dict[tuple[str, str], Claim]:
     """The claims that could be checked (their runs exist), by (section, text)."""
     return {(c.section, c.text): c for c in claims if "missing" not in c.numbers}
+
+
+def checkable_claims(ours: list[Claim], replica: list[Claim]) -> list[Claim]:
+    """Those of our claims that the replica's runs can check too (matched by section and
+    text)."""
+    by = checked_claims(replica)
+    return [c for c in ours if (c.section, c.text) in by]
 
 
 def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim, Claim]]:

@@ -137,7 +137,8 @@ def verdict_rule(n_claims: int, n_tests: int) -> str:
             f"so each verdict is also given after Holm's adjustment over those {n_tests} tests "
             f"(family-wise error 5%). The headline verdict is the plain one; Holm's column says "
             f"which of them survive a correction for the number of tests. Three kinds of claim "
-            f"are decided another way, said so in their rows: a claim “in general” or “row for row” by the majority of its pairs "
+            f"are decided another way, said so in their rows: a claim “in general” or “row for "
+            f"row” by the majority of its pairs "
             f"(each decided by the rule), a claim about smoothness against random subsets of "
             f"the wider runs' seeds, and a claim about wall time on the ratio of one timing per "
             f"run, per environment step (no interval; its band is stated in its row).")

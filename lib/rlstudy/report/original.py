@@ -8,8 +8,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-__all__ = ["CITATION", "Defect", "DEFECTS", "DEFECT_NAMES", "TableSpec", "FigureSpec", "SEED_TABLES",
-           "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS", "ALGORITHMS"]
+__all__ = ["CITATION", "Defect", "DEFECTS", "DEFECT_NAMES", "TableSpec", "FigureSpec",
+           "SEED_TABLES", "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS",
+           "ALGORITHMS"]
 
 #: The study's two algorithms (config name, the report's words), in the report's order.
 ALGORITHMS = (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE"))

@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.report.store import RunStore, part_of
+from rlstudy.report.store import RunStore, trained_runs
 from rlstudy.report.text import fmt_minutes
 from rlstudy.results import package_versions
 
@@ -123,12 +123,11 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
     """Training time per part of the study (algorithm, env; the replica and the ablations
     apart): runs, seeds trained, minutes of training summed, and env steps per second summed
     over a run's seeds (runs that take their seeds from a wider run are not counted twice)."""
-    r = store.runs[store.runs["results_from"].isna()].copy()
+    r = trained_runs(store)
     if r.empty:
         return pd.DataFrame(columns=["Part", "Runs", "Seeds", "Training (min)", "Env steps/s"])
-    part = [part_of(store, i) for i in r.index]
     r["part"] = [f"{'Dueling DQN' if a == 'dqn' else 'REINFORCE'}, {e} ({p})"
-                 for a, e, p in zip(r["algorithm"], r["env"], part)]
+                 for a, e, p in zip(r["algorithm"], r["env"], r["part"])]
     g = r.groupby("part", sort=True)
     return pd.DataFrame({
         "Part": list(g.groups),

@@ -20,7 +20,8 @@ from rlstudy.results import load_evaluation, load_run
 
 
 __all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
-           "study_runs", "other_runs", "series_runs", "part_of", "figure_runs", "figure_pair",
+           "study_runs", "other_runs", "series_runs", "part_of", "trained_runs", "figure_runs",
+           "figure_pair",
            "many_seed_runs"]
 
 
@@ -195,6 +196,14 @@ def part_of(store: RunStore, run_id: str) -> str:
     if run_id.startswith("ablations/"):
         return "ablations"
     return store.series(run_id) or "study"
+
+
+def trained_runs(store: RunStore) -> pd.DataFrame:
+    """The runs that trained their own seeds (one that takes its seeds from a wider run is
+    timed there), with the part of the study each belongs to (:func:`part_of`) as ``part``."""
+    r = store.runs[store.runs["results_from"].isna()].copy()
+    r["part"] = [part_of(store, i) for i in r.index]
+    return r
 
 
 def table_runs(store: RunStore, table: int, series: str | None = None) -> pd.DataFrame:

@@ -11,10 +11,10 @@ import pandas as pd
 
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
-from rlstudy.report.explain import changed_claims, checked_claims
+from rlstudy.report.explain import changed_claims, checkable_claims
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES, SECTIONS, SEED_FIGURES
 from rlstudy.report.provenance import busy_s
-from rlstudy.report.store import RunStore, many_seed_runs, part_of, study_runs
+from rlstudy.report.store import RunStore, many_seed_runs, trained_runs
 from rlstudy.report.tables import never_learned_regrets, reproduction
 from rlstudy.report.text import and_list, fmt_count, fmt_minutes, fmt_pct, fmt_regret
 
@@ -51,8 +51,8 @@ def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
 
 def _training_min(store: RunStore, algorithm: str | None, env: str | None) -> str:
     """Minutes of training summed over the study's runs of one algorithm and env (all: None)."""
-    r = store.runs.loc[study_runs(store)]
-    r = r[r["results_from"].isna()]  # seeds taken from a wider run: timed there
+    r = trained_runs(store)
+    r = r[r["part"] == "study"]
     if algorithm is not None:
         r = r[(r["algorithm"] == algorithm) & (r["env"] == env)]
     return fmt_minutes(r["wall_time_s"].fillna(0).astype(float).sum()) if len(r) else "–"
@@ -73,12 +73,12 @@ def _largest_gap(part: pd.DataFrame) -> str:
 def part_times(store: RunStore) -> list[tuple[str, int, float]]:
     """(part, runs trained, training seconds summed) for the study, the replica and the
     ablations; a run that takes its seeds from a wider run is not counted (timed there)."""
-    parts: dict[str, list[dict]] = {"study": [], "replica": [], "ablations": []}
-    for run_id, meta in store.meta.items():
-        if not meta.get("results_from"):  # seeds taken from a wider run: timed there
-            parts.setdefault(part_of(store, run_id), []).append(meta)
-    return [(k, len(v), sum(float(m.get("wall_time_s") or 0.0) for m in v))
-            for k, v in parts.items() if v]
+    r = trained_runs(store)
+    wall = r["wall_time_s"].fillna(0).astype(float).groupby(r["part"], sort=False)
+    n, total = wall.size(), wall.sum()
+    first = [p for p in ("study", "replica", "ablations") if p in n.index]
+    return [(p, int(n[p]), float(total[p])) for p in first + [p for p in n.index
+                                                              if p not in first]]
 
 
 def summary_sentences(store: RunStore, claims: list[Claim],
@@ -128,8 +128,7 @@ def _claims_sentence(claims: list[Claim], replica_claims: list[Claim] | None) ->
     text = (f"Of {len(claims)} checks of the original's claims we confirm "
             f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
             f"with these seeds ({holm} stay decided after Holm's adjustment)")
-    checkable = checked_claims(replica_claims or [])
-    can = sum((c.section, c.text) in checkable for c in claims)
+    can = len(checkable_claims(claims, replica_claims or []))
     if can:
         changed = len(changed_claims(claims, replica_claims or []))
         text += (f", and {changed} of the {can} that the replica can check "
@@ -160,7 +159,7 @@ def _timing_sentence(store: RunStore) -> list[str]:
         return []
     cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
                    if (m.get("machine") or {}).get("cpus")})
-    busy = busy_s([m for m in store.meta.values() if not m.get("results_from")])
+    busy = busy_s(store.meta[i] for i in trained_runs(store).index)
     wall = (f", and {fmt_minutes(busy)} min of wall time, side by side on a "
             f"{'/'.join(cpus) or '?'}-core machine" if busy is not None else "")
     return [f"The {fmt_count(sum(n for _, n, _ in times), 'trained run')} took "

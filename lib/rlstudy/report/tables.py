@@ -231,13 +231,14 @@ def failure_table(store: RunStore) -> pd.DataFrame:
             wide = never_learned_regrets(store, str(run_id))
             if wide and wide.dead:
                 rows.append((f"Figure {fig} ({wide.seeds} seeds)", run_label(r), wide, None, "–"))
-    none = ("–", "– / –")
+    def text(f: Failures | None) -> tuple[str, str]:
+        return f.text() if f else ("–", "– / –")
+
     return pd.DataFrame(
         [{"Row": name, "Configuration": conf,
-          "Seeds that never learn: ours / replica":
-              f"{(o.text() if o else none)[0]} / {(q.text() if q else none)[0]}",
-          "Ours: all seeds / without them": (o.text() if o else none)[1],
-          "Replica: all seeds / without them": (q.text() if q else none)[1],
+          "Seeds that never learn: ours / replica": f"{text(o)[0]} / {text(q)[0]}",
+          "Ours: all seeds / without them": text(o)[1],
+          "Replica: all seeds / without them": text(q)[1],
           "Published": pub} for name, conf, o, q, pub in rows],
         columns=["Row", "Configuration", "Seeds that never learn: ours / replica",
                  "Ours: all seeds / without them", "Replica: all seeds / without them",
