@@ -1,4 +1,4 @@
-# Ablation: Table 2 row 1 (Figure 2) with the seed's dueling head: the max over the whole batch (defect 1); compare with params/dqn/cartpole/type2-softmax-t1-lr1e-4.yaml
+# Ablation: Table 2 row 1 (Figure 2) with the original's dueling head: the max over the whole batch (defect 1); compare with params/dqn/cartpole/type2-softmax-t1-lr1e-4.yaml
 algorithm: dqn
 env: CartPole-v1
 aggregation: max

@@ -1,4 +1,4 @@
-# Ablation: Figure 6's baseline run with a critic regressed on the Monte-Carlo return (a choice the seed left open); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
+# Ablation: Figure 6's baseline run with a critic regressed on the Monte-Carlo return (a choice the original left open); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
 algorithm: reinforce
 env: Acrobot-v1
 baseline: true

@@ -1,4 +1,4 @@
-# Ablation: Figure 5's baseline run with a Monte-Carlo critic and raw G - V (choices the seed left open); compare with params/reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3.yaml
+# Ablation: Figure 5's baseline run with a Monte-Carlo critic and raw G - V (choices the original left open); compare with params/reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3.yaml
 algorithm: reinforce
 env: CartPole-v1
 baseline: true

@@ -1,4 +1,4 @@
-# Ablation: Figure 6's baseline run with the seed's reset: env.reset(seed=seed) at every episode (defect 5); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
+# Ablation: Figure 6's baseline run with the original's reset: env.reset(seed=seed) at every episode (defect 5); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
 algorithm: reinforce
 env: Acrobot-v1
 baseline: true

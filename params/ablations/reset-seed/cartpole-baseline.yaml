@@ -1,4 +1,4 @@
-# Ablation: Figure 5's baseline run with the seed's reset: env.reset(seed=seed) at every episode (defect 5); compare with params/reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3.yaml
+# Ablation: Figure 5's baseline run with the original's reset: env.reset(seed=seed) at every episode (defect 5); compare with params/reinforce/cartpole/fig5-baseline-h32-lr1e-2-clr5e-3.yaml
 algorithm: reinforce
 env: CartPole-v1
 baseline: true

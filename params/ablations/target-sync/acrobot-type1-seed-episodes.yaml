@@ -1,4 +1,4 @@
-# Ablation: Table 3 row 3 with the seed's target sync: a copy at every update of every 20th episode (defect 2); compare with params/dqn/acrobot/type1-egreedy-e0.1-lr1e-3.yaml
+# Ablation: Table 3 row 3 with the original's target sync: a copy at every update of every 20th episode (defect 2); compare with params/dqn/acrobot/type1-egreedy-e0.1-lr1e-3.yaml
 algorithm: dqn
 env: Acrobot-v1
 aggregation: mean

@@ -1,4 +1,4 @@
-# Ablation: Table 1 row 1 (Figure 2) with the seed's target sync: a copy at every update of every 20th episode (defect 2); compare with params/dqn/cartpole/type1-softmax-t1-lr1e-4.yaml
+# Ablation: Table 1 row 1 (Figure 2) with the original's target sync: a copy at every update of every 20th episode (defect 2); compare with params/dqn/cartpole/type1-softmax-t1-lr1e-4.yaml
 algorithm: dqn
 env: CartPole-v1
 aggregation: mean

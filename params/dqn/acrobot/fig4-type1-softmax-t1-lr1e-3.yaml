@@ -1,4 +1,4 @@
-# Figure 4 of the seed report: Dueling DQN type 1 (mean aggregation) on Acrobot-v1, softmax tau=1, lr=1e-3, 10 seeds (seeds 0-4 also serve Table 3, row 1)
+# Figure 4 of the original report: Dueling DQN type 1 (mean aggregation) on Acrobot-v1, softmax tau=1, lr=1e-3, 10 seeds (seeds 0-4 also serve Table 3, row 1)
 algorithm: dqn
 env: Acrobot-v1
 aggregation: mean

@@ -1,4 +1,4 @@
-# Table 3, row 2 of the seed report: Dueling DQN type 1 (mean aggregation) on Acrobot-v1
+# Table 3, row 2 of the original report: Dueling DQN type 1 (mean aggregation) on Acrobot-v1
 algorithm: dqn
 env: Acrobot-v1
 aggregation: mean

@@ -1,4 +1,4 @@
-# Table 3, row 1 of the seed report: Dueling DQN type 1 (mean aggregation) on Acrobot-v1; drawn in Figure 3
+# Table 3, row 1 of the original report: Dueling DQN type 1 (mean aggregation) on Acrobot-v1; drawn in Figure 3
 algorithm: dqn
 env: Acrobot-v1
 aggregation: mean

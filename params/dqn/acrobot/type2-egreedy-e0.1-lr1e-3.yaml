@@ -1,4 +1,4 @@
-# Table 4, row 3 of the seed report: Dueling DQN type 2 (max aggregation) on Acrobot-v1
+# Table 4, row 3 of the original report: Dueling DQN type 2 (max aggregation) on Acrobot-v1
 algorithm: dqn
 env: Acrobot-v1
 aggregation: max

@@ -1,4 +1,4 @@
-# Table 4, row 1 of the seed report: Dueling DQN type 2 (max aggregation) on Acrobot-v1; drawn in Figure 3
+# Table 4, row 1 of the original report: Dueling DQN type 2 (max aggregation) on Acrobot-v1; drawn in Figure 3
 algorithm: dqn
 env: Acrobot-v1
 aggregation: max

@@ -1,4 +1,4 @@
-# Table 1, row 3 of the seed report: Dueling DQN type 1 (mean aggregation) on CartPole-v1
+# Table 1, row 3 of the original report: Dueling DQN type 1 (mean aggregation) on CartPole-v1
 algorithm: dqn
 env: CartPole-v1
 aggregation: mean

@@ -1,4 +1,4 @@
-# Table 2, row 3 of the seed report: Dueling DQN type 2 (max aggregation) on CartPole-v1
+# Table 2, row 3 of the original report: Dueling DQN type 2 (max aggregation) on CartPole-v1
 algorithm: dqn
 env: CartPole-v1
 aggregation: max

@@ -1,4 +1,4 @@
-# Table 8, row 3 of the seed report: REINFORCE with a learned baseline (critic 16 hidden) on Acrobot-v1, 1000 episodes
+# Table 8, row 3 of the original report: REINFORCE with a learned baseline (critic 16 hidden) on Acrobot-v1, 1000 episodes
 algorithm: reinforce
 env: Acrobot-v1
 baseline: true

@@ -1,4 +1,4 @@
-# Table 8, row 4 of the seed report: REINFORCE with a learned baseline (critic 16 hidden) on Acrobot-v1, 500 episodes; drawn in Figure 6
+# Table 8, row 4 of the original report: REINFORCE with a learned baseline (critic 16 hidden) on Acrobot-v1, 500 episodes; drawn in Figure 6
 algorithm: reinforce
 env: Acrobot-v1
 baseline: true

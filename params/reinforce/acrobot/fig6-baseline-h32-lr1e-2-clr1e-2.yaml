@@ -1,4 +1,4 @@
-# Figure 6 of the seed report with 20 seeds: REINFORCE with a learned baseline on Acrobot-v1, as in baseline-h32-lr1e-2-clr1e-2.yaml
+# Figure 6 of the original report with 20 seeds: REINFORCE with a learned baseline on Acrobot-v1, as in baseline-h32-lr1e-2-clr1e-2.yaml
 # (seeds 0-4 also serve that table row)
 algorithm: reinforce
 env: Acrobot-v1

@@ -1,4 +1,4 @@
-# Figure 6 of the seed report with 20 seeds: REINFORCE without baseline on Acrobot-v1, as in nobaseline-h32-lr5e-3.yaml
+# Figure 6 of the original report with 20 seeds: REINFORCE without baseline on Acrobot-v1, as in nobaseline-h32-lr5e-3.yaml
 # (seeds 0-4 also serve that table row)
 algorithm: reinforce
 env: Acrobot-v1

@@ -1,4 +1,4 @@
-# Table 7, row 1 of the seed report: REINFORCE without baseline on Acrobot-v1, 1000 episodes
+# Table 7, row 1 of the original report: REINFORCE without baseline on Acrobot-v1, 1000 episodes
 algorithm: reinforce
 env: Acrobot-v1
 baseline: false

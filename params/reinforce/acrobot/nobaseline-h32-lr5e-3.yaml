@@ -1,4 +1,4 @@
-# Table 7, row 2 of the seed report: REINFORCE without baseline on Acrobot-v1, 500 episodes; drawn in Figure 6
+# Table 7, row 2 of the original report: REINFORCE without baseline on Acrobot-v1, 500 episodes; drawn in Figure 6
 algorithm: reinforce
 env: Acrobot-v1
 baseline: false

@@ -1,4 +1,4 @@
-# Table 6, row 1 of the seed report: REINFORCE with a learned baseline (critic 16 hidden) on CartPole-v1, 1000 episodes
+# Table 6, row 1 of the original report: REINFORCE with a learned baseline (critic 16 hidden) on CartPole-v1, 1000 episodes
 algorithm: reinforce
 env: CartPole-v1
 baseline: true

@@ -1,4 +1,4 @@
-# Table 6, row 5 of the seed report: REINFORCE with a learned baseline (critic 16 hidden) on CartPole-v1, 500 episodes; drawn in Figure 5
+# Table 6, row 5 of the original report: REINFORCE with a learned baseline (critic 16 hidden) on CartPole-v1, 500 episodes; drawn in Figure 5
 algorithm: reinforce
 env: CartPole-v1
 baseline: true

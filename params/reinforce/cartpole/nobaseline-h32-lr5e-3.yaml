@@ -1,4 +1,4 @@
-# Table 5, row 2 of the seed report: REINFORCE without baseline on CartPole-v1, 500 episodes; drawn in Figure 5
+# Table 5, row 2 of the original report: REINFORCE without baseline on CartPole-v1, 500 episodes; drawn in Figure 5
 algorithm: reinforce
 env: CartPole-v1
 baseline: false

@@ -1,4 +1,4 @@
-# Table 5, row 1 of the seed report: REINFORCE without baseline on CartPole-v1, 1000 episodes
+# Table 5, row 1 of the original report: REINFORCE without baseline on CartPole-v1, 1000 episodes
 algorithm: reinforce
 env: CartPole-v1
 baseline: false
