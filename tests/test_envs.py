@@ -131,3 +131,15 @@ def test_an_env_whose_extra_is_missing_says_what_to_install():
     says = check_env_id("LunarLander-v3")
     assert "needs an optional dependency that is not installed" in says
     assert "gymnasium[box2d]" in says and "\n" not in says
+
+
+def test_the_envs_facts_match_gymnasium():
+    """envfacts knows the study's envs without gymnasium; here it is held against gymnasium."""
+    from rlstudy import envfacts
+    from rlstudy.envs import time_limit
+
+    for env_id, steps in envfacts.TIME_LIMIT.items():
+        assert time_limit(env_id) == steps
+    assert envfacts.return_bounds("CartPole-v1") == (0.0, 500.0)
+    assert envfacts.return_bounds("Acrobot-v1") == (-500.0, 0.0)
+    assert envfacts.return_bounds("MountainCar-v0") is None

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 LIB = Path(__file__).resolve().parents[1] / "lib"
-TRAINING = ("config", "envs", "nets", "stacked", "buffers", "exploration", "agents", "train",
-            "results", "metrics", "stats", "layout")
+TRAINING = ("config", "envs", "envfacts", "nets", "stacked", "buffers", "exploration", "agents",
+            "loops", "train", "algorithms", "results", "metrics", "stats", "layout")
 
 
 def _modules() -> dict[str, Path]:
@@ -70,8 +70,9 @@ def test_the_sides_keep_apart(name):
             if side == "sweep":
                 assert other != "report", (name, target)
             if side == "report":
-                assert target.split(".")[1] not in ("sweep", "train", "agents", "stacked", "nets",
-                                                    "buffers", "exploration", "runfiles"), \
+                assert target.split(".")[1] not in ("sweep", "train", "agents", "loops", "stacked",
+                                                    "nets", "buffers", "exploration", "envs",
+                                                    "config", "runfiles"), \
                     (name, target)
 
 

@@ -24,9 +24,10 @@ from rlstudy.cli import main
 from rlstudy.config import ConfigError, config_to_dict, load_config, make_config, with_overrides
 from rlstudy.layout import FULL_PROFILE, run_dir
 from rlstudy.report.store import load_runs, study_runs, table_runs
-from rlstudy.sweep import (Ended, code_digest, library_digest, load_profile, module_digests,
-                           module_file, notebook_digest, papermill_env, papermill_job,
-                           params_digest, plan, run_sweep)
+from rlstudy.sweep import (Ended, algorithm_modules, code_digest, library_digest, load_profile,
+                           module_digests, module_file, notebook_digest, papermill_env,
+                           papermill_job, params_digest, plan, run_sweep)
+from rlstudy.sweep.hashing import NOT_HASHED
 from rlstudy.sweep.cost import COST_MODEL, CostModel, Timing, fit_cost_model
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -214,30 +215,87 @@ def test_out_dirs_mirror_the_params_tree(tmp_path: Path):
     assert run_dir(name, "smoke", tmp_path) == tmp_path / "profiles/smoke/runs" / name
 
 
+def _copy_lib(tmp_path: Path, *names: str) -> list[Path]:
+    lib = ROOT / "lib" / "rlstudy"
+    out = []
+    for name in names:
+        d = tmp_path / name / "rlstudy"
+        shutil.copytree(lib, d, ignore=shutil.ignore_patterns("__pycache__"))
+        out.append(d)
+    return out
+
+
 def test_library_digest_is_the_code_not_the_bytes(tmp_path: Path):
     lib = ROOT / "lib" / "rlstudy"
-    a, b = tmp_path / "a" / "rlstudy", tmp_path / "elsewhere" / "b"
-    for d in (a, b):
-        shutil.copytree(lib, d, ignore=shutil.ignore_patterns("__pycache__"))
-    assert library_digest(a) == library_digest(b) == library_digest(lib)
-    (a / "report.py").write_text("# the report changed\n")  # not hashed: cannot change a run
+    a, b = _copy_lib(tmp_path, "a", "elsewhere")
+    for alg in ("dqn", "reinforce"):
+        assert library_digest(alg, a) == library_digest(alg, b) == library_digest(alg, lib)
+    (a / "report" / "claims.py").write_text("# the report changed\n")  # cannot change a run
     (a / "plots.py").write_text("# the plots changed\n")
     train = (a / "train.py").read_text()
-    edited = train.replace('"""Training loops:', '"""Training loops (reworded):', 1)
+    edited = train.replace('"""``train(cfg)``:', '"""``train(cfg)`` (reworded):', 1)
     edited = edited.replace("    def", "    # a new comment\n    def", 1) + "\n# trailing\n"
     assert edited != train
     (a / "train.py").write_text(edited)  # docstring, comment and blank-line edits only
-    assert library_digest(a) == library_digest(b)
+    for alg in ("dqn", "reinforce"):
+        assert library_digest(alg, a) == library_digest(alg, b)
     dqn = a / "agents" / "dqn.py"  # a move that keeps the module name rlstudy.agents.dqn
     (a / "agents" / "dqn").mkdir()
     dqn.rename(a / "agents" / "dqn" / "__init__.py")
     assert module_file("rlstudy.agents.dqn", a) == a / "agents" / "dqn" / "__init__.py"
-    assert library_digest(a) == library_digest(b)
+    assert library_digest("dqn", a) == library_digest("dqn", b)
     (a / "train.py").write_text(edited.replace("EVAL_SEED_OFFSET = 1_000_003",
                                                "EVAL_SEED_OFFSET = 1_000_004"))
-    assert library_digest(a) != library_digest(b)  # a code change
-    changed = module_digests(a).items() ^ module_digests(b).items()
-    assert {name for name, _ in changed} == {"rlstudy.train"}
+    for alg in ("dqn", "reinforce"):  # shared code: every algorithm's runs go stale
+        assert library_digest(alg, a) != library_digest(alg, b)
+        changed = module_digests(alg, a).items() ^ module_digests(alg, b).items()
+        assert {name for name, _ in changed} == {"rlstudy.train"}
+
+
+def test_the_key_is_per_algorithm(tmp_path: Path):
+    """An edit of the REINFORCE agent stales REINFORCE runs only, and the reverse."""
+    a, b = _copy_lib(tmp_path, "a", "b")
+    agent = a / "agents" / "reinforce.py"
+    agent.write_text(agent.read_text().replace("eps: float = 1e-8", "eps: float = 1e-7"))
+    assert library_digest("reinforce", a) != library_digest("reinforce", b)
+    assert library_digest("dqn", a) == library_digest("dqn", b)
+    agent = a / "agents" / "dqn.py"
+    source = agent.read_text()
+    assert "import torch\n" in source
+    agent.write_text(source + "\nSOMETHING = 1\n")
+    assert library_digest("dqn", a) != library_digest("dqn", b)
+    # config.py is not hashed: a new field enters through the resolved config instead
+    (a / "config.py").write_text((a / "config.py").read_text() + "\nNEW = 2\n")
+    assert "rlstudy.config" in NOT_HASHED
+    assert all("rlstudy.config" not in algorithm_modules(alg) for alg in ("dqn", "reinforce"))
+
+
+def test_a_new_module_that_training_imports_enters_the_key(tmp_path: Path):
+    """The key's modules come from the imports: nothing to list by hand, nothing forgotten."""
+    (a,) = _copy_lib(tmp_path, "a")
+    before = library_digest("reinforce", a)
+    assert "rlstudy.helper" not in algorithm_modules("reinforce", a)
+    (a / "helper.py").write_text("def scale(x):\n    return 2 * x\n")
+    agent = a / "agents" / "reinforce.py"
+    agent.write_text(agent.read_text().replace("import torch\n",
+                                               "import torch\n\nfrom rlstudy import helper\n", 1))
+    assert "rlstudy.helper" in algorithm_modules("reinforce", a)
+    assert "rlstudy.helper" not in algorithm_modules("dqn", a)
+    with_helper = library_digest("reinforce", a)
+    assert with_helper != before
+    (a / "helper.py").write_text("def scale(x):\n    return 3 * x\n")  # the new module's code
+    assert library_digest("reinforce", a) != with_helper
+
+
+def test_the_key_reaches_every_module_training_loads():
+    """What a run imports, less the modules named NOT_HASHED, is exactly the key's modules."""
+    code = ("import sys, json, rlstudy.train, rlstudy.loops.{alg}; "
+            "print(json.dumps(sorted(m for m in sys.modules if m.startswith('rlstudy'))))")
+    for alg in ("dqn", "reinforce"):
+        out = subprocess.run([sys.executable, "-c", code.format(alg=alg)], check=True,
+                             capture_output=True, text=True).stdout
+        loaded = set(json.loads(out)) - set(NOT_HASHED)
+        assert loaded == set(algorithm_modules(alg)), (alg, loaded ^ set(algorithm_modules(alg)))
 
 
 def test_code_digest_ignores_docstrings_of_every_kind():
@@ -255,6 +313,15 @@ def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):
     nb["cells"][1]["outputs"] = [{"output_type": "stream", "name": "stdout", "text": "x"}]
     (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
     assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    nb["cells"][0]["source"] = "# Another title"  # markdown: not the code
+    params = next(c for c in nb["cells"] if "parameters" in c["metadata"].get("tags", []))
+    params["source"] = [line.replace("= 30", "= 7") for line in params["source"]]  # defaults
+    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    params["source"] = list(params["source"]) + ["\nextra: int = 1  # a new parameter"]
+    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    params["source"] = params["source"][:-1]
     nb["cells"][3]["source"] = "cfg = None"
     (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
     assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")

@@ -18,6 +18,8 @@ from rlstudy.metrics import returns_matrix
 from rlstudy.train import resolve_device, train
 
 train_module = importlib.import_module("rlstudy.train")  # rlstudy.train is also the function
+dqn_loop = importlib.import_module("rlstudy.loops.dqn")
+reinforce_loop = importlib.import_module("rlstudy.loops.reinforce")
 dqn_module = importlib.import_module("rlstudy.agents.dqn")
 
 
@@ -128,7 +130,7 @@ def test_truncated_transitions_are_stored_as_not_terminal(monkeypatch):
     """max_steps=8 cuts every CartPole episode before it can fail: the replay buffer must hold
     terminated=0 for all of them (so their TD targets bootstrap)."""
     RecordingBuffer.instances.clear()
-    monkeypatch.setattr(train_module, "ReplayBuffer", RecordingBuffer)
+    monkeypatch.setattr(dqn_loop, "ReplayBuffer", RecordingBuffer)
     result = train(cfg(TINY_DQN, episodes=4, seeds=[0, 1], max_steps=8))
     df = result.returns
     assert (df["length"] == 8).all() and not df["terminated"].any()
@@ -138,7 +140,7 @@ def test_truncated_transitions_are_stored_as_not_terminal(monkeypatch):
 
 def test_terminated_transitions_are_stored_as_terminal(monkeypatch):
     RecordingBuffer.instances.clear()
-    monkeypatch.setattr(train_module, "ReplayBuffer", RecordingBuffer)
+    monkeypatch.setattr(dqn_loop, "ReplayBuffer", RecordingBuffer)
     result = train(cfg(TINY_DQN, episodes=3, seeds=[0]))
     df = result.returns
     assert df["terminated"].all()  # an untrained CartPole agent falls well before 500 steps
@@ -153,7 +155,7 @@ def test_time_limit_as_termination_stores_the_cut_step_as_terminal(monkeypatch):
     by max_steps is stored terminal (its TD target is the reward alone), while the returns
     still say the env did not terminate."""
     RecordingBuffer.instances.clear()
-    monkeypatch.setattr(train_module, "ReplayBuffer", RecordingBuffer)
+    monkeypatch.setattr(dqn_loop, "ReplayBuffer", RecordingBuffer)
     result = train(cfg(TINY_DQN, episodes=3, seeds=[0, 1], max_steps=8,
                        time_limit_as_termination=True))
     df = result.returns
@@ -185,7 +187,7 @@ def test_the_dqn_target_at_the_time_limit_step(monkeypatch, as_termination):
         seen.append((reward[0].clone(), next_q[0].amax(dim=-1), y[0].clone()))
         return y
 
-    monkeypatch.setattr(train_module, "ReplayBuffer", SlotRecordingBuffer)
+    monkeypatch.setattr(dqn_loop, "ReplayBuffer", SlotRecordingBuffer)
     monkeypatch.setattr(dqn_module, "td_targets", spy)
     c = cfg(TINY_DQN, episodes=3, seeds=[0], max_steps=8, batch_size=4,
             time_limit_as_termination=as_termination)
@@ -203,13 +205,13 @@ def test_the_dqn_target_at_the_time_limit_step(monkeypatch, as_termination):
 def test_time_limit_as_termination_stops_the_critics_bootstrap(monkeypatch):
     """REINFORCE: the episode buffer marks a cut episode terminated only under defect 3."""
     seen = []
-    real = train_module.ReinforceAgent.update
+    real = reinforce_loop.ReinforceAgent.update
 
     def spy(self, buf):
         seen.append(buf.terminated.copy())
         return real(self, buf)
 
-    monkeypatch.setattr(train_module.ReinforceAgent, "update", spy)
+    monkeypatch.setattr(reinforce_loop.ReinforceAgent, "update", spy)
     for flag in (False, True):
         df = train(cfg(TINY_REINFORCE, episodes=2, seeds=[0], max_steps=6,
                        time_limit_as_termination=flag)).returns
@@ -232,13 +234,13 @@ def test_training_runs_on_one_torch_thread_by_default(monkeypatch):
     afterwards. This file's autouse fixture sets 1 thread, so the test sets 2 itself."""
     assert inspect.signature(train).parameters["threads"].default == 1
     seen: list[int] = []
-    real = train_module.DQNAgent.update
+    real = dqn_loop.DQNAgent.update
 
     def spy(self, *args, **kwargs):
         seen.append(torch.get_num_threads())
         return real(self, *args, **kwargs)
 
-    monkeypatch.setattr(train_module.DQNAgent, "update", spy)
+    monkeypatch.setattr(dqn_loop.DQNAgent, "update", spy)
     torch.set_num_threads(2)
     assert torch.get_num_threads() == 2
     train(cfg(TINY_DQN, episodes=2, seeds=[0], batch_size=4))
@@ -253,7 +255,7 @@ def test_reinforce_truncated_episodes_are_not_terminated():
 
 # -- progress and device -----------------------------------------------------------------------
 
-def test_progress_factory_sees_every_episode():
+def test_progress_counts_episodes_with_the_seeds_in_its_label():
     bars = []
 
     class Bar:
@@ -269,7 +271,8 @@ def test_progress_factory_sees_every_episode():
 
     train(cfg(TINY_REINFORCE, episodes=3, seeds=[0, 1]), progress=Bar)
     train(cfg(TINY_DQN, episodes=2, seeds=[0, 1]), progress=Bar)
-    assert [(b.total, b.n, b.closed) for b in bars] == [(6, 6, True), (4, 4, True)]
+    assert [(b.total, b.n, b.closed) for b in bars] == [(3, 3, True), (2, 2, True)]
+    assert [b.desc for b in bars] == ["reinforce CartPole-v1, 2 seeds", "dqn CartPole-v1, 2 seeds"]
 
 
 def test_resolve_device():

@@ -23,10 +23,12 @@ from typing import Any, Literal, Union
 
 import yaml
 
+from rlstudy import algorithms
 from rlstudy.envs import check_env_id, optimal_return, time_limit
 
 __all__ = [
     "ConfigError",
+    "CommonConfig",
     "DQNConfig",
     "ReinforceConfig",
     "Config",
@@ -43,8 +45,8 @@ class ConfigError(ValueError):
 
 
 @dataclass(frozen=True)
-class _Common:
-    """Fields every run has."""
+class CommonConfig:
+    """Fields every run has; each algorithm's config class extends it."""
 
     env: str
     """Gymnasium id of an env with discrete actions and a vector observation (CartPole-v1)."""
@@ -83,7 +85,7 @@ class _Common:
 
 
 @dataclass(frozen=True)
-class DQNConfig(_Common):
+class DQNConfig(CommonConfig):
     """A Dueling DQN run (type 1: mean aggregation, type 2: max)."""
 
     algorithm: Literal["dqn"] = "dqn"
@@ -127,7 +129,7 @@ class DQNConfig(_Common):
 
 
 @dataclass(frozen=True)
-class ReinforceConfig(_Common):
+class ReinforceConfig(CommonConfig):
     """A Monte-Carlo REINFORCE run, without or with a learned baseline (critic)."""
 
     algorithm: Literal["reinforce"] = "reinforce"
@@ -158,7 +160,6 @@ class ReinforceConfig(_Common):
 
 
 Config = Union[DQNConfig, ReinforceConfig]
-_CLASSES: dict[str, type] = {"dqn": DQNConfig, "reinforce": ReinforceConfig}
 
 _POSITIVE = {
     "learning_rate", "critic_learning_rate", "temperature", "polyak_tau",
@@ -268,12 +269,12 @@ def make_config(raw: dict[str, Any], source: str = "<config>") -> Config:
         raise ConfigError(f"{source}: expected a mapping of field: value, got {type(raw).__name__}")
     algorithm = raw.get("algorithm")
     if "algorithm" not in raw:
-        allowed = ", ".join(_CLASSES)
+        allowed = ", ".join(algorithms.names())
         raise _fail(source, "algorithm", f"missing; name the algorithm: {allowed}")
-    if algorithm not in _CLASSES:
-        allowed = ", ".join(repr(k) for k in _CLASSES)
+    if algorithm not in algorithms.names():
+        allowed = ", ".join(repr(k) for k in algorithms.names())
         raise _fail(source, "algorithm", f"{algorithm!r} is not allowed; use one of {allowed}")
-    cls = _CLASSES[algorithm]
+    cls = algorithms.resolve(algorithms.get(algorithm).config)
     hints = typing.get_type_hints(cls)
     names = [f.name for f in dataclasses.fields(cls)]
     for key in raw:

@@ -5,23 +5,11 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from rlstudy.envfacts import OPTIMAL_RETURN, SOLVED_THRESHOLD, optimal_return, solved_threshold
+
 __all__ = ["OPTIMAL_RETURN", "SOLVED_THRESHOLD", "optimal_return", "solved_threshold",
            "check_env_id", "time_limit", "SeededEnv", "make_envs"]
 
-OPTIMAL_RETURN: dict[str, float] = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
-SOLVED_THRESHOLD: dict[str, float] = {"CartPole-v1": 475.0, "Acrobot-v1": -100.0}
-
-
-def optimal_return(env_id: str) -> float:
-    """Best achievable episodic return of a known env (CartPole-v1 500, Acrobot-v1 0)."""
-    if env_id not in OPTIMAL_RETURN:
-        raise KeyError(f"no known optimal return for {env_id}; set optimal_return in the params")
-    return OPTIMAL_RETURN[env_id]
-
-
-def solved_threshold(env_id: str) -> float | None:
-    """The last-100-episode mean at which gymnasium counts the env solved, if known."""
-    return SOLVED_THRESHOLD.get(env_id)
 
 
 def time_limit(env_id: str) -> int | None:

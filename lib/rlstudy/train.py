@@ -1,9 +1,9 @@
-"""Training loops: every seed of a config trains at once, as one stack, in lock-step.
+"""``train(cfg)``: every seed of a config trains at once, as one stack, by its algorithm's loop.
 
-DQN: each global step, every unfinished seed takes one env step and (once its buffer
-holds more than batch_size transitions) one gradient step; a seed that has played all its
-episodes leaves the stack. REINFORCE: each round, every seed plays one episode; then one
-stacked update. Either way seed k's computation depends on (config, seed k) only.
+The loop comes from the algorithm's registry entry (:mod:`rlstudy.algorithms`); this module
+keeps what every algorithm shares: the device, torch's threads, subnormal flushing, the tidy
+returns frame and the evaluation of the final agents. Seed k's computation depends on
+(config, seed k) only.
 """
 
 from __future__ import annotations
@@ -17,18 +17,16 @@ import numpy as np
 import pandas as pd
 import torch
 
-from rlstudy.agents.dqn import DQNAgent
-from rlstudy.agents.reinforce import ReinforceAgent
-from rlstudy.buffers import EpisodeBuffer, ReplayBuffer
-from rlstudy.config import Config, ConfigError, DQNConfig, ReinforceConfig
-from rlstudy.envs import SeededEnv, make_envs
-from rlstudy.exploration import (UniformStream, actions_from_uniforms, epsilon_schedule,
-                                 seed_generators, select_actions)
+from rlstudy import algorithms
+from rlstudy.config import Config, ConfigError
+from rlstudy.envs import SeededEnv
+from rlstudy.exploration import seed_generators, select_actions
+from rlstudy.loops import ACTION_STREAM, BASE_COLUMNS, EVAL_STREAM, REPLAY_STREAM, Trained
 from rlstudy.results import RunResult
 
-__all__ = ["train", "resolve_device", "torch_threads", "flush_denormals", "ACTION_STREAM", "REPLAY_STREAM", "EVAL_STREAM"]
+__all__ = ["train", "resolve_device", "torch_threads", "flush_denormals", "ACTION_STREAM",
+           "REPLAY_STREAM", "EVAL_STREAM"]
 
-ACTION_STREAM, REPLAY_STREAM, EVAL_STREAM = 1, 2, 3
 EVAL_SEED_OFFSET = 1_000_003  # evaluation envs are seeded apart from training
 
 
@@ -69,19 +67,9 @@ def flush_denormals() -> Iterator[None]:
         torch.set_flush_denormal(False)
 
 
-def _progress(progress: Any, total: int, desc: str) -> Any:
-    """A tqdm bar if ``progress`` is True, a caller's bar factory if callable, else None."""
-    if progress is True:
-        from tqdm.auto import tqdm
-
-        return tqdm(total=total, desc=desc, unit="ep")
-    if callable(progress):
-        return progress(total=total, desc=desc)
-    return None
-
-
-def _frame(records: list[tuple[int, int, float, int, bool]]) -> pd.DataFrame:
-    df = pd.DataFrame(records, columns=["seed", "episode", "return", "length", "terminated"])
+def _frame(trained: Trained) -> pd.DataFrame:
+    """The loop's records as one row per (seed, episode), sorted by seed then episode."""
+    df = pd.DataFrame(trained.records, columns=[*BASE_COLUMNS, *trained.extra_columns])
     return df.sort_values(["seed", "episode"], kind="stable").reset_index(drop=True)
 
 
@@ -96,147 +84,20 @@ def train(cfg: Config, progress: Any = False, threads: int | None = 1) -> RunRes
     device = resolve_device(cfg.device)
     start = time.perf_counter()
     with flush_denormals(), torch_threads(threads):
-        if isinstance(cfg, DQNConfig):
-            records, steps, policies = _train_dqn(cfg, device, progress)
-        elif isinstance(cfg, ReinforceConfig):
-            records, steps, policies = _train_reinforce(cfg, device, progress)
-        else:  # pragma: no cover - load_config only makes the two
-            raise TypeError(f"unknown config type {type(cfg).__name__}")
+        loop = algorithms.resolve(algorithms.get(cfg.algorithm).loop)
+        trained: Trained = loop(cfg, device, progress)
         wall = time.perf_counter() - start
-        evaluation = _evaluate(cfg, policies) if cfg.eval_episodes > 0 else None
-    return RunResult(config=cfg, returns=_frame(records), wall_time_s=wall, device=str(device),
-                     seed_steps=steps, evaluation=evaluation)
-
-
-def _train_dqn(cfg: DQNConfig, device: torch.device, progress: Any
-               ) -> tuple[list[Any], int, dict[int, Any]]:
-    seeds = list(cfg.seeds)
-    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)
-    obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
-    agent = DQNAgent(cfg, obs_dim, n_actions, device)
-    buffer = ReplayBuffer(len(seeds), cfg.buffer_size, obs_dim)
-    act_u = UniformStream(seeds, ACTION_STREAM)
-    replay_u = UniformStream(seeds, REPLAY_STREAM)
-    eps = epsilon_schedule(cfg.epsilon, cfg.epsilon_min, cfg.epsilon_decay, cfg.episodes)
-    active = list(range(len(seeds)))  # stack position -> index into seeds
-    obs = np.stack([env.reset() for env in envs])
-    episode = np.zeros(len(seeds), np.int64)
-    ep_return = np.zeros(len(seeds), np.float64)
-    ep_len = np.zeros(len(seeds), np.int64)
-    records: list[Any] = []
-    final: dict[int, Any] = {}
-    steps = 0
-    bar = _progress(progress, cfg.episodes * len(seeds), f"dqn {cfg.env}")
-    try:
-        while active:
-            a_idx = np.asarray(active)
-            q = agent.q_values(obs)
-            if cfg.policy == "softmax":
-                param = np.full(len(active), cfg.temperature)
-            else:
-                param = eps[episode[a_idx]]
-            actions = actions_from_uniforms(q, cfg.policy, param, act_u.take(a_idx, 2))
-            next_obs = np.empty_like(obs)
-            reward = np.empty(len(active), np.float32)
-            term = np.empty(len(active), np.float32)
-            done = np.zeros(len(active), bool)
-            ended = np.empty(len(active), bool)  # terminated by the env (not the time limit)
-            for j, i in enumerate(active):
-                o, r, te, tr = envs[i].step(actions[j])
-                next_obs[j], reward[j], ended[j], done[j] = o, r, te, te or tr
-            term[:] = done if cfg.time_limit_as_termination else ended
-            steps += len(active)
-            buffer.add(obs, actions, reward, next_obs, term)
-            if len(buffer) > cfg.batch_size:
-                u = replay_u.take(a_idx, cfg.batch_size)
-                batch = buffer.gather(buffer.indices_from_uniforms(u))
-                agent.update(*batch, episode=episode[a_idx])
-            ep_return[a_idx] += reward
-            ep_len[a_idx] += 1
-            obs = next_obs
-            finished: list[int] = []
-            for j in np.nonzero(done)[0]:
-                i = active[j]
-                records.append((seeds[i], int(episode[i]), float(ep_return[i]), int(ep_len[i]),
-                                bool(ended[j])))
-                episode[i] += 1
-                ep_return[i] = 0.0
-                ep_len[i] = 0
-                if bar is not None:
-                    bar.update(1)
-                if episode[i] == cfg.episodes:
-                    finished.append(j)
-                    final[seeds[i]] = agent.network(j)
-                else:
-                    obs[j] = envs[i].reset()
-            if finished:
-                keep = np.array([j for j in range(len(active)) if j not in finished], np.int64)
-                active = [active[j] for j in keep]
-                if active:
-                    obs = obs[keep]
-                    buffer.select(keep)
-                    agent.select(keep)
-    finally:
-        if bar is not None:
-            bar.close()
-        for env in envs:
-            env.close()
-    return records, steps, final
-
-
-def _train_reinforce(cfg: ReinforceConfig, device: torch.device, progress: Any
-                     ) -> tuple[list[Any], int, dict[int, Any]]:
-    seeds = list(cfg.seeds)
-    n = len(seeds)
-    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)
-    obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
-    agent = ReinforceAgent(cfg, obs_dim, n_actions, device)
-    buf = EpisodeBuffer(n, cfg.max_steps, obs_dim)
-    act_u = UniformStream(seeds, ACTION_STREAM)
-    records: list[Any] = []
-    steps = 0
-    bar = _progress(progress, cfg.episodes * n, f"reinforce {cfg.env}")
-    try:
-        for episode in range(cfg.episodes):
-            ended = np.zeros(n, bool)  # terminated by the env (not the time limit)
-            for k, env in enumerate(envs):
-                buf.start(k, env.reset())
-            actor = agent.actor()  # the policy is fixed within an episode
-            alive = np.arange(n)
-            t = 0
-            while alive.size:
-                actions = actor.sample(buf.obs[alive, t], alive, act_u.take(alive, 1)[:, 0])
-                still = []
-                for j, k in enumerate(alive):
-                    o, r, te, tr = envs[k].step(actions[j])
-                    buf.add(k, int(actions[j]), r, o, te or (tr and cfg.time_limit_as_termination))
-                    ended[k] = te
-                    if not (te or tr):
-                        still.append(k)
-                steps += alive.size
-                alive = np.asarray(still, np.int64)
-                t += 1
-            agent.update(buf)
-            for k in range(n):
-                L = int(buf.length[k])
-                records.append((seeds[k], episode, float(buf.reward[k, :L].sum()), L,
-                                bool(ended[k])))
-            if bar is not None:
-                bar.update(n)
-    finally:
-        if bar is not None:
-            bar.close()
-        for env in envs:
-            env.close()
-    final = {seeds[k]: agent.policy_network(k) for k in range(n)}
-    return records, steps, final
+        evaluation = _evaluate(cfg, trained.final) if cfg.eval_episodes > 0 else None
+    return RunResult(config=cfg, returns=_frame(trained), wall_time_s=wall, device=str(device),
+                     seed_steps=trained.seed_steps, evaluation=evaluation)
 
 
 @torch.no_grad()
 def _evaluate(cfg: Config, networks: dict[int, Any]) -> pd.DataFrame:
     """Each seed's final agent plays ``cfg.eval_episodes`` episodes on an env seeded apart.
 
-    DQN acts greedily; REINFORCE takes the policy's mode, or samples if ``eval_sample``.
+    The network's argmax (greedy in Q, or the policy's mode: the entry's ``evaluation``), or a
+    sample of the policy where the config says ``eval_sample: true``.
     Returns one row per (seed, eval_episode): seed, eval_episode, return, length.
     """
     rows = []
@@ -244,7 +105,7 @@ def _evaluate(cfg: Config, networks: dict[int, Any]) -> pd.DataFrame:
         net = net.cpu().eval()
         env = SeededEnv(cfg.env, seed + EVAL_SEED_OFFSET, cfg.max_steps)
         rng = seed_generators([seed], EVAL_STREAM)[0]
-        sample = isinstance(cfg, ReinforceConfig) and cfg.eval_sample
+        sample = bool(getattr(cfg, "eval_sample", False))
         for e in range(cfg.eval_episodes):
             obs, total, length, done = env.reset(), 0.0, 0, False
             while not done:

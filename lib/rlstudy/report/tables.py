@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from rlstudy.envs import OPTIMAL_RETURN, solved_threshold, time_limit
+from rlstudy.envfacts import return_bounds, solved_threshold
 from rlstudy.metrics import evaluation_means
 from rlstudy import layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
@@ -248,10 +248,7 @@ def failure_table(store: RunStore) -> pd.DataFrame:
 def return_range(env: str) -> tuple[float, float] | None:
     """(worst, best) episodic return of a known env with one unit of reward per step
     (CartPole-v1: 0 to 500, Acrobot-v1: -500 to 0); None for another env."""
-    if env not in OPTIMAL_RETURN:
-        return None
-    steps = float(time_limit(env) or 0)
-    return OPTIMAL_RETURN[env] - steps, OPTIMAL_RETURN[env]
+    return return_bounds(env)
 
 
 def _bar(ci: Interval, threshold: float) -> str:

@@ -4,11 +4,16 @@ Only file *contents* and paths relative to the project enter a digest (no mtimes
 absolute paths), so a fresh clone with committed results re-runs nothing:
 
 - a params file by its parsed YAML (comments and layout do not count),
-- a notebook by its cells (type and source; not outputs or metadata),
-- the library by the *code* of its training modules (:data:`HASHED_MODULES`): each module's
-  AST without docstrings, keyed by module name. Editing the report, the plots, the metrics,
-  the config's messages, the sweep itself, any docstring or comment, or moving a module that
-  keeps its name does not invalidate finished runs; a change of code does,
+- a notebook by its code cells (:func:`notebook_digest`): not its markdown, outputs or
+  metadata, and of the cell tagged ``parameters`` only the parameters' names — the sweep
+  injects every parameter, so the defaults a user edits to explore never stale a run,
+- the library by the *code* of the modules its algorithm's training reaches
+  (:func:`algorithm_modules`: the registry entry's loop module and ``rlstudy.train``,
+  then every rlstudy module their imports reach, found from the source, less
+  :data:`NOT_HASHED`): each module's AST without docstrings, keyed by module name. So a
+  REINFORCE edit leaves DQN runs up to date (and the reverse), a new module that training
+  imports enters the key by itself, and editing the report, the plots, the sweep, any
+  docstring or comment, or moving a module that keeps its name, changes nothing,
 - any other file (environment.txt) by its bytes, line endings normalised.
 
 Every digest is a SHA-256 hex string; :func:`canonical` is the one serialisation of a
@@ -19,24 +24,30 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import importlib.util
 import json
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-__all__ = ["HASHED_MODULES", "sha", "canonical", "code_digest", "module_file",
-           "module_digests", "library_digest", "notebook_digest", "params_digest",
-           "file_digest"]
+from rlstudy import algorithms
 
-#: The library modules a run's numbers come from, by module name: only their code (AST without
-#: docstrings) enters the inputs hash, so editing the report, claims, plots, metrics, the CLI
-#: or the sweep itself, or a docstring or comment anywhere, does not invalidate finished runs
-#: (curve.png is a preview; the report draws from returns.csv). config.py is not among them:
-#: the resolved config itself (every field, defaults included) enters the hash instead.
-HASHED_MODULES = ("rlstudy.envs", "rlstudy.nets", "rlstudy.stacked", "rlstudy.buffers",
-                  "rlstudy.exploration", "rlstudy.train", "rlstudy.agents",
-                  "rlstudy.agents.dqn", "rlstudy.agents.reinforce")
+__all__ = ["NOT_HASHED", "sha", "canonical", "code_digest", "module_file", "imported_modules",
+           "algorithm_modules", "module_digests", "library_digest", "notebook_digest",
+           "params_digest", "file_digest"]
+
+#: Modules that training imports but whose code cannot change a run's numbers, with why.
+#: Everything else that an algorithm's loop reaches is hashed.
+NOT_HASHED: dict[str, str] = {
+    "rlstudy": "the package root only re-exports the public names, lazily",
+    "rlstudy.config": "the resolved config (every field, defaults included) enters the hash "
+                      "instead, so adding a field to one algorithm leaves the others' runs be",
+    "rlstudy.algorithms": "the registry holds names and import paths; the loop it names is "
+                          "the root of the key",
+    "rlstudy.results": "the container of a run's results and their files; it computes none "
+                       "of the numbers",
+}
 
 #: The rlstudy package folder (this module lives in rlstudy/sweep/).
 _PACKAGE_DIR = Path(__file__).resolve().parents[1]
@@ -73,7 +84,16 @@ def code_digest(source: str) -> str:
 
 def module_file(name: str, package_dir: str | Path | None = None) -> Path:
     """The source file of module ``name`` (``rlstudy.a.b``) in the package at ``package_dir``
-    (default: this one): ``a/b.py`` or ``a/b/__init__.py``."""
+    (default: this one): ``a/b.py`` or ``a/b/__init__.py``; a module outside rlstudy (a
+    loop registered from elsewhere) is found on ``sys.path``."""
+    if name.split(".")[0] != "rlstudy":
+        try:
+            spec = importlib.util.find_spec(name)
+        except (ImportError, ValueError):
+            spec = None
+        if spec is None or spec.origin is None:
+            raise FileNotFoundError(f"no module {name}")
+        return Path(spec.origin)
     root = Path(package_dir) if package_dir else _PACKAGE_DIR
     parts = name.split(".")[1:]
     for path in (root.joinpath(*parts).with_suffix(".py") if parts else None,
@@ -83,23 +103,99 @@ def module_file(name: str, package_dir: str | Path | None = None) -> Path:
     raise FileNotFoundError(f"no module {name} under {root}")
 
 
-def module_digests(package_dir: str | Path | None = None) -> dict[str, str]:
-    """{module name: :func:`code_digest`} of every module in :data:`HASHED_MODULES`."""
+def _is_module(name: str, package_dir: str | Path | None) -> bool:
+    try:
+        module_file(name, package_dir)
+    except FileNotFoundError:
+        return False
+    return True
+
+
+def imported_modules(name: str, package_dir: str | Path | None = None) -> set[str]:
+    """The rlstudy modules that module ``name``'s source imports, at any depth of its code
+    (lazy imports too), with the packages above each (``rlstudy.agents`` for
+    ``rlstudy.agents.dqn``): ``from rlstudy.x import y`` reaches ``rlstudy.x.y`` when that
+    is a module, else ``rlstudy.x``."""
+    path = module_file(name, package_dir)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        targets: list[str] = []
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:  # a relative import
+                up = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*up, base] if base else up)
+            if base.split(".")[0] != "rlstudy":
+                continue
+            subs = [f"{base}.{a.name}" for a in node.names]
+            targets = [t for t in subs if _is_module(t, package_dir)] or [base]
+        for target in targets:
+            parts = target.split(".")
+            if parts[0] == "rlstudy":
+                found.update(".".join(parts[:k]) for k in range(1, len(parts) + 1))
+    return {m for m in found if _is_module(m, package_dir)}
+
+
+def algorithm_modules(algorithm: str, package_dir: str | Path | None = None
+                      ) -> tuple[str, ...]:
+    """Sorted names of the modules whose code enters ``algorithm``'s runs' key: its registry
+    entry's loop module and ``rlstudy.train``, then every rlstudy module their imports reach,
+    less :data:`NOT_HASHED` (whose own imports are not followed either)."""
+    todo = ["rlstudy.train", algorithms.get(algorithm).loop_module]
+    seen: set[str] = set()
+    while todo:
+        name = todo.pop()
+        if name in seen or name in NOT_HASHED:
+            continue
+        seen.add(name)
+        todo.extend(imported_modules(name, package_dir) - seen)
+    return tuple(sorted(seen))
+
+
+def module_digests(algorithm: str, package_dir: str | Path | None = None) -> dict[str, str]:
+    """{module name: :func:`code_digest`} of every module in :func:`algorithm_modules`."""
     return {name: code_digest(module_file(name, package_dir).read_text())
-            for name in HASHED_MODULES}
+            for name in algorithm_modules(algorithm, package_dir)}
 
 
-def library_digest(package_dir: str | Path | None = None) -> str:
-    """One SHA-256 over :func:`module_digests`: the code of the training modules, keyed by
-    module name (not file path), so moving a module that keeps its name changes nothing."""
-    return sha(canonical(module_digests(package_dir)))
+def library_digest(algorithm: str, package_dir: str | Path | None = None) -> str:
+    """One SHA-256 over :func:`module_digests`: the code ``algorithm``'s runs come from, keyed
+    by module name (not file path), so moving a module that keeps its name changes nothing."""
+    return sha(canonical(module_digests(algorithm, package_dir)))
+
+
+def _parameter_names(source: str) -> list[str]:
+    """The names a parameters cell assigns (annotated or not), in order."""
+    try:
+        body = ast.parse(source).body
+    except SyntaxError:
+        return [source]
+    names: list[str] = []
+    for stmt in body:
+        targets = stmt.targets if isinstance(stmt, ast.Assign) else \
+            [stmt.target] if isinstance(stmt, ast.AnnAssign) else []
+        names += [t.id for t in targets if isinstance(t, ast.Name)]
+    return names
 
 
 def notebook_digest(path: str | Path) -> str:
-    """SHA-256 over a notebook's cells (type and source only)."""
+    """SHA-256 over a notebook's code cells: their source, except the cell tagged
+    ``parameters``, of which only the parameters' names count (the sweep injects every
+    parameter, so the defaults never reach a sweep's run)."""
     nb = json.loads(Path(path).read_text())
-    cells = [(c.get("cell_type"), "".join(c.get("source", "")) if isinstance(c.get("source"), list)
-              else c.get("source", "")) for c in nb.get("cells", [])]
+    cells: list[Any] = []
+    for cell in nb.get("cells", []):
+        if cell.get("cell_type") != "code":
+            continue
+        source = cell.get("source", "")
+        source = "".join(source) if isinstance(source, list) else source
+        if "parameters" in cell.get("metadata", {}).get("tags", []):
+            cells.append(["parameters", _parameter_names(source)])
+        else:
+            cells.append(source)
     return sha(canonical(cells))
 
 

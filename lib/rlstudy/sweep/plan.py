@@ -35,6 +35,7 @@ from typing import Any, Literal
 
 import yaml
 
+from rlstudy import algorithms
 from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config
 from rlstudy.layout import (params_files, profile_names, relative_path, run_dir, run_id,
                             variant_run_id)
@@ -176,9 +177,10 @@ def _load_variant(path: Path) -> Variant:
     for key, value in raw.items():
         if key == "of":
             continue
-        if key not in ("dqn", "reinforce") or not isinstance(value, dict):
+        if key not in algorithms.names() or not isinstance(value, dict):
+            named = " or ".join(repr(a) for a in algorithms.names())
             raise ConfigError(f"{source}: field '{key}': a variant sets 'of' and, under "
-                              "'dqn' or 'reinforce', config fields (a mapping)")
+                              f"{named}, config fields (a mapping)")
         bad = sorted(set(value) & {"algorithm", "env", "seeds", "episodes", "table", "row"})
         if bad:
             raise ConfigError(f"{source}: field '{key}.{bad[0]}': a variant may not change "
@@ -232,7 +234,7 @@ def _params_run(path: Path, params_root: Path, reports_root: Path, notebooks: Pa
               out_dir=run_dir(name, profile, reports_root))
     try:
         run.cfg = load_config(path, **overrides)
-        run.notebook = notebooks / f"{run.cfg.algorithm}.ipynb"
+        run.notebook = notebooks / algorithms.get(run.cfg.algorithm).notebook
     except ConfigError as err:
         run.error = str(err)
     run.cost = estimate_cost(run.cfg)
@@ -241,7 +243,7 @@ def _params_run(path: Path, params_root: Path, reports_root: Path, notebooks: Pa
 
 def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None:
     """Set each run's ``inputs`` and ``inputs_hash`` (a derived run's after its source's)."""
-    lib = library_digest()
+    libs: dict[str, str] = {}  # algorithm -> its library digest, computed once
     env = file_digest(root / "environment.txt")
     prof = sha(canonical(overrides))
     for run in runs:
@@ -251,8 +253,10 @@ def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None
                       "config": sha(canonical(config_to_dict(run.cfg))) if run.cfg else None}
         if run.variant is not None:
             run.inputs["variant"] = run.variant
-        if not run.derived:
-            run.inputs.update(notebook=nb, library=lib, environment=env)
+        if not run.derived and run.cfg is not None:
+            alg = run.cfg.algorithm
+            libs.setdefault(alg, library_digest(alg))
+            run.inputs.update(notebook=nb, library=libs[alg], environment=env)
     for run in runs:  # sources first: a derived run's hash includes its source's
         if not run.derived:
             run.inputs_hash = sha(canonical(run.inputs))

@@ -35,6 +35,7 @@ from typing import Any, NamedTuple
 
 from rlstudy.config import ConfigError
 from rlstudy.results import atomic_write_text
+from rlstudy import algorithms
 from rlstudy.sweep.hashing import library_digest
 from rlstudy.sweep.jobs import Ended, PapermillJob, die_with_parent, log_error, papermill_env
 from rlstudy.sweep.plan import Run
@@ -64,7 +65,7 @@ class TaskResult(NamedTuple):
     returncode: int  # papermill's
     wall_s: float
     files: dict[str, bytes]  # the run folder: path relative to it -> content
-    library: str  # the worker's library_digest(): its training modules
+    library: dict[str, str]  # the worker's library_digest() per algorithm: its training code
 
 
 def run_notebook(job: PapermillJob, files: dict[str, bytes]) -> TaskResult:
@@ -86,7 +87,7 @@ def run_notebook(job: PapermillJob, files: dict[str, bytes]) -> TaskResult:
         wall = time.perf_counter() - t0
         found = {p.relative_to(out).as_posix(): p.read_bytes() for p in sorted(out.rglob("*"))
                  if p.is_file() and not p.name.startswith(".tmp-")}
-    return TaskResult(rc, wall, found, library_digest())
+    return TaskResult(rc, wall, found, {a: library_digest(a) for a in algorithms.names()})
 
 
 # --------------------------------------------------------------------------- the driver's side
@@ -183,7 +184,8 @@ class RayExecutor:
                 log_error(run, f"ray: {type(err).__name__}: {first}")
                 ended.append(Ended(run, -1, time.perf_counter() - t0))
                 continue
-            if result.library != run.inputs.get("library"):  # its numbers would not be ours
+            alg = run.cfg.algorithm if run.cfg is not None else ""
+            if result.library.get(alg) != run.inputs.get("library"):  # not our numbers
                 log_error(run, "ray: the worker's rlstudy training modules differ from this "
                                 "checkout's (library digest): install the same commit on every "
                                 "worker")
