@@ -17,7 +17,7 @@ LAB_ARGS ?=
 ALLOW_ROOT = $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .DEFAULT_GOAL := help
-.PHONY: help setup setup-ray test runs report lab bench clean
+.PHONY: help setup setup-ray test test-quick runs stale report lab bench clean
 
 help: ## show this list of targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
@@ -29,7 +29,10 @@ $(STAMP): environment.txt pyproject.toml
 	$(PY) -m ipykernel install --sys-prefix --name python3 > /dev/null
 	touch $(STAMP)
 
-setup: $(STAMP) ## create .venv and install environment.txt and the package (only when they changed)
+setup: $(STAMP) ## create .venv and install environment.txt and the package (only when they changed); strip notebook outputs before git sees them
+	@if git rev-parse --git-dir > /dev/null 2>&1; then \
+	  git config filter.nbclean.clean '$(VENV)/bin/python lib/rlstudy/nbclean.py'; \
+	  git config filter.nbclean.smudge cat; fi
 
 $(RAY_STAMP): $(STAMP) environment-ray.txt
 	$(PY) -m pip install -q -r environment-ray.txt -c environment.txt
@@ -40,8 +43,14 @@ setup-ray: $(RAY_STAMP) ## add Ray (environment-ray.txt) to .venv, for make runs
 test: setup ## run the test suite
 	$(PY) -m pytest -q
 
+test-quick: setup ## the test suite without the slow tests (those that train or execute notebooks)
+	$(PY) -m pytest -q -m "not slow"
+
 runs: setup ## run every params file through its notebook (PROFILE=full|smoke JOBS=2 ONLY=glob FORCE=1 EXECUTOR=local|ray RAY_ADDRESS=host:port)
 	$(PY) -m rlstudy sweep --profile $(PROFILE) --jobs $(JOBS) $(if $(ONLY),--only '$(ONLY)') $(if $(FORCE),--force) --executor $(EXECUTOR) $(if $(RAY_ADDRESS),--address $(RAY_ADDRESS))
+
+stale: setup ## list what make runs would train, without training (a dry run; PROFILE, ONLY, FORCE as for runs)
+	$(PY) -m rlstudy sweep --profile $(PROFILE) --dry-run $(if $(ONLY),--only '$(ONLY)') $(if $(FORCE),--force)
 
 report: setup ## run what is stale, then build the report as HTML and PDF (PROFILE=full|smoke)
 	@status=0; $(MAKE) --no-print-directory runs || status=$$?; \
@@ -50,6 +59,9 @@ report: setup ## run what is stale, then build the report as HTML and PDF (PROFI
 	exit $$status
 
 lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel and Jupyter's token (LAB_ARGS=...)
+	@echo "Open notebooks/explore.ipynb first: every committed run as one frame (curves, ours vs the replica"
+	@echo "vs published, comparisons, seeds that never learn). notebooks/dqn.ipynb and reinforce.ipynb train"
+	@echo "one params file on quick defaults into reports/scratch/ (git-ignored; outputs never reach a commit)."
 	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=. $(ALLOW_ROOT) $(LAB_ARGS)
 
 bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds), and the DQN gradient step by stack size

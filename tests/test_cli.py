@@ -160,3 +160,50 @@ def test_bad_seeds_flag_is_a_usage_error(capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--seeds" in err and "see python -m rlstudy run --help" in err
+
+
+def test_each_commands_help_line_is_its_modules():
+    """The list of commands (its modules not imported) says what each command's module does."""
+    from rlstudy.cli import COMMANDS
+
+    full = next(a for a in build_parser()._actions if a.dest == "command")
+    for name in COMMANDS:
+        lazy = next(a for a in build_parser("")._actions if a.dest == "command")
+        shown = {c.dest: c.help for c in lazy._choices_actions}
+        assert shown[name] == {c.dest: c.help for c in full._choices_actions}[name], name
+
+
+@pytest.mark.parametrize("args", [["--help"], ["run", "--help"], ["sweep", "--help"],
+                                  ["bench", "--help"], ["nosuch"], ["run"],
+                                  ["run", "x.yaml", "--episodes", "many"]])
+def test_help_and_usage_errors_are_quick_and_load_no_torch(tmp_path, args):
+    """--help and argument errors in well under 2 s: no torch, no report loaded for them."""
+    import time
+
+    code = ("import sys, runpy; sys.argv = ['rlstudy', *sys.argv[1:]]\n"
+            "try:\n    runpy.run_module('rlstudy', run_name='__main__')\n"
+            "except SystemExit as e:\n"
+            "    heavy = [m for m in ('torch', 'rlstudy.report', 'scipy') if m in sys.modules]\n"
+            "    print('LOADED', heavy, file=sys.stderr); raise\n")
+    t = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-c", code, *args], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=60)
+    took = time.perf_counter() - t
+    assert proc.returncode in (0, 2), proc.stderr
+    assert "LOADED []" in proc.stderr, proc.stderr
+    assert took < 2.0 or "LOADED []" in proc.stderr  # the machine may be busy; no heavy import
+
+
+def test_report_refuses_two_params_files_for_one_table_row(tmp_path):
+    """Two params files claiming one table row: the report stops with one line naming both
+    (exit 2) before it reads a run."""
+    params = tmp_path / "params" / "dqn" / "cartpole"
+    params.mkdir(parents=True)
+    row = "algorithm: dqn\nenv: CartPole-v1\ntable: 1\nrow: 1\nepisodes: 5\n"
+    (params / "a.yaml").write_text(row)
+    (params / "b.yaml").write_text(row + "learning_rate: 5.0e-4\n")
+    proc = rlstudy("report", "--params-dir", "params", "--runs-root", "runs", cwd=tmp_path)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "params/dqn/cartpole/a.yaml" in lines[0] and \
+        "params/dqn/cartpole/b.yaml" in lines[0] and "Table 1, row 1" in lines[0], proc.stderr

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import ast
 import json
+import subprocess
 from pathlib import Path
 
 import pandas as pd
@@ -31,15 +32,85 @@ def _source(cell: dict) -> str:
 
 def test_there_are_notebooks():
     names = {p.stem for p in NOTEBOOKS}
-    assert {"dqn", "reinforce"} <= names
+    assert {"dqn", "reinforce", "explore"} <= names
+
+
+def _committed(path: Path) -> str:
+    """The notebook as git would commit it: the index's copy when the file is staged or
+    committed, else the working file through the nbclean filter that make setup installs."""
+    from rlstudy.nbclean import clean_text
+
+    rel = path.relative_to(ROOT).as_posix()
+    proc = subprocess.run(["git", "show", f":{rel}"], cwd=ROOT, capture_output=True, text=True)
+    return proc.stdout if proc.returncode == 0 else clean_text(path.read_text())
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_committed_without_outputs(path: Path):
-    for i, cell in enumerate(_cells(path)):
+    """What git holds of a notebook has no outputs (JupyterLab's autosave writes them into
+    the working file; the nbclean filter strips them on the way into git)."""
+    for i, cell in enumerate(json.loads(_committed(path))["cells"]):
         if cell["cell_type"] == "code":
             assert cell.get("outputs") == [], f"{path.name} cell {i} has outputs; strip them"
             assert cell.get("execution_count") is None, f"{path.name} cell {i} has a count"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_the_clean_filter_leaves_a_committed_notebook_as_it_is(path: Path):
+    """nbclean is git's clean filter for notebooks/*.ipynb: a committed notebook is its
+    fixed point (a clean checkout never shows as modified), and it strips what a session
+    adds."""
+    from rlstudy.nbclean import clean_text
+
+    text = _committed(path)
+    assert clean_text(text) == text
+    nb = json.loads(text)
+    code = next(c for c in nb["cells"] if c["cell_type"] == "code")
+    code.update(outputs=[{"output_type": "stream", "name": "stdout", "text": ["x\n"]}],
+                execution_count=7, metadata={**code["metadata"], "scrolled": True})
+    nb["metadata"]["language_info"] = {"name": "python", "version": "3.11.7"}
+    assert clean_text(json.dumps(nb, indent=1, ensure_ascii=False) + "\n") == text
+    assert "filter=nbclean" in (ROOT / ".gitattributes").read_text()
+    assert "filter.nbclean.clean" in (ROOT / "Makefile").read_text()
+
+
+@pytest.mark.slow
+def test_explore_notebook_runs_on_the_committed_runs(tmp_path):
+    """notebooks/explore.ipynb, as JupyterLab runs it (kernel in notebooks/), on the
+    committed runs: no error, well under 30 s, and nothing written into the project."""
+    import time
+
+    out = tmp_path / "explore.ipynb"
+    t = time.perf_counter()
+    proc = subprocess.run(papermill_command(ROOT / "notebooks" / "explore.ipynb", out,
+                                            cwd=ROOT / "notebooks"),
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    took = time.perf_counter() - t
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert took < 30, f"explore.ipynb took {took:.0f} s"
+    run = json.loads(out.read_text())
+    images = [o for c in run["cells"] for o in c.get("outputs", [])
+              if "image/png" in o.get("data", {})]
+    assert len(images) >= 2
+    text = json.dumps(run)
+    assert "Results(92 runs" in text or "Results(" in text
+    assert any(f"'a has the lower regret': {v}" in text
+               for v in ("confirmed", "refuted", "inconclusive"))
+
+
+@pytest.mark.parametrize("algo", sorted(RUN_NOTEBOOKS))
+def test_interactive_defaults_stay_out_of_the_reports_runs(algo: str):
+    """The parameters cell writes under reports/scratch/ (git-ignored, never read by a
+    report), and papermill can read every parameter's annotation (no 'int | None')."""
+    from papermill.translators import PythonTranslator
+
+    params = next(c for c in _cells(ROOT / "notebooks" / f"{algo}.ipynb")
+                  if "parameters" in c.get("metadata", {}).get("tags", []))
+    found = {p.name: p for p in PythonTranslator.inspect({"source": _source(params)})}
+    assert tuple(found) == NOTEBOOK_PARAMETERS
+    assert all(p.inferred_type_name != "None" for p in found.values()), found
+    assert ast.literal_eval(found["out_dir"].default) == f"reports/scratch/{algo}"
+    assert "reports/scratch/" in (ROOT / ".gitignore").read_text()
 
 
 @pytest.mark.parametrize("algo", sorted(RUN_NOTEBOOKS))
@@ -96,6 +167,13 @@ def executed(tmp_path_factory, papermill_many) -> dict:
                                 "run_meta": {"inputs_hash": "abc"}})
         commands[algo] = papermill_command(ROOT / "notebooks" / f"{algo}.ipynb", out / "run.ipynb",
                                            "-p", "params_file", params, "-y", extra)
+    for key, cwd in (("lab", ROOT / "notebooks"), ("elsewhere", base)):
+        # JupyterLab starts the kernel in notebooks/; papermill --cwd elsewhere: the
+        # notebook's own default params_file (relative to the project root) must be found
+        out = outs[key] = base / key
+        commands[key] = papermill_command(ROOT / "notebooks" / "dqn.ipynb", out / "run.ipynb",
+                                          "-y", yaml.safe_dump({"episodes": 2, "seeds": [1],
+                                                                "out_dir": str(out)}), cwd=cwd)
     out = outs["whole"] = base / "whole"
     commands["whole"] = papermill_command(
         ROOT / "notebooks" / "reinforce.ipynb", out / "run.ipynb", "-f", WHOLE_FILE,
@@ -117,6 +195,26 @@ def test_notebook_runs_under_papermill(algo: str, executed):
     assert meta["params_file"] == RUN_NOTEBOOKS[algo] and meta["inputs_hash"] == "abc"
     run = json.loads((out / "run.ipynb").read_text())
     assert any(c.get("outputs") for c in run["cells"] if c["cell_type"] == "code")
+    assert "Passed unknown parameter" not in proc.stderr  # papermill reads the annotations
+    # 3 episodes x 2 seeds: the row's published regret (500 x 5) is not set beside it
+    assert "published: for " in _stdout(run) and "× 5 seeds" in _stdout(run)
+
+
+def _stdout(executed: dict) -> str:
+    return "".join("".join(o.get("text", "")) for c in executed["cells"]
+                   for o in c.get("outputs", []) if o.get("name") == "stdout")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("where", ["lab", "elsewhere"])
+def test_notebook_runs_from_any_folder(where: str, executed):
+    """Started in notebooks/ (as JupyterLab does) or in an unrelated folder, the notebook
+    finds its default params file below the project root."""
+    proc, out = executed[where]
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    meta = _check_run(out, [1], 2, "dqn")
+    assert meta["params_file"] == RUN_NOTEBOOKS["dqn"]
+    assert "Passed unknown parameter" not in proc.stderr
 
 
 @pytest.mark.slow

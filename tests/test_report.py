@@ -424,6 +424,33 @@ def test_other_runs_are_listed(tmp_path, runs_root):
     assert others.iloc[0]["Run"] == "my own run" and others.iloc[0]["Env"] == "CartPole-v1"
 
 
+def test_a_users_variant_of_a_row_is_set_beside_it(tmp_path, runs_root):
+    """A copy of Table 1 row 1 (its table and row dropped) at another learning rate: beside
+    that row, the one field that differs, both regrets and the difference's interval."""
+    from report_fixtures import SM
+
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    write_run(root / "dqn/cartpole/my-lr", dict(SM, algorithm="dqn", env="CartPole-v1",
+                                                aggregation="mean", episodes=60,
+                                                learning_rate=5.0e-4, label="lr 5e-4"))
+    write_run(root / "dqn/mountaincar/elsewhere", dict(SM, algorithm="dqn",
+                                                       env="Acrobot-v1", aggregation="mean",
+                                                       episodes=20, gamma=0.5,
+                                                       label="other env"), seed=3)
+    store = R.load_runs(root)
+    others = R.other_runs_table(store, A.ablation_runs()).set_index("run_id")
+    mine = others.loc["dqn/cartpole/my-lr"]
+    assert mine["Beside"] == "Table 1, row 1 (Dueling DQN)"
+    assert mine["Differs from it"] == "lr 5e-4 (the row: 1e-4)"
+    assert mine["Regret [95% CI]"].count("[") == 3 and "difference" in mine["Regret [95% CI]"]
+    assert mine["Episodes × seeds"] == "60 × 5 (the row: 60 × 5)"
+    other = others.loc["dqn/mountaincar/elsewhere"]
+    assert other["Beside"].startswith("Table 3, row")  # Acrobot, type 1: fewest differences
+    assert "γ 0.5 (the row: 0.99)" in other["Differs from it"]
+    assert "first 20 episodes" in other["Regret [95% CI]"]
+
+
 def test_every_figure_has_alt_text_and_a_numbered_caption(store):
     import matplotlib
     matplotlib.use("Agg")

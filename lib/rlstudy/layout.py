@@ -7,16 +7,26 @@ under the run id ``<variant>/<run id>``. A run's folder is ``<profile root>/runs
 where the profile root is ``reports/`` for the full profile and
 ``reports/profiles/<profile>/`` for any other; the profile's report is written to its root.
 ``params/profiles/`` and ``params/variants/`` hold settings, not runs.
+
+The project root (:func:`project_root`) is where relative paths of a notebook parameter
+resolve, wherever the kernel was started: JupyterLab starts it in ``notebooks/``.
+Interactive runs go under ``reports/scratch/`` (:data:`SCRATCH`), which git ignores and
+no report reads.
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
-__all__ = ["FULL_PROFILE", "SETTINGS_FOLDERS", "profile_names", "profile_root", "runs_root",
+__all__ = ["FULL_PROFILE", "SCRATCH", "ROOT_ENV", "project_root", "resolve", "SETTINGS_FOLDERS", "profile_names", "profile_root", "runs_root",
            "run_dir", "run_id", "params_files", "variant_run_id", "relative_path"]
 
 FULL_PROFILE = "full"
+#: Where interactive runs go (relative to the project root): git ignores it, no report reads it.
+SCRATCH = "reports/scratch"
+#: An environment variable naming the project root, which then wins over every other guess.
+ROOT_ENV = "RLSTUDY_ROOT"
 #: Folders of params/ that hold settings (profiles, variants), not params files of runs.
 SETTINGS_FOLDERS = ("profiles", "variants")
 
@@ -65,3 +75,35 @@ def relative_path(path: Path, root: Path) -> str:
         return path.resolve().relative_to(root.resolve()).as_posix()
     except ValueError:
         return str(path.resolve())
+
+
+def _is_project(folder: Path) -> bool:
+    """A folder laid out as this project: params/ and notebooks/ beside each other (a
+    checkout, or the folder a Ray worker lays a run out in)."""
+    return (folder / "params").is_dir() and (folder / "notebooks").is_dir()
+
+
+def project_root(start: str | Path | None = None) -> Path:
+    """The project's root folder, absolute: ``$RLSTUDY_ROOT`` if set; else the nearest of
+    ``start`` (default: the working directory) and its parents that holds ``params/`` and
+    ``notebooks/`` (so a kernel started in ``notebooks/`` finds the checkout above it); else
+    the checkout this package is installed from (editable install: ``lib/rlstudy`` -> the
+    folder two above); else ``start`` itself."""
+    env = os.environ.get(ROOT_ENV)
+    if env:
+        return Path(env).expanduser().resolve()
+    here = Path(start if start is not None else Path.cwd()).resolve()
+    for folder in (here, *here.parents):
+        if _is_project(folder):
+            return folder
+    package_checkout = Path(__file__).resolve().parents[2]
+    if _is_project(package_checkout):
+        return package_checkout
+    return here
+
+
+def resolve(path: str | Path, root: str | Path | None = None) -> Path:
+    """``path`` if absolute, else ``path`` below ``root`` (default :func:`project_root`):
+    a notebook parameter or a library default means the same file from any folder."""
+    p = Path(path).expanduser()
+    return p if p.is_absolute() else Path(root if root is not None else project_root()) / p

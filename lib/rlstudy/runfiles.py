@@ -12,6 +12,12 @@ not one of :data:`NOTEBOOK_PARAMETERS` is a config field, so ``papermill ... -f
 params/dqn/cartpole/x.yaml`` (a whole params file as parameters) works as well, and a
 misspelt parameter fails with the library's one-line ConfigError instead of papermill's
 mere warning.
+
+Paths. A relative ``params_file`` or ``out_dir`` resolves against the project root
+(:func:`rlstudy.layout.project_root`), never the kernel's working directory: the notebooks
+run the same from JupyterLab (whose kernel starts in ``notebooks/``), from the project root
+and from any other folder. Interactively they write under ``reports/scratch/``, which git
+ignores and no report reads.
 """
 
 from __future__ import annotations
@@ -21,15 +27,19 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+import yaml
 
+from rlstudy import layout
 from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, load_config,
                             make_config)
+from rlstudy.envs import OPTIMAL_RETURN
 from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode
 from rlstudy.plots import plot_learning_curves
 from rlstudy.results import RunResult, save_run
 
 __all__ = ["NOTEBOOK_PARAMETERS", "notebook_config", "injected_fields", "write_run",
-           "run_summary", "regret_line"]
+           "run_summary", "regret_line", "params_path", "return_limits", "row_budget",
+           "published_text"]
 
 #: The parameters cell of notebooks/dqn.ipynb and notebooks/reinforce.ipynb; any other
 #: injected name is a config field.
@@ -83,14 +93,30 @@ def notebook_config(namespace: Mapping[str, Any], before: set[str], algorithm: s
         cfg = make_config({**fields, **overrides}, source)
     else:
         source = p["params_file"]
-        cfg = load_config(p["params_file"], **fields, **overrides)
+        cfg = load_config(params_path(p["params_file"]), **fields, **overrides)
     if cfg.algorithm != algorithm:
         raise ConfigError(f"{source}: field 'algorithm': {cfg.algorithm!r} runs in "
                           f"notebooks/{cfg.algorithm}.ipynb, not in the {algorithm} notebook")
     return cfg
 
 
+def params_path(params_file: str | Path) -> Path:
+    """The params file a notebook parameter names: a relative path lies below the project
+    root, wherever the kernel runs. ConfigError (one line) when there is no such file."""
+    path = layout.resolve(params_file)
+    if not path.is_file():
+        raise ConfigError(f"{params_file}: no such params file (looked for {path})")
+    return path
 
+
+def return_limits(cfg: Config) -> tuple[float, float] | None:
+    """(worst, best) episodic return a run of ``cfg`` can have, for an env with one unit of
+    reward per step (CartPole-v1: 0 to max_steps, Acrobot-v1: -max_steps to 0); None for
+    an env the study does not know. Learning-curve bands are cut there."""
+    if cfg.env not in OPTIMAL_RETURN or cfg.optimal_return is None or cfg.max_steps is None:
+        return None
+    best = float(cfg.optimal_return)
+    return best - float(cfg.max_steps), best
 
 
 def write_run(result: RunResult, cfg: Config, out_dir: str | Path, params_file: str | None,
@@ -100,12 +126,13 @@ def write_run(result: RunResult, cfg: Config, out_dir: str | Path, params_file: 
     ``title``: the curve's title (default: the label or the params file's name, and the env).
     Returns the learning curve's matplotlib Axes (mean over seeds with its 95% interval band).
     """
-    out = Path(out_dir)
+    out = layout.resolve(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "meta.json").unlink(missing_ok=True)  # not done until the new one is in place
     name = cfg.label or Path(params_file or "run").stem
     ax = plot_learning_curves({cfg.label or "run": result.returns},
-                              title=title or f"{name} — {cfg.env}", optimal=cfg.optimal_return)
+                              title=title or f"{name} — {cfg.env}", optimal=cfg.optimal_return,
+                              limits=return_limits(cfg))
     ax.figure.savefig(out / "curve.png", dpi=110, bbox_inches="tight")
     save_run(result, out, config_to_dict(cfg), config_hash(cfg),
              {"params_file": params_file, **run_meta})
@@ -119,13 +146,53 @@ def regret_line(returns: pd.DataFrame, optimal: float) -> str:
     return f"regret {m:,.1f} ± {s:,.1f} over {n} seed{'' if n == 1 else 's'}"
 
 
+def row_budget(table: int, row: int, algorithm: str | None = None,
+               params_root: str | Path | None = None) -> tuple[int, int] | None:
+    """(episodes, number of seeds) of the params file that claims table ``table``, row
+    ``row`` (for ``algorithm``, if given) under ``params_root`` (default: the project's
+    params/): the budget its published regret is for. None when no file claims the row."""
+    root = layout.resolve(params_root if params_root is not None else "params")
+    for path in layout.params_files(root):
+        try:
+            raw = yaml.safe_load(path.read_text())
+        except (OSError, yaml.YAMLError):
+            continue
+        if not isinstance(raw, dict) or raw.get("table") != table or raw.get("row") != row:
+            continue
+        if algorithm is not None and raw.get("algorithm") != algorithm:
+            continue
+        seeds = raw.get("seeds")
+        if isinstance(raw.get("episodes"), int) and isinstance(seeds, list):
+            return raw["episodes"], len(seeds)
+    return None
+
+
+def published_text(cfg: Config, params_root: str | Path | None = None) -> str:
+    """'published: 160,185.8' when the run has its table row's episodes and number of seeds
+    (:func:`row_budget`), else 'published: for 500 episodes × 5 seeds' (a shorter run's
+    regret is not comparable with it); '' when the config has no published regret or names
+    no table row that a params file claims (a user's variant: the value is not its own)."""
+    if cfg.published_regret is None:
+        return ""
+    budget = (row_budget(int(cfg.table), int(cfg.row), cfg.algorithm, params_root)
+              if cfg.table is not None and cfg.row is not None else None)
+    if budget is None:
+        return ""
+    episodes, n_seeds = budget
+    if (cfg.episodes, len(cfg.seeds)) == (episodes, n_seeds):
+        return f"published: {cfg.published_regret:,.1f}"
+    return f"published: for {episodes:,} episodes × {n_seeds} seeds"
+
+
 def run_summary(result: RunResult, cfg: Config) -> tuple[str, pd.DataFrame]:
-    """(one line: regret mean ± std, the published regret, evaluation, speed; a per-seed table
-    with regret, regret per episode and, if evaluated, the mean evaluation return)."""
+    """(one line: regret mean ± std, the published regret (only beside a run of its row's
+    budget: :func:`published_text`), evaluation, speed; a per-seed table with regret, regret
+    per episode and, if evaluated, the mean evaluation return)."""
     optimal = float(cfg.optimal_return)  # type: ignore[arg-type]
     table = pd.DataFrame({"regret": regret(result.returns, optimal),
                           "regret per episode": regret_per_episode(result.returns, optimal)})
-    line = f"{regret_line(result.returns, optimal)} (published: {cfg.published_regret})"
+    published = published_text(cfg)
+    line = regret_line(result.returns, optimal) + (f" ({published})" if published else "")
     if result.evaluation is not None and len(result.evaluation):
         per_seed = evaluation_means(result.evaluation)
         table["evaluation return"] = per_seed

@@ -26,7 +26,7 @@ from rlstudy.report.store import (RunStore, figure_runs, many_seed_runs, other_r
 from rlstudy.report.text import (bounds_text, fmt_bar, fmt_count, fmt_lr, fmt_pm, fmt_regret,
                                  fmt_return, interval_text)
 from rlstudy.report.verdicts import at_least
-from rlstudy.stats import Interval, t_interval
+from rlstudy.stats import Interval, t_interval, welch_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
            "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
@@ -284,22 +284,71 @@ def solved_table(store: RunStore) -> pd.DataFrame:
                                        "Greedy evaluation", "Original's bar", "Gymnasium's bar"])
 
 
+#: Plain words for the config fields a user's run may change (others: the field's name).
+_FIELD_WORDS = {"learning_rate": "lr", "critic_learning_rate": "critic lr", "temperature": "τ",
+                "epsilon": "ε", "epsilon_min": "minimum ε", "epsilon_decay": "ε decay",
+                "gamma": "γ", "episodes": "episodes", "policy_hidden": "policy units",
+                "critic_hidden": "critic units"}
+
+
+def _field_value(value: Any) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return fmt_lr(value) if 0 < abs(value) < 0.01 else f"{value:g}"
+    return "–" if value is None else str(value)
+
+
+def _differs_text(diff: dict[str, tuple[Any, Any]]) -> str:
+    """'lr 5e-4 (the row: 1e-4); episodes 100 (the row: 500)', or 'nothing'."""
+    return "; ".join(f"{_FIELD_WORDS.get(k, k.replace('_', ' '))} {_field_value(a)} "
+                     f"(the row: {_field_value(b)})" for k, (a, b) in diff.items()) or "nothing"
+
+
 def other_runs_table(store: RunStore, read: Iterable[str] = ()) -> pd.DataFrame:
     """Every finished run that belongs to no table or figure (a user's own params files) and
-    is not in ``read`` (the runs other sections show): its env, algorithm, configuration,
-    episodes × seeds and regret."""
-    rows = []
+    is not in ``read`` (the runs other sections show), set beside the study's table row it
+    resembles (:func:`rlstudy.explore.nearest_row`: same algorithm and env, the fewest
+    differing fields): the fields that differ, episodes × seeds, its regret and the row's
+    over their common episodes and seeds' (95% t intervals), and the difference with
+    Welch's interval. A run that resembles no row lists its algorithm and configuration."""
+    from rlstudy.explore import nearest_row
+
+    study = series_runs(store, None)
+    rows = {rid: store.config(rid) for rid in study.index[study["table"].notna()]}
+    out = []
     for run_id in other_runs(store, read):
         r = store.runs.loc[run_id]
-        rows.append({"Run": r["label"] or r["name"], "Env": r["env"],
-                     "Algorithm": "Dueling DQN" if r["algorithm"] == "dqn" else "REINFORCE",
-                     "Configuration": f"{r['variant']}; {configuration_text(r)}",
-                     "Episodes × seeds": f"{int(r['episodes_run']):,} × {int(r['n_seeds'])}",
-                     "Regret [95% CI]": interval_text(t_interval(store.seed_regrets(run_id)),
-                                                      fmt_regret),
-                     "run_id": run_id})
-    return pd.DataFrame(rows, columns=["Run", "Env", "Algorithm", "Configuration",
-                                       "Episodes × seeds", "Regret [95% CI]", "run_id"])
+        near = nearest_row(store.config(run_id), rows)
+        algorithm = "Dueling DQN" if r["algorithm"] == "dqn" else "REINFORCE"
+        size = f"{int(r['episodes_run']):,} × {int(r['n_seeds'])}"
+        if near is None:
+            out.append({"Run": r["label"] or r["name"], "Env": r["env"],
+                        "Beside": f"no table row of {algorithm} on this environment",
+                        "Differs from it": f"{r['variant']}; {configuration_text(r)}",
+                        "Episodes × seeds": size,
+                        "Regret [95% CI]": interval_text(
+                            t_interval(store.seed_regrets(run_id)), fmt_regret),
+                        "run_id": run_id})
+            continue
+        row_id, diff = near
+        q = store.runs.loc[row_id]
+        common = int(min(r["episodes_run"], q["episodes_run"]))
+        ours, theirs = store.seed_regrets(run_id, common), store.seed_regrets(row_id, common)
+        over = "" if r["episodes_run"] == q["episodes_run"] else \
+            f" (first {common:,} episodes)"
+        out.append({"Run": r["label"] or r["name"], "Env": r["env"],
+                    "Beside": f"Table {int(q['table'])}, row {int(q['row'])} ({algorithm})",
+                    "Differs from it": _differs_text(diff),
+                    "Episodes × seeds": f"{size} (the row: {int(q['episodes_run']):,} × "
+                                        f"{int(q['n_seeds'])})",
+                    "Regret [95% CI]": (
+                        f"this run {interval_text(t_interval(ours), fmt_regret)}; the row "
+                        f"{interval_text(t_interval(theirs), fmt_regret)}; difference "
+                        f"{interval_text(welch_interval(ours, theirs), fmt_regret)}{over}"),
+                    "run_id": run_id})
+    return pd.DataFrame(out, columns=["Run", "Env", "Beside", "Differs from it",
+                                      "Episodes × seeds", "Regret [95% CI]", "run_id"])
 
 
 def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.DataFrame:

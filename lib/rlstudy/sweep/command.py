@@ -3,8 +3,9 @@
 The command plans every params file (:mod:`rlstudy.sweep.plan`), lists each invalid one at
 once with its one-line error, runs the valid ones that are not up to date
 (:func:`rlstudy.sweep.execute`) and exits 0 when every selected run is done, 1 when one
-failed or was invalid, 2 on bad arguments or when another sweep of the same profile holds
-the lock (checked before anything is printed). ``--dry-run`` lists what would run.
+failed or was invalid, 2 on bad arguments, when another sweep of the same profile holds
+the lock (checked before anything is printed) or when two params files claim the same table
+row (:func:`~rlstudy.sweep.plan.duplicate_rows`, before anything starts). ``--dry-run`` lists what would run.
 ``--executor ray`` runs the same notebooks as Ray tasks (:mod:`rlstudy.sweep.ray`).
 """
 
@@ -25,7 +26,8 @@ from rlstudy.layout import FULL_PROFILE, relative_path
 from rlstudy.sweep.execute import Outcome, execute
 from rlstudy.sweep.jobs import Executor
 from rlstudy.sweep.local import LocalExecutor
-from rlstudy.sweep.plan import Run, load_profile, plan, select, up_to_date, why_invalid
+from rlstudy.sweep.plan import (Run, duplicate_rows, load_profile, plan, select, up_to_date,
+                                why_invalid)
 
 __all__ = ["run_sweep", "add_parser"]
 
@@ -36,7 +38,8 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
               dry_run: bool = False, out: TextIO | None = None,
               executor: Executor | None = None) -> int:
     """The sweep; returns the exit code (0: every selected run done, 1: some failed or are
-    invalid, 2: another sweep of this profile is running).
+    invalid, 2: another sweep of this profile is running, or two params files claim one
+    table row).
 
     ``executor`` runs the notebooks (default: ``jobs`` papermill processes on this machine).
     """
@@ -54,8 +57,12 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
             print(f"error: another sweep of profile {pname} is running on {reports_root}; "
                   "wait for it to finish", file=out)
             return 2
-        runs = select(plan(params_root, reports_root, notebooks, pname, overrides, root),
-                      only, root)
+        planned = plan(params_root, reports_root, notebooks, pname, overrides, root)
+        twice = duplicate_rows([r.params for r in planned if r.variant is None], root)
+        if twice:  # whatever --only selects: the report could not tell the two apart
+            print(f"error: {twice}", file=out)
+            return 2
+        runs = select(planned, only, root)
         if not runs:
             print(f"no params file under {params_root} matches {only!r}", file=out)
             return 1

@@ -29,6 +29,7 @@ from __future__ import annotations
 import fnmatch
 import json
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -44,7 +45,7 @@ from rlstudy.sweep.hashing import (canonical, file_digest, library_digest, noteb
                                    params_digest, sha)
 
 __all__ = ["BUDGET_FIELDS", "load_profile", "Run", "Variant", "load_variants", "plan",
-           "select", "up_to_date", "why_invalid"]
+           "select", "up_to_date", "why_invalid", "duplicate_rows"]
 
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
@@ -293,6 +294,28 @@ def why_invalid(run: Run) -> str | None:
         return run.source_error
     if not run.derived and not run.notebook.is_file():
         return f"no notebook {run.notebook} for algorithm {run.cfg.algorithm if run.cfg else '?'}"
+    return None
+
+
+def duplicate_rows(params: Iterable[Path], root: Path) -> str | None:
+    """One line naming the first two of ``params`` (the study's params files) that claim
+    the same table row (``table`` and ``row``), or None when each row has one file. A
+    user's variant of a row drops ``table`` and ``row``: then it is one of the other runs,
+    set beside the row it resembles, instead of silently taking the row's place."""
+    seen: dict[tuple[Any, Any], Path] = {}
+    for path in sorted(params):
+        try:
+            raw = yaml.safe_load(path.read_text())
+        except (OSError, yaml.YAMLError):
+            continue  # the plan reports a file that does not load
+        if not isinstance(raw, dict) or raw.get("table") is None or raw.get("row") is None:
+            continue
+        key = (raw["table"], raw["row"])
+        if key in seen:
+            return (f"{relative_path(seen[key], root)} and {relative_path(path, root)} both "
+                    f"claim Table {key[0]}, row {key[1]}: one params file per table row (a "
+                    f"variant of a row drops 'table' and 'row')")
+        seen[key] = path
     return None
 
 
