@@ -17,8 +17,10 @@ its folder left alone.
 Interruption. Ctrl-C (KeyboardInterrupt), SIGTERM (raised as :class:`Terminated`) or any
 other error stops every run still going and leaves them without meta.json.
 
-Progress. One line per finished run: its status, its name (the column as wide as the
-longest name to run), its wall time and a summary (the regret line) or why it failed.
+Progress. A line when a run starts (with the cost model's estimate of its length), one
+every :data:`PROGRESS_EVERY_S` while it goes on (minutes so far, of about how many), and one
+when it ends: its status, its name (the column as wide as the longest name to run), its
+wall time and a summary (the regret line) or why it failed.
 """
 
 from __future__ import annotations
@@ -115,6 +117,8 @@ class _Books:
         self.active: set[Run] = set()
         self.locks: dict[Run, int] = {}
         self.outcomes: dict[Run, Outcome] = {}
+        self.started: dict[Run, float] = {}  # run -> when it started (perf_counter)
+        self.shown: dict[Run, float] = {}  # run -> when its last progress line was printed
 
     def run(self) -> None:
         """Until every run ended: start what may start, then collect what ended."""
@@ -126,6 +130,20 @@ class _Books:
             for ended in self.executor.wait(0.2) if self.active else []:
                 self.active.discard(ended.run)
                 self._judge(ended)
+            self._progress()
+
+    def _progress(self, now: float | None = None) -> None:
+        """A line for each run that has gone on :data:`PROGRESS_EVERY_S` since it started or
+        since its last line: minutes so far and the cost model's estimate."""
+        now = time.perf_counter() if now is None else now
+        for run in sorted(self.active, key=lambda r: r.name):
+            start = self.started.get(run)
+            if start is None or now - self.shown.get(run, start) < PROGRESS_EVERY_S:
+                continue
+            self.shown[run] = now
+            print(f"{'running':<7} {run.name:<{self.width}} {(now - start) / 60:>6.1f} min  "
+                  f"of about {_minutes(run.cost)} (the cost model's estimate)",
+                  file=self.out, flush=True)
 
     def abandon(self) -> None:
         """Interrupted: stop every run still going; none of them is done."""
@@ -163,6 +181,9 @@ class _Books:
             job = papermill_job(run, self.profile, self.overrides, self.root)
             self.executor.start(run, job, lock)
             self.active.add(run)
+            self.started[run] = time.perf_counter()
+            print(f"{'start':<7} {run.name:<{self.width}} {'':>8}    about {_minutes(run.cost)}",
+                  file=self.out, flush=True)
 
     def _derive(self, run: Run) -> None:
         assert run.source is not None and run.cfg is not None
@@ -208,6 +229,15 @@ class _Books:
         fd = self.locks.pop(o.run, None)
         if fd is not None:
             os.close(fd)
+
+
+#: Seconds between a long run's progress lines (the first comes this long after its start).
+PROGRESS_EVERY_S = 120.0
+
+
+def _minutes(seconds: float) -> str:
+    """'40 s', '3 min', '21 min' (a rough estimate, rounded)."""
+    return f"{seconds:.0f} s" if seconds < 90 else f"{seconds / 60:.0f} min"
 
 
 def _trained_config_mismatch(run: Run) -> str | None:
