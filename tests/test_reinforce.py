@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import torch
 
-from rlstudy.agents.reinforce import NumpyPolicy, ReinforceAgent, critic_targets, standardize
+from rlstudy.agents.reinforce import (NumpyPolicy, ReinforceAgent, critic_targets,
+                                      mean_over_steps, standardize)
 from rlstudy.buffers import EpisodeBuffer, discounted_returns
 from rlstudy.config import make_config
 from rlstudy.stacked import build_seeded
@@ -96,7 +97,7 @@ def test_no_critic_without_baseline():
     ag = agent(baseline=False)
     assert ag.critic is None
     out = ag.update(fixed_episodes())
-    assert set(out) == {"actor_loss"} and out["actor_loss"].shape == (2,)
+    assert set(out) == {"actor_loss", "entropy"} and out["actor_loss"].shape == (2,)
 
 
 def test_numpy_actor_matches_the_policy_network():
@@ -252,3 +253,56 @@ def test_a_seeds_update_does_not_depend_on_the_other_seeds_episode_length():
     for stack_a, stack_b in ((a.policy, b.policy), (a.critic, b.critic)):
         for n in stack_a.names:
             assert torch.equal(stack_a.params[n][0], stack_b.params[n][0]), n
+
+
+# -- entropy: the diagnostic and the bonus ------------------------------------------------------
+
+def test_mean_over_steps_by_hand():
+    x = torch.tensor([[1.0, 3.0, 100.0], [2.0, 0.0, 0.0], [5.0, 5.0, 5.0]])
+    mask = torch.tensor([[1.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    assert mean_over_steps(x, mask).tolist() == [2.0, 2.0, 0.0]
+
+
+def test_the_recorded_entropy_is_that_of_the_policy_that_acted():
+    """update() reports, per seed, the mean over the episode's states of the entropy of the
+    softmax policy before the update: here computed by hand from the actor's logits."""
+    ag = agent(seeds=(0, 1), baseline=False)
+    buf = fixed_episodes()
+    z = np.concatenate([ag.actor().logits(buf.obs[k, : buf.length[k]],
+                                          np.full(buf.length[k], k)) for k in (0, 1)])
+    p = np.exp(z - z.max(axis=1, keepdims=True))
+    p /= p.sum(axis=1, keepdims=True)
+    h = -(p * np.log(p)).sum(axis=1)
+    expected = [h[: buf.length[0]].mean(), h[buf.length[0]:].mean()]
+    got = ag.update(buf)["entropy"]
+    np.testing.assert_allclose(got, expected, rtol=1e-5)
+    assert (0 < got).all() and (got <= np.log(N_ACTIONS) + 1e-6).all()
+
+
+def test_entropy_of_known_logits():
+    """Uniform logits carry log(A) nats; a near-deterministic policy almost none."""
+    ag = agent(seeds=(0,), baseline=False)
+    with torch.no_grad():
+        for name in ("out.w", "out.b"):
+            ag.policy.params[name].zero_()
+    buf = fixed_episodes(n_seeds=1, lengths=(5,), terminated=(True,))
+    assert ag.update(buf)["entropy"][0] == pytest.approx(np.log(N_ACTIONS), abs=1e-6)
+    with torch.no_grad():
+        ag.policy.params["out.w"].zero_()
+        ag.policy.params["out.b"][..., 0] = 30.0
+        ag.policy.params["out.b"][..., 1] = 0.0
+    assert ag.update(buf)["entropy"][0] < 1e-9
+
+
+@pytest.mark.parametrize("baseline", [False, True])
+def test_an_entropy_bonus_of_zero_is_plain_reinforce_and_a_bonus_raises_entropy(baseline):
+    buf = fixed_episodes()
+    plain, zero = agent(baseline=baseline), agent(baseline=baseline, entropy_coef=0.0)
+    plain.update(buf)
+    zero.update(buf)
+    assert all(torch.equal(plain.policy.params[n], zero.policy.params[n])
+               for n in plain.policy.params)
+    low, high = agent(baseline=baseline), agent(baseline=baseline, entropy_coef=5.0)
+    for _ in range(5):
+        h_low, h_high = low.update(buf)["entropy"], high.update(buf)["entropy"]
+    assert (h_high > h_low).all()

@@ -303,3 +303,19 @@ def test_dqn_learns_cartpole_within_a_short_budget():
     _, m = returns_matrix(train(c).returns)
     first, last = m[:, :10].mean(axis=1), m[:, -10:].mean(axis=1)
     assert (last >= 50.0).all() and (last >= 2.0 * first).all(), (first, last)
+
+
+def test_reinforce_records_the_entropy_beside_the_return():
+    """A tiny run's returns carry entropy: finite, within [0, log 2] on CartPole; DQN's not."""
+    df = train(cfg(TINY_REINFORCE, episodes=3, seeds=[0, 1])).returns
+    assert list(df.columns) == ["seed", "episode", "return", "length", "terminated", "entropy"]
+    assert df["entropy"].between(0.0, np.log(2) + 1e-6).all()
+    assert "entropy" not in train(cfg(TINY_DQN, episodes=1, seeds=[0])).returns.columns
+
+
+def test_a_uniform_policy_acts_at_random_and_seeds_stay_apart():
+    base = dict(algorithm="uniform", env="Acrobot-v1", eval_episodes=0, max_steps=50)
+    both = train(cfg(base, episodes=2, seeds=[0, 1])).returns
+    alone = train(cfg(base, episodes=2, seeds=[1])).returns
+    pd.testing.assert_frame_equal(seed_rows(both, 1), seed_rows(alone, 1))
+    assert (both["length"] == 50).all() and (both["return"] == -50.0).all()

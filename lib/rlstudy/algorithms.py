@@ -46,11 +46,13 @@ class Algorithm:
     loop: str
     """The training loop ``(cfg, device, progress) -> Trained``, as ``module:function``; the
     run's cache key covers the code of every rlstudy module this module's imports reach."""
-    evaluation: Literal["greedy", "mode"]
+    evaluation: Literal["greedy", "mode", "none"]
     """How a trained agent acts when evaluated: greedy in Q, or the policy's most likely
-    action (a config field ``eval_sample: true`` samples instead, where the config has it)."""
-    variant_field: str
-    """The config field that tells the original's two variants apart (aggregation, baseline)."""
+    action (a config field ``eval_sample: true`` samples instead, where the config has it);
+    none: nothing is trained, nothing is evaluated."""
+    variant_field: str | None
+    """The config field that tells the original's two variants apart (aggregation, baseline);
+    None for an algorithm the original did not study."""
     variant_labels: tuple[tuple[Any, str], ...] = field(default=())
     """(value of variant_field, the original's name for it), in the original's order."""
 
@@ -121,3 +123,6 @@ register(Algorithm(
     name="reinforce", label="REINFORCE", config="rlstudy.config:ReinforceConfig",
     loop="rlstudy.loops.reinforce:train", evaluation="mode", variant_field="baseline",
     variant_labels=((False, "without baseline"), (True, "with baseline"))))
+register(Algorithm(
+    name="uniform", label="uniform random policy", config="rlstudy.config:UniformConfig",
+    loop="rlstudy.loops.uniform:train", evaluation="none", variant_field=None))

@@ -31,6 +31,7 @@ __all__ = [
     "CommonConfig",
     "DQNConfig",
     "ReinforceConfig",
+    "UniformConfig",
     "Config",
     "load_config",
     "make_config",
@@ -155,11 +156,22 @@ class ReinforceConfig(CommonConfig):
     per-episode standardised returns."""
     normalize: bool = True
     """Standardise the per-episode weights (G or G - V) before the update."""
+    entropy_coef: float = 0.0
+    """Entropy bonus: the actor's loss subtracts this times the policy's entropy summed over
+    the episode's steps (0: plain REINFORCE, as the original)."""
     eval_sample: bool = False
     """Evaluation: sample the policy (True) or take its mode (False)."""
 
 
-Config = Union[DQNConfig, ReinforceConfig]
+@dataclass(frozen=True)
+class UniformConfig(CommonConfig):
+    """A uniform random policy: the yardstick for how often acting at random reaches the goal."""
+
+    algorithm: Literal["uniform"] = "uniform"
+    """Which agent plays: uniform (notebooks/uniform.ipynb) learns nothing."""
+
+
+Config = Union[DQNConfig, ReinforceConfig, UniformConfig]
 
 _POSITIVE = {
     "learning_rate", "critic_learning_rate", "temperature", "polyak_tau",
@@ -242,7 +254,7 @@ def _check_ranges(source: str, values: dict[str, Any]) -> None:
             raise _fail(source, name, f"{v} is not allowed; must be in [0, 1]", True)
         if name in _UNIT_HALF_OPEN and not 0.0 < v <= 1.0:
             raise _fail(source, name, f"{v} is not allowed; must be in (0, 1]", True)
-        if name == "eval_episodes" and v < 0:
+        if name in ("eval_episodes", "entropy_coef") and v < 0:
             raise _fail(source, name, f"{v} is not allowed; must be >= 0", True)
     seeds = values.get("seeds", ())
     if len(seeds) == 0:

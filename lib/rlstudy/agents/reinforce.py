@@ -10,7 +10,7 @@ from rlstudy.config import ReinforceConfig
 from rlstudy.nets import PolicyNetwork, ValueNetwork
 from rlstudy.stacked import PolicyStack, ValueStack, build_seeded, make_adam
 
-__all__ = ["ReinforceAgent", "standardize", "critic_targets"]
+__all__ = ["ReinforceAgent", "standardize", "mean_over_steps", "critic_targets"]
 
 
 def standardize(x: torch.Tensor, mask: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
@@ -19,6 +19,11 @@ def standardize(x: torch.Tensor, mask: torch.Tensor, eps: float = 1e-8) -> torch
     mean = (x * mask).sum(dim=1, keepdim=True) / n
     var = ((x - mean).square() * mask).sum(dim=1, keepdim=True) / n
     return (x - mean) / (var.sqrt() + eps) * mask
+
+
+def mean_over_steps(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    """Per-row mean of x over the masked entries: x, mask[S, T] -> [S] (0 for an empty row)."""
+    return (x * mask).sum(dim=1) / mask.sum(dim=1).clamp(min=1.0)
 
 
 def critic_targets(reward: torch.Tensor, values: torch.Tensor, terminated: torch.Tensor,
@@ -73,7 +78,10 @@ class ReinforceAgent:
     def update(self, episodes: EpisodeBuffer) -> dict[str, np.ndarray]:
         """One policy step (and one critic step) per seed on its finished episode.
 
-        Returns per-seed diagnostics: actor_loss[S] and, with a baseline, critic_loss[S].
+        Returns per-seed diagnostics: entropy[S] (the mean over the episode's states of the
+        entropy of the policy that played it, in nats), actor_loss[S] and, with a baseline,
+        critic_loss[S]. With ``entropy_coef`` > 0 the actor's loss subtracts that coefficient
+        times the entropy summed over the episode's steps.
         """
         c, dev = self.cfg, self.device
         # pad to max_steps, not to the longest episode in the stack: the sums' rounding
@@ -85,9 +93,11 @@ class ReinforceAgent:
         mask = torch.from_numpy(episodes.mask()[:, :T]).to(dev)
         length = torch.from_numpy(episodes.length).to(dev)
         ret = torch.from_numpy(discounted_returns(reward_np, episodes.length, c.gamma)).to(dev)
-        logp = torch.log_softmax(self.policy.forward(obs[:, :T]), dim=-1)
-        logp = logp.gather(-1, action.unsqueeze(-1)).squeeze(-1)  # [S, T]
-        out: dict[str, np.ndarray] = {}
+        logp_all = torch.log_softmax(self.policy.forward(obs[:, :T]), dim=-1)  # [S, T, A]
+        logp = logp_all.gather(-1, action.unsqueeze(-1)).squeeze(-1)  # [S, T]
+        entropy = -(logp_all.exp() * logp_all).sum(dim=-1)  # [S, T], of the policy that acted
+        out: dict[str, np.ndarray] = {
+            "entropy": mean_over_steps(entropy.detach(), mask).cpu().numpy()}
         weight = ret
         critic_loss = None
         if self.critic is not None:
@@ -107,6 +117,8 @@ class ReinforceAgent:
         elif c.normalize:
             weight = standardize(weight, mask)
         actor_loss = -(logp * weight * mask).sum(dim=1)  # [S]
+        if c.entropy_coef:  # a bonus for spread-out policies; 0 leaves the loss as it was
+            actor_loss = actor_loss - c.entropy_coef * (entropy * mask).sum(dim=1)
         self.policy_optimizer.zero_grad()
         total = actor_loss.sum()
         if critic_loss is not None:

@@ -23,7 +23,8 @@ __all__ = ["train"]
 
 def train(cfg: ReinforceConfig, device: torch.device, progress: Any = False) -> Trained:
     """Train every seed of ``cfg`` in rounds: each round every seed plays one episode with the
-    policy fixed, then one stacked update."""
+    policy fixed, then one stacked update. Records carry ``entropy``: the mean entropy (nats)
+    of the policy that played the episode, over the episode's states."""
     seeds = list(cfg.seeds)
     n = len(seeds)
     envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)
@@ -54,15 +55,15 @@ def train(cfg: ReinforceConfig, device: torch.device, progress: Any = False) -> 
                 steps += alive.size
                 alive = np.asarray(still, np.int64)
                 t += 1
-            agent.update(buf)
+            entropy = agent.update(buf)["entropy"]
             for k in range(n):
                 L = int(buf.length[k])
                 records.append((seeds[k], episode, float(buf.reward[k, :L].sum()), L,
-                                bool(ended[k])))
+                                bool(ended[k]), float(entropy[k])))
             bar.done([episode + 1])
     finally:
         bar.close()
         for env in envs:
             env.close()
     final = {seeds[k]: agent.policy_network(k) for k in range(n)}
-    return Trained(records, steps, final)
+    return Trained(records, steps, final, extra_columns=("entropy",))
