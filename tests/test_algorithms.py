@@ -78,7 +78,7 @@ def test_the_study_registers_its_two_algorithms():
     assert algorithms.resolve(algorithms.get("reinforce").config) is ReinforceConfig
     assert algorithms.get("dqn").notebook == "dqn.ipynb"
     assert algorithms.label("reinforce") == "REINFORCE"
-    assert algorithms.get("dqn").variant_label("max") == "type 2"
+    assert algorithms.get("dqn").variant_label("max") == "type 2 (max)"
     assert algorithms.get("reinforce").variant_label(True) == "with baseline"
     for entry in algorithms.entries():  # every notebook an entry names exists
         assert (Path(__file__).resolve().parents[1] / "notebooks" / entry.notebook).is_file()

@@ -118,7 +118,7 @@ def label(name: str) -> str:
 register(Algorithm(
     name="dqn", label="Dueling DQN", config="rlstudy.config:DQNConfig",
     loop="rlstudy.loops.dqn:train", evaluation="greedy", variant_field="aggregation",
-    variant_labels=(("mean", "type 1"), ("max", "type 2"))))
+    variant_labels=(("mean", "type 1 (mean)"), ("max", "type 2 (max)"))))
 register(Algorithm(
     name="reinforce", label="REINFORCE", config="rlstudy.config:ReinforceConfig",
     loop="rlstudy.loops.reinforce:train", evaluation="mode", variant_field="baseline",

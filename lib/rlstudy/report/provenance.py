@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from rlstudy import algorithms
 from rlstudy.report.store import RunStore, trained_runs
 from rlstudy.report.text import fmt_minutes
 from rlstudy.results import package_versions
@@ -126,7 +127,7 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
     r = trained_runs(store)
     if r.empty:
         return pd.DataFrame(columns=["Part", "Runs", "Seeds", "Training (min)", "Env steps/s"])
-    r["part"] = [f"{'Dueling DQN' if a == 'dqn' else 'REINFORCE'}, {e} ({p})"
+    r["part"] = [f"{algorithms.label(a)}, {e} ({p})"
                  for a, e, p in zip(r["algorithm"], r["env"], r["part"])]
     g = r.groupby("part", sort=True)
     return pd.DataFrame({

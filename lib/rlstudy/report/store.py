@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from rlstudy import algorithms
 from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.report.original import SEED_FIGURES
 from rlstudy.results import load_evaluation, load_run
@@ -37,17 +38,22 @@ def discover_runs(runs_root: str | Path) -> list[Path]:
 
 
 def variant_label(config: dict[str, Any]) -> str:
-    """'type 1 (mean)' / 'type 2 (max)' for DQN, 'with/without baseline' for REINFORCE."""
-    if config.get("algorithm") == "dqn":
-        return "type 1 (mean)" if config.get("aggregation", "mean") == "mean" else "type 2 (max)"
-    return "with baseline" if config.get("baseline") else "without baseline"
+    """The original's name of a run's variant, from its algorithm's registry entry: 'type 1
+    (mean)' / 'type 2 (max)' for DQN, 'with/without baseline' for REINFORCE; the algorithm's
+    label for one the original did not study."""
+    entry = algorithms.get(str(config.get("algorithm")))
+    if entry.variant_field is None:
+        return entry.label
+    return entry.variant_label(config.get(entry.variant_field))
 
 
 def _variant_key(config: dict[str, Any]) -> int:
-    """Sort key: type 1 before type 2, without baseline before with."""
-    if config.get("algorithm") == "dqn":
-        return 0 if config.get("aggregation", "mean") == "mean" else 1
-    return 1 if config.get("baseline") else 0
+    """Sort key: the original's order of its variants (type 1 before type 2, without
+    baseline before with)."""
+    entry = algorithms.get(str(config.get("algorithm")))
+    values = [v for v, _ in entry.variant_labels]
+    value = config.get(entry.variant_field) if entry.variant_field else None
+    return values.index(value) if value in values else len(values)
 
 
 @dataclass
