@@ -138,8 +138,15 @@ def test_the_envs_facts_match_gymnasium():
     from rlstudy import envfacts
     from rlstudy.envs import time_limit
 
+    import gymnasium as gym
+    import pandas as pd
+
     for env_id, steps in envfacts.TIME_LIMIT.items():
         assert time_limit(env_id) == steps
+        assert gym.make(env_id).action_space.n == envfacts.N_ACTIONS[env_id]
+    frame = pd.DataFrame({"return": [-500.0, -80.0, 500.0], "terminated": [False, True, False]})
+    assert envfacts.successes("Acrobot-v1", frame).tolist() == [False, True, False]
+    assert envfacts.successes("CartPole-v1", frame).tolist() == [False, False, True]
     assert envfacts.return_bounds("CartPole-v1") == (0.0, 500.0)
     assert envfacts.return_bounds("Acrobot-v1") == (-500.0, 0.0)
     assert envfacts.return_bounds("MountainCar-v0") is None

@@ -7,13 +7,20 @@ and ``tests/test_envs.py`` holds :data:`TIME_LIMIT` against gymnasium's registry
 
 from __future__ import annotations
 
-__all__ = ["OPTIMAL_RETURN", "SOLVED_THRESHOLD", "TIME_LIMIT", "optimal_return",
-           "solved_threshold", "return_bounds"]
+from typing import Any
+
+__all__ = ["OPTIMAL_RETURN", "SOLVED_THRESHOLD", "TIME_LIMIT", "N_ACTIONS", "GOAL_TERMINATES",
+           "optimal_return", "solved_threshold", "return_bounds", "successes"]
 
 OPTIMAL_RETURN: dict[str, float] = {"CartPole-v1": 500.0, "Acrobot-v1": 0.0}
 SOLVED_THRESHOLD: dict[str, float] = {"CartPole-v1": 475.0, "Acrobot-v1": -100.0}
 #: gymnasium's registered max_episode_steps of the study's envs
 TIME_LIMIT: dict[str, int] = {"CartPole-v1": 500, "Acrobot-v1": 500}
+#: the size of each env's discrete action space
+N_ACTIONS: dict[str, int] = {"CartPole-v1": 2, "Acrobot-v1": 3}
+#: True where reaching the goal ends the episode (Acrobot-v1: the tip swings up); False where
+#: success is lasting to the time limit (CartPole-v1: the pole stays up for 500 steps)
+GOAL_TERMINATES: dict[str, bool] = {"CartPole-v1": False, "Acrobot-v1": True}
 
 
 def optimal_return(env_id: str) -> float:
@@ -35,3 +42,12 @@ def return_bounds(env_id: str) -> tuple[float, float] | None:
         return None
     best = OPTIMAL_RETURN[env_id]
     return best - float(TIME_LIMIT[env_id]), best
+
+
+def successes(env_id: str, returns: Any) -> Any:
+    """Per episode, whether it reached the goal: ``terminated`` where the goal ends the
+    episode (Acrobot-v1), else a return at the best possible (CartPole-v1): a tidy returns
+    frame (seed, episode, return, terminated, ...) -> a bool Series beside it."""
+    if GOAL_TERMINATES.get(env_id, False):
+        return returns["terminated"].astype(bool)
+    return returns["return"] >= OPTIMAL_RETURN[env_id]

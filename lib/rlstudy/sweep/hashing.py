@@ -47,6 +47,9 @@ NOT_HASHED: dict[str, str] = {
                           "the root of the key",
     "rlstudy.results": "the container of a run's results and their files; it computes none "
                        "of the numbers",
+    "rlstudy.envfacts": "known facts of the envs (best return, time limit, action count); "
+                        "those a run uses enter through the resolved config, no loop reads "
+                        "them",
 }
 
 #: The rlstudy package folder (this module lives in rlstudy/sweep/).
