@@ -1,19 +1,17 @@
-"""Claims: each verdict follows the data: opposite data, opposite verdict; thin or equal data,
-inconclusive (three outcomes, one rule)."""
+"""Claims: each check reads the analysis plan's result and says what it found; opposite data,
+opposite verdict; thin data, inconclusive with what it would need; Holm over the list."""
 
 import math
 
 import numpy as np
-import pandas as pd
 import pytest
 
 from rlstudy.report import claims as C
-from rlstudy.report.verdicts import (at_least, combine, compare_means, directional, within)
-from rlstudy.stats import Interval
+from rlstudy.report import plan
 
 RNG = np.random.default_rng(0)
-LOW, HIGH = [100.0, 110, 90, 105, 95], [200.0, 210, 190, 205, 195]
-NOISY_A, NOISY_B = [100.0, 300, 50, 250, 150], [160.0, 120, 310, 90, 200]
+LOW, HIGH = np.array([100.0, 110, 90, 105, 95]), np.array([200.0, 210, 190, 205, 195])
+ALL = np.ones(5, bool)
 
 
 def curves(level: float, noise: float, seeds: int = 5, episodes: int = 200,
@@ -25,173 +23,87 @@ def curves(level: float, noise: float, seeds: int = 5, episodes: int = 200,
     return m + noise * RNG.standard_normal(m.shape)
 
 
-def test_the_rule_by_hand():
-    assert directional(Interval(-2, -3, -1), "below") == "confirmed"
-    assert directional(Interval(2, 1, 3), "below") == "refuted"
-    assert directional(Interval(0, -1, 1), "below") == "inconclusive"
-    assert directional(Interval(2, 1, 3), "above") == "confirmed"
-    assert within(Interval(1, 0.9, 1.1), 0.5, 2) == "confirmed"
-    assert within(Interval(5, 4, 6), 0.5, 2) == "refuted"
-    assert within(Interval(1.5, 1, 3), 0.5, 2) == "inconclusive"
-    assert at_least(Interval(300, 250, 350), 195) == "confirmed"
-    assert at_least(Interval(100, 50, 150), 195) == "refuted"
-    assert combine(["confirmed", "confirmed"], "all") == "confirmed"
-    assert combine(["confirmed", "refuted"], "all") == "refuted"
-    assert combine(["confirmed", "inconclusive"], "all") == "inconclusive"
-    assert combine(["confirmed", "confirmed", "refuted"], "majority") == "confirmed"
-    assert combine(["confirmed", "refuted", "inconclusive"], "majority") == "inconclusive"
+@pytest.mark.parametrize(("a", "b", "want"), [(LOW, HIGH, "confirmed"), (HIGH, LOW, "refuted")])
+def test_values_claim_follows_the_data(a, b, want):
+    c = C.values_claim("x/y", "s", "a beats b", a, b, (ALL, ALL), ("a", "b"), ("r1", "r2"))
+    assert c.verdict == c.raw == want and c.runs == ("r1", "r2")
+    assert c.estimate.endswith("(a − b)") and "k [" in c.estimate
+    assert (c.effect.estimate > 0) is (want == "confirmed")
+    assert "Welch" in c.sentence and "Fisher" not in c.sentence
 
 
-def test_compare_means_by_hand():
-    c = compare_means([1.0, 2.0, 3.0], [2.0, 3.0, 4.0])
-    assert c.diff.estimate == pytest.approx(-1.0) and c.diff.low < 0 < c.diff.high
-    assert c.poi == pytest.approx(7 / 9)  # 1<2,3,4; 2<3,4; 3<4; ties 2=2, 3=3 half
-    assert 0.2 < c.p_value < 0.5 and c.verdict == "inconclusive"
-    far = compare_means([1, 1.1, 0.9], [10, 10.1, 9.9])
-    assert far.verdict == "confirmed" and far.poi == 1.0 and far.p_value < 0.05
-    one = compare_means([1.0], [2.0])
-    assert math.isnan(one.p_value) and one.verdict == "inconclusive"  # one seed decides nothing
-    assert far.relative.estimate == pytest.approx(0.9, abs=0.01)  # (10 - 1) / 10, as claimed
+def test_a_side_with_a_seed_that_never_learns_is_a_mixture():
+    dead = np.array([True, True, True, True, False])
+    c = C.values_claim("x/y", "s", "t", LOW, HIGH, (ALL, dead), ("a", "b"), ())
+    assert c.result.test.startswith("permutation")
+    assert "seeds that learn: a 5 of 5" in c.sentence and "b 4 of 5" in c.sentence
+    assert "Fisher p" in c.sentence
 
 
-@pytest.mark.parametrize(("a", "b", "want"), [(LOW, HIGH, "confirmed"), (HIGH, LOW, "refuted"),
-                                              (NOISY_A, NOISY_B, "inconclusive")])
-def test_lower_values_three_outcomes(a, b, want):
-    claim = C.lower_values("s", "a beats b", a, b, "a", "b")
-    assert claim.verdict == want
-    assert claim.estimate.endswith("(a − b)") and "k [" in claim.estimate
-    assert (claim.p_value < 0.05) == (want != "inconclusive")
-    assert "0.1k vs b 0.2k" in claim.sentence or want != "confirmed"
+def test_sooner_claim_censors_seeds_that_never_reach():
+    early, late = curves(480, 5, seeds=10, start=40), curves(480, 5, seeds=10, start=150)
+    late[:4] = -500.0  # four seeds never get there: censored at the run's length
+    c = C.sooner_claim("x/y", "s", "a sooner", early, late, ("a", "b"), 195, 20, ())
+    assert c.verdict == "confirmed" and "6 of 10" in c.sentence and "log-rank" in c.sentence
+    times, reached = C.first_reaching(late, 195, 20)
+    assert (times[:4] == 200).all() and not reached[:4].any()
 
 
-@pytest.mark.parametrize("flip", [False, True])
-def test_lower_spread_follows_data(flip):
-    quiet = [100.0, 101, 99, 100.5, 99.5]
-    loud = [50.0, 150, 100, 200, 0]
-    a, b = (loud, quiet) if flip else (quiet, loud)
-    claim = C.lower_spread("s", "baseline lowers variance", a, b, "with", "without")
-    assert claim.verdict == ("refuted" if flip else "confirmed")
-    assert (claim.effect.estimate > 0) is (not flip)
+def test_about_and_solved_claims_four_ways():
+    near, far = curves(250, 5, seeds=10), curves(480, 5, seeds=10)
+    about = lambda m: C.about_claim("x/y", "s", "t", {"a": m.mean(axis=1)}, 250.0,  # noqa
+                                    "return", str, ())
+    assert (about(near).verdict, about(far).verdict) == ("equivalent", "refuted")
+    finals = {"a": far[:, -100:].mean(axis=1), "b": near[:, -100:].mean(axis=1)}
+    learned = {"a": np.ones(10, bool), "b": np.ones(10, bool)}
+    ok = C.solved_claim("x/y", "s", "t", finals, learned, 195.0, str, ())
+    assert ok.verdict == "confirmed" and "mean" in ok.sentence
+    dead = {"a": np.ones(10, bool), "b": np.arange(10) < 1}
+    mixed = {"a": finals["a"], "b": np.where(np.arange(10) < 1, 250.0, -500.0)}
+    no = C.solved_claim("x/y", "s", "t", mixed, dead, 195.0, str, ())
+    assert no.verdict == "refuted" and "1 of 10 seeds clear it" in no.sentence
 
 
-def test_similar_spread():
-    same = C.similar_spread("s", "t", list(np.linspace(0, 10, 40)), list(np.linspace(0, 10.5, 40)),
-                            "a", "b")
-    assert same.verdict == "confirmed"
-    apart = C.similar_spread("s", "t", list(np.linspace(0, 1, 40)), list(np.linspace(0, 10, 40)),
-                             "a", "b")
-    assert apart.verdict == "refuted"
-    thin = C.similar_spread("s", "t", [1.0, 2, 3], [1.0, 2.5, 3.5], "a", "b")
-    assert thin.verdict == "inconclusive"
-    assert C.similar_spread("s", "t", [1.0], [2.0, 3.0], "a", "b").verdict == "inconclusive"
+def test_both_is_an_intersection_union_test():
+    yes = plan.lower(LOW, HIGH, False)
+    maybe = plan.lower(np.array([100.0, 300, 50, 250, 150]), np.array([160.0, 120, 310, 90, 200]),
+                       False)
+    assert C.both([yes, yes]).outcome == "confirmed"
+    assert C.both([yes, maybe]).outcome == "inconclusive" and C.both([yes, maybe]).p == maybe.p
+    no = plan.lower(HIGH, LOW, False)
+    assert C.both([yes, no]).outcome == "refuted" and C.both([yes, no]).p == 2 * no.p
 
 
-@pytest.mark.parametrize("flip", [False, True])
-def test_sooner_follows_data(flip):
-    early, late = curves(480, 5, start=40), curves(480, 5, start=150)
-    a, b = (late, early) if flip else (early, late)
-    claim = C.sooner("s", "a converges sooner", a, b, "a", "b", threshold=195, window=20)
-    assert claim.verdict == ("refuted" if flip else "confirmed")
-
-
-def test_sooner_is_inconclusive_when_never_reached():
-    claim = C.sooner("s", "t", curves(0, 5), curves(0, 5), "a", "b", threshold=195, window=20)
-    assert claim.verdict == "inconclusive" and "no seed reaches" in claim.sentence
-
-
-def test_about_and_solved_three_outcomes():
-    near, far = curves(250, 5), curves(480, 5)
-    wide = np.vstack([curves(100, 5, seeds=2), curves(400, 5, seeds=2)])
-    about = lambda m: C.about("s", "t", {"a": m.mean(axis=1)}, 250.0, "return", str)  # noqa
-    assert (about(near).verdict, about(far).verdict, about(wide).verdict) == (
-        "confirmed", "refuted", "inconclusive")
-    solved = lambda m: C.solved("s", "t", {"a": m}, 195.0)  # noqa: E731
-    assert (solved(far).verdict, solved(curves(50, 5)).verdict, solved(wide).verdict) == (
-        "confirmed", "refuted", "inconclusive")
-    ev = C.solved("s", "t", {"a": far}, 195.0, evaluation={"a": np.array([100.0, 90, 110])})
-    assert "greedy evaluation 100.0: refuted" in ev.sentence
-
-
-def _rows(soft, eps, table=1):
-    out = []
-    for k, (policy, regrets) in enumerate([("softmax", r) for r in soft] +
-                                          [("epsilon_greedy", r) for r in eps]):
-        out.append({"table": table, "row": k + 1, "policy": policy,
-                    "regret_mean": float(np.mean(regrets)), "seed_regrets": np.asarray(regrets)})
-    return pd.DataFrame(out)
-
-
-@pytest.mark.parametrize(("soft", "eps", "want"), [([LOW], [HIGH, HIGH], "confirmed"),
-                                                   ([HIGH], [LOW, LOW], "refuted"),
-                                                   ([NOISY_A], [NOISY_B, NOISY_B], "inconclusive")])
-def test_pairs_claim_three_outcomes(soft, eps, want):
-    rows = _rows(soft, eps)
-    pairs = [("T1", compare_means(s["seed_regrets"], e["seed_regrets"]))
-             for _, s in rows[rows["policy"] == "softmax"].iterrows()
-             for _, e in rows[rows["policy"] == "epsilon_greedy"].iterrows()]
-    claim = C.pairs_claim("s", "softmax better", pairs, "softmax", "epsilon-greedy")
-    assert claim.verdict == want and claim.numbers["pairs"] == 2
-
-
-def test_best_row_relation():
-    rows = pd.DataFrame({"row": [1, 2], "learning_rate": [1e-2, 1e-2],
-                         "critic_learning_rate": [5e-3, 1e-2],
-                         "regret_mean": [np.mean(LOW), np.mean(HIGH)],
-                         "seed_regrets": [np.asarray(LOW), np.asarray(HIGH)]})
-    assert C.best_row_relation("s", "t", rows, "lower").verdict == "confirmed"
-    assert C.best_row_relation("s", "t", rows, "equal").verdict == "refuted"
-    close = rows.assign(seed_regrets=[np.asarray(NOISY_A), np.asarray(NOISY_B)],
-                        regret_mean=[np.mean(NOISY_A), np.mean(NOISY_B)])
-    assert C.best_row_relation("s", "t", close, "lower").verdict == "inconclusive"
-
-
-def test_best_row_relation_compares_across_the_relation():
-    """Rows 1 and 2 both have equal rates and cannot be told apart; row 3 (unequal) is clearly
-    worse: 'the best row has equal rates' is confirmed against row 3, not left open by the
-    tie between 1 and 2 (which would hold the claim whichever won)."""
-    rows = pd.DataFrame({"row": [1, 2, 3], "learning_rate": [1e-2, 1e-3, 1e-2],
-                         "critic_learning_rate": [1e-2, 1e-3, 1e-3],
-                         "regret_mean": [np.mean(LOW), np.mean(LOW) + 1, np.mean(HIGH)],
-                         "seed_regrets": [np.asarray(LOW), np.asarray(LOW)[::-1] + 1,
-                                          np.asarray(HIGH)]})
-    claim = C.best_row_relation("s", "t", rows, "equal")
-    assert claim.verdict == "confirmed" and "row 3" in claim.sentence
-    assert claim.estimate.startswith(f"row {int(rows.sort_values('regret_mean').iloc[0]['row'])} − row 3")
-    assert C.best_row_relation("s", "t", rows, "lower").verdict == "refuted"
-
-
-def test_short_rows_best():
-    rows = pd.DataFrame({"table": [5, 5], "row": [1, 2], "episodes": [1000, 500],
-                         "regret_per_episode_mean": [np.mean(HIGH) / 1000, np.mean(LOW) / 500],
-                         "seed_regrets": [np.asarray(HIGH) * 10, np.asarray(LOW)]})
-    assert C.short_rows_best("s", "t", rows).verdict == "confirmed"
-    flipped = rows.assign(seed_regrets=[np.asarray(LOW), np.asarray(HIGH) * 10],
-                          regret_per_episode_mean=[np.mean(LOW) / 1000, np.mean(HIGH) / 50])
-    assert C.short_rows_best("s", "t", flipped).verdict == "refuted"
+def test_time_claim_marks_a_censored_interval():
+    m = curves(-80, 5, seeds=10, episodes=300, start=200)
+    m[:6] = -500.0  # most seeds never reach -100: the median lies past the run
+    c = C.time_claim("x/y", "s", "t", m, "a", -100.0, 20, 200.0, ())
+    assert c.verdict == "inconclusive" and c.result.clipped and "†" in c.estimate
 
 
 def test_smoother_with_more_seeds():
-    few = {"a": curves(-100, 40, seeds=5)}
-    many = {"a": curves(-100, 40, seeds=20)}
-    assert C.smoother_with_more_seeds("s", "t", few, many).verdict == "confirmed"
+    few, many = {"a": curves(-100, 40, seeds=5)}, {"a": curves(-100, 40, seeds=20)}
+    c = C.smoother_with_more_seeds("x/y", "s", "t", few, many, ())
+    assert c.verdict == "confirmed" and math.isnan(c.p_value)
     rough = {"a": curves(-100, 40, seeds=20) * np.where(np.arange(200) % 2, 3, -1)}
-    assert C.smoother_with_more_seeds("s", "t", few, rough).verdict != "confirmed"
+    assert C.smoother_with_more_seeds("x/y", "s", "t", few, rough, ()).verdict != "confirmed"
 
 
-def test_wall_time():
-    assert C.wall_time("s", "t", 1.0, 1.1, "a", "b", "similar").verdict == "confirmed"
-    assert C.wall_time("s", "t", 3.0, 1.0, "a", "b", "similar").verdict == "refuted"
-    assert C.wall_time("s", "t", 2.0, 1.0, "a", "b", "longer").verdict == "confirmed"
-    assert C.wall_time("s", "t", 1.0, 2.0, "a", "b", "longer").verdict == "refuted"
-    assert C.wall_time("s", "t", 1.05, 1.0, "a", "b", "longer").verdict == "inconclusive"
+def test_missing_and_untestable_claims_say_why():
+    m = C.missing_claim("x/y", "s", "t", "params/x-fresh.yaml")
+    assert m.verdict == "inconclusive" and m.reason == "awaiting its runs: params/x-fresh.yaml"
+    u = C.untestable_claim("x/z", "s", "t", "timed once on a shared machine", ("r",))
+    assert u.reason.startswith("not testable from these runs") and u.result.test == "none"
 
 
-def test_holm_keeps_only_what_survives_the_family():
-    strong = C.lower_values("s", "strong", [1, 1.1, 0.9, 1.05], [10, 10.1, 9.9, 10.05], "a", "b")
-    weak = C.lower_values("s", "weak", [1.0, 2, 3, 1.5, 2.5], [2.2, 3.1, 4.2, 2.8, 3.6], "a", "b")
-    assert weak.verdict == "confirmed" and 0.01 < weak.p_value < 0.05
+def test_holm_sets_the_headline_and_the_table_shows_both():
+    strong = C.values_claim("x/a", "s", "strong", LOW, HIGH, (ALL, ALL), ("a", "b"), ())
+    weak = C.values_claim("x/b", "s", "weak", np.array([1.0, 2, 3, 1.5, 2.5]),
+                          np.array([2.2, 3.1, 4.2, 2.8, 3.6]), (ALL, ALL), ("a", "b"), ())
     family = C.with_holm([strong] + [weak] * 5)
-    assert family[0].holm == "confirmed" and family[1].holm == "inconclusive"
+    assert family[0].verdict == "confirmed"
+    assert family[1].raw == "confirmed" and family[1].verdict == "inconclusive"
+    assert family[1].reason.startswith("confirmed before Holm")
     table = C.claims_table(family)
-    assert list(table.columns) == ["Claim", "The original", "Our estimate [95% CI]", "P(impr.)",
-                                   "p", "Verdict", "Holm"]
+    assert list(table.columns) == ["Claim", "The original", "Our estimate [95% CI]", "Test",
+                                   "p / Holm", "Verdict", "Unadjusted"]

@@ -4,10 +4,12 @@ ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
 
 Modules, each one concept, imports pointing down the list: ``original`` (the original
 report as data: citation, tables, figures, sections, defects), ``text`` (number formats),
-``verdicts`` (the one verdict rule), ``store`` (finding and loading runs), ``tables``,
+``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes' reading),
+``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs), ``tables``,
 ``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
 reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
-``summary`` (the first page), ``conclusions`` (discussion and limitations), ``html``
+``findings`` (claims.csv and rows.csv), ``summary`` (the first page), ``conclusions``
+(discussion and limitations), ``html``
 (fragments), ``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which
 run belongs where comes from each run's meta.json config: ``table`` and ``row`` place it in
 one of Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
@@ -21,12 +23,14 @@ from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.explain import (changed_claims, claims_compared, explain_table,
                                     unexplained_sentences)
+from rlstudy.report.findings import claims_frame, rows_frame, write_findings
 from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves,
                                     figure_plot, many_seed_plot, scatter_plot)
 from rlstudy.report.html import (bullets_html, caption_html, claims_html, equation_html,
                                  figure_html, html_table, missing_html, paragraph_html,
                                  section_html, tables_html)
 from rlstudy.report.method import equations, method_settings, method_text, verdict_rule
+from rlstudy.report.plan import reading
 from rlstudy.report.original import (CITATION, DEFECTS, SECTIONS, SEED_FIGURES, SEED_SOLVED,
                                      SEED_TABLES, FigureSpec, TableSpec, seed_episodes)
 from rlstudy.report.page import PRINT_CSS
@@ -59,4 +63,4 @@ __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentenc
            "timing_summary",
            "defects_table", "summary_table", "REPLICA", "failure_table", "never_learned_rule",
            "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",
-           "table_rows"]
+           "table_rows", "claims_frame", "rows_frame", "write_findings", "reading"]

@@ -1,6 +1,7 @@
 """``python -m rlstudy report``: execute notebooks/report.ipynb with papermill on a profile's
 runs, convert it to self-contained HTML (nbconvert) and to PDF (WeasyPrint), each file
-written to a temporary name and renamed into place.
+written to a temporary name and renamed into place; the notebook writes claims.csv and
+rows.csv beside them.
 
 Same runs in, same bytes out: the executed notebook keeps fixed cell ids (papermill's
 injected-parameters cell gets a fixed one) and loses papermill's and the kernel's
@@ -211,7 +212,8 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
                  notebook: str | Path = "notebooks/report.ipynb", pdf: bool = True,
                  timeout_s: int = 1800) -> dict[str, Path]:
     """Execute the report notebook on a profile's runs, then write report.ipynb,
-    report.html (self-contained) and report.pdf into ``out_dir``, each atomically.
+    report.html (self-contained) and report.pdf into ``out_dir``, each atomically; the
+    notebook writes the findings as data beside them (claims.csv, rows.csv).
 
     Returns the paths written. Raises subprocess.CalledProcessError if the notebook fails.
     """
@@ -229,7 +231,8 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
         args = {"input": str(notebook), "output": str(tmp["ipynb"]), "timeout": timeout_s,
                 "parameters": {"runs_dir": relative_path(runs, cwd), "profile": profile,
                                "params_dir": (relative_path(Path(params_dir), cwd)
-                                              if params_dir else "")}}
+                                              if params_dir else ""),
+                               "findings_dir": relative_path(out_dir, cwd)}}
         log.info("executing %s", notebook)
         subprocess.run([sys.executable, "-c", _PAPERMILL, json.dumps(args)], check=True)
         nb = normalise_notebook(nbformat.read(tmp["ipynb"], as_version=4),
@@ -256,6 +259,7 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
     finally:
         for t in tmp.values():
             t.unlink(missing_ok=True)
+    paths.update(claims=out_dir / "claims.csv", rows=out_dir / "rows.csv")
     return {k: v for k, v in paths.items() if v.exists()}
 
 

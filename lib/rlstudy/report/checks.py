@@ -1,29 +1,43 @@
 """The original report's inferences (its sections 1.3 and 2.3) wired to the runs: which
-check of :mod:`rlstudy.report.claims` reads which table rows and figure runs, of the study or
-of a variant (the replica of the original's code), section by section in the original's order.
+check of :mod:`rlstudy.report.claims` reads which runs, of the study or of a variant (the
+replica of the original's code), section by section in the original's order.
+
+One check per claim, on every seed the study has for its configuration: a figure's claims
+read the widest run of the figure's configuration (Figure 4's 10 seeds for Figure 3, the
+20-seed runs for Figures 5–6; their first 5 seeds are the table rows'), else the figure's
+5-seed rows. A claim across rows is one regression over the rows it covers. A "best row"
+claim is checked on seeds that did not pick it (runs named ``<row>-fresh``, or the seeds a
+wider run adds to its row).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
 
-from rlstudy.metrics import evaluation_means
-from rlstudy.report.claims import (Claim, about, best_row_relation, converged_at,
-                                   first_reaching, lower_spread, lower_values, missing_claim,
-                                   pairs_claim, short_rows_best, similar_spread,
-                                   smoother_with_more_seeds, sooner, solved, wall_time, with_holm)
+from rlstudy.report import plan
+from rlstudy.report.claims import (Claim, about_claim, contrast_claim, converged_at,
+                                   missing_claim, smoother_with_more_seeds, solved_claim,
+                                   sooner_claim, spread_claim, time_claim, untestable_claim,
+                                   values_claim, with_holm)
 from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
-from rlstudy.report.tables import return_range, table_rows
-from rlstudy.report.text import fmt_bar, fmt_episodes, fmt_lr, fmt_regret, fmt_return
-from rlstudy.report.verdicts import compare_means
+from rlstudy.report.tables import never_learned, return_range, table_rows
+from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
+from rlstudy.stats import cell_contrast
 
-__all__ = ["check_claims"]
+__all__ = ["check_claims", "fresh_params", "WALL_TIME_WHY"]
+
+WALL_TIME_WHY = ("each run was timed once, while two runs shared a 2-core machine, and no "
+                 "isolated timings are committed")
+
+#: (env, table) -> the rows whose fresh seeds the "best row" claim needs, as params files
+#: to train (the best row and its rival, picked on seeds 0-4 of our corrected runs).
+FRESH_SUFFIX = "-fresh"
 
 
 def _num(x: Any) -> float:
@@ -31,13 +45,13 @@ def _num(x: Any) -> float:
     return float(x) if x is not None and x == x else math.nan
 
 
-def _time(row: pd.Series) -> float:
-    """Training seconds per env step of one seed: longer episodes do not look slower."""
-    return _num(row["time_per_step_s"])
-
-
 def _row_name(table: int, row: int) -> str:
     return f"T{table}.{row}"
+
+
+def fresh_params(run_id: str) -> str:
+    """The params file of a table row's fresh seeds: params/<run id>-fresh.yaml."""
+    return f"params/{run_id}{FRESH_SUFFIX}.yaml"
 
 
 class _Wiring:
@@ -48,40 +62,55 @@ class _Wiring:
         self.store, self.series, self.section = store, series, section
         self.algo, self.env, self.tables, self.figures = algo, env, tables, figures
         self.fig = figures[0]
+        self.prefix = f"{algo}-{env.split('-')[0].lower()}/"
         self.pair = figure_pair(store, self.fig, series)
+        self.wide = self._widest()
         self.rows = pd.concat([table_rows(store, t, series) for t in tables])
         self.threshold = SEED_SOLVED[env]
+        self.labels = ("type 1", "type 2") if algo == "dqn" else ("without baseline",
+                                                                  "with baseline")
         self.out: list[Claim] = []
 
-    def add(self, text: str, build: Callable[[], Claim], needs: bool, missing: str) -> None:
-        """Append the claim ``build`` makes, or an inconclusive one when ``needs`` fails."""
-        claim = build() if needs else missing_claim(self.section, text, missing)
-        self.out.append(claim)
+    def _widest(self) -> tuple[str, str] | None:
+        """(variant 0, variant 1) run ids with the most seeds of the figure's configuration:
+        Figure 4's runs for Figure 3, the wider fig<N>- runs, else the figure's own rows."""
+        if self.algo == "dqn" and self.fig == 3:
+            four = figure_pair(self.store, 4, self.series)
+            if four is not None:
+                return four[0].name, four[1].name
+        many = many_seed_runs(self.store, self.fig, self.series)
+        m0, m1 = many[many["variant_key"] == 0], many[many["variant_key"] == 1]
+        if not m0.empty and not m1.empty:
+            return str(m0.index[0]), str(m1.index[0])
+        return (str(self.pair[0].name), str(self.pair[1].name)) if self.pair is not None \
+            else None
 
-    def with_common(self, rows: pd.DataFrame) -> pd.DataFrame:
-        """``rows`` with common_regrets [S] and common_regret: each run's regret over the
-        first E episodes, E the shortest row of its table (a fair comparison of lengths)."""
-        if rows.empty:
-            return rows
-        rows = rows.copy()
-        shortest = rows.groupby("table")["episodes_run"].transform("min").astype(int)
-        rows["common_regrets"] = [self.store.seed_regrets(r, int(e))
-                                  for r, e in zip(rows["run_id"], shortest)]
-        rows["common_regret"] = [float(np.mean(v)) for v in rows["common_regrets"]]
-        rows["episodes"] = rows["episodes_run"].astype(int)
-        return rows
+    def add(self, slug: str, text: str, build: Callable[[str], Claim], needs: bool,
+            missing: str) -> None:
+        """Append the claim ``build`` makes (given its id), or one awaiting its runs."""
+        cid = self.prefix + slug
+        self.out.append(build(cid) if needs else missing_claim(cid, self.section, text,
+                                                               missing))
 
     def m(self, k: int) -> np.ndarray:
-        assert self.pair is not None
-        return self.store.matrix(self.pair[k].name)
+        assert self.wide is not None
+        return self.store.matrix(self.wide[k])
 
-    def r(self, k: int, episodes: int | None = None) -> np.ndarray:
-        assert self.pair is not None
-        return self.store.seed_regrets(self.pair[k].name, episodes)
+    def r(self, k: int) -> np.ndarray:
+        """Per-seed regret of the widest run k over the two runs' common episodes."""
+        assert self.wide is not None
+        return self.store.seed_regrets(self.wide[k], self.common())
+
+    def learned(self, run_id: str) -> np.ndarray:
+        return ~never_learned(self.store, run_id)
+
+    def learned_pair(self) -> tuple[np.ndarray, np.ndarray]:
+        assert self.wide is not None
+        return self.learned(self.wide[0]), self.learned(self.wide[1])
 
     def common(self) -> int:
-        assert self.pair is not None
-        return int(min(p["episodes_run"] for p in self.pair))
+        assert self.wide is not None
+        return int(min(self.store.runs.loc[r, "episodes_run"] for r in self.wide))
 
     def published_pair(self) -> str:
         """'T1.1 160.2k vs T2.1 167.4k': the original's regrets of the figure's two rows."""
@@ -93,169 +122,313 @@ class _Wiring:
             return "–"
         return " vs ".join(f"{_row_name(t, r)} {fmt_regret(v)}" for t, r, v in p)
 
+    def regret_claim(self, cid: str, text: str, a: int, b: int, original: str) -> Claim:
+        """Claim 'widest run a has lower regret than widest run b'."""
+        assert self.wide is not None
+        la, lb = self.learned_pair()
+        return values_claim(cid, self.section, text, self.r(a), self.r(b),
+                            ((la, lb)[a], (la, lb)[b]), (self.labels[a], self.labels[b]),
+                            (self.wide[a], self.wide[b]), original=original)
+
+
+def _log_regrets(w: _Wiring, rows: pd.DataFrame) -> tuple[np.ndarray, list[str], list[str]]:
+    """(log per-seed regret [N] over each table's common episodes, cell name [N], run ids)
+    of table rows (table, row, run_id, episodes_run)."""
+    ys, cells = [], []
+    shortest = rows.groupby("table")["episodes_run"].transform("min").astype(int)
+    for (_, r), e in zip(rows.iterrows(), shortest):
+        v = w.store.seed_regrets(r["run_id"], int(e))
+        ys.append(np.log(np.maximum(v, 1e-9)))
+        cells += [_row_name(int(r["table"]), int(r["row"]))] * v.size
+    return np.concatenate(ys), cells, list(rows["run_id"])
+
+
+def _weights(groups: Mapping[int, tuple[Sequence[str], Sequence[str]]]) -> dict[str, float]:
+    """Contrast weights: per stratum, +mean of side a's cells - mean of side b's, averaged
+    over the strata that have both sides."""
+    used = {s: g for s, g in groups.items() if g[0] and g[1]}
+    out: dict[str, float] = {}
+    for a, b in used.values():
+        for c in a:
+            out[c] = out.get(c, 0.0) + 1.0 / (len(a) * len(used))
+        for c in b:
+            out[c] = out.get(c, 0.0) - 1.0 / (len(b) * len(used))
+    return out
+
+
+def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
+              side: Callable[[pd.Series], int | None], stratum: Callable[[pd.Series], Any],
+              labels: tuple[str, str], split: Callable[[pd.Series], Any] | None,
+              split_name: str, original: str) -> Claim:
+    """Claim 'side 0 rows lower than side 1 rows' as one cell-means regression of log
+    regret over ``rows``; ``split``: a factor whose levels get a contrast of their own
+    (side-0 rows at each level against all side-1 rows), to say if the effect flips."""
+    y, cells, runs = _log_regrets(w, rows)
+
+    def groups(keep: Callable[[pd.Series], bool]) -> dict[Any, tuple[list[str], list[str]]]:
+        g: dict[Any, tuple[list[str], list[str]]] = {}
+        for _, r in rows.iterrows():
+            s = side(r)
+            if s is None or (s == 0 and not keep(r)):
+                continue
+            g.setdefault(stratum(r), ([], []))[s].append(_row_name(int(r["table"]),
+                                                                    int(r["row"])))
+        return g
+
+    c = cell_contrast(y, cells, _weights(groups(lambda r: True)))
+    res = plan.ratio_contrast(c, (int(sum(side(r) == 0 for _, r in rows.iterrows())),
+                                  int(sum(side(r) == 1 for _, r in rows.iterrows()))),
+                              "regression of log regret, HC3, TOST ±10%")
+    detail = ""
+    if split is not None:
+        levels = sorted({split(r) for _, r in rows.iterrows() if side(r) == 0})
+        per = [(lv, cell_contrast(y, cells, _weights(groups(lambda r, lv=lv: split(r) == lv))))
+               for lv in levels]
+        signs = {np.sign(k.estimate) for _, k in per if k.p < plan.ALPHA / len(per)}
+        parts = ", ".join(f"{split_name} {lv}: {math.exp(k.estimate):.2f}× (p {fmt_p(k.p)})"
+                          for lv, k in per)
+        detail = f"per {split_name}: {parts}" if len(per) > 1 else ""
+        if len(signs) > 1:  # decided both ways (Bonferroni over the levels): not in general
+            lv, k = max(((lv, k) for lv, k in per if k.estimate > 0), key=lambda x: -x[1].p)
+            res = plan.mark(plan.ratio_contrast(k, (res.n_a, res.n_b),
+                                                res.test), outcome="refuted",
+                            p=min(1.0, k.p * len(per)))
+            detail = (f"the effect depends on the {split_name} ({parts}): {labels[0]} is "
+                      f"higher at {split_name} {lv}, so not lower in general (p "
+                      f"{fmt_p(res.p)}, Bonferroni over the {len(per)} levels)")
+    return contrast_claim(cid, w.section, text, res, labels, runs, detail, original)
+
 
 def _dqn_claims(w: _Wiring) -> None:
     s, fig, (t_a, t_b) = w.section, w.fig, w.tables
-    la, lb = "type 1", "type 2"
-    miss = f"Figure {fig} lacks one of its two runs"
-    pairs = []
-    for t, g in w.rows.groupby("table", sort=True):
-        for _, sr in g[g["policy"] == "softmax"].iterrows():
-            for _, er in g[g["policy"] == "epsilon_greedy"].iterrows():
-                pairs.append((f"T{int(t)}", compare_means(sr["seed_regrets"], er["seed_regrets"])))
-    pub = w.rows.assign(p=w.rows["published_regret"].map(_num)) if not w.rows.empty else w.rows
-    won = sum(int(sr.p < er.p) for t, g in pub.groupby("table")
+    la, lb = w.labels
+    miss = f"the runs of Figure {fig}"
+    rows = w.rows
+    pub = rows.assign(p=rows["published_regret"].map(_num)) if not rows.empty else rows
+    won = sum(int(sr.p < er.p) for _, g in pub.groupby("table")
               for _, sr in g[g["policy"] == "softmax"].iterrows()
               for _, er in g[g["policy"] == "epsilon_greedy"].iterrows())
+    n_pairs = sum(int((g["policy"] == "softmax").sum() * (g["policy"] == "epsilon_greedy").sum())
+                  for _, g in rows.groupby("table")) if not rows.empty else 0
     text = f"In general softmax has lower regret than epsilon-greedy (Tables {t_a}, {t_b})."
-    w.add(text, lambda: pairs_claim(s, text, pairs, "softmax", "epsilon-greedy",
-                                    f"softmax lower in {won}/{len(pairs)} pairs"),
-          bool(pairs), f"Tables {t_a} and {t_b} have no softmax/epsilon-greedy pairs")
-    text = f"Both types vary about equally across seeds (Figure {fig})."
-    w.add(text, lambda: similar_spread(s, text, w.r(0), w.r(1), la, lb,
-                                       f"said of Figure {fig}"), w.pair is not None, miss)
+    w.add("softmax-general", text, lambda cid: _contrast(
+        w, cid, text, rows, lambda r: {"softmax": 0, "epsilon_greedy": 1}.get(r["policy"]),
+        lambda r: int(r["table"]), ("softmax", "epsilon-greedy"),
+        lambda r: fmt_lr(r["learning_rate"]), "learning rate",
+        f"softmax lower in {won}/{n_pairs} pairs"), n_pairs > 0,
+        f"softmax and epsilon-greedy rows of Tables {t_a} and {t_b}")
+    wide = "" if w.wide is None or w.pair is None or w.wide[0] == w.pair[0].name else \
+        f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
+    text = f"Both types vary about equally across seeds (Figure {fig}{wide})."
+    w.add("spread-same", text, lambda cid: spread_claim(
+        cid, s, text, w.r(0), w.r(1), w.labels, "same", w.wide or (),
+        f"said of Figure {fig}"), w.wide is not None, miss)
+    limits = return_range(w.env)
     if w.env == "CartPole-v1":
         text = f"Type 1 converges sooner than type 2 (Figure {fig})."
-        w.add(text, lambda: sooner(s, text, w.m(0), w.m(1), la, lb, w.threshold, 100,
-                                   f"said of Figure {fig}"), w.pair is not None, miss)
+        w.add("type1-sooner", text, lambda cid: sooner_claim(
+            cid, s, text, w.m(0), w.m(1), w.labels, w.threshold, 100, w.wide or (),
+            f"said of Figure {fig}"), w.wide is not None, miss)
         text = "Both types converge to an episodic return of about 250 (Figure 2)."
-        w.add(text, lambda: about(s, text, {la: w.m(0)[:, -100:].mean(axis=1),
-                                            lb: w.m(1)[:, -100:].mean(axis=1)}, 250.0,
-                                  "return over the last 100 episodes", fmt_return,
-                                  "about 250, read from Figure 2", return_range(w.env)),
-              w.pair is not None, miss)
-        text = (f"Both types solve CartPole-v1: a last-100 mean return above "
-                f"{fmt_bar(w.threshold)} (Figure {fig}).")
-        w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
-                                   evaluation=_evaluations(w), original="solved, from Figure 2",
-                                   limits=return_range(w.env)),
-              w.pair is not None, miss)
+        w.add("about-250", text, lambda cid: about_claim(
+            cid, s, text, {la: w.m(0)[:, -100:].mean(axis=1), lb: w.m(1)[:, -100:].mean(axis=1)},
+            250.0, "return over the last 100 episodes", fmt_return, w.wide or (),
+            "about 250, read from Figure 2", limits), w.wide is not None, miss)
+        _solved(w, f"Both types solve CartPole-v1: a last-100 mean return above "
+                   f"{w.threshold:g} (Figure {fig}).", "solved, from Figure 2")
     else:
-        text = "Both types converge after about 600 episodes (Figure 3)."
-        w.add(text, lambda: about(s, text, {la: converged_at(w.m(0), 500.0),
-                                            lb: converged_at(w.m(1), 500.0)}, 600.0,
-                                  "episode where the 100-episode mean reaches its final level "
-                                  "(within 25)", fmt_episodes,
-                                  "about 600 episodes, read from Figure 3"),
-              w.pair is not None, miss)
-    text = f"Type 1 has lower regret than type 2 (Figure {fig}'s rows)."
-    w.add(text, lambda: lower_values(s, text, w.r(0, w.common()), w.r(1, w.common()), la, lb,
-                                     original=w.published_pair()), w.pair is not None, miss)
+        text = f"Both types converge after about 600 episodes (Figure {fig}{wide})."
+        w.add("converge-600", text, lambda cid: about_claim(
+            cid, s, text, {la: converged_at(w.m(0), 500.0), lb: converged_at(w.m(1), 500.0)},
+            600.0, "episode where the 100-episode mean reaches its final level (within 25)",
+            fmt_episodes, w.wide or (), "about 600 episodes, read from Figure 3"),
+            w.wide is not None, miss)
+    text = f"Type 1 has lower regret than type 2 (Figure {fig}'s configuration{wide})."
+    w.add("type1-lower", text, lambda cid: w.regret_claim(cid, text, 0, 1, w.published_pair()),
+          w.wide is not None, miss)
+    _dqn_row_claims(w)
+
+
+def _dqn_row_claims(w: _Wiring) -> None:
+    """Type 1 against type 2 row for row, wall time and (Acrobot) smoothness."""
+    s, (t_a, t_b), (la, lb), rows = w.section, w.tables, w.labels, w.rows
     ra = table_runs(w.store, t_a, w.series).set_index("row")
     rb = table_runs(w.store, t_b, w.series).set_index("row")
     common = sorted(set(ra.index) & set(rb.index))
-    rowpairs = [(f"row {int(r)}", compare_means(w.store.seed_regrets(ra.loc[r, "run_id"]),
-                                                w.store.seed_regrets(rb.loc[r, "run_id"])))
-                for r in common]
     won = sum(int(_num(ra.loc[r, "published_regret"]) < _num(rb.loc[r, "published_regret"]))
               for r in common)
+    both_rows = rows[rows["row"].isin(common)] if not rows.empty else rows
     text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
-    w.add(text, lambda: pairs_claim(s, text, rowpairs, la, lb,
-                                    f"type 1 lower in {won}/{len(common)} rows"),
-          bool(common), f"Tables {t_a} and {t_b} share no rows")
+    w.add("type1-rows", text, lambda cid: _contrast(
+        w, cid, text, both_rows, lambda r: 0 if int(r["table"]) == t_a else 1,
+        lambda r: int(r["row"]), (la, lb), lambda r: int(r["row"]), "row",
+        f"type 1 lower in {won}/{len(common)} rows"), bool(common),
+        f"rows shared by Tables {t_a} and {t_b}")
     text = "Both types take about the same wall time."
-    w.add(text, lambda: wall_time(s, text, _time(w.pair[0]), _time(w.pair[1]), la, lb,
-                                  "similar", "about 20 min each" if w.env == "CartPole-v1"
-                                  else "30–40 min each"), w.pair is not None, miss)
+    w.add("wall-time", text, lambda cid: untestable_claim(
+        cid, s, text, WALL_TIME_WHY, w.wide or (),
+        "about 20 min each" if w.env == "CartPole-v1" else "30–40 min each"), True, "")
     if w.env == "Acrobot-v1":
         many = figure_pair(w.store, 4, w.series)
         text = "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3)."
-        w.add(text, lambda: smoother_with_more_seeds(
-            s, text, {la: w.m(0), lb: w.m(1)},
+        w.add("smoother", text, lambda cid: smoother_with_more_seeds(
+            cid, s, text, {la: w.store.matrix(w.pair[0].name), lb: w.store.matrix(w.pair[1].name)},
             {la: w.store.matrix(many[0].name), lb: w.store.matrix(many[1].name)},
-            "Figure 4 slightly smoother"), w.pair is not None and many is not None,
-            "Figure 3 or 4 lacks a run")
+            (many[0].name, many[1].name), "Figure 4 slightly smoother"),
+            w.pair is not None and many is not None, "the runs of Figures 3 and 4")
 
 
-def _evaluations(w: _Wiring) -> dict[str, np.ndarray] | None:
-    """label -> per-seed greedy evaluation means of the figure's two runs (if evaluated)."""
-    if w.pair is None:
+def _solved(w: _Wiring, text: str, original: str) -> None:
+    """'Both variants solve the env', on the widest runs' last-100 mean returns."""
+    def build(cid: str) -> Claim:
+        assert w.wide is not None
+        finals = {lab: w.store.matrix(r)[:, -100:].mean(axis=1)
+                  for lab, r in zip(w.labels, w.wide)}
+        learned = {lab: w.learned(r) for lab, r in zip(w.labels, w.wide)}
+        return solved_claim(cid, w.section, text, finals, learned, w.threshold, fmt_return,
+                            w.wide, original, return_range(w.env))
+    w.add("solved", text, build, w.wide is not None, f"the runs of Figure {w.fig}")
+
+
+def _fresh(w: _Wiring, run_id: str, episodes: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """(regret over the first ``episodes``, learned) of a row's fresh seeds: its -fresh run,
+    or the seeds its wider source run adds; None while neither is there."""
+    runs = w.store.runs
+    if run_id + FRESH_SUFFIX in runs.index:
+        rid = run_id + FRESH_SUFFIX
+        return w.store.seed_regrets(rid, episodes), w.learned(rid)
+    src = runs.loc[run_id, "results_from"]
+    wider = [i for i in runs.index if isinstance(src, str) and i.endswith("/" + src)
+             and w.store.series(i) == w.store.series(run_id)]
+    if not wider:
         return None
-    labels = ("type 1", "type 2") if w.algo == "dqn" else ("without baseline", "with baseline")
-    out = {}
-    for label, row in zip(labels, w.pair):
-        ev = w.store.evaluation.get(row.name)
-        if ev is not None and not ev.empty:
-            out[label] = evaluation_means(ev).to_numpy()
-    return out or None
+    mine = set(w.store.returns[run_id]["seed"].unique())
+    seeds = np.sort(w.store.returns[wider[0]]["seed"].unique())
+    keep = np.array([s not in mine for s in seeds])
+    if not keep.any():
+        return None
+    return (w.store.seed_regrets(wider[0], episodes)[keep], w.learned(wider[0])[keep])
+
+
+def _best_row(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
+              relation: Literal["lower", "equal"], original: str) -> Claim:
+    """Claim about the lowest-regret row (by its seeds 0-4, over the table's common
+    episodes): its critic rate is lower than / equal to its policy rate. Checked on fresh
+    seeds: the best row against the best row on the other side of the relation."""
+    e = int(rows["episodes_run"].min())
+    rows = rows.assign(common=[float(np.mean(w.store.seed_regrets(r, e))) for r in rows["run_id"]])
+    ranked = rows.sort_values("common")
+
+    def holds(r: pd.Series) -> bool:
+        lr, clr = float(r["learning_rate"]), float(r["critic_learning_rate"])
+        return clr < lr if relation == "lower" else math.isclose(clr, lr)
+
+    best = ranked.iloc[0]
+    others = ranked[[holds(r) != holds(best) for _, r in ranked.iterrows()]]
+    if others.empty:
+        return missing_claim(cid, w.section, text, "a row on the other side of the relation",
+                             original)
+    rival = others.iloc[0]
+    fb, fr = _fresh(w, best["run_id"], e), _fresh(w, rival["run_id"], e)
+    words = "lower than" if relation == "lower" else "equal to"
+    if fb is None or fr is None:
+        need = [fresh_params(r["run_id"]) for r, f in ((best, fb), (rival, fr)) if f is None]
+        c = missing_claim(cid, w.section, text, ", ".join(need), original)
+        c.sentence = (f"Rows {int(best['row'])} (best on seeds 0–4) and {int(rival['row'])} "
+                      f"(the best whose critic rate is not {words} its policy's) await "
+                      f"fresh seeds 5–9: {', '.join(need)}.")
+        return c
+    names = (f"row {int(best['row'])}", f"row {int(rival['row'])}")
+    c = values_claim(cid, w.section, text, fb[0], fr[0], (fb[1], fr[1]), names,
+                     (best["run_id"] + FRESH_SUFFIX, rival["run_id"] + FRESH_SUFFIX),
+                     original=original)
+    flip = {"confirmed": "confirmed" if holds(best) else "refuted",
+            "refuted": "refuted" if holds(best) else "confirmed"}
+    out = flip.get(c.result.outcome, c.result.outcome)
+    c.result = plan.mark(c.result, outcome=out)
+    c.verdict = out  # type: ignore[assignment]
+    c.sentence = (f"On fresh seeds, over the first {e:,} episodes: " + c.sentence +
+                  f" Row {int(best['row'])}: critic {fmt_lr(best['critic_learning_rate'])}, "
+                  f"policy {fmt_lr(best['learning_rate'])}.")
+    return c
+
+
+def _reinforce_table_claims(w: _Wiring) -> None:
+    """The claims about Tables 5-8's rows: the short rows, the best row's critic rate."""
+    t_a, t_b = w.tables
+    text = (f"The 32-neuron rows, run for fewer episodes, have the lowest regret per episode "
+            f"(Tables {t_a}, {t_b}).")
+    rows = w.rows
+    w.add("short-rows", text, lambda cid: _contrast(
+        w, cid, text, rows,
+        lambda r: 0 if int(r["episodes_run"]) == int(rows[rows["table"] == r["table"]]
+                                                     ["episodes_run"].min()) else 1,
+        lambda r: int(r["table"]), ("short rows", "longer rows"), None, "",
+        "the 500-episode rows converge fast"),
+        not rows.empty and rows.groupby("table")["episodes_run"].nunique().max() > 1,
+        "tables with rows of different lengths")
+    relation: Literal["lower", "equal"] = "lower" if w.env == "CartPole-v1" else "equal"
+    rb = table_rows(w.store, t_b, w.series)
+    best_pub = rb.loc[rb["published_regret"].idxmin()] if not rb.empty else None
+    text = (f"The lowest-regret with-baseline row has a critic learning rate "
+            f"{'lower than' if relation == 'lower' else 'equal to'} the policy's (Table {t_b}).")
+    w.add("best-row", text, lambda cid: _best_row(
+        w, cid, text, rb, relation,
+        f"row {int(best_pub['row'])}: critic {fmt_lr(best_pub['critic_learning_rate'])}, policy "
+        f"{fmt_lr(best_pub['learning_rate'])}" if best_pub is not None else "–"),
+        not rb.empty, f"the runs of Table {t_b}")
 
 
 def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     s, fig, (t_a, t_b) = w.section, w.fig, w.tables
-    la, lb = "without baseline", "with baseline"
-    miss = f"Figure {fig} lacks one of its two runs"
-    text = (f"The 32-neuron rows, run for fewer episodes, have the lowest regret per episode "
-            f"(Tables {t_a}, {t_b}).")
-    w.add(text, lambda: short_rows_best(s, text, w.with_common(w.rows),
-                                        "the 500-episode rows converge fast"),
-          not w.rows.empty, "no table rows")
-    relation: Literal["lower", "equal"] = "lower" if w.env == "CartPole-v1" else "equal"
-    rb = w.with_common(table_rows(w.store, t_b, w.series))
-    best_pub = rb.loc[rb["published_regret"].idxmin()] if not rb.empty else None
-    text = (f"The lowest-regret with-baseline row has a critic learning rate "
-            f"{'lower than' if relation == 'lower' else 'equal to'} the policy's (Table {t_b}).")
-    w.add(text, lambda: best_row_relation(
-        s, text, rb, relation,
-        f"row {int(best_pub['row'])}: critic {fmt_lr(best_pub['critic_learning_rate'])}, policy "
-        f"{fmt_lr(best_pub['learning_rate'])}" if best_pub is not None else "–"),
-        not rb.empty, f"Table {t_b} has no runs")
-    text = f"The baseline lowers the variance across seeds (Figure {fig})."
-    w.add(text, lambda: lower_spread(s, text, w.r(1), w.r(0), lb, la, f"said of Figure {fig}"),
-          w.pair is not None, miss)
-    text = f"The baseline variant converges faster (Figure {fig})."
-    w.add(text, lambda: sooner(s, text, w.m(1), w.m(0), lb, la, w.threshold, 100,
-                               f"said of Figure {fig}"), w.pair is not None, miss)
+    la, lb = w.labels
+    miss = f"the runs of Figure {fig}"
+    n = "" if w.wide is None else f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
+    _reinforce_table_claims(w)
+    text = f"The baseline lowers the variance across seeds (Figure {fig}{n})."
+    w.add("baseline-spread", text, lambda cid: spread_claim(
+        cid, s, text, w.r(1), w.r(0), (lb, la), "lower", (w.wide[1], w.wide[0]),
+        f"said of Figure {fig}"), w.wide is not None, miss)
+    text = f"The baseline variant converges faster (Figure {fig}{n})."
+    w.add("baseline-sooner", text, lambda cid: sooner_claim(
+        cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.wide[1], w.wide[0]),
+        f"said of Figure {fig}"), w.wide is not None, miss)
     if w.env == "Acrobot-v1":
         for k, label, target in ((1, lb, 200.0), (0, la, 400.0)):
             text = (f"{label.capitalize()} reaches a return of −100 by about episode "
-                    f"{target:.0f} (Figure 6).")
-            w.add(text, lambda k=k, label=label, target=target, text=text: about(
-                s, text, {label: first_reaching(w.m(k), -100.0, 20)}, target,
-                "first episode with a 20-episode mean ≥ −100", fmt_episodes,
-                f"about episode {target:.0f}, read from Figure 6"), w.pair is not None, miss)
-    text = f"The baseline variant has lower regret (Figure {fig}'s rows)."
-    w.add(text, lambda: lower_values(s, text, w.r(1, w.common()), w.r(0, w.common()), lb, la,
-                                     original=w.published_pair()), w.pair is not None, miss)
+                    f"{target:.0f} (Figure 6{n}).")
+            w.add(f"reach-{target:.0f}", text, lambda cid, k=k, label=label, target=target,
+                  text=text: time_claim(cid, s, text, w.m(k), label, -100.0, 20, target,
+                                        (w.wide[k],), f"about episode {target:.0f}, read from "
+                                                      f"Figure 6"), w.wide is not None, miss)
+    text = f"The baseline variant has lower regret (Figure {fig}{n})."
+    w.add("baseline-lower", text, lambda cid: w.regret_claim(cid, text, 1, 0,
+                                                             w.published_pair()),
+          w.wide is not None, miss)
     if matched is not None:
         with_b, without = matched
         text = (f"The baseline variant has lower regret, at the same policy step size "
                 f"(Figure {fig}'s setting, ablation).")
         e = int(min(w.store.runs.loc[with_b, "episodes_run"],
                     w.store.runs.loc[without, "episodes_run"]))
-        w.add(text, lambda: lower_values(s, text, w.store.seed_regrets(with_b, e),
-                                         w.store.seed_regrets(without, e), lb, la,
-                                         original="not run in the original"), True, "")
-    many = many_seed_runs(w.store, fig, w.series)
-    m0, m1 = many[many["variant_key"] == 0], many[many["variant_key"] == 1]
-    if not m0.empty and not m1.empty:
-        a, b = m1.index[0], m0.index[0]
-        n = int(many["n_seeds"].min())
-        text = f"The baseline lowers the variance across seeds (Figure {fig}, {n} seeds)."
-        w.add(text, lambda: lower_spread(s, text, w.store.seed_regrets(a),
-                                         w.store.seed_regrets(b), lb, la,
-                                         f"said of Figure {fig}"), True, "")
-        text = f"The baseline variant has lower regret (Figure {fig}, {n} seeds)."
-        w.add(text, lambda: lower_values(s, text, w.store.seed_regrets(a),
-                                         w.store.seed_regrets(b), lb, la,
-                                         original=w.published_pair()), True, "")
-    text = (f"Both variants solve {w.env}: a last-100 mean return above {fmt_bar(w.threshold)} "
-            f"(Figure {fig}).")
-    w.add(text, lambda: solved(s, text, {la: w.m(0), lb: w.m(1)}, w.threshold,
-                               evaluation=_evaluations(w), original=f"solved, from Figure {fig}",
-                               limits=return_range(w.env)),
-          w.pair is not None, miss)
+        w.add("baseline-matched", text, lambda cid: values_claim(
+            cid, s, text, w.store.seed_regrets(with_b, e), w.store.seed_regrets(without, e),
+            (w.learned(with_b), w.learned(without)), (lb, la), (with_b, without),
+            original="not run in the original"), True, "")
+    _solved(w, f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
+               f"(Figure {fig}{n}).", f"solved, from Figure {fig}")
     text = "The baseline variant takes longer to train (it also trains a critic)."
-    w.add(text, lambda: wall_time(s, text, _time(w.pair[1]), _time(w.pair[0]), lb, la, "longer",
-                                  "2.6 vs 1.2 min" if w.env == "CartPole-v1" else "1.2 vs 1 min"),
-          w.pair is not None, miss)
+    w.add("wall-time", text, lambda cid: untestable_claim(
+        cid, s, text, WALL_TIME_WHY, w.wide or (),
+        "2.6 vs 1.2 min" if w.env == "CartPole-v1" else "1.2 vs 1 min"), True, "")
 
 
 def check_claims(store: RunStore, series: str | None = None,
                  matched: Mapping[str, tuple[str, str]] | None = None) -> list[Claim]:
-    """Every inference of the original report, checked on the study's runs (``series``
-    None) or on a variant's (e.g. 'replica'), with Holm's adjustment over the list.
-    ``matched``: env -> (with-baseline run, without-baseline run) at the same policy step
-    size (the ablation), for the baseline claim at a matched step size."""
+    """Every inference of the original report, one check each, on the study's runs
+    (``series`` None) or on a variant's (e.g. 'replica'), with Holm's adjustment over the
+    list. ``matched``: env -> (with-baseline run, without-baseline run) at the same policy
+    step size (the ablation), for the baseline claim at a matched step size."""
     out: list[Claim] = []
     for title, algo, env, tables, figures in SECTIONS:
         w = _Wiring(store, series, title, algo, env, tables, figures)
@@ -267,5 +440,3 @@ def check_claims(store: RunStore, series: str | None = None,
             _reinforce_claims(w, pair if ok else None)
         out += w.out
     return with_holm(out)
-
-

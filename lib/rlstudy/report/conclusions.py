@@ -126,9 +126,10 @@ def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
     seeds = sorted(set(int(s) for s in rep["seeds"])) if not rep.empty else []
     undecided = sum(c.verdict == "inconclusive" for c in claims)
     out = [f"Seeds: each table row has {' or '.join(map(str, seeds)) or 'no'} seeds, as in the "
-           f"original; {undecided} of {len(claims)} claims stay inconclusive at that count, and "
-           f"the intervals of Tables 1–8 are wide where seeds disagree (a seed that never "
-           f"learns widens its row's interval most).",
+           f"original (the figures' claims read the wider runs where there are some); "
+           f"{undecided} of {len(claims)} claims stay inconclusive after Holm's adjustment, "
+           f"each saying what it would need, and the intervals of Tables 1–8 are wide where "
+           f"seeds disagree (a seed that never learns widens its row's interval most).",
            "Each published value is the mean of one 5-seed run of the original's code, whose "
            "REINFORCE networks were built before seeding (defect 6) and whose seeds are not "
            "given: they cannot be re-run, so a published value is compared with our interval, "
@@ -138,8 +139,8 @@ def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
            "rest of the line implies) or leave a choice open, it does what the listing does.",
            f"One machine and one precision: every run trained on "
            f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
-           f"in float32; the wall-time claims compare runs of this machine, not the "
-           f"original's.",
+           f"in float32; the wall-time claims are not tested: each run was timed once, while "
+           f"two runs shared the machine.",
            "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
            "training return stays below its greedy evaluation (Table 11). The reverse can "
            "happen to REINFORCE: its greedy evaluation takes the policy's most likely action, "

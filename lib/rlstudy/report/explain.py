@@ -12,6 +12,7 @@ import pandas as pd
 
 from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
+from rlstudy.report.plan import reading
 from rlstudy.report.original import DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
@@ -131,36 +132,36 @@ def unexplained_sentences(store: RunStore) -> list[str]:
 def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool = False
                     ) -> pd.DataFrame:
     """The original's claims decided on our corrected runs and on the replica's, side by side
-    (matched by section and text; "not checked" where the replica has no runs for it);
-    ``changed_only``: just those whose verdicts differ (:func:`changed_claims`)."""
+    (matched by claim id; "not checked" where the replica has no runs for it), with the
+    plain reading of the pair (:func:`rlstudy.report.plan.reading`); ``changed_only``: just
+    those whose verdicts differ (:func:`changed_claims`)."""
     by = checked_claims(replica)
     rows = []
     for c in ours:
-        q = by.get((c.section, c.text))
+        q = by.get(c.id)
         if changed_only and (q is None or q.verdict == c.verdict):
             continue
         rows.append({"Claim": c.text, "Section": c.section, "Corrected code": c.verdict,
                      "Original's code (replica)": q.verdict if q else "not checked",
-                     "Replica's estimate [95% CI]": q.estimate if q else "–"})
+                     "Replica's estimate [95% CI]": q.estimate if q else "–",
+                     "Reading": reading(c.kind, c.verdict, q.verdict if q else None)})
     return pd.DataFrame(rows)
 
 
-def checked_claims(claims: list[Claim]) -> dict[tuple[str, str], Claim]:
-    """The claims that could be checked (their runs exist), by (section, text)."""
-    return {(c.section, c.text): c for c in claims if "missing" not in c.numbers}
+def checked_claims(claims: list[Claim]) -> dict[str, Claim]:
+    """The claims that could be checked (their runs exist and they are testable), by id."""
+    return {c.id: c for c in claims if "missing" not in c.numbers and c.result.test != "none"}
 
 
 def checkable_claims(ours: list[Claim], replica: list[Claim]) -> list[Claim]:
-    """Those of our claims that the replica's runs can check too (matched by section and
-    text)."""
+    """Those of our claims that the replica's runs can check too (matched by claim id)."""
     by = checked_claims(replica)
-    return [c for c in ours if (c.section, c.text) in by]
+    return [c for c in ours if c.id in by]
 
 
 def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim, Claim]]:
     """(ours, replica's) pairs whose verdicts differ; a claim the replica cannot check (its
     runs are missing) is not a difference."""
     by = checked_claims(replica)
-    return [(c, by[(c.section, c.text)]) for c in ours
-            if (c.section, c.text) in by and by[(c.section, c.text)].verdict != c.verdict]
+    return [(c, by[c.id]) for c in ours if c.id in by and by[c.id].verdict != c.verdict]
 

@@ -25,7 +25,8 @@ __all__ = ["SMOOTH", "VERDICT_COLORS", "figure_curves", "figure_caption", "figur
            "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
 SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
-VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "inconclusive": "#8a8a8a"}
+VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "equivalent": "#0072b2",
+                  "inconclusive": "#8a8a8a"}
 
 
 def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
@@ -130,7 +131,8 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
 
     from rlstudy.plots import plot_forest
 
-    shown = [c for c in claims if c.effect is not None and math.isfinite(c.effect.estimate)]
+    shown = [c for c in claims if c.effect is not None and all(
+        math.isfinite(x) for x in (c.effect.estimate, c.effect.low, c.effect.high))]
     if not shown:
         return None, f"Figure {number}: no claim has an effect to draw."
     clip = 1.5
@@ -145,9 +147,10 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
     fig.tight_layout()
     caption = (f"Figure {number}: {title or 'the original claims'} that compare two groups: "
                f"the estimated effect (dot) and its 95% interval (bar), as a fraction of the "
-               f"other group's mean (for a claim about spread: 1 − the ratio of the spreads), "
-               f"cut at ±{clip:g} (a triangle marks a cut bar); green confirmed, red refuted, "
-               f"grey inconclusive. Right of 0: as the original claims.")
+               f"other group's mean (for a claim across rows: 1 − the ratio of geometric means), "
+               f"cut at ±{clip:g} (a triangle marks a cut bar); coloured by the headline "
+               f"verdict (after Holm): green confirmed, red refuted, blue equivalent, grey "
+               f"inconclusive. Right of 0: as the original claims.")
     return fig, caption
 
 

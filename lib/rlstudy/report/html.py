@@ -130,14 +130,18 @@ def missing_html(missing: pd.DataFrame) -> str:
 
 
 def claims_html(claims: list[Claim], sentences: bool = True) -> str:
-    """The claims as one table (claim, the original, our estimate, P(improvement), p,
-    verdict, Holm), verdicts coloured; with ``sentences`` each claim's finding below it."""
+    """The claims as one table (claim, the original, our estimate, test, p and Holm's p, the
+    headline verdict and the unadjusted one), verdicts coloured; with ``sentences`` each
+    claim's finding below it, and what an inconclusive one would need."""
     df = claims_table(claims)
     if sentences:
-        df["Claim"] = [f"{c.text}\n→ {c.sentence}" for c in claims]
+        df["Claim"] = [f"{c.text}\n→ {c.sentence}" + (f" Inconclusive: {c.reason}."
+                                                       if c.verdict == "inconclusive"
+                                                       and c.reason else "")
+                       for c in claims]
     classes = {"Verdict": [f"verdict-{v}" for v in df["Verdict"]],
-               "Holm": [f"verdict-{v}" for v in df["Holm"]]}
-    return html_table(df, widths=[40, 14, 18, 6, 6, 9, 9], cell_classes=classes)
+               "Unadjusted": [f"verdict-{v}" for v in df["Unadjusted"]]}
+    return html_table(df, widths=[40, 12, 16, 10, 8, 7, 7], cell_classes=classes)
 
 
 def equation_html(name: str, tex: str, scale: float = 0.5) -> str:

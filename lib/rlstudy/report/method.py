@@ -9,6 +9,7 @@ import json
 import pandas as pd
 
 from rlstudy.report.original import EQUATIONS
+from rlstudy.report.plan import plan_text
 from rlstudy.report.store import RunStore, study_runs
 from rlstudy.report.text import fmt_count
 
@@ -122,23 +123,6 @@ def method_text(store: RunStore, algorithm: str) -> str:
 
 
 def verdict_rule(n_claims: int, n_tests: int) -> str:
-    """The report's one verdict rule, stated once, with the number of comparisons."""
-    return (f"Every claim of the original is decided by one rule, on a 95% interval whose "
-            f"coverage holds at 5 seeds: Welch's t interval for a difference of two means, "
-            f"Student's t interval for one mean, the F interval for a ratio of spreads. "
-            f"Confirmed: the whole interval lies on the side the original claims; refuted: it "
-            f"lies on the other side; inconclusive: it reaches both (for “about x” claims, the "
-            f"sides are inside and outside ±25% of x; for “about the same”, a ratio within "
-            f"1/1.5–1.5). P(improvement), the chance that a random seed of one side beats one "
-            f"of the other, and the p-value are shown beside the interval and never decide on "
-            f"their own. The report makes {n_claims} checks of the original's claims (some "
-            f"claims are checked on several sets of runs), {n_tests} of them by a test with a "
-            f"p-value; by chance alone about one in twenty such tests would come out decided, "
-            f"so each verdict is also given after Holm's adjustment over those {n_tests} tests "
-            f"(family-wise error 5%). The headline verdict is the plain one; Holm's column says "
-            f"which of them survive a correction for the number of tests. Three kinds of claim "
-            f"are decided another way, said so in their rows: a claim “in general” or “row for "
-            f"row” by the majority of its pairs "
-            f"(each decided by the rule), a claim about smoothness against random subsets of "
-            f"the wider runs' seeds, and a claim about wall time on the ratio of one timing per "
-            f"run, per environment step (no interval; its band is stated in its row).")
+    """The report's analysis plan (:func:`rlstudy.report.plan.plan_text`), with the number
+    of checks and of tests."""
+    return plan_text(n_claims, n_tests)

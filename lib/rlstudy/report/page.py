@@ -51,6 +51,7 @@ PRINT_CSS = """
   figure.rl-figure img { display: block; }
   .verdict-confirmed { color: #1a7f37; font-weight: bold; }
   .verdict-refuted { color: #b42318; font-weight: bold; }
+  .verdict-equivalent { color: #0072b2; font-weight: bold; }
   .verdict-inconclusive { color: #6b6b6b; font-weight: bold; }
   div.missing { border: 2px solid #b42318; padding: 0.4em 0.8em; background: #fff4f2; }
   @page { size: A4; margin: 14mm 12mm 16mm 12mm;

@@ -11,7 +11,8 @@ import pandas as pd
 
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
-from rlstudy.report.explain import changed_claims, checkable_claims
+from rlstudy.report.explain import checkable_claims
+from rlstudy.report.plan import OUTCOMES, READINGS, reading
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES, SECTIONS, SEED_FIGURES
 from rlstudy.report.provenance import busy_s
 from rlstudy.report.store import RunStore, many_seed_runs, trained_runs
@@ -41,9 +42,8 @@ def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
         rows.append({"Part": title, "Rows": len(part),
                      "Ours: below / within / above published": f"{b} / {w} / {a}",
                      "Replica holds the published value": f"{replicated} of {run}",
-                     "Claims: confirmed / refuted / inconclusive":
-                         " / ".join(str(sum(c.verdict == v for c in mine))
-                                    for v in ("confirmed", "refuted", "inconclusive")),
+                     "Claims: confirmed / refuted / equivalent / inconclusive":
+                         " / ".join(str(sum(c.verdict == v for c in mine)) for v in OUTCOMES),
                      "Largest gap (ours / published)": _largest_gap(part),
                      "Training (min)": _training_min(store, algo, env)})
     return pd.DataFrame(rows)
@@ -121,19 +121,24 @@ def summary_sentences(store: RunStore, claims: list[Claim],
 
 
 def _claims_sentence(claims: list[Claim], replica_claims: list[Claim] | None) -> str:
-    """'Of 37 checks ... we confirm 8, refute 6 and cannot decide 23 ..., and 7 of the 30
-    that the replica can check get another verdict under the original's own code.'"""
-    n = {v: sum(c.verdict == v for c in claims) for v in ("confirmed", "refuted", "inconclusive")}
-    holm = sum((c.holm or c.verdict) != "inconclusive" for c in claims)
-    text = (f"Of {len(claims)} checks of the original's claims we confirm "
-            f"{n['confirmed']}, refute {n['refuted']} and cannot decide {n['inconclusive']} "
-            f"with these seeds ({holm} stay decided after Holm's adjustment)")
-    can = len(checkable_claims(claims, replica_claims or []))
-    if can:
-        changed = len(changed_claims(claims, replica_claims or []))
-        text += (f", and {changed} of the {can} that the replica can check "
-                 f"{'gets' if changed == 1 else 'get'} another verdict under the original's "
-                 f"own code")
+    """'Of 33 claims of the original, one check each (after Holm's adjustment), our
+    corrected runs confirm 8, refute 6, find 3 equivalent and leave 16 undecided (4 of them
+    not testable here, 2 awaiting runs); read on both codes: ...'."""
+    n = {v: sum(c.verdict == v for c in claims) for v in OUTCOMES}
+    untestable = sum(c.reason.startswith("not testable") for c in claims)
+    waiting = sum(c.reason.startswith("awaiting") for c in claims)
+    why = [f"{untestable} of them not testable from these runs"] if untestable else []
+    why += [f"{waiting} awaiting runs"] if waiting else []
+    text = (f"Of {len(claims)} claims of the original, one check each (headline verdicts, "
+            f"after Holm's adjustment), our corrected runs confirm {n['confirmed']}, refute "
+            f"{n['refuted']}, find {n['equivalent']} equivalent and leave "
+            f"{n['inconclusive']} undecided" + (f" ({', '.join(why)})" if why else ""))
+    if checkable_claims(claims, replica_claims or []):
+        by = {c.id: c for c in replica_claims or []}
+        read = [reading(c.kind, c.verdict, by[c.id].verdict if c.id in by else None)
+                for c in claims]
+        counts = [(r, read.count(r)) for r in READINGS if read.count(r)]
+        text += "; read on both codes: " + and_list(f"{k} {r}" for r, k in counts)
     return text + "."
 
 

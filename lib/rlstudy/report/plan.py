@@ -1,0 +1,346 @@
+"""The report's analysis plan: how every claim of the original is decided, in one place.
+
+A check turns per-seed numbers into a :class:`Result` (the quantity, its test, estimate,
+95% interval, p-value and the unadjusted outcome); :func:`adjust` applies Holm over every
+check with a p-value and gives the headline outcome; :func:`reading` reads a claim's pair of
+outcomes (our corrected code, the replica of the original's). Four outcomes:
+
+- *confirmed*: the test rejects "no effect" and the effect lies on the side claimed;
+- *refuted*: it rejects and the effect lies on the other side (for an "about" claim: the
+  quantity lies outside the stated margin);
+- *equivalent*: TOST shows the quantity inside the stated margin (an "about" claim holds;
+  a directional claim's effect is negligible);
+- *inconclusive*: none of these, with what it would need.
+
+The null hypotheses of a directional test ("no effect") and of TOST ("at least the margin")
+cannot both be true, so each check reports the one p-value that decides it (the smaller
+when neither does), and a false decision has at most 5% chance per check before Holm.
+
+Tests fit the data's shape, by a rule fixed before looking at outcomes: where a side has a
+seed that never learns (tables.never_learned) its values are a mixture, and the check uses
+a test valid on any shape (a permutation test; the fraction of seeds with Wilson's interval);
+first-reaching times are censored at the run's length (Kaplan–Meier, log-rank); spreads use
+Brown–Forsythe; an interval cut at the possible values is marked and decides nothing.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+import numpy as np
+from scipy import stats as sp_stats
+
+from rlstudy import stats as st
+
+__all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "NEGLIGIBLE", "SAME_SPREAD", "ABOUT",
+           "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "lower", "spread", "sooner",
+           "about_mean", "about_time", "above", "ratio_contrast", "no_test", "adjust",
+           "supports", "reading", "READINGS", "with_reason", "mark", "plan_text"]
+
+Outcome = Literal["confirmed", "refuted", "equivalent", "inconclusive"]
+OUTCOMES: tuple[Outcome, ...] = ("confirmed", "refuted", "equivalent", "inconclusive")
+Kind = Literal["directional", "same"]  # "a lower than b" / "about x", "about the same"
+
+ALPHA = 0.05  # every test's level; Holm's family-wise error over all checks
+NEGLIGIBLE = 0.10  # a difference within ±10% of the other side's mean is negligible
+SAME_SPREAD = 1.5  # "vary about equally": a ratio of spreads within [1/1.5, 1.5]
+ABOUT = 0.25  # "about x": within ±25% of x (read off a figure)
+MIN_SPREAD_SEEDS = 10  # Brown–Forsythe holds its level from 10 seeds a side (simulated)
+_POWER_Z = float(sp_stats.norm.ppf(1 - ALPHA / 2) + sp_stats.norm.ppf(0.8))
+
+
+@dataclass(frozen=True)
+class Result:
+    """One check: ``estimate`` with its 95% interval [low, high] (nan: none), ``clipped``
+    when that interval was cut at the values the quantity can take, the test's two-sided
+    ``p`` (nan: none, ``reason`` says why), the unadjusted ``outcome`` and, when it is
+    inconclusive, ``reason``: what it would need. ``numbers``: values for the sentences."""
+
+    quantity: str
+    test: str
+    estimate: float
+    low: float
+    high: float
+    p: float
+    outcome: Outcome
+    n_a: int
+    n_b: int = 0
+    kind: Kind = "directional"
+    clipped: bool = False
+    reason: str = ""
+    numbers: Mapping[str, float] = field(default_factory=dict)
+
+
+def decide(kind: Kind, on_claimed_side: bool, p_diff: float, p_equiv: float
+           ) -> tuple[Outcome, float]:
+    """(outcome, the p-value that decides it): ``p_diff`` tests "no effect" (directional)
+    or "inside the margin" (an "about" claim: rejecting it refutes), ``p_equiv`` is TOST's
+    (rejecting "outside the margin" shows equivalence)."""
+    def sig(p: float) -> bool:
+        return math.isfinite(p) and p < ALPHA
+
+    if sig(p_diff):
+        return ("confirmed" if on_claimed_side else "refuted") if kind == "directional" \
+            else "refuted", p_diff
+    if sig(p_equiv):
+        return "equivalent", p_equiv
+    ps = [p for p in (p_diff, p_equiv) if math.isfinite(p)]
+    return "inconclusive", min(ps) if ps else math.nan
+
+
+def seeds_needed(p: float, n: int) -> str:
+    """'about 40 seeds a side': the seeds at which the same effect would be decided with 80%
+    power (a test whose z grows with the square root of the seeds), from its p at n."""
+    if not (math.isfinite(p) and 0 < p < 1) or n < 2:
+        return "more seeds"
+    z = float(sp_stats.norm.isf(p / 2))
+    if z <= 0.05:
+        return "far more seeds (no effect is visible)"
+    need = int(math.ceil(n * (_POWER_Z / z) ** 2))
+    return f"about {need:,} seeds a side" if need <= 2000 else "more than 2,000 seeds a side"
+
+
+def _result(quantity: str, test: str, t: st.Test, kind: Kind, side: bool, p_diff: float,
+            p_eq: float, n: tuple[int, int], **extra: object) -> Result:
+    outcome, p = decide(kind, side, p_diff, p_eq)
+    reason = str(extra.pop("reason", ""))
+    if outcome == "inconclusive" and not reason:
+        reason = f"would need {seeds_needed(p, min(n[0], n[1]) if n[1] else n[0])}"
+    return Result(quantity, test, t.estimate, t.low, t.high, p, outcome, n[0], n[1], kind,
+                  reason=reason, **extra)  # type: ignore[arg-type]
+
+
+def lower(a: np.ndarray, b: np.ndarray, mixture: bool, quantity: str = "regret") -> Result:
+    """Claim: mean a < mean b, a[S_a], b[S_b] per-seed values. Estimate a - b with Welch's
+    95% interval. Decided by Welch's test and TOST at ±10% of b's mean; on a ``mixture``
+    (a seed that never learns) by a permutation test, and equivalence is not tested."""
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    w = st.welch_test(a, b)
+    nums = {"mean a": float(a.mean()), "mean b": float(b.mean())}
+    if mixture:
+        return _result(f"difference of mean {quantity}", "permutation test (mixture)", w,
+                       "directional", w.estimate < 0, st.permutation_diff(a, b), math.nan,
+                       (a.size, b.size), numbers=nums)
+    margin = NEGLIGIBLE * abs(float(b.mean()))
+    return _result(f"difference of mean {quantity}", "Welch t-test, TOST ±10%", w,
+                   "directional", w.estimate < 0, w.p, st.tost_ind(a, b, margin),
+                   (a.size, b.size), numbers=nums)
+
+
+def spread(a: np.ndarray, b: np.ndarray, claim: Literal["lower", "same"]) -> Result:
+    """Claim: a varies less than b ("lower") or about as much ("same"), per-seed values.
+    Estimate: the ratio of mean absolute deviations from the median; Brown–Forsythe's test
+    (needs 10 seeds a side to hold its level). It can show a difference, never sameness."""
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    t = st.brown_forsythe(a, b)
+    n = (a.size, b.size)
+    kind: Kind = "directional" if claim == "lower" else "same"
+    q = "ratio of spreads (mean absolute deviation from the median)"
+    if min(n) < MIN_SPREAD_SEEDS:
+        return Result(q, "Brown–Forsythe", t.estimate, t.low, t.high, math.nan, "inconclusive",
+                      *n, kind, reason=f"a spread test needs {MIN_SPREAD_SEEDS} seeds a side")
+    extra = {} if claim == "lower" else {
+        "reason": "Brown–Forsythe shows a difference, not sameness; sameness would need an "
+                  "interval for the ratio that holds at these seeds"}
+    return _result(q, "Brown–Forsythe", t, kind, t.estimate < 1, t.p, math.nan, n, **extra)
+
+
+def sooner(ta: np.ndarray, ra: np.ndarray, tb: np.ndarray, rb: np.ndarray, horizon: float
+           ) -> Result:
+    """Claim: a reaches a threshold sooner than b; times[S] censored at ``horizon`` where
+    reached[S] is False. Log-rank test; estimate: the Kaplan–Meier medians' difference
+    (nan, marked clipped, while a median lies past the horizon)."""
+    ma, mb = st.km_median(ta, ra, horizon), st.km_median(tb, rb, horizon)
+    z, p = st.logrank_test(ta, ra, tb, rb)
+    d = ma.estimate - mb.estimate
+    t = st.Test(d, math.nan, math.nan, p)
+    nums = {"median a": ma.estimate, "median b": mb.estimate, "reached a": ma.reached,
+            "reached b": mb.reached}
+    if not math.isfinite(p):
+        return Result("difference of median first episodes", "log-rank", d, math.nan,
+                      math.nan, p, "inconclusive", len(ta), len(tb),
+                      reason="no seed reaches the threshold", numbers=nums)
+    return _result("difference of median first episodes (Kaplan–Meier)", "log-rank", t,
+                   "directional", z > 0, p, math.nan, (len(ta), len(tb)),
+                   clipped=not math.isfinite(d), numbers=nums)
+
+
+def _band(target: float) -> tuple[float, float]:
+    lo, hi = sorted((target * (1 - ABOUT), target * (1 + ABOUT)))
+    return lo, hi
+
+
+def about_mean(values: np.ndarray, target: float, limits: tuple[float, float] | None = None
+               ) -> Result:
+    """Claim: mean(values[S]) is about ``target`` (±25%). TOST inside the band
+    (equivalent), or the t-test against the nearer edge (outside: refuted). An interval
+    that runs past ``limits`` is cut there, marked, and decides nothing."""
+    x = np.asarray(values, np.float64)
+    lo, hi = _band(target)
+    t = st.one_sample_test(x, 0.0)
+    clipped = limits is not None and (t.low < limits[0] or t.high > limits[1])
+    shown = st.Interval(t.estimate, t.low, t.high).clipped(limits)
+    edge = hi if x.mean() > hi else lo if x.mean() < lo else math.nan
+    p_out = st.one_sample_test(x, edge).p if math.isfinite(edge) else math.nan
+    tt = st.Test(shown.estimate, shown.low, shown.high, math.nan)
+    if clipped:
+        return Result("mean", "t-test, TOST ±25%", shown.estimate, shown.low, shown.high,
+                      math.nan, "inconclusive", x.size, 0, "same", True,
+                      "its interval runs past the possible values: the t interval does not "
+                      "fit these seeds", {"low edge": lo, "high edge": hi})
+    return _result("mean", "t-test, TOST ±25%", tt, "same", True, p_out,
+                   st.tost_mean(x, lo, hi), (x.size, 0), numbers={"low edge": lo,
+                                                                  "high edge": hi})
+
+
+def about_time(times: np.ndarray, reached: np.ndarray, target: float, horizon: float
+               ) -> Result:
+    """Claim: the median first episode reaching a threshold is about ``target`` (±25%);
+    times[S] censored at ``horizon``. Kaplan–Meier median with its 95% interval: inside
+    the band equivalent, wholly outside refuted; an upper end past the horizon is marked
+    clipped and decides nothing. No p-value: the median's interval has no test here."""
+    s = st.km_median(times, reached, horizon)
+    lo, hi = _band(target)
+    if not math.isfinite(s.low):
+        outcome: Outcome = "inconclusive"
+    elif s.low > hi or (s.high < lo and not s.censored_high):
+        outcome = "refuted"
+    elif s.low >= lo and s.high <= hi and not s.censored_high:
+        outcome = "equivalent"
+    else:
+        outcome = "inconclusive"
+    reason = "" if outcome != "inconclusive" else (
+        "its interval's upper end lies past the run's length" if s.censored_high
+        else "would need more seeds")
+    return Result("median first episode (Kaplan–Meier)", "Kaplan–Meier interval, ±25%",
+                  s.estimate, s.low, s.high, math.nan, outcome, s.n, 0, "same",
+                  s.censored_high, reason, {"reached": s.reached, "low edge": lo,
+                                            "high edge": hi})
+
+
+def above(values: np.ndarray, bar: float, mixture: bool,
+          limits: tuple[float, float] | None = None) -> Result:
+    """Claim: the seeds clear ``bar`` (values[S], e.g. last-100 mean returns). Without a
+    seed that never learns: the mean against the bar, t-test (an interval cut at
+    ``limits`` decides nothing). On a ``mixture``: the fraction of seeds at or above the
+    bar against one half, Wilson's interval and its score test (most seeds clear it)."""
+    x = np.asarray(values, np.float64)
+    if mixture:
+        k = int((x >= bar).sum())
+        ci = st.wilson(k, x.size)
+        t = st.Test(ci.estimate, ci.low, ci.high, math.nan)
+        return _result("fraction of seeds at or above the bar", "Wilson score test", t,
+                       "directional", ci.estimate > 0.5, st.score_p(k, x.size), math.nan,
+                       (x.size, 0), numbers={"cleared": k})
+    t = st.one_sample_test(x, bar)
+    shown = st.Interval(float(x.mean()), t.low + bar, t.high + bar).clipped(limits)
+    clipped = (shown.low, shown.high) != (t.low + bar, t.high + bar)
+    tt = st.Test(shown.estimate, shown.low, shown.high, t.p)
+    if clipped:
+        return Result("mean", "t-test", shown.estimate, shown.low, shown.high, math.nan,
+                      "inconclusive", x.size, 0, clipped=True,
+                      reason="its interval runs past the possible values")
+    return _result("mean", "t-test", tt, "directional", x.mean() > bar, t.p, math.nan,
+                   (x.size, 0))
+
+
+def ratio_contrast(c: st.Contrast, n: tuple[int, int], test: str) -> Result:
+    """Claim: the contrast of log values is below 0 (a lower than b across rows), from a
+    cell-means regression; shown as a ratio of geometric means with its 95% interval;
+    TOST at ±10% (log 1.1) for a negligible effect."""
+    t = st.Test(math.exp(c.estimate), math.exp(c.low), math.exp(c.high), c.p)
+    return _result("ratio of geometric means", test, t, "directional", c.estimate < 0, c.p,
+                   c.tost(math.log1p(NEGLIGIBLE)), n)
+
+
+def no_test(quantity: str, test: str, outcome: Outcome, reason: str, n: tuple[int, int],
+            estimate: float = math.nan, low: float = math.nan, high: float = math.nan,
+            kind: Kind = "directional") -> Result:
+    """A check without a p-value (decided otherwise, awaiting runs or not testable):
+    ``reason`` says why."""
+    return Result(quantity, test, estimate, low, high, math.nan, outcome, n[0], n[1], kind,
+                  reason=reason)
+
+
+def adjust(results: Sequence[Result]) -> tuple[np.ndarray, list[Outcome]]:
+    """Holm over every result with a p-value: (adjusted p [N], headline outcomes [N]). A
+    decided outcome stays only while its adjusted p is below 5%; a result without a p-value
+    keeps its outcome (its reason says how it was decided)."""
+    p_holm = st.holm([r.p for r in results])
+    heads: list[Outcome] = [r.outcome if not math.isfinite(q) or q < ALPHA else "inconclusive"
+                            for r, q in zip(results, p_holm)]
+    return p_holm, heads
+
+
+def with_reason(r: Result, headline: Outcome, p_holm: float) -> str:
+    """Why a headline is inconclusive: the result's own reason, or that Holm undid it."""
+    if headline != "inconclusive" or r.outcome == "inconclusive":
+        return r.reason
+    return f"{r.outcome} before Holm (p {r.p:.2g}, adjusted {p_holm:.2g}); would need " \
+           f"{seeds_needed(p_holm, min(r.n_a, r.n_b) if r.n_b else r.n_a)}"
+
+
+def supports(kind: Kind, outcome: Outcome | None) -> bool | None:
+    """Does the outcome say the claim is true (True), false (False) or neither (None)?"""
+    if outcome in (None, "inconclusive"):
+        return None
+    if outcome == "equivalent":
+        return kind == "same"
+    return outcome == "confirmed"
+
+
+READINGS = ("true of both codes", "true of the original's code only",
+            "true of the corrected code only", "true of neither", "undecided")
+
+
+def reading(kind: Kind, ours: Outcome, replica: Outcome | None) -> str:
+    """The plain reading of a claim's two headline outcomes: ours (the corrected code, the
+    algorithm as described) and the replica's (the original's code, defects and all)."""
+    o, r = supports(kind, ours), supports(kind, replica)
+    if o is None or r is None:
+        return "undecided"
+    return READINGS[0 if o and r else 1 if r else 2 if o else 3]
+
+
+def mark(r: Result, **changes: object) -> Result:
+    """A copy of ``r`` with fields changed (e.g. a reason)."""
+    return replace(r, **changes)  # type: ignore[arg-type]
+
+
+def plan_text(n_checks: int, n_tests: int) -> str:
+    """The analysis plan in words, for the Method: stated once, here."""
+    return (
+        f"One check per claim of the original, on every seed the study has for the "
+        f"configuration it is about (Figure 4's 10 seeds for Figure 3's claims, the 20-seed "
+        f"runs for Figures 5–6'; 5 where that is all there is), fixed before looking at "
+        f"outcomes. Four outcomes: confirmed (the test rejects “no effect” and the effect lies "
+        f"on the side claimed), refuted (it lies on the other side; for an “about” claim, "
+        f"outside its margin), equivalent (two one-sided tests, TOST, put the quantity inside "
+        f"its margin: an “about” claim holds, or a directional claim's effect is negligible) "
+        f"and inconclusive, with the seeds it would need. Margins, chosen here from the "
+        f"claims' words: “about x” within ±{ABOUT:.0%} of x (a value read off a figure); a "
+        f"difference of regret within ±{NEGLIGIBLE:.0%} of the other side's mean (or a ratio "
+        f"of geometric means within 1.1×) is negligible; spreads “about equal” within "
+        f"1/{SAME_SPREAD:g}–{SAME_SPREAD:g}×. Tests fit the data: a side with a seed that "
+        f"never learns is a mixture, and its regret is compared by a permutation test (valid "
+        f"on any shape; the fraction of seeds that learn is given beside, with Wilson's "
+        f"interval and Fisher's exact test) and “solved” by the fraction of seeds that clear "
+        f"the bar (Wilson's interval, most seeds); otherwise Welch's t-test. The first "
+        f"episode reaching a return is censored at the run's length: Kaplan–Meier medians "
+        f"and the log-rank test. Spreads: Brown–Forsythe's test (from {MIN_SPREAD_SEEDS} "
+        f"seeds a side, where it holds its level). A claim across rows (“in general”, “row "
+        f"for row”) is one regression of log regret on one mean per row, the claim a "
+        f"contrast of rows within each table or row number (the stratum); where the effect "
+        f"flips with another factor the check says so. A “best row” claim is checked on "
+        f"seeds that did not pick the row. An interval cut at the values the quantity can "
+        f"take is marked † and decides nothing. Each test's size or coverage was checked by "
+        f"simulation on data shaped like these runs' (within 2 points of nominal). "
+        f"{n_checks} checks, {n_tests} with a p-value; Holm's adjustment runs over all "
+        f"{n_tests} and the headline verdict is the adjusted one (unadjusted beside it); a "
+        f"check without a p-value says how it is decided. Every claim is judged on our "
+        f"corrected runs and on the replica's, and the pair is read plainly: true of both "
+        f"codes, of the original's code only (a defect's effect), of the corrected code "
+        f"only, of neither, or undecided.")

@@ -1,0 +1,139 @@
+"""The analysis plan's rule on hand-made data: each of the four outcomes, a clipped interval,
+a censored side, a bimodal side, Holm over the checks and the two codes' plain reading."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rlstudy.report import plan
+
+RNG = np.random.default_rng(0)
+LOW = np.array([100.0, 110, 90, 105, 95])
+HIGH = np.array([200.0, 210, 190, 205, 195])
+NOISY_A, NOISY_B = np.array([100.0, 300, 50, 250, 150]), np.array([160.0, 120, 310, 90, 200])
+
+
+def test_the_rule_by_hand():
+    assert plan.decide("directional", True, 0.01, math.nan) == ("confirmed", 0.01)
+    assert plan.decide("directional", False, 0.01, math.nan) == ("refuted", 0.01)
+    assert plan.decide("directional", True, 0.5, 0.02) == ("equivalent", 0.02)
+    assert plan.decide("directional", True, 0.5, 0.3) == ("inconclusive", 0.3)
+    assert plan.decide("same", True, 0.01, 0.6) == ("refuted", 0.01)
+    assert plan.decide("same", True, 0.6, 0.01) == ("equivalent", 0.01)
+    assert plan.decide("same", True, math.nan, math.nan)[0] == "inconclusive"
+
+
+@pytest.mark.parametrize(("a", "b", "want"), [(LOW, HIGH, "confirmed"), (HIGH, LOW, "refuted"),
+                                              (NOISY_A, NOISY_B, "inconclusive")])
+def test_lower_three_outcomes_on_unimodal_seeds(a, b, want):
+    r = plan.lower(a, b, mixture=False)
+    assert r.outcome == want and r.test.startswith("Welch")
+    assert (r.p < 0.05) == (want != "inconclusive")
+    assert r.low < r.estimate < r.high
+    if want == "inconclusive":
+        assert r.reason.startswith("would need about")
+
+
+def test_a_negligible_difference_is_equivalent():
+    a, b = 1000 + RNG.normal(0, 10, 20), 1000 + RNG.normal(0, 10, 20)
+    r = plan.lower(a, b, mixture=False)
+    assert r.outcome == "equivalent" and r.p < 0.05  # TOST at ±10% of b's mean
+
+
+def test_a_bimodal_side_is_decided_by_a_permutation_test_and_never_equivalent():
+    never = 250e3
+    a = np.array([80e3, 82e3, 79e3, 81e3, 80.5e3, 79.5e3, 80.2e3, 80.8e3, 81.5e3, 78.8e3])
+    b = np.where(np.arange(10) < 5, never, a + 20e3)  # half its seeds never learn
+    r = plan.lower(a, b, mixture=True)
+    assert r.test.startswith("permutation") and r.outcome == "confirmed"
+    same = plan.lower(a, a[::-1], mixture=True)
+    assert same.outcome == "inconclusive"  # no TOST on a mixture, however close
+
+
+def test_about_a_value_four_ways_and_a_clipped_interval():
+    near, far = 250 + RNG.normal(0, 5, 10), 480 + RNG.normal(0, 5, 10)
+    assert plan.about_mean(near, 250.0).outcome == "equivalent"
+    assert plan.about_mean(far, 250.0).outcome == "refuted"
+    assert plan.about_mean(np.array([100.0, 400, 150, 380]), 250.0).outcome == "inconclusive"
+    cut = plan.about_mean(np.array([500.0, 500, 480, 200, 500]), 450.0, limits=(0.0, 500.0))
+    assert cut.clipped and cut.high == 500.0 and cut.outcome == "inconclusive"
+    assert "past the possible values" in cut.reason
+
+
+def test_above_a_bar_by_the_mean_or_by_the_fraction_of_seeds():
+    assert plan.above(np.array([300.0, 320, 310, 305, 290]), 195.0, False).outcome == "confirmed"
+    assert plan.above(np.array([100.0, 120, 110, 105, 90]), 195.0, False).outcome == "refuted"
+    mix = np.array([-80.0] * 3 + [-500.0] * 17)
+    r = plan.above(mix, -100.0, mixture=True)
+    assert r.outcome == "refuted" and r.test.startswith("Wilson") and r.high < 0.5
+    clipped = plan.above(np.array([500.0, 500, 499, 200, 500]), 195.0, False, (0.0, 500.0))
+    assert clipped.clipped and clipped.outcome == "inconclusive"
+
+
+def _times(first: list[int], horizon: int = 500) -> tuple[np.ndarray, np.ndarray]:
+    t = np.array(first, np.float64)
+    return np.minimum(t, horizon), t < horizon
+
+
+def test_sooner_on_censored_times_uses_log_rank():
+    early, late = _times([40, 50, 45, 60, 55, 48, 52, 58, 43, 61]), _times([500] * 8 + [300, 350])
+    r = plan.sooner(*early, *late, 500.0)
+    assert r.test == "log-rank" and r.outcome == "confirmed"
+    assert r.clipped and not math.isfinite(r.estimate)  # late's median lies past the run
+    assert plan.sooner(*late, *early, 500.0).outcome == "refuted"
+    none = plan.sooner(*_times([500] * 5), *_times([500] * 5), 500.0)
+    assert none.outcome == "inconclusive" and "no seed" in none.reason
+
+
+def test_about_a_time_with_a_censored_upper_end_decides_nothing():
+    inside = plan.about_time(*_times(list(range(190, 211))), 200.0, 500.0)
+    assert inside.outcome == "equivalent" and not inside.clipped and math.isnan(inside.p)
+    half = plan.about_time(*_times([150, 180, 200, 220, 250] + [500] * 5), 200.0, 500.0)
+    assert half.clipped and half.outcome == "inconclusive"
+    late = plan.about_time(*_times(list(range(440, 461))), 200.0, 500.0)
+    assert late.outcome == "refuted"
+
+
+def test_spread_needs_ten_seeds_and_is_robust_to_one_outlier():
+    quiet, loud = RNG.normal(0, 1, 20), RNG.normal(0, 5, 20)
+    assert plan.spread(quiet, loud, "lower").outcome == "confirmed"
+    assert plan.spread(loud, quiet, "lower").outcome == "refuted"
+    few = plan.spread(quiet[:5], loud[:5], "lower")
+    assert few.outcome == "inconclusive" and "10 seeds" in few.reason
+    one = quiet.copy()
+    one[0] = 40.0  # one outlier does not make a spread "larger"
+    assert plan.spread(one, RNG.normal(0, 1, 20), "lower").outcome == "inconclusive"
+    assert plan.spread(quiet, loud, "same").outcome == "refuted"
+
+
+def test_holm_over_every_check_and_the_headline():
+    strong = plan.lower(LOW, HIGH, False)
+    weak = plan.lower(np.array([1.0, 2, 3, 1.5, 2.5]), np.array([2.2, 3.1, 4.2, 2.8, 3.6]), False)
+    assert weak.outcome == "confirmed" and 0.01 < weak.p < 0.05
+    none = plan.no_test("x", "none", "confirmed", "decided otherwise", (0, 0))
+    p_holm, heads = plan.adjust([strong, weak, weak, weak, none])
+    assert heads == ["confirmed", "inconclusive", "inconclusive", "inconclusive", "confirmed"]
+    assert math.isnan(p_holm[-1]) and p_holm[0] == pytest.approx(4 * strong.p)
+    why = plan.with_reason(weak, heads[1], p_holm[1])
+    assert why.startswith("confirmed before Holm") and "would need" in why
+
+
+@pytest.mark.parametrize(("kind", "ours", "replica", "want"), [
+    ("directional", "confirmed", "confirmed", "true of both codes"),
+    ("directional", "refuted", "confirmed", "true of the original's code only"),
+    ("directional", "confirmed", "equivalent", "true of the corrected code only"),
+    ("same", "refuted", "refuted", "true of neither"),
+    ("same", "equivalent", "equivalent", "true of both codes"),
+    ("directional", "confirmed", "inconclusive", "undecided"),
+    ("directional", "confirmed", None, "undecided")])
+def test_the_plain_reading_of_both_codes(kind, ours, replica, want):
+    assert plan.reading(kind, ours, replica) == want
+
+
+def test_seeds_needed_grows_as_the_effect_fades():
+    assert plan.seeds_needed(0.2, 5).startswith("about")
+    assert int(plan.seeds_needed(0.5, 5).split()[1]) > int(plan.seeds_needed(0.2, 5).split()[1])
+    assert plan.seeds_needed(math.nan, 5) == "more seeds"
