@@ -191,7 +191,8 @@ def test_help_and_usage_errors_are_quick_and_load_no_torch(tmp_path, args):
     took = time.perf_counter() - t
     assert proc.returncode in (0, 2), proc.stderr
     assert "LOADED []" in proc.stderr, proc.stderr
-    assert took < 2.0 or "LOADED []" in proc.stderr  # the machine may be busy; no heavy import
+    busy = max(1.0, os.getloadavg()[0] / (os.cpu_count() or 1))  # more only under load
+    assert took < 2.0 * busy, f"{args}: {took:.1f} s"
 
 
 def test_report_refuses_two_params_files_for_one_table_row(tmp_path):
