@@ -19,7 +19,7 @@ import pandas as pd
 
 from rlstudy.envfacts import return_bounds, solved_threshold
 from rlstudy.metrics import evaluation_means
-from rlstudy import layout
+from rlstudy import algorithms, layout
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
 from rlstudy.report.store import (RunStore, figure_runs, many_seed_runs, other_runs, series_runs,
                                   table_runs)
@@ -320,7 +320,7 @@ def other_runs_table(store: RunStore, read: Iterable[str] = ()) -> pd.DataFrame:
     for run_id in other_runs(store, read):
         r = store.runs.loc[run_id]
         near = nearest_row(store.config(run_id), rows)
-        algorithm = "Dueling DQN" if r["algorithm"] == "dqn" else "REINFORCE"
+        algorithm = algorithms.label(r["algorithm"])
         size = f"{int(r['episodes_run']):,} × {int(r['n_seeds'])}"
         if near is None:
             out.append({"Run": r["label"] or r["name"], "Env": r["env"],
