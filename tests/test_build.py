@@ -272,14 +272,15 @@ def test_runs_date_is_the_latest_finish(tmp_path):
 
 _PROGRESS = [r"report \(smoke profile\): \d+ finished runs under \S+",
              r"executing \S+report\.ipynb",
-             r"wrote \S+/report\.(ipynb|html|pdf)",
+             r"wrote \S+/(report\.(ipynb|html|pdf)|claims\.csv|rows\.csv)",
              r"report built in \d+ s"]
 
 
 @pytest.mark.slow
 def test_same_runs_same_bytes_and_only_progress_printed(tmp_path):
-    """Two builds of the same runs into one folder: identical report.ipynb, .html and .pdf;
-    each prints its progress lines and nothing else (no kernel or WeasyPrint noise)."""
+    """Two builds of the same runs into one folder: identical report.ipynb, .html and .pdf,
+    and the findings beside them (claims.csv, rows.csv); each prints its progress lines and
+    nothing else (no kernel or WeasyPrint noise)."""
     runs, out = tiny_runs(tmp_path / "runs"), tmp_path / "out"
     cmd = [sys.executable, "-m", "rlstudy", "report", "--profile", "smoke", "--runs-root",
            str(runs), "--out-dir", str(out), "--params-dir", ""]
@@ -292,15 +293,16 @@ def test_same_runs_same_bytes_and_only_progress_printed(tmp_path):
         lines = (done.stdout + done.stderr).splitlines()
         noise = [ln for ln in lines if not any(re.fullmatch(p, ln) for p in _PROGRESS)]
         assert noise == [], noise[:10]
-        assert sum(ln.startswith("wrote ") for ln in lines) == 3
-        built.append({k: (out / f"report.{k}").read_bytes() for k in ("ipynb", "html", "pdf")})
-    for k in ("ipynb", "html", "pdf"):
-        assert built[0][k] == built[1][k], f"report.{k} differs between two builds"
-    html = built[0]["html"].decode()
+        assert sum(ln.startswith("wrote ") for ln in lines) == 5
+        files = ["report.ipynb", "report.html", "report.pdf", "claims.csv", "rows.csv"]
+        built.append({k: (out / k).read_bytes() for k in files})
+    for k in built[0]:
+        assert built[0][k] == built[1][k], f"{k} differs between two builds"
+    html = built[0]["report.html"].decode()
     assert "report built" not in html
     assert all(re.search(r'\balt="[^"]+"', i) for i in re.findall(r"<img\b[^>]*>", html))
-    assert b"/CreationDate (D:20240101000000" in pdf_text(built[0]["pdf"])  # the runs' date
-    nb = json.loads(built[0]["ipynb"])
+    assert b"/CreationDate (D:20240101000000" in pdf_text(built[0]["report.pdf"])  # runs' date
+    nb = json.loads(built[0]["report.ipynb"])
     assert "injected-parameters" in [c["id"] for c in nb["cells"]]
     assert "start_time" not in nb["metadata"]["papermill"]
     assert not list(out.glob(".tmp-*"))

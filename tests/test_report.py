@@ -8,6 +8,7 @@ import sys
 import zlib
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 
@@ -176,6 +177,10 @@ def test_smoke_report_builds(tmp_path, runs_root):
     assert "inconclusive" in html and "confirmed" in html
     assert len(re.findall(r'<img alt="Figure [^"]+" src="data:image/png;base64,', html)) >= 5 + 3
     assert "<script" not in html and R.external_refs(html) == []
+    claims_csv, rows_csv = (out / "claims.csv").read_text(), (out / "rows.csv").read_text()
+    assert claims_csv.splitlines()[0] == ",".join(R.findings.CLAIM_COLUMNS)
+    assert rows_csv.splitlines()[0] == ",".join(R.findings.ROW_COLUMNS)
+    assert len(rows_csv.splitlines()) == 1 + len(R.reproduction(R.load_runs(runs_root)))
     assert "Traceback" not in html
     assert 'data-mime-type="application/vnd.jupyter.stderr"' not in html  # no warnings
     pdf = (out / "report.pdf").read_bytes()
@@ -370,10 +375,13 @@ def test_a_replica_that_holds_the_published_value_is_marked(tmp_path):
 
 def test_claims_on_the_replica_and_what_changes(store):
     ours, replica = R.check_claims(store), R.check_claims(store, series="replica")
-    assert len(replica) > 10 and all(c.verdict in ("confirmed", "refuted", "inconclusive")
-                                     for c in replica)
+    assert len(replica) > 10 and all(c.verdict in ("confirmed", "refuted", "equivalent",
+                                                   "inconclusive") for c in replica)
     compared = R.claims_compared(ours, replica)
     assert len(compared) == len(ours)
+    assert set(compared["Reading"]) <= {"true of both codes", "true of the original's code only",
+                                        "true of the corrected code only", "true of neither",
+                                        "undecided"}
     changed = R.changed_claims(ours, replica)
     assert all(c.verdict != q.verdict for c, q in changed)
 
@@ -473,3 +481,46 @@ def test_numbers_are_formatted_one_way_per_quantity():
     assert T.fmt_lr(1e-3) == "1e-3"  # an exponent keeps its hyphen: 1e-3, as in the configs
     assert T.fmt_number(-1e-5) == "\u22121e-05" and T.fmt_return(2.5, signed=True) == "+2.5"
     assert T.fmt_return(-2.5, signed=True) == "\u22122.5"
+
+
+def test_one_check_per_claim_never_the_same_runs_twice(store):
+    """Every claim is checked once: ids are unique, and no two checks of one claim text
+    read the same runs; a figure's claims read its widest runs (the 8-seed runs of
+    Figure 5 here), never its 5-seed rows beside them."""
+    claims = R.check_claims(store)
+    ids = [c.id for c in claims]
+    assert len(ids) == len(set(ids))
+    seen = {(c.text.split(" (")[0], c.runs) for c in claims if c.runs}
+    assert len(seen) == sum(1 for c in claims if c.runs)
+    texts = [c.text.split(" (")[0] for c in claims if c.section.startswith("REINFORCE on Cart")]
+    assert texts.count("The baseline lowers the variance across seeds") == 1
+    spread = next(c for c in claims if c.id == "reinforce-cartpole/baseline-spread")
+    assert all("fig5-" in r for r in spread.runs) and spread.result.n_a == 8
+
+
+def test_a_best_row_claim_awaits_its_fresh_seeds(store):
+    best = [c for c in R.check_claims(store) if c.id.endswith("/best-row")]
+    assert best and all(c.verdict == "inconclusive" for c in best)
+    assert any(c.reason.startswith("awaiting its runs: params/") and "-fresh.yaml" in c.reason
+               for c in best)
+
+
+def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(store, tmp_path):
+    ours, replica = R.check_claims(store), R.check_claims(store, series=R.REPLICA)
+    first = R.write_findings(tmp_path / "a", store, ours, replica)
+    again = R.write_findings(tmp_path / "b", R.load_runs(store.root), R.check_claims(store),
+                             R.check_claims(store, series=R.REPLICA))
+    for k in ("claims", "rows"):
+        assert first[k].read_bytes() == again[k].read_bytes()
+    claims = pd.read_csv(first["claims"])
+    assert list(claims.columns) == ["claim_id", "claim", "quantity", "runs", "n_a", "n_b",
+                                    "estimate", "low", "high", "clipped", "test", "p", "p_holm",
+                                    "outcome_ours", "outcome_replica"]
+    assert len(claims) == len(ours) and claims["claim_id"].is_unique
+    tested = claims["p"].notna()
+    assert (claims.loc[tested, "p_holm"] >= claims.loc[tested, "p"] - 1e-12).all()
+    rows = pd.read_csv(first["rows"])
+    assert list(rows.columns) == ["table", "row", "published", "ours_mean", "ours_sd",
+                                  "ours_low", "ours_high", "replica_mean", "replica_sd",
+                                  "replica_low", "replica_high", "n_seeds", "n_learned"]
+    assert (rows["n_learned"] <= rows["n_seeds"]).all()

@@ -1,7 +1,7 @@
 """Honest statistics over seeds, in the manner of rliable (Agarwal et al. 2021), in numpy.
 
 Every function takes per-seed values (``[S]``) or per-seed returns (``[S, E]``) and gives a
-point estimate with a confidence interval (:class:`Interval`). The report decides on the
+point estimate with a confidence interval (:class:`Interval`). The ablations decide on the
 t-based intervals (:func:`welch_interval`, :func:`t_interval`) and the F interval
 (:func:`variance_ratio_interval`), whose coverage holds at 5 seeds; the percentile
 bootstrap (:func:`bootstrap` and the ``*_ci`` functions, rliable's interval estimates, stratified:

@@ -176,9 +176,9 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
         return g
 
     c = cell_contrast(y, cells, _weights(groups(lambda r: True)))
-    res = plan.ratio_contrast(c, (int(sum(side(r) == 0 for _, r in rows.iterrows())),
-                                  int(sum(side(r) == 1 for _, r in rows.iterrows()))),
-                              "regression of log regret, HC3, TOST ±10%")
+    seeds = [sum(int(r["n_seeds"]) for _, r in rows.iterrows() if side(r) == k) for k in (0, 1)]
+    res = plan.ratio_contrast(c, (seeds[0], seeds[1]), "regression of log regret (HC2), "
+                                                       "TOST ±10%")
     detail = ""
     if split is not None:
         levels = sorted({split(r) for _, r in rows.iterrows() if side(r) == 0})

@@ -1,7 +1,7 @@
 """The findings as data, beside the report: ``claims.csv`` (one line per check, both codes'
 outcomes) and ``rows.csv`` (one line per table row, ours and the replica's regret). Both
 read facts computed elsewhere (the checks' results, :func:`tables.reproduction`) and write
-them with one number format, so the same runs give the same bytes.
+them exactly, so the same runs give the same bytes.
 """
 
 from __future__ import annotations
@@ -69,11 +69,12 @@ def rows_frame(store: RunStore) -> pd.DataFrame:
 
 
 def _write(frame: pd.DataFrame, path: Path) -> None:
-    """Write ``frame`` as CSV to ``path`` atomically, one number format (%.6g)."""
+    """Write ``frame`` as CSV to ``path`` atomically; numbers as Python writes them (the
+    shortest text that reads back to the same float)."""
     fd, tmp = tempfile.mkstemp(prefix=f".tmp-{path.stem}-", suffix=".csv", dir=path.parent)
     os.close(fd)
     try:
-        frame.to_csv(tmp, index=False, float_format="%.6g", lineterminator="\n")
+        frame.to_csv(tmp, index=False, lineterminator="\n")
         Path(tmp).chmod(0o644)
         os.replace(tmp, path)
     finally:

@@ -135,10 +135,9 @@ def claims_html(claims: list[Claim], sentences: bool = True) -> str:
     claim's finding below it, and what an inconclusive one would need."""
     df = claims_table(claims)
     if sentences:
-        df["Claim"] = [f"{c.text}\n→ {c.sentence}" + (f" Inconclusive: {c.reason}."
-                                                       if c.verdict == "inconclusive"
-                                                       and c.reason else "")
-                       for c in claims]
+        df["Claim"] = [f"{c.text}\n→ {c.sentence}" + (
+            f" Inconclusive: {c.reason}." if c.verdict == "inconclusive" and c.reason
+            and c.reason.lower() not in c.sentence.lower() else "") for c in claims]
     classes = {"Verdict": [f"verdict-{v}" for v in df["Verdict"]],
                "Unadjusted": [f"verdict-{v}" for v in df["Unadjusted"]]}
     return html_table(df, widths=[40, 12, 16, 10, 8, 7, 7], cell_classes=classes)

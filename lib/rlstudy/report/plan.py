@@ -315,7 +315,7 @@ def plan_text(n_checks: int, n_tests: int) -> str:
     return (
         f"One check per claim of the original, on every seed the study has for the "
         f"configuration it is about (Figure 4's 10 seeds for Figure 3's claims, the 20-seed "
-        f"runs for Figures 5–6'; 5 where that is all there is), fixed before looking at "
+        f"runs for Figures 5–6's; 5 where that is all there is), fixed before looking at "
         f"outcomes. Four outcomes: confirmed (the test rejects “no effect” and the effect lies "
         f"on the side claimed), refuted (it lies on the other side; for an “about” claim, "
         f"outside its margin), equivalent (two one-sided tests, TOST, put the quantity inside "
@@ -335,7 +335,8 @@ def plan_text(n_checks: int, n_tests: int) -> str:
         f"for row”) is one regression of log regret on one mean per row, the claim a "
         f"contrast of rows within each table or row number (the stratum); where the effect "
         f"flips with another factor the check says so. A “best row” claim is checked on "
-        f"seeds that did not pick the row. An interval cut at the values the quantity can "
+        f"seeds that did not pick the row. A claim about wall time is not tested: each run "
+        f"was timed once, while two runs shared a 2-core machine. An interval cut at the values the quantity can "
         f"take is marked † and decides nothing. Each test's size or coverage was checked by "
         f"simulation on data shaped like these runs' (within 2 points of nominal). "
         f"{n_checks} checks, {n_tests} with a p-value; Holm's adjustment runs over all "

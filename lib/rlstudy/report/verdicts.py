@@ -1,4 +1,5 @@
-"""The report's one verdict rule, and the comparison of two groups of per-seed values.
+"""The ablations' comparison of two groups of per-seed values and its three-way rule (the
+original's claims are decided by the analysis plan, :mod:`rlstudy.report.plan`).
 
 Three outcomes, decided on a 95% interval whose coverage holds at 5 seeds (Welch's t
 interval for a difference of means, Student's t for one mean, the F interval for a ratio of
