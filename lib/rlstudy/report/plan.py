@@ -35,7 +35,7 @@ from scipy import stats as sp_stats
 
 from rlstudy import stats as st
 
-__all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "NEGLIGIBLE", "SAME_SPREAD", "ABOUT",
+__all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "NEGLIGIBLE", "ABOUT",
            "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "lower", "spread", "sooner",
            "about_mean", "about_time", "above", "ratio_contrast", "no_test", "adjust",
            "supports", "reading", "READINGS", "with_reason", "mark", "plan_text"]
@@ -46,7 +46,6 @@ Kind = Literal["directional", "same"]  # "a lower than b" / "about x", "about th
 
 ALPHA = 0.05  # every test's level; Holm's family-wise error over all checks
 NEGLIGIBLE = 0.10  # a difference within ±10% of the other side's mean is negligible
-SAME_SPREAD = 1.5  # "vary about equally": a ratio of spreads within [1/1.5, 1.5]
 ABOUT = 0.25  # "about x": within ±25% of x (read off a figure)
 MIN_SPREAD_SEEDS = 10  # Brown–Forsythe holds its level from 10 seeds a side (simulated)
 _POWER_Z = float(sp_stats.norm.ppf(1 - ALPHA / 2) + sp_stats.norm.ppf(0.8))
@@ -143,8 +142,8 @@ def spread(a: np.ndarray, b: np.ndarray, claim: Literal["lower", "same"]) -> Res
         return Result(q, "Brown–Forsythe", t.estimate, t.low, t.high, math.nan, "inconclusive",
                       *n, kind, reason=f"a spread test needs {MIN_SPREAD_SEEDS} seeds a side")
     extra = {} if claim == "lower" else {
-        "reason": "Brown–Forsythe shows a difference, not sameness; sameness would need an "
-                  "interval for the ratio that holds at these seeds"}
+        "reason": f"Brown–Forsythe can show a difference, not sameness; a difference this "
+                  f"large would be shown at {seeds_needed(t.p, min(n))}"}
     return _result(q, "Brown–Forsythe", t, kind, t.estimate < 1, t.p, math.nan, n, **extra)
 
 
@@ -213,8 +212,9 @@ def about_time(times: np.ndarray, reached: np.ndarray, target: float, horizon: f
     else:
         outcome = "inconclusive"
     reason = "" if outcome != "inconclusive" else (
-        "its interval's upper end lies past the run's length" if s.censored_high
-        else "would need more seeds")
+        f"its interval's upper end lies past the run's length ({s.reached} of {s.n} seeds "
+        f"reach it): it would need longer runs or more seeds that reach it"
+        if s.censored_high else "would need more seeds")
     return Result("median first episode (Kaplan–Meier)", "Kaplan–Meier interval, ±25%",
                   s.estimate, s.low, s.high, math.nan, outcome, s.n, 0, "same",
                   s.censored_high, reason, {"reached": s.reached, "low edge": lo,
@@ -323,15 +323,15 @@ def plan_text(n_checks: int, n_tests: int) -> str:
         f"and inconclusive, with the seeds it would need. Margins, chosen here from the "
         f"claims' words: “about x” within ±{ABOUT:.0%} of x (a value read off a figure); a "
         f"difference of regret within ±{NEGLIGIBLE:.0%} of the other side's mean (or a ratio "
-        f"of geometric means within 1.1×) is negligible; spreads “about equal” within "
-        f"1/{SAME_SPREAD:g}–{SAME_SPREAD:g}×. Tests fit the data: a side with a seed that "
+        f"of geometric means within 1.1×) is negligible. Tests fit the data: a side with a seed that "
         f"never learns is a mixture, and its regret is compared by a permutation test (valid "
         f"on any shape; the fraction of seeds that learn is given beside, with Wilson's "
         f"interval and Fisher's exact test) and “solved” by the fraction of seeds that clear "
         f"the bar (Wilson's interval, most seeds); otherwise Welch's t-test. The first "
         f"episode reaching a return is censored at the run's length: Kaplan–Meier medians "
         f"and the log-rank test. Spreads: Brown–Forsythe's test (from {MIN_SPREAD_SEEDS} "
-        f"seeds a side, where it holds its level). A claim across rows (“in general”, “row "
+        f"seeds a side, where it holds its level); it can show that spreads differ, not that "
+        f"they are the same, so “vary about equally” is refuted or stays undecided. A claim across rows (“in general”, “row "
         f"for row”) is one regression of log regret on one mean per row, the claim a "
         f"contrast of rows within each table or row number (the stratum); where the effect "
         f"flips with another factor the check says so. A “best row” claim is checked on "
