@@ -524,3 +524,24 @@ def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(sto
                                   "ours_low", "ours_high", "replica_mean", "replica_sd",
                                   "replica_low", "replica_high", "n_seeds", "n_learned"]
     assert (rows["n_learned"] <= rows["n_seeds"]).all()
+
+
+def test_a_best_row_claim_is_decided_on_its_fresh_seeds_once_they_are_run(tmp_path, runs_root,
+                                                                          store):
+    """Run the awaited '-fresh' rows (seeds 5-9) and the claim reads them, not seeds 0-4."""
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    for c in R.check_claims(store):
+        if not c.id.endswith("/best-row") or not c.reason.startswith("awaiting"):
+            continue
+        for path in c.reason.split(": ", 1)[1].split(", "):
+            run_id = path[len("params/"):-len(".yaml")]
+            cfg = dict(store.config(run_id[:-len("-fresh")]), seeds=[5, 6, 7, 8, 9])
+            for k in ("table", "row", "figure", "published_regret"):
+                cfg.pop(k, None)
+            write_run(root / run_id, cfg, seed=5)
+    fresh = R.load_runs(root)
+    best = [c for c in R.check_claims(fresh) if c.id.endswith("/best-row")]
+    assert best and all(not c.reason.startswith("awaiting") for c in best)
+    assert all(c.sentence.startswith("On fresh seeds") for c in best)
+    assert all(any(r.endswith("-fresh") for r in c.runs) for c in best)
