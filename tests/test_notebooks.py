@@ -170,11 +170,14 @@ def executed(tmp_path_factory, papermill_many) -> dict:
                                 "run_meta": {"inputs_hash": "abc"}})
         commands[algo] = papermill_command(ROOT / "notebooks" / f"{algo}.ipynb", out / "run.ipynb",
                                            "-p", "params_file", params, "-y", extra)
-    for key, cwd in (("lab", ROOT / "notebooks"), ("elsewhere", base)):
+    for key, algo, cwd in (("lab-dqn", "dqn", ROOT / "notebooks"),
+                           ("lab-reinforce", "reinforce", ROOT / "notebooks"),
+                           ("elsewhere-dqn", "dqn", base)):
         # JupyterLab starts the kernel in notebooks/; papermill --cwd elsewhere: the
         # notebook's own default params_file (relative to the project root) must be found
         out = outs[key] = base / key
-        commands[key] = papermill_command(ROOT / "notebooks" / "dqn.ipynb", out / "run.ipynb",
+        commands[key] = papermill_command(ROOT / "notebooks" / f"{algo}.ipynb",
+                                          out / "run.ipynb",
                                           "-y", yaml.safe_dump({"episodes": 2, "seeds": [1],
                                                                 "out_dir": str(out)}), cwd=cwd)
     out = outs["whole"] = base / "whole"
@@ -209,14 +212,17 @@ def _stdout(executed: dict) -> str:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("where", ["lab", "elsewhere"])
+@pytest.mark.parametrize("where", ["lab-dqn", "lab-reinforce", "elsewhere-dqn"])
 def test_notebook_runs_from_any_folder(where: str, executed):
     """Started in notebooks/ (as JupyterLab does) or in an unrelated folder, the notebook
     finds its default params file below the project root."""
     proc, out = executed[where]
     assert proc.returncode == 0, proc.stderr[-3000:]
-    meta = _check_run(out, [1], 2, "dqn")
-    assert meta["params_file"] == RUN_NOTEBOOKS["dqn"]
+    algo = where.split("-")[1]
+    meta = _check_run(out, [1], 2, algo)
+    default = next(c for c in _cells(ROOT / "notebooks" / f"{algo}.ipynb")
+                   if "parameters" in c.get("metadata", {}).get("tags", []))
+    assert meta["params_file"] == ast.literal_eval(ast.parse(_source(default)).body[0].value)
     assert "Passed unknown parameter" not in proc.stderr
 
 
