@@ -31,9 +31,8 @@ def test_the_project_root_from_inside_the_checkout(where, monkeypatch):
 def test_the_project_root_from_elsewhere_is_the_packages_checkout(tmp_path, monkeypatch):
     monkeypatch.delenv(layout.ROOT_ENV, raising=False)
     assert layout.project_root(tmp_path) == ROOT  # editable install: lib/rlstudy -> root
-    (tmp_path / "params").mkdir()
-    (tmp_path / "notebooks").mkdir()  # a folder laid out as the project (a Ray worker's)
-    assert layout.project_root(tmp_path / "params") == tmp_path
+    (tmp_path / "params" / "dqn").mkdir(parents=True)  # a project's root: a sweep's --root,
+    assert layout.project_root(tmp_path / "params" / "dqn") == tmp_path  # a Ray worker's
     monkeypatch.setenv(layout.ROOT_ENV, str(tmp_path / "else"))
     assert layout.project_root() == tmp_path / "else"
 

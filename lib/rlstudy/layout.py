@@ -78,15 +78,16 @@ def relative_path(path: Path, root: Path) -> str:
 
 
 def _is_project(folder: Path) -> bool:
-    """A folder laid out as this project: params/ and notebooks/ beside each other (a
-    checkout, or the folder a Ray worker lays a run out in)."""
-    return (folder / "params").is_dir() and (folder / "notebooks").is_dir()
+    """A folder laid out as this project: it holds params/ (a checkout, the root a sweep
+    runs papermill in, or the folder a Ray worker lays a run out in)."""
+    return (folder / "params").is_dir()
 
 
 def project_root(start: str | Path | None = None) -> Path:
     """The project's root folder, absolute: ``$RLSTUDY_ROOT`` if set; else the nearest of
-    ``start`` (default: the working directory) and its parents that holds ``params/`` and
-    ``notebooks/`` (so a kernel started in ``notebooks/`` finds the checkout above it); else
+    ``start`` (default: the working directory) and its parents that holds ``params/`` (so a
+    kernel started in ``notebooks/`` finds the checkout above it, and a sweep's papermill,
+    started in the project root, keeps it); else
     the checkout this package is installed from (editable install: ``lib/rlstudy`` -> the
     folder two above); else ``start`` itself."""
     env = os.environ.get(ROOT_ENV)
