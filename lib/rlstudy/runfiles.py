@@ -106,7 +106,10 @@ def params_path(params_file: str | Path) -> Path:
     path = layout.resolve(params_file)
     if not path.is_file():
         raise ConfigError(f"{params_file}: no such params file (looked for {path})")
-    return path
+    given = Path(params_file)
+    # the name as given when it means the same file here (the sweep's papermill runs in the
+    # root): a params file's one-line errors then name it as the user wrote it
+    return given if given.resolve() == path.resolve() else path
 
 
 def return_limits(cfg: Config) -> tuple[float, float] | None:
