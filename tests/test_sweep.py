@@ -782,3 +782,23 @@ def test_a_killed_sweep_leaves_no_papermill_or_kernel(tmp_path: Path):
                 os.kill(pid, signal.SIGKILL)
         sweep.kill()
         sweep.wait()
+
+
+def test_the_environment_enters_the_key_by_the_pins_training_imports(tmp_path: Path):
+    """Pinning a package no training code imports (statsmodels, a linter) stales nothing;
+    moving torch's pin stales every run."""
+    from rlstudy.sweep.hashing import environment_digest, training_pins
+
+    env = tmp_path / "environment.txt"
+    env.write_text((ROOT / "environment.txt").read_text())
+    names = [name for name, _ in training_pins(env.read_text(), "dqn")]
+    assert {"torch", "numpy", "gymnasium"} <= set(names) and "statsmodels" not in names
+    assert "pyyaml" not in names  # config.py (not hashed) reads YAML, no loop does
+    before = {a: environment_digest(env, a) for a in ("dqn", "reinforce")}
+    env.write_text(env.read_text() + "ruff==0.1.0\n# a comment\n")
+    assert {a: environment_digest(env, a) for a in ("dqn", "reinforce")} == before
+    env.write_text(env.read_text().replace("torch==2.13.0", "torch==2.14.1"))
+    assert all(environment_digest(env, a) != before[a] for a in ("dqn", "reinforce"))
+    env.write_text(env.read_text().replace("torch==2.14.1\n", ""))
+    assert ("torch", "unpinned") in training_pins(env.read_text(), "dqn")
+    assert environment_digest(tmp_path / "none.txt", "dqn") == "missing"

@@ -1,21 +1,24 @@
 """Move committed runs to a new cache key without retraining — checked, never blind.
 
 Use after a change that moves the inputs hash but not the numbers (a new way of computing
-the key, code moved between modules). For every run of the profile it:
+the key, code moved between modules). For every run of the profile it requires:
 
-1. computes the run's inputs hash as the tree at ``--from REV`` computed it (in a temporary
-   git worktree, in a subprocess) and requires it to equal the hash in the run's meta.json:
-   the run was up to date under the old key;
-2. requires the params file, profile, resolved config, variant and environment.txt digests
-   to be the same under both keys: only code or notebook digests may move;
-3. retrains, for one run per (algorithm, environment, variant), seed 0's first
-   ``--episodes`` episodes with today's code and requires its returns to equal the
-   committed returns.csv bit for bit (``--verify``);
-4. only then rewrites ``inputs_hash`` and ``inputs`` in meta.json (atomically).
+1. meta.json's ``inputs`` to give its ``inputs_hash`` (the record is whole);
+2. the params file, profile, resolved config and variant digests to equal today's: the run
+   is the same run;
+3. its code and notebook digests to equal those the tree at ``--from REV`` computes (in a
+   temporary git worktree, in a subprocess): it was made with REV's code;
+4. its environment digest to be that of an environment.txt of this repository's history
+   (or today's) whose pins of the packages the run's code imports equal today's;
+5. a derived run's source hash to be its source's, as stored or as REV computes it;
+6. for one run per (algorithm, environment, variant), seed 0's first ``--episodes``
+   episodes retrained with today's code to equal the committed returns.csv bit for bit
+   (``--verify``);
 
-A run that fails 1 or 2 is listed and left alone (it stays stale and retrains).
+and only then rewrites ``inputs_hash`` and ``inputs`` in meta.json (atomically). A run that
+fails a check is listed and left alone (it stays stale and retrains).
 
-    .venv/bin/python tools/rehash.py --from b74f151 --profile full --verify --episodes 15
+    .venv/bin/python tools/rehash.py --from 2c175e2 --profile full --verify --episodes 15
 """
 
 from __future__ import annotations
@@ -41,7 +44,9 @@ print(json.dumps({r.name: [r.inputs_hash, r.inputs] for r in runs}))
 """
 
 #: inputs that must not move: the run is the same run
-_SAME = ("params", "profile", "config", "variant", "environment")
+_SAME = ("params", "profile", "config", "variant")
+#: inputs that must be REV's: the run was made with REV's code and notebook
+_REVS = ("library", "notebook")
 
 
 def old_hashes(rev: str, profile: str) -> dict[str, Any]:
@@ -79,6 +84,50 @@ def verify(run: Any, episodes: int) -> str | None:
     return None
 
 
+def _environments(root: Path) -> dict[str, str]:
+    """{old-style file digest: text} of every environment.txt in history and the tree."""
+    from rlstudy.sweep.hashing import file_digest, sha
+
+    revs = subprocess.run(["git", "log", "--format=%H", "--", "environment.txt"], cwd=root,
+                          check=True, capture_output=True, text=True).stdout.split()
+    texts = [subprocess.run(["git", "show", f"{r}:environment.txt"], cwd=root, check=True,
+                            capture_output=True, text=True).stdout for r in revs]
+    texts.append((root / "environment.txt").read_text())
+    return {sha(t.replace("\r\n", "\n").encode()): t for t in texts} | {
+        file_digest(root / "environment.txt"): texts[-1]}
+
+
+def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
+            envs: dict[str, str], stored_hashes: dict[str, str], rev_hashes: dict[str, str],
+            rev: str) -> str | None:
+    """Why ``run`` may not move to the new key (None: it may)."""
+    from rlstudy.sweep.hashing import canonical, sha, training_pins
+
+    stored = meta.get("inputs") or {}
+    if sha(canonical(stored)) != meta.get("inputs_hash"):
+        return "meta.json's inputs do not give its inputs_hash"
+    moved = [k for k in _SAME if stored.get(k) != run.inputs.get(k)]
+    if moved:
+        return f"its {', '.join(moved)} changed; it must retrain"
+    if run.derived:
+        source = run.source.name if run.source else None
+        known = {stored_hashes.get(source), rev_hashes.get(source)} if source else set()
+        ok = source is not None and stored.get("source") in known - {None}
+        return None if ok else "its source run is not the one it was derived from"
+    if rev_inputs is None:
+        return f"not a run at {rev}"
+    other = [k for k in _REVS if stored.get(k) != rev_inputs.get(k)]
+    if other:
+        return f"its {', '.join(other)} is not {rev}'s"
+    text = envs.get(stored.get("environment", ""))
+    alg = run.cfg.algorithm
+    if text is None:
+        return "made with an environment.txt this repository never had"
+    if training_pins(text, alg) != training_pins((ROOT / "environment.txt").read_text(), alg):
+        return "the pins of the packages its code imports changed since"
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--from", dest="rev", required=True, help="the revision of the old key")
@@ -92,25 +141,24 @@ def main(argv: list[str] | None = None) -> int:
     from rlstudy.sweep.plan import load_profile, plan
 
     old = old_hashes(args.rev, args.profile)
+    envs = _environments(ROOT)
     name, overrides = load_profile(args.profile, ROOT / "params")
     runs = plan(ROOT / "params", ROOT / "reports", ROOT / "notebooks", name, overrides, ROOT)
+    metas = {r.name: json.loads((r.out_dir / "meta.json").read_text()) for r in runs
+             if (r.out_dir / "meta.json").is_file()}
+    stored_hashes = {n: m.get("inputs_hash") for n, m in metas.items()}
     todo, refused = [], []
     for run in runs:
-        meta_path = run.out_dir / "meta.json"
-        if not meta_path.is_file() or run.name not in old:
-            continue
-        meta = json.loads(meta_path.read_text())
-        old_hash, old_inputs = old[run.name]
-        if meta.get("inputs_hash") == run.inputs_hash:
-            continue  # already on the new key
-        if meta.get("inputs_hash") != old_hash:
-            refused.append(f"{run.name}: was not up to date at {args.rev}")
-            continue
-        moved = [k for k in _SAME if old_inputs.get(k) != run.inputs.get(k)]
-        if moved:
-            refused.append(f"{run.name}: its {', '.join(moved)} changed; it must retrain")
-            continue
-        todo.append((run, meta))
+        meta = metas.get(run.name)
+        if meta is None or meta.get("inputs_hash") == run.inputs_hash:
+            continue  # not trained, or already on the new key
+        rev_inputs = old[run.name][1] if run.name in old else None
+        problem = why_not(run, meta, rev_inputs, envs, stored_hashes,
+                          {n: h for n, (h, _) in old.items()}, args.rev)
+        if problem:
+            refused.append(f"{run.name}: {problem}")
+        else:
+            todo.append((run, meta))
     problems = []
     if args.verify:
         kinds: dict[tuple[str, str, str], Any] = {}

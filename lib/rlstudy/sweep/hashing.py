@@ -14,7 +14,10 @@ absolute paths), so a fresh clone with committed results re-runs nothing:
   REINFORCE edit leaves DQN runs up to date (and the reverse), a new module that training
   imports enters the key by itself, and editing the report, the plots, the sweep, any
   docstring or comment, or moving a module that keeps its name, changes nothing,
-- any other file (environment.txt) by its bytes, line endings normalised.
+- environment.txt by the pins of the packages that code imports (:func:`environment_digest`:
+  torch, numpy, gymnasium, ...; pinning a report-only package such as statsmodels or a
+  linter retrains nothing),
+- any other file by its bytes, line endings normalised.
 
 Every digest is a SHA-256 hex string; :func:`canonical` is the one serialisation of a
 Python value that enters one.
@@ -24,8 +27,11 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import importlib.metadata
 import importlib.util
 import json
+import re
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -34,8 +40,9 @@ import yaml
 from rlstudy import algorithms
 
 __all__ = ["NOT_HASHED", "sha", "canonical", "code_digest", "module_file", "imported_modules",
-           "algorithm_modules", "module_digests", "library_digest", "notebook_digest",
-           "params_digest", "file_digest"]
+           "algorithm_modules", "module_digests", "library_digest", "third_party_imports",
+           "training_pins", "environment_digest", "notebook_digest", "params_digest",
+           "file_digest"]
 
 #: Modules that training imports but whose code cannot change a run's numbers, with why.
 #: Everything else that an algorithm's loop reaches is hashed.
@@ -168,6 +175,53 @@ def library_digest(algorithm: str, package_dir: str | Path | None = None) -> str
     """One SHA-256 over :func:`module_digests`: the code ``algorithm``'s runs come from, keyed
     by module name (not file path), so moving a module that keeps its name changes nothing."""
     return sha(canonical(module_digests(algorithm, package_dir)))
+
+
+def third_party_imports(algorithm: str, package_dir: str | Path | None = None) -> set[str]:
+    """The top-level names of the packages (not rlstudy, not the standard library) that the
+    code of ``algorithm``'s modules imports: {'torch', 'numpy', 'gymnasium', ...}."""
+    names: set[str] = set()
+    for module in algorithm_modules(algorithm, package_dir):
+        tree = ast.parse(module_file(module, package_dir).read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                names.update(a.name.split(".")[0] for a in node.names)
+            elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+                names.add(node.module.split(".")[0])
+    return {n for n in names if n not in sys.stdlib_module_names and n != "rlstudy"
+            and n != "__future__" and not n.startswith("rlstudy")}
+
+
+def _normalise(name: str) -> str:
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def training_pins(environment_txt: str, algorithm: str,
+                  package_dir: str | Path | None = None) -> list[tuple[str, str]]:
+    """The (distribution, pin) lines of an environment.txt text that ``algorithm``'s code
+    imports (import names mapped to distributions: yaml -> PyYAML), sorted; a package the
+    code imports that the file does not pin appears as (name, 'unpinned')."""
+    pins: dict[str, str] = {}
+    for line in environment_txt.splitlines():
+        line = line.split("#", 1)[0].strip()
+        if line:
+            name, _, version = line.partition("==")
+            pins[_normalise(name)] = version.strip()
+    dists = importlib.metadata.packages_distributions()
+    out = set()
+    for name in third_party_imports(algorithm, package_dir):
+        for dist in dists.get(name, [name]):
+            out.add((_normalise(dist), pins.get(_normalise(dist), "unpinned")))
+    return sorted(out)
+
+
+def environment_digest(path: Path, algorithm: str, package_dir: str | Path | None = None
+                       ) -> str:
+    """SHA-256 of :func:`training_pins` of the environment.txt at ``path`` (``"missing"``
+    when there is none)."""
+    if not path.is_file():
+        return "missing"
+    return sha(canonical(training_pins(path.read_text(), algorithm, package_dir)))
 
 
 def _parameter_names(source: str) -> list[str]:

@@ -41,8 +41,8 @@ from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, loa
 from rlstudy.layout import (params_files, profile_names, relative_path, run_dir, run_id,
                             variant_run_id)
 from rlstudy.sweep.cost import estimate_cost
-from rlstudy.sweep.hashing import (canonical, file_digest, library_digest, notebook_digest,
-                                   params_digest, sha)
+from rlstudy.sweep.hashing import (canonical, environment_digest, file_digest, library_digest,
+                                   notebook_digest, params_digest, sha)
 
 __all__ = ["BUDGET_FIELDS", "load_profile", "Run", "Variant", "load_variants", "plan",
            "select", "up_to_date", "why_invalid", "duplicate_rows"]
@@ -244,8 +244,7 @@ def _params_run(path: Path, params_root: Path, reports_root: Path, notebooks: Pa
 
 def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None:
     """Set each run's ``inputs`` and ``inputs_hash`` (a derived run's after its source's)."""
-    libs: dict[str, str] = {}  # algorithm -> its library digest, computed once
-    env = file_digest(root / "environment.txt")
+    libs: dict[str, tuple[str, str]] = {}  # algorithm -> its (library, environment) digests
     prof = sha(canonical(overrides))
     for run in runs:
         nb = file_digest(run.notebook) if not run.notebook.is_file() else \
@@ -256,8 +255,9 @@ def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None
             run.inputs["variant"] = run.variant
         if not run.derived and run.cfg is not None:
             alg = run.cfg.algorithm
-            libs.setdefault(alg, library_digest(alg))
-            run.inputs.update(notebook=nb, library=libs[alg], environment=env)
+            if alg not in libs:
+                libs[alg] = (library_digest(alg), environment_digest(root / "environment.txt", alg))
+            run.inputs.update(notebook=nb, library=libs[alg][0], environment=libs[alg][1])
     for run in runs:  # sources first: a derived run's hash includes its source's
         if not run.derived:
             run.inputs_hash = sha(canonical(run.inputs))
