@@ -91,12 +91,15 @@ def test_run_trains_on_one_torch_thread_unless_told(tmp_path, monkeypatch):
     assert build_parser().parse_args(["run", "x.yaml", "--threads", "0"]).threads is None
     seen = []
     real = package.train
+    # rlstudy.train is the package's lazy name for rlstudy.train.train (the package ignores
+    # assignments to it): spy on the function where it lives
+    module = __import__("importlib").import_module("rlstudy.train")
 
     def spy(cfg, progress=False, **kwargs):
         seen.append(kwargs)
         return real(cfg, progress, **kwargs)
 
-    monkeypatch.setattr(package, "train", spy)
+    monkeypatch.setattr(module, "train", spy)
     (tmp_path / "tiny.yaml").write_text(TINY)
     for extra in ([], ["--threads", "2"]):
         assert main(["run", str(tmp_path / "tiny.yaml"), "--episodes", "1", "--seeds", "0",
