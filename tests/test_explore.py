@@ -133,3 +133,13 @@ def test_the_committed_runs_load_fast_and_without_torch():
     n = sum(1 for _ in (ROOT / "reports/runs").rglob("meta.json"))
     assert (int(runs), int(skipped), torch) == (n, 0, "False")
     assert float(took) < 10.0  # about 2 s on a quiet 2-core machine
+
+
+def test_the_studys_extra_runs_are_the_study_not_a_users():
+    from rlstudy.explore import series_of
+
+    assert series_of("uniform/acrobot/random", {"config": {}}) == "study"
+    assert series_of("reinforce/acrobot/baseline-h24-lr1e-2-clr1e-2-fresh", {"config": {}}) == "study"
+    assert series_of("reinforce/acrobot/mine", {"config": {}}) == "own"
+    import rlstudy
+    assert rlstudy.load_results.__module__ == "rlstudy.explore"

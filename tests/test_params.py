@@ -14,8 +14,11 @@ from rlstudy.sweep import BUDGET_FIELDS, load_profile, load_variants
 ROOT = Path(__file__).resolve().parents[1]
 PARAMS = ROOT / "params"
 ALL = params_files(PARAMS)
-FILES = [p for p in ALL if p.relative_to(PARAMS).parts[0] != "ablations"]  # the seed's rows
-ABLATIONS = [p for p in ALL if p not in FILES]
+ABLATIONS = [p for p in ALL if p.relative_to(PARAMS).parts[0] == "ablations"]
+# table rows' configurations on fresh seeds, and the uniform policy's yardstick
+FRESH = [p for p in ALL if p.stem.endswith("-fresh")]
+UNIFORM = [p for p in ALL if p.relative_to(PARAMS).parts[0] == "uniform"]
+FILES = [p for p in ALL if p not in ABLATIONS + FRESH + UNIFORM]  # the seed's rows
 # what each ablation folder changes from the run it is compared with
 ABLATION_FIELDS = {"aggregation-scope": {"aggregation_scope"}, "target-sync": {"target_sync"},
                    "critic": {"critic_trained", "baseline"}, "reset-seed": {"reset_seed_every_episode"},
@@ -24,7 +27,9 @@ ABLATION_FIELDS = {"aggregation-scope": {"aggregation_scope"}, "target-sync": {"
                    "dqn-defects": {"aggregation_scope", "target_sync", "time_limit_as_termination",
                                    "reset_seed_every_episode"},
                    "reinforce-defects": {"time_limit_as_termination", "critic_trained",
-                                         "baseline_scale", "reset_seed_every_episode"}}
+                                         "baseline_scale", "reset_seed_every_episode"},
+                   # Figure 6's runs, one remedy each for seeds that never learn
+                   "never-learn": {"learning_rate", "entropy_coef", "normalize"}}
 ROWS = {1: 4, 2: 4, 3: 3, 4: 3, 5: 2, 6: 5, 7: 2, 8: 4}  # rows per table in the seed
 FIGURES = {2: {(1, 1), (2, 1)}, 3: {(3, 1), (4, 1)}, 5: {(5, 2), (6, 5)}, 6: {(7, 2), (8, 4)}}
 # a few published regrets, transcribed independently of the params files
@@ -190,3 +195,20 @@ def test_the_replica_switches_on_every_defect_for_the_27_table_rows():
                                            "reset_seed_every_episode": True,
                                            "critic_trained": False, "baseline_scale": "raw"}
     assert sum(replica.covers(c) for c in _cfgs().values()) == 27
+
+
+@pytest.mark.parametrize("path", FRESH, ids=_rel)
+def test_fresh_seeds_run_a_table_rows_configuration_on_seeds_that_did_not_pick_it(path: Path):
+    cfg = load_config(path)
+    rows = [load_config(p) for p in FILES if load_config(p).table is not None]
+    same = [r for r in rows if config_hash(r) == config_hash(cfg)]
+    assert same, "the configuration of a table row"
+    assert cfg.table is None and cfg.row is None and cfg.figure is None
+    assert not set(cfg.seeds) & set(same[0].seeds)
+
+
+def test_the_uniform_policys_yardstick():
+    assert [_rel(p) for p in UNIFORM] == ["uniform/acrobot/random.yaml"]
+    cfg = load_config(UNIFORM[0])
+    assert cfg.algorithm == "uniform" and cfg.env == "Acrobot-v1" and cfg.eval_episodes == 0
+    assert len(cfg.seeds) * cfg.episodes >= 2000

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from rlstudy.config import ConfigError, DQNConfig, ReinforceConfig, load_config
+    from rlstudy.explore import Results, load_results
     from rlstudy.metrics import regret, regret_per_episode
     from rlstudy.results import RunResult
     from rlstudy.train import train
@@ -21,7 +22,8 @@ if TYPE_CHECKING:
 _PUBLIC = {"ConfigError": "rlstudy.config", "DQNConfig": "rlstudy.config",
            "ReinforceConfig": "rlstudy.config", "load_config": "rlstudy.config",
            "regret": "rlstudy.metrics", "regret_per_episode": "rlstudy.metrics",
-           "RunResult": "rlstudy.results", "train": "rlstudy.train"}
+           "RunResult": "rlstudy.results", "train": "rlstudy.train",
+           "load_results": "rlstudy.explore", "Results": "rlstudy.explore"}
 
 __all__ = sorted(_PUBLIC)
 __version__ = "0.1.0"

@@ -86,7 +86,7 @@ def series_of(run_id: str, meta: Mapping[str, Any]) -> str:
     cfg = meta.get("config", {})
     name = run_id.rsplit("/", 1)[-1]
     if cfg.get("table") is not None or cfg.get("figure") is not None or \
-            fnmatch.fnmatch(name, "fig[0-9]*-*"):
+            fnmatch.fnmatch(name, "fig[0-9]*-*") or layout.study_extra(run_id):
         return "study"
     return "own"
 

@@ -19,8 +19,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-__all__ = ["FULL_PROFILE", "SCRATCH", "ROOT_ENV", "project_root", "resolve", "SETTINGS_FOLDERS", "profile_names", "profile_root", "runs_root",
-           "run_dir", "run_id", "params_files", "variant_run_id", "relative_path"]
+__all__ = ["FULL_PROFILE", "SCRATCH", "ROOT_ENV", "project_root", "resolve", "SETTINGS_FOLDERS",
+           "profile_names", "profile_root", "runs_root", "run_dir", "run_id", "params_files",
+           "variant_run_id", "relative_path", "STUDY_EXTRAS", "study_extra"]
 
 FULL_PROFILE = "full"
 #: Where interactive runs go (relative to the project root): git ignores it, no report reads it.
@@ -108,3 +109,16 @@ def resolve(path: str | Path, root: str | Path | None = None) -> Path:
     a notebook parameter or a library default means the same file from any folder."""
     p = Path(path).expanduser()
     return p if p.is_absolute() else Path(root if root is not None else project_root()) / p
+
+
+#: Runs of the study that fill no table row and no figure, by run-id glob: the uniform random
+#: policy (the yardstick for seeds that never learn) and table rows' configurations on fresh
+#: seeds (a "best row" claim checked on seeds that did not pick the row).
+STUDY_EXTRAS = ("uniform/*", "*-fresh")
+
+
+def study_extra(run_id: str) -> bool:
+    """Whether ``run_id`` is one of :data:`STUDY_EXTRAS` (part of the study, not a user's run)."""
+    import fnmatch
+
+    return any(fnmatch.fnmatch(run_id, g) for g in STUDY_EXTRAS)

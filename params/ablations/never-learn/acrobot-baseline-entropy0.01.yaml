@@ -1,4 +1,4 @@
-# Ablation (seeds that never learn): Figure 6's run with baseline and an entropy bonus (entropy_coef 0.01); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
+# Ablation: (seeds that never learn) Figure 6's run with baseline and an entropy bonus (entropy_coef 0.01); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
 algorithm: reinforce
 env: Acrobot-v1
 baseline: true

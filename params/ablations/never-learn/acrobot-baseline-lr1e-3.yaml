@@ -1,4 +1,4 @@
-# Ablation (seeds that never learn): Figure 6's run with baseline at a smaller policy step size (lr 1e-3; critic lr 1e-2 as there); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
+# Ablation: (seeds that never learn) Figure 6's run with baseline at a smaller policy step size (lr 1e-3; critic lr 1e-2 as there); compare with params/reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2.yaml
 algorithm: reinforce
 env: Acrobot-v1
 baseline: true

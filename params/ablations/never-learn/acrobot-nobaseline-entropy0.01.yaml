@@ -1,4 +1,4 @@
-# Ablation (seeds that never learn): Figure 6's run without baseline with an entropy bonus (entropy_coef 0.01), a standard remedy for a policy that collapses early; compare with params/reinforce/acrobot/fig6-nobaseline-h32-lr5e-3.yaml
+# Ablation: (seeds that never learn) Figure 6's run without baseline with an entropy bonus (entropy_coef 0.01), a standard remedy for a policy that collapses early; compare with params/reinforce/acrobot/fig6-nobaseline-h32-lr5e-3.yaml
 algorithm: reinforce
 env: Acrobot-v1
 baseline: false

@@ -1,4 +1,4 @@
-# Ablation (seeds that never learn): Figure 6's run without baseline at a smaller policy step size (lr 1e-3, the table rows' that have no stuck seed); compare with params/reinforce/acrobot/fig6-nobaseline-h32-lr5e-3.yaml
+# Ablation: (seeds that never learn) Figure 6's run without baseline at a smaller policy step size (lr 1e-3, the table rows' that have no stuck seed); compare with params/reinforce/acrobot/fig6-nobaseline-h32-lr5e-3.yaml
 algorithm: reinforce
 env: Acrobot-v1
 baseline: false
