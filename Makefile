@@ -17,7 +17,7 @@ LAB_ARGS ?=
 ALLOW_ROOT = $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .DEFAULT_GOAL := help
-.PHONY: help setup setup-ray test test-quick runs stale report lab bench clean
+.PHONY: help setup setup-ray lint test test-quick runs stale report lab bench clean
 
 help: ## show this list of targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
@@ -39,6 +39,10 @@ $(RAY_STAMP): $(STAMP) environment-ray.txt
 	touch $(RAY_STAMP)
 
 setup-ray: $(RAY_STAMP) ## add Ray (environment-ray.txt) to .venv, for make runs EXECUTOR=ray (driver and workers)
+
+lint: setup ## ruff and mypy
+	$(PY) -m ruff check lib tests tools
+	$(PY) -m mypy
 
 test: setup ## run the test suite
 	$(PY) -m pytest -q
