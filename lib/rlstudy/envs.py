@@ -40,7 +40,8 @@ def check_env_id(env_id: str) -> str | None:
         return f"{env_id!r} needs an optional dependency that is not installed: {first}"
     try:
         if not isinstance(env.action_space, gym.spaces.Discrete):
-            return f"{env_id!r} has {type(env.action_space).__name__} actions; only Discrete is allowed"
+            return (f"{env_id!r} has {type(env.action_space).__name__} actions; "
+                    "only Discrete is allowed")
         space = env.observation_space
         if not isinstance(space, gym.spaces.Box) or len(space.shape) != 1:
             return f"{env_id!r} has a non-vector observation space; a 1-D Box is required"
@@ -64,8 +65,10 @@ class SeededEnv:
         self.reseed_every_episode = reseed_every_episode
         self._first = True
         self._t = 0
-        self.obs_dim = int(self._env.observation_space.shape[0])
-        self.n_actions = int(self._env.action_space.n)
+        # gymnasium types shape as optional; make_env allows only Box observations
+        self.obs_dim = int(self._env.observation_space.shape[0])  # type: ignore[index]
+        # make_env allows only Discrete actions, which have n
+        self.n_actions = int(self._env.action_space.n)  # type: ignore[attr-defined]
 
     def reset(self) -> np.ndarray:
         if self._first or self.reseed_every_episode:

@@ -25,7 +25,8 @@ def softmax_probs(q: np.ndarray, temperature: float | np.ndarray) -> np.ndarray:
 
 
 def epsilon_schedule(epsilon: float, epsilon_min: float, decay: float, episodes: int) -> np.ndarray:
-    """Epsilon in force during each episode: eps_0 = epsilon, eps_{i+1} = max(min, decay * eps_i)."""
+    """Epsilon in force during each episode: eps_0 = epsilon,
+    eps_{i+1} = max(min, decay * eps_i)."""
     out = np.empty(episodes, np.float64)
     eps = epsilon
     for i in range(episodes):

@@ -376,13 +376,15 @@ class StackedAdam:
                                     self.work_grad):
             if pad:
                 w[:, :n].copy_(p.reshape(p.shape[0], n))
-                wg[:, :n].copy_(p.grad.reshape(p.shape[0], n))  # type: ignore[union-attr]
+                # step needs every .grad; work_grad is a tensor where padded
+                wg[:, :n].copy_(p.grad.reshape(p.shape[0], n))  # type: ignore[union-attr,index]
                 grads.append(wg)
             else:
                 grads.append(p.grad)
         self.step_t.add_(1.0)  # the kernel reads the step count; torch's wrapper adds it first
         torch._fused_adam_(
-            self.work, grads, self.exp_avg, self.exp_avg_sq, [], [self.step_t] * len(grads),
+            # grads holds every .grad, all set (step's precondition)
+            self.work, grads, self.exp_avg, self.exp_avg_sq, [], [self.step_t] * len(grads),  # type: ignore[arg-type]
             amsgrad=False, lr=self.lr, beta1=self.betas[0], beta2=self.betas[1],
             weight_decay=0.0, eps=self.eps, maximize=False, grad_scale=None, found_inf=None)
         for p, n, pad, w in zip(self.params, self.sizes, self.padded, self.work):

@@ -103,7 +103,8 @@ def _evaluate(cfg: Config, networks: dict[int, Any]) -> pd.DataFrame:
     rows = []
     for seed, net in networks.items():
         net = net.cpu().eval()
-        env = SeededEnv(cfg.env, seed + EVAL_SEED_OFFSET, cfg.max_steps)
+        # load_config fills max_steps with the env's time limit
+        env = SeededEnv(cfg.env, seed + EVAL_SEED_OFFSET, cfg.max_steps)  # type: ignore[arg-type]
         rng = seed_generators([seed], EVAL_STREAM)[0]
         sample = bool(getattr(cfg, "eval_sample", False))
         for e in range(cfg.eval_episodes):

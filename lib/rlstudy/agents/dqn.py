@@ -31,7 +31,8 @@ class DQNAgent:
         self.n_actions = n_actions
         self.device = device
         nets = [build_seeded(seed, lambda: self.new_network()) for seed in cfg.seeds]
-        self.online = DuelingStack.from_networks(nets, device)
+        # build_seeded returns nn.Module; each is a DuelingQNetwork
+        self.online = DuelingStack.from_networks(nets, device)  # type: ignore[arg-type]
         self.target = self.online.clone()
         self.optimizer = make_adam(self.online.parameters(), cfg.learning_rate)
         self.gradient_steps = 0  # per seed; every seed in the stack has taken this many
@@ -72,7 +73,8 @@ class DQNAgent:
         next_t = torch.from_numpy(next_obs).to(dev)
         act_t = torch.from_numpy(action).to(dev)
         with torch.no_grad():
-            y = td_targets(torch.from_numpy(reward).to(dev), self.target.forward(next_t),
+            # self.target is a DuelingStack, typed as the base Stack (clone)
+            y = td_targets(torch.from_numpy(reward).to(dev), self.target.forward(next_t),  # type: ignore[attr-defined]
                            torch.from_numpy(terminated).to(dev), self.cfg.gamma)
         loss = self.online.td_gradients(obs_t, act_t, y)  # [S]; sets the gradients
         self.optimizer.step()
@@ -103,6 +105,7 @@ class DQNAgent:
     def select(self, index: np.ndarray) -> None:
         """Keep only the seeds at stack positions ``index`` (drops finished seeds)."""
         idx = torch.from_numpy(np.asarray(index, np.int64)).to(self.device)
-        self.online = self.online.select(idx)
+        # Stack.select returns the stack's own class, typed as the base Stack
+        self.online = self.online.select(idx)  # type: ignore[assignment]
         self.target = self.target.select(idx)
         self.optimizer = self.optimizer.select(self.online.parameters(), idx)

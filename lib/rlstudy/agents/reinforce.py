@@ -54,12 +54,15 @@ class ReinforceAgent:
             pair = build_seeded(seed, lambda: _Pair(self.new_policy(), self.new_critic()))
             policies.append(pair.policy)
             critics.append(pair.critic)
-        self.policy = PolicyStack.from_modules(policies, device)
+        # build_seeded returns nn.Module, so pair.policy types as Tensor | Module
+        self.policy = PolicyStack.from_modules(policies, device)  # type: ignore[arg-type]
         self.policy_optimizer = make_adam(self.policy.parameters(), cfg.learning_rate)
         self.critic: ValueStack | None = None
         if cfg.baseline:
-            self.critic = ValueStack.from_modules(critics, device)  # type: ignore[assignment]
-            self.critic_optimizer = make_adam(self.critic.parameters(), cfg.critic_learning_rate)
+            # from_modules is typed to return the base Stack; pair.critic as Tensor | Module
+            self.critic = ValueStack.from_modules(critics, device)  # type: ignore[assignment,arg-type]
+            # self.critic is the ValueStack just built
+            self.critic_optimizer = make_adam(self.critic.parameters(), cfg.critic_learning_rate)  # type: ignore[union-attr]
 
     def new_policy(self) -> PolicyNetwork:
         return PolicyNetwork(self.obs_dim, self.n_actions, self.cfg.policy_hidden)
@@ -73,7 +76,8 @@ class ReinforceAgent:
 
     def actor(self) -> NumpyPolicy:
         """A numpy snapshot of the current policies, for acting within one episode."""
-        return NumpyPolicy({n: p.detach().cpu().numpy().copy() for n, p in self.policy.params.items()})
+        return NumpyPolicy({n: p.detach().cpu().numpy().copy()
+                            for n, p in self.policy.params.items()})
 
     def update(self, episodes: EpisodeBuffer) -> dict[str, np.ndarray]:
         """One policy step (and one critic step) per seed on its finished episode.
@@ -93,7 +97,8 @@ class ReinforceAgent:
         mask = torch.from_numpy(episodes.mask()[:, :T]).to(dev)
         length = torch.from_numpy(episodes.length).to(dev)
         ret = torch.from_numpy(discounted_returns(reward_np, episodes.length, c.gamma)).to(dev)
-        logp_all = torch.log_softmax(self.policy.forward(obs[:, :T]), dim=-1)  # [S, T, A]
+        # [S, T, A]; self.policy is a PolicyStack, typed as the base Stack (from_modules)
+        logp_all = torch.log_softmax(self.policy.forward(obs[:, :T]), dim=-1)  # type: ignore[attr-defined]
         logp = logp_all.gather(-1, action.unsqueeze(-1)).squeeze(-1)  # [S, T]
         entropy = -(logp_all.exp() * logp_all).sum(dim=-1)  # [S, T], of the policy that acted
         out: dict[str, np.ndarray] = {

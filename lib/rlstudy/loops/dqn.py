@@ -26,7 +26,8 @@ def train(cfg: DQNConfig, device: torch.device, progress: Any = False) -> Traine
     one env step and (once its buffer holds more than batch_size transitions) one gradient
     step; a seed that has played all its episodes leaves the stack."""
     seeds = list(cfg.seeds)
-    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)
+    # load_config fills max_steps with the env's time limit
+    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)  # type: ignore[arg-type]
     obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
     agent = DQNAgent(cfg, obs_dim, n_actions, device)
     buffer = ReplayBuffer(len(seeds), cfg.buffer_size, obs_dim)
@@ -70,7 +71,8 @@ def train(cfg: DQNConfig, device: torch.device, progress: Any = False) -> Traine
             ep_len[a_idx] += 1
             obs = next_obs
             finished: list[int] = []
-            for j in np.nonzero(done)[0]:
+            # j: an int above, a numpy integer here
+            for j in np.nonzero(done)[0]:  # type: ignore[assignment]
                 i = active[j]
                 records.append((seeds[i], int(episode[i]), float(ep_return[i]), int(ep_len[i]),
                                 bool(ended[j])))

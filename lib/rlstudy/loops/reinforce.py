@@ -27,10 +27,12 @@ def train(cfg: ReinforceConfig, device: torch.device, progress: Any = False) -> 
     of the policy that played the episode, over the episode's states."""
     seeds = list(cfg.seeds)
     n = len(seeds)
-    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)
+    # load_config fills max_steps with the env's time limit
+    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)  # type: ignore[arg-type]
     obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
     agent = ReinforceAgent(cfg, obs_dim, n_actions, device)
-    buf = EpisodeBuffer(n, cfg.max_steps, obs_dim)
+    # load_config fills max_steps with the env's time limit
+    buf = EpisodeBuffer(n, cfg.max_steps, obs_dim)  # type: ignore[arg-type]
     act_u = UniformStream(seeds, ACTION_STREAM)
     records: list[Any] = []
     steps = 0
@@ -46,7 +48,8 @@ def train(cfg: ReinforceConfig, device: torch.device, progress: Any = False) -> 
             while alive.size:
                 actions = actor.sample(buf.obs[alive, t], alive, act_u.take(alive, 1)[:, 0])
                 still = []
-                for j, k in enumerate(alive):
+                # k: an int above, a numpy integer here
+                for j, k in enumerate(alive):  # type: ignore[assignment]
                     o, r, te, tr = envs[k].step(actions[j])
                     buf.add(k, int(actions[j]), r, o, te or (tr and cfg.time_limit_as_termination))
                     ended[k] = te

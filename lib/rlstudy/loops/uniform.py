@@ -22,7 +22,8 @@ __all__ = ["train"]
 def train(cfg: UniformConfig, device: Any = None, progress: Any = False) -> Trained:
     """Play every seed's episodes with actions drawn uniformly; no network, nothing learnt."""
     seeds = list(cfg.seeds)
-    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)
+    # load_config fills max_steps with the env's time limit
+    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)  # type: ignore[arg-type]
     n_actions = envs[0].n_actions
     act_u = UniformStream(seeds, ACTION_STREAM)
     records: list[Any] = []
