@@ -72,7 +72,8 @@ for env, envdir, t_no, t_b, no_rows, b_rows, fig in [
 
 def fake_returns(env: str, seeds: list[int], episodes: int, speed: float, noise: float,
                  rng: np.random.Generator) -> pd.DataFrame:
-    """Sigmoid learning curves per seed: returns frame (seed, episode, return, length, terminated)."""
+    """Sigmoid learning curves per seed: returns frame (seed, episode, return, length,
+    terminated)."""
     lo, hi = (20.0, 500.0) if env == "CartPole-v1" else (-500.0, -80.0)
     rows = []
     for s in seeds:

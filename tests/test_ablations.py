@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from rlstudy.report import ablations as A
 from rlstudy.config import load_config
+from rlstudy.report import ablations as A
 from rlstudy.report.original import seed_episodes
 
 PARAMS = Path(__file__).resolve().parents[1] / "params"
@@ -96,7 +96,8 @@ def test_type_sentence_says_whether_the_head_changes_the_answer(flip):
     ab = ablation("aggregation-scope")
     # per state: type 1 clearly lower regret (higher return); batch-wide: as per state, or flipped
     levels = {"type 1, per state": 400, "type 2, per state": 300,
-              "type 1, batch-wide": 300 if flip else 400, "type 2, batch-wide": 400 if flip else 300}
+              "type 1, batch-wide": 300 if flip else 400,
+              "type 2, batch-wide": 400 if flip else 300}
     sentences = A.ablation_sentences(store_for(ab, levels), ab)
     assert len(sentences) == 2
     for s in sentences:
@@ -126,7 +127,7 @@ def test_variance_sentence_follows_the_spread():
 
     def spread(frozen: float) -> list[str]:
         mats = store_for(ab, levels)  # then give each seed its own level: a spread of regrets
-        for k, (run, m) in enumerate(list(mats._m.items())):
+        for run, m in list(mats._m.items()):
             label = next(v.label for g in ab.groups for v in g.variants if v.run == run) \
                 if any(v.run == run for g in ab.groups for v in g.variants) else None
             width = {"trained critic": 1.0, "frozen critic (half of defect 4)": frozen,
@@ -150,7 +151,8 @@ def test_gap_sentence_finds_the_variant_at_the_published_regret():
               "Monte-Carlo critic, standardised": 210, "Monte-Carlo critic, raw": 200,
               "published": 290}
     s = A.ablation_sentences(store_for(ab, levels), ab)[0]
-    assert "published 290.0 per episode lies inside the interval of Monte-Carlo critic, standardised" in s
+    assert ("published 290.0 per episode lies inside the interval of Monte-Carlo critic, "
+            "standardised") in s
     levels["Monte-Carlo critic, standardised"] = 350  # far from the published value
     s = A.ablation_sentences(store_for(ab, levels), ab)[0]
     assert "no variant's interval holds" in s

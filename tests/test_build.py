@@ -15,8 +15,13 @@ import nbformat
 import pandas as pd
 import pytest
 
-from rlstudy.report.build import (image_alts, normalise_notebook, notebook_html, runs_date,
-                                  self_contained_html)
+from rlstudy.report.build import (
+    image_alts,
+    normalise_notebook,
+    notebook_html,
+    runs_date,
+    self_contained_html,
+)
 from rlstudy.report.html import html_table
 
 sys.path.insert(0, str(Path(__file__).parent))

@@ -250,5 +250,6 @@ def test_every_field_has_a_docstring():
 def test_entropy_coef_defaults_to_zero_and_refuses_a_negative_bonus():
     base = {"algorithm": "reinforce", "env": "CartPole-v1"}
     assert make_config(base).entropy_coef == 0.0
-    with pytest.raises(ConfigError, match="field 'entropy_coef': -0.1 is not allowed; must be >= 0"):
+    with pytest.raises(ConfigError,
+                       match="field 'entropy_coef': -0.1 is not allowed; must be >= 0"):
         make_config({**base, "entropy_coef": -0.1})

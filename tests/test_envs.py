@@ -101,8 +101,9 @@ def test_termination_is_reported_without_truncation():
         obs, reward, terminated, truncated = env.step(1)  # always push right: falls
         assert reward == 1.0
         if terminated:
+            assert not truncated and t < 100
             break
-    assert terminated and not truncated and t < 100
+    assert terminated
 
 
 def test_no_time_limit_wrapper_below_our_cap():
@@ -135,11 +136,11 @@ def test_an_env_whose_extra_is_missing_says_what_to_install():
 
 def test_the_envs_facts_match_gymnasium():
     """envfacts knows the study's envs without gymnasium; here it is held against gymnasium."""
-    from rlstudy import envfacts
-    from rlstudy.envs import time_limit
-
     import gymnasium as gym
     import pandas as pd
+
+    from rlstudy import envfacts
+    from rlstudy.envs import time_limit
 
     for env_id, steps in envfacts.TIME_LIMIT.items():
         assert time_limit(env_id) == steps

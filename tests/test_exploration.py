@@ -16,7 +16,6 @@ from rlstudy.exploration import (
     softmax_probs,
 )
 
-
 # -- softmax_probs -----------------------------------------------------------------------------
 
 def test_softmax_probs_by_hand():

@@ -9,8 +9,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rlstudy.explore import (differences, load_results, nearest_row, never_learned,
-                             series_of, table_row)
+from rlstudy.explore import (
+    differences,
+    load_results,
+    nearest_row,
+    never_learned,
+    series_of,
+    table_row,
+)
 
 sys.path.insert(0, str(Path(__file__).parent))
 from report_fixtures import SM, write_all_runs, write_replica_runs, write_run  # noqa: E402
@@ -139,7 +145,8 @@ def test_the_studys_extra_runs_are_the_study_not_a_users():
     from rlstudy.explore import series_of
 
     assert series_of("uniform/acrobot/random", {"config": {}}) == "study"
-    assert series_of("reinforce/acrobot/baseline-h24-lr1e-2-clr1e-2-fresh", {"config": {}}) == "study"
+    assert series_of("reinforce/acrobot/baseline-h24-lr1e-2-clr1e-2-fresh",
+                     {"config": {}}) == "study"
     assert series_of("reinforce/acrobot/mine", {"config": {}}) == "own"
     import rlstudy
     assert rlstudy.load_results.__module__ == "rlstudy.explore"

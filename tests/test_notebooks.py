@@ -12,9 +12,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from rlstudy.runfiles import NOTEBOOK_PARAMETERS
-
 from conftest import papermill_command
+from rlstudy.runfiles import NOTEBOOK_PARAMETERS
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))

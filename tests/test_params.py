@@ -21,7 +21,8 @@ UNIFORM = [p for p in ALL if p.relative_to(PARAMS).parts[0] == "uniform"]
 FILES = [p for p in ALL if p not in ABLATIONS + FRESH + UNIFORM]  # the seed's rows
 # what each ablation folder changes from the run it is compared with
 ABLATION_FIELDS = {"aggregation-scope": {"aggregation_scope"}, "target-sync": {"target_sync"},
-                   "critic": {"critic_trained", "baseline"}, "reset-seed": {"reset_seed_every_episode"},
+                   "critic": {"critic_trained", "baseline"},
+                   "reset-seed": {"reset_seed_every_episode"},
                    "reinforce-choices": {"critic_target", "normalize"},
                    # one defect at a time: exactly one field, each a defect's option
                    "dqn-defects": {"aggregation_scope", "target_sync", "time_limit_as_termination",

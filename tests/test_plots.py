@@ -8,8 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from rlstudy.plots import (plot_forest, plot_learning_curves, render_math,  # noqa: E402
-                           spread_labels)
+from rlstudy.plots import plot_forest, plot_learning_curves, render_math, spread_labels  # noqa: E402
 
 
 def _returns(level: float) -> pd.DataFrame:

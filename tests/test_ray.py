@@ -29,8 +29,19 @@ import pytest
 from rlstudy.cli import main
 from rlstudy.sweep import ray as ray_executor
 from rlstudy.sweep.ray import store_run_files
-from test_sweep import (DERIVED, DQN, NOTEBOOKS, REINFORCE, _alive, _finished, _ours, _ran,
-                        _sweep, _table, _tree)
+from test_sweep import (
+    DERIVED,
+    DQN,
+    NOTEBOOKS,
+    REINFORCE,
+    _alive,
+    _finished,
+    _ours,
+    _ran,
+    _sweep,
+    _table,
+    _tree,
+)
 
 needs_ray = pytest.mark.skipif(importlib.util.find_spec("ray") is None,
                                reason="Ray is not installed (make setup-ray)")

@@ -6,8 +6,13 @@ import numpy as np
 import pytest
 import torch
 
-from rlstudy.agents.reinforce import (NumpyPolicy, ReinforceAgent, critic_targets,
-                                      mean_over_steps, standardize)
+from rlstudy.agents.reinforce import (
+    NumpyPolicy,
+    ReinforceAgent,
+    critic_targets,
+    mean_over_steps,
+    standardize,
+)
 from rlstudy.buffers import EpisodeBuffer, discounted_returns
 from rlstudy.config import make_config
 from rlstudy.stacked import build_seeded

@@ -48,8 +48,8 @@ def _side(module: str) -> str:
     parts = module.split(".")
     if len(parts) < 2:
         return "package"
-    return {"sweep": "sweep", "report": "report"}.get(parts[1],
-                                                     "training" if parts[1] in TRAINING else parts[1])
+    return {"sweep": "sweep", "report": "report"}.get(
+        parts[1], "training" if parts[1] in TRAINING else parts[1])
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))

@@ -24,11 +24,23 @@ from rlstudy.cli import main
 from rlstudy.config import ConfigError, config_to_dict, load_config, make_config, with_overrides
 from rlstudy.layout import FULL_PROFILE, run_dir
 from rlstudy.report.store import load_runs, study_runs, table_runs
-from rlstudy.sweep import (Ended, algorithm_modules, code_digest, library_digest, load_profile,
-                           module_digests, module_file, notebook_digest, papermill_env,
-                           papermill_job, params_digest, plan, run_sweep)
-from rlstudy.sweep.hashing import NOT_HASHED
+from rlstudy.sweep import (
+    Ended,
+    algorithm_modules,
+    code_digest,
+    library_digest,
+    load_profile,
+    module_digests,
+    module_file,
+    notebook_digest,
+    papermill_env,
+    papermill_job,
+    params_digest,
+    plan,
+    run_sweep,
+)
 from rlstudy.sweep.cost import COST_MODEL, CostModel, Timing, fit_cost_model
+from rlstudy.sweep.hashing import NOT_HASHED
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
@@ -342,7 +354,8 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert len(replica) == 27 and not any(r.derived for r in replica)
     assert {r.name[len("replica/"):] for r in replica} == {r.name for r in runs
                                                           if r.cfg.table is not None}
-    assert len(runs) == 33  # 27 table rows, Figure 4's two 10-seed and Figures 5-6's four 20-seed runs
+    # 27 table rows, Figure 4's two 10-seed and Figures 5-6's four 20-seed runs
+    assert len(runs) == 33
     derived = {r.name: r.source.name for r in runs if r.derived}
     assert derived == {
         **{f"dqn/acrobot/type{t}-softmax-t1-lr1e-3": f"dqn/acrobot/fig4-type{t}-softmax-t1-lr1e-3"
@@ -458,7 +471,8 @@ def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys)
     assert sorted(runs) == ["dqn/cartpole/a", "dqn/cartpole/c", "dqn/cartpole/x",
                             "reinforce/cartpole/b", "replica/dqn/cartpole/a",
                             "replica/dqn/cartpole/c", "replica/reinforce/cartpole/b"]
-    a, ra, rc = runs["dqn/cartpole/a"], runs["replica/dqn/cartpole/a"], runs["replica/dqn/cartpole/c"]
+    a, ra = runs["dqn/cartpole/a"], runs["replica/dqn/cartpole/a"]
+    rc = runs["replica/dqn/cartpole/c"]
     assert ra.out_dir == tmp / "reports/profiles/tiny/runs/replica/dqn/cartpole/a"
     assert ra.params == a.params and ra.variant == "replica" and a.variant is None
     assert (ra.cfg.aggregation_scope, ra.cfg.time_limit_as_termination) == ("batch", True)
@@ -477,7 +491,8 @@ def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys)
 
 @pytest.mark.parametrize(("text", "says"), [
     ("of: some\n", "field 'of'"), ("dqn: 3\n", "field 'dqn'"), ("ppo: {}\n", "field 'ppo'"),
-    ("dqn:\n  seeds: [1]\n", "may not change"), ("dqn:\n  aggregation_scop: batch\n", "aggregation_scop"),
+    ("dqn:\n  seeds: [1]\n", "may not change"),
+    ("dqn:\n  aggregation_scop: batch\n", "aggregation_scop"),
 ])
 def test_a_bad_variant_is_one_line(tmp_path: Path, text: str, says: str):
     tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": ROW, "variants/v.yaml": text})
@@ -516,7 +531,8 @@ def test_invalid_params_files_are_listed_at_once_and_never_started(tmp_path: Pat
     assert sorted(fake.started) == ["dqn/cartpole/r", "reinforce/cartpole/b"]
     lines = out.splitlines()
     first_done = next(i for i, ln in enumerate(lines) if ln.startswith("done"))
-    assert [ln for ln in lines[:first_done] if ln.startswith("  invalid ")] == list(invalid.values())
+    assert ([ln for ln in lines[:first_done] if ln.startswith("  invalid ")]
+            == list(invalid.values()))
     assert "total: 2 done, 0 failed, 3 invalid, 0 up to date" in out
     tail = out.split("3 invalid params files, not run:\n", 1)[1]
     assert "  dqn/cartpole/bad: " in tail and "unknown field" in tail

@@ -178,7 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.dry_run:
         for run, meta in todo:
             meta["inputs_hash"], meta["inputs"] = run.inputs_hash, run.inputs
-            atomic_write_text(run.out_dir / "meta.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
+            atomic_write_text(run.out_dir / "meta.json",
+                              json.dumps(meta, indent=2, sort_keys=True) + "\n")
     print(f"rehash: {len(todo)} runs {'would move' if args.dry_run else 'moved'} to the new key, "
           f"{len(refused)} left stale")
     return 0

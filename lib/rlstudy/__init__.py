@@ -11,12 +11,17 @@ import sys
 import types
 from typing import TYPE_CHECKING, Any
 
-if TYPE_CHECKING:
-    from rlstudy.config import ConfigError, DQNConfig, ReinforceConfig, load_config
-    from rlstudy.explore import Results, load_results
-    from rlstudy.metrics import regret, regret_per_episode
-    from rlstudy.results import RunResult
-    from rlstudy.train import train
+if TYPE_CHECKING:  # the public names for type checkers (``X as X``: re-exported)
+    from rlstudy.config import ConfigError as ConfigError
+    from rlstudy.config import DQNConfig as DQNConfig
+    from rlstudy.config import ReinforceConfig as ReinforceConfig
+    from rlstudy.config import load_config as load_config
+    from rlstudy.explore import Results as Results
+    from rlstudy.explore import load_results as load_results
+    from rlstudy.metrics import regret as regret
+    from rlstudy.metrics import regret_per_episode as regret_per_episode
+    from rlstudy.results import RunResult as RunResult
+    from rlstudy.train import train as train
 
 #: public name -> the module that defines it
 _PUBLIC = {"ConfigError": "rlstudy.config", "DQNConfig": "rlstudy.config",
@@ -50,7 +55,7 @@ class _Package(types.ModuleType):
     @property
     def train(self) -> Any:
         """:func:`rlstudy.train.train`."""
-        return getattr(importlib.import_module("rlstudy.train"), "train")
+        return importlib.import_module("rlstudy.train").train
 
     @train.setter
     def train(self, value: Any) -> None:

@@ -71,12 +71,13 @@ def update_ms(n_seeds: int, repeats: int = 5, steps: int = 100, device: str = "c
 def _cmd(args: argparse.Namespace) -> int:
     cases = [("dqn", 1), ("dqn", 5), ("dqn", 10), ("reinforce", 5)]
     targets = {("dqn", 10): 1800.0, ("reinforce", 5): 30000.0}
-    print(f"{'case':<18}{'seed-steps':>12}{'wall s':>9}{'seed-steps/s':>15}{'per CPU s':>12}  target")
+    print(f"{'case':<18}{'seed-steps':>12}{'wall s':>9}{'seed-steps/s':>15}{'per CPU s':>12}"
+          "  target")
     for algo, n in cases:
         r = measure(algo, n, device=args.device)
         target = targets.get((algo, n))
-        verdict = "" if target is None else (f">= {target:,.0f} " +
-                                             ("met" if r["seed_steps_per_s"] >= target else "MISSED"))
+        verdict = "" if target is None else (
+            f">= {target:,.0f} " + ("met" if r["seed_steps_per_s"] >= target else "MISSED"))
         print(f"{algo + ' x' + str(n) + ' seeds':<18}{r['seed_steps']:>12,}{r['wall_s']:>9.1f}"
               f"{r['seed_steps_per_s']:>15,.0f}{r['seed_steps_per_cpu_s']:>12,.0f}  {verdict}",
               flush=True)

@@ -10,8 +10,8 @@ import ast
 import dataclasses
 import difflib
 import functools
-import inspect
 import hashlib
+import inspect
 import json
 import math
 import textwrap
@@ -187,7 +187,8 @@ _UNIT_HALF_OPEN = {"gamma", "epsilon_decay", "polyak_tau"}  # (0, 1]
 def _fail(source: str, name: str, message: str, explain: bool = False) -> ConfigError:
     """The one-line error; ``explain`` adds what the field means (for a wrong value)."""
     meaning = _meaning(name) if explain else ""
-    return ConfigError(f"{source}: field '{name}': {message}" + (f" ({meaning})" if meaning else ""))
+    return ConfigError(f"{source}: field '{name}': {message}"
+                       + (f" ({meaning})" if meaning else ""))
 
 
 def _meaning(name: str) -> str:
@@ -341,7 +342,7 @@ class _UniqueKeyLoader(yaml.SafeLoader):
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: dict[Any, int] = {}
         for key_node, _ in node.value:
-            key = self.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+            key = self.construct_object(key_node, deep=deep)
             line = key_node.start_mark.line + 1
             if key in seen:
                 raise _DuplicateKey(str(key), (seen[key], line))

@@ -127,6 +127,7 @@ def _label_points(ax: plt.Axes, x: np.ndarray, y: np.ndarray, names: Sequence[st
     """Name each point right of it, labels spread apart (:func:`spread_labels`) and joined
     to their points by a thin line where they had to move."""
     fig = ax.figure
+    assert isinstance(fig, plt.Figure), "a subfigure has no size of its own"
     box = ax.get_position()
     w_pt, h_pt = (fig.get_size_inches() * 72) * np.array([box.width, box.height])
     lo, hi = limits

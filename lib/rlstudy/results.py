@@ -135,6 +135,7 @@ def load_run(run_dir: str | Path) -> tuple[pd.DataFrame, dict[str, Any]]:
 
 
 def load_evaluation(run_dir: str | Path) -> pd.DataFrame | None:
-    """A finished run's evaluation.csv (seed, eval_episode, return, length), or None if it has none."""
+    """A finished run's evaluation.csv (seed, eval_episode, return, length), or None if it has
+    none."""
     path = Path(run_dir) / "evaluation.csv"
     return pd.read_csv(path) if is_done(run_dir) and path.is_file() else None

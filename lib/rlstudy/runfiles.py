@@ -28,10 +28,17 @@ from typing import Any
 
 import pandas as pd
 import yaml
+from matplotlib.figure import Figure
 
 from rlstudy import layout
-from rlstudy.config import (Config, ConfigError, config_hash, config_to_dict, load_config,
-                            make_config)
+from rlstudy.config import (
+    Config,
+    ConfigError,
+    config_hash,
+    config_to_dict,
+    load_config,
+    make_config,
+)
 from rlstudy.envs import OPTIMAL_RETURN
 from rlstudy.metrics import evaluation_means, mean_std, regret, regret_per_episode
 from rlstudy.plots import plot_learning_curves
@@ -136,7 +143,9 @@ def write_run(result: RunResult, cfg: Config, out_dir: str | Path, params_file: 
     ax = plot_learning_curves({cfg.label or "run": result.returns},
                               title=title or f"{name} — {cfg.env}", optimal=cfg.optimal_return,
                               limits=return_limits(cfg))
-    ax.figure.savefig(out / "curve.png", dpi=110, bbox_inches="tight")
+    fig = ax.figure
+    assert isinstance(fig, Figure)  # plot_learning_curves made it (no ax given)
+    fig.savefig(out / "curve.png", dpi=110, bbox_inches="tight")
     save_run(result, out, config_to_dict(cfg), config_hash(cfg),
              {"params_file": params_file, **run_meta})
     return ax

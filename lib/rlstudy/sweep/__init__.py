@@ -2,7 +2,8 @@
 
 One concept per module, each importing only those above it in this list:
 
-- :mod:`~rlstudy.sweep.hashing`: content digests (params, notebook, the code each algorithm's training reaches),
+- :mod:`~rlstudy.sweep.hashing`: content digests (params, notebook, the code each algorithm's
+  training reaches),
 - :mod:`~rlstudy.sweep.cost`: the cost model (a run's rough seconds, fitted to measured runs),
 - :mod:`~rlstudy.sweep.plan`: profiles, variants, the runs with their inputs hash, validity,
   selection, up-to-date,
@@ -17,8 +18,15 @@ The sweep knows no agent: it reaches the training side only through the run note
 
 from rlstudy.sweep.command import add_parser, run_sweep
 from rlstudy.sweep.execute import Outcome, Terminated, execute
-from rlstudy.sweep.hashing import (algorithm_modules, code_digest, library_digest, module_digests,
-                                   module_file, notebook_digest, params_digest)
+from rlstudy.sweep.hashing import (
+                                   algorithm_modules,
+                                   code_digest,
+                                   library_digest,
+                                   module_digests,
+                                   module_file,
+                                   notebook_digest,
+                                   params_digest,
+)
 from rlstudy.sweep.jobs import Ended, Executor, PapermillJob, papermill_env, papermill_job
 from rlstudy.sweep.local import LocalExecutor
 from rlstudy.sweep.plan import BUDGET_FIELDS, Run, load_profile, load_variants, plan

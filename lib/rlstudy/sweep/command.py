@@ -5,7 +5,8 @@ once with its one-line error, runs the valid ones that are not up to date
 (:func:`rlstudy.sweep.execute`) and exits 0 when every selected run is done, 1 when one
 failed or was invalid, 2 on bad arguments, when another sweep of the same profile holds
 the lock (checked before anything is printed) or when two params files claim the same table
-row (:func:`~rlstudy.sweep.plan.duplicate_rows`, before anything starts). ``--dry-run`` lists what would run.
+row (:func:`~rlstudy.sweep.plan.duplicate_rows`, before anything starts). ``--dry-run`` lists
+what would run.
 ``--executor ray`` runs the same notebooks as Ray tasks (:mod:`rlstudy.sweep.ray`).
 """
 
@@ -26,8 +27,15 @@ from rlstudy.layout import FULL_PROFILE, relative_path
 from rlstudy.sweep.execute import Outcome, execute
 from rlstudy.sweep.jobs import Executor
 from rlstudy.sweep.local import LocalExecutor
-from rlstudy.sweep.plan import (Run, duplicate_rows, load_profile, plan, select, up_to_date,
-                                why_invalid)
+from rlstudy.sweep.plan import (
+    Run,
+    duplicate_rows,
+    load_profile,
+    plan,
+    select,
+    up_to_date,
+    why_invalid,
+)
 
 __all__ = ["run_sweep", "add_parser"]
 

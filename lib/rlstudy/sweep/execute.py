@@ -39,8 +39,15 @@ from typing import Any, TextIO
 
 from rlstudy.config import config_to_dict
 from rlstudy.layout import relative_path
-from rlstudy.sweep.jobs import (Ended, Executor, error_line, lock_run, log_error,
-                                papermill_job, run_meta)
+from rlstudy.sweep.jobs import (
+    Ended,
+    Executor,
+    error_line,
+    lock_run,
+    log_error,
+    papermill_job,
+    run_meta,
+)
 from rlstudy.sweep.plan import Run, up_to_date, why_invalid
 
 __all__ = ["Outcome", "Terminated", "execute", "derive_run"]
@@ -242,6 +249,7 @@ def _minutes(seconds: float) -> str:
 
 def _trained_config_mismatch(run: Run) -> str | None:
     """None if the notebook trained exactly the config the sweep planned, else why not."""
+    assert run.cfg is not None  # a run that trained loaded its params file
     trained = json.loads((run.out_dir / "meta.json").read_text()).get("config", {})
     planned = config_to_dict(run.cfg)
     diff = sorted(k for k in planned if k != "device" and trained.get(k) != planned[k])

@@ -38,11 +38,24 @@ import yaml
 
 from rlstudy import algorithms
 from rlstudy.config import Config, ConfigError, config_hash, config_to_dict, load_config
-from rlstudy.layout import (params_files, profile_names, relative_path, run_dir, run_id,
-                            variant_run_id)
+from rlstudy.layout import (
+    params_files,
+    profile_names,
+    relative_path,
+    run_dir,
+    run_id,
+    variant_run_id,
+)
 from rlstudy.sweep.cost import estimate_cost
-from rlstudy.sweep.hashing import (canonical, environment_digest, file_digest, library_digest,
-                                   notebook_digest, params_digest, sha)
+from rlstudy.sweep.hashing import (
+    canonical,
+    environment_digest,
+    file_digest,
+    library_digest,
+    notebook_digest,
+    params_digest,
+    sha,
+)
 
 __all__ = ["BUDGET_FIELDS", "load_profile", "Run", "Variant", "load_variants", "plan",
            "select", "up_to_date", "why_invalid", "duplicate_rows"]
@@ -116,7 +129,7 @@ class Run:
     error: str | None = None  # why it does not load
     source: Run | None = None  # results_from: the run whose seeds this one takes
     source_error: str | None = None  # a results_from that cannot be honoured
-    inputs: dict[str, str] = field(default_factory=dict)
+    inputs: dict[str, str | None] = field(default_factory=dict)  # config None: does not load
     inputs_hash: str = ""
     cost: float = 0.0
     variant: str | None = None  # the variant this run belongs to (None: the study itself)
@@ -220,6 +233,7 @@ def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
     by_path = {r.params.resolve(): r for r in runs}
     for run in runs:
         if run.derived:
+            assert run.cfg is not None and run.cfg.results_from is not None  # derived: both set
             target = Path(run.cfg.results_from)
             target = target if target.is_absolute() else root / target
             src = by_path.get(target.resolve())
@@ -268,6 +282,7 @@ def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None
 
 
 def _check_source(run: Run, src: Run | None, target: Path) -> str | None:
+    assert run.cfg is not None  # a derived run's file loaded
     what = f"results_from {run.cfg.results_from!r}"
     if src is None:
         return f"{what}: not a params file of this sweep ({target})"

@@ -33,9 +33,9 @@ from dataclasses import replace
 from pathlib import Path, PurePosixPath
 from typing import Any, NamedTuple
 
+from rlstudy import algorithms
 from rlstudy.config import ConfigError
 from rlstudy.results import atomic_write_text
-from rlstudy import algorithms
 from rlstudy.sweep.hashing import library_digest
 from rlstudy.sweep.jobs import Ended, PapermillJob, die_with_parent, log_error, papermill_env
 from rlstudy.sweep.plan import Run
