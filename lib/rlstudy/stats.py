@@ -20,6 +20,7 @@ across rows.
 from __future__ import annotations
 
 import math
+import numbers
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -28,7 +29,7 @@ from typing import Any
 import numpy as np
 from scipy import stats as sp_stats
 
-__all__ = ["Interval", "bootstrap", "iqm", "final_returns", "mean_ci", "iqm_ci",
+__all__ = ["is_number", "Interval", "bootstrap", "iqm", "final_returns", "mean_ci", "iqm_ci",
            "difference_ci", "probability_of_improvement", "poi_ci", "welch_p_value",
            "welch_interval", "t_interval", "variance_ratio_interval", "f_test_p", "holm", "N_BOOT",
            "CONFIDENCE", "Test", "welch_test", "tost_ind", "one_sample_test", "tost_mean",
@@ -37,6 +38,14 @@ __all__ = ["Interval", "bootstrap", "iqm", "final_returns", "mean_ci", "iqm_ci",
 
 N_BOOT = 5000  # bootstrap resamples per interval
 CONFIDENCE = 0.95
+
+
+def is_number(x: object) -> bool:
+    """True when ``x`` is a real number that is not NaN: an int, a float or a numpy integer or
+    float, finite or infinite. False for NaN, None, a bool, a string or anything else. The one
+    test for "is there a value here" where a missing one is NaN or None (not ``x == x``)."""
+    return (isinstance(x, numbers.Real) and not isinstance(x, (bool, np.bool_))
+            and not math.isnan(x))
 
 
 @dataclass(frozen=True)
