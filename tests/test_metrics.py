@@ -110,3 +110,16 @@ def test_evaluation_means_by_hand():
                        "return": [10.0, 20.0, 3.0, 6.0, 9.0], "length": [10, 20, 3, 6, 9]})
     out = evaluation_means(ev)
     assert out.index.tolist() == [0, 1] and out.tolist() == [6.0, 15.0]
+
+
+def test_never_learned_by_hand():
+    """Acrobot-like returns (worst -500, best 0): a seed whose best 2-episode mean stays within
+    5% of the range (25) above -500 never learns; one rise above it is enough to learn."""
+    from rlstudy.metrics import never_learned
+
+    m = np.array([[-500.0, -500, -500, -500],   # flat at the worst
+                  [-500.0, -480, -480, -500],   # best 2-mean -480: within 25 of -500
+                  [-500.0, -500, -450, -460],   # best 2-mean -455: learned
+                  [-500.0, -300, -500, -500]])  # one good episode: 2-mean -400, learned
+    assert never_learned(m, -500.0, 0.0, window=2).tolist() == [True, True, False, False]
+    assert never_learned(m[:, :1], -500.0, 0.0, window=20).tolist() == [True] * 4

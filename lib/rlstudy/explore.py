@@ -36,6 +36,7 @@ import numpy as np
 import pandas as pd
 
 from rlstudy import layout
+from rlstudy.metrics import never_learned
 
 __all__ = ["SERIES", "BOOKKEEPING", "Results", "load_results", "never_learned", "differences",
            "nearest_row", "series_of", "table_row"]
@@ -49,25 +50,7 @@ SERIES = ("study", "replica", "ablation", "own")
 BOOKKEEPING = frozenset({"algorithm", "env", "seeds", "label", "table", "row", "figure",
                          "published_regret", "results_from", "device", "eval_episodes",
                          "eval_sample", "optimal_return"})
-#: The report's never-learn rule: no trailing window of this many episodes ...
-NEVER_LEARNED_WINDOW = 20
-#: ... has a mean return this fraction of the return range above the worst return.
-NEVER_LEARNED_RISE = 0.05
-
 _RETURN_DTYPES = {"seed": "int64", "episode": "int64", "return": "float64", "length": "int64"}
-
-
-def never_learned(matrix: np.ndarray, worst: float, best: float,
-                  window: int = NEVER_LEARNED_WINDOW, rise: float = NEVER_LEARNED_RISE
-                  ) -> np.ndarray:
-    """Per seed, True when no trailing ``window``-episode mean return ever rises more than
-    ``rise`` of the return range (``best - worst``) above ``worst``: matrix[S, E] -> [S] bool.
-    The report's rule (``rlstudy.report.tables.never_learned``), on a plain array."""
-    m = np.atleast_2d(np.asarray(matrix, np.float64))
-    w = max(1, min(window, m.shape[1]))
-    c = np.cumsum(np.concatenate([np.zeros((m.shape[0], 1)), m], axis=1), axis=1)
-    top = ((c[:, w:] - c[:, :-w]) / w).max(axis=1)
-    return top <= worst + rise * (best - worst)
 
 
 def table_row(config: Mapping[str, Any]) -> str | None:

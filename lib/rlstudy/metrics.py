@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["returns_matrix", "regret", "regret_per_episode", "mean_std",
-           "first_solved_episode", "rolling_mean", "evaluation_means"]
+           "first_solved_episode", "rolling_mean", "evaluation_means", "NEVER_LEARNED_WINDOW",
+           "NEVER_LEARNED_RISE", "never_learned"]
 
 
 def returns_matrix(returns: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
@@ -66,3 +67,22 @@ def first_solved_episode(matrix: np.ndarray, threshold: float, window: int = 100
     any_hit = hit.any(axis=1)
     out[any_hit] = hit[any_hit].argmax(axis=1) + window - 1
     return out
+
+
+#: "never learns": no trailing window of this many episodes ...
+NEVER_LEARNED_WINDOW = 20
+#: ... has a mean return this fraction of the return range above the worst return
+NEVER_LEARNED_RISE = 0.05
+
+
+def never_learned(matrix: np.ndarray, worst: float, best: float,
+                  window: int = NEVER_LEARNED_WINDOW, rise: float = NEVER_LEARNED_RISE
+                  ) -> np.ndarray:
+    """The study's never-learn rule, per seed: True when no trailing ``window``-episode mean
+    return ever rises more than ``rise`` of the return range (``best - worst``) above
+    ``worst``: matrix[S, E] -> [S] bool (a shorter run uses all its episodes as the window)."""
+    m = np.atleast_2d(np.asarray(matrix, np.float64))
+    w = max(1, min(window, m.shape[1]))
+    c = np.cumsum(np.concatenate([np.zeros((m.shape[0], 1)), m], axis=1), axis=1)
+    top = ((c[:, w:] - c[:, :-w]) / w).max(axis=1)
+    return top <= worst + rise * (best - worst)

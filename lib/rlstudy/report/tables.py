@@ -17,14 +17,28 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from rlstudy import algorithms, layout, metrics
 from rlstudy.envfacts import return_bounds, solved_threshold
-from rlstudy.metrics import evaluation_means
-from rlstudy import algorithms, layout
+from rlstudy.metrics import NEVER_LEARNED_RISE, NEVER_LEARNED_WINDOW, evaluation_means
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
-from rlstudy.report.store import (RunStore, figure_runs, many_seed_runs, other_runs, series_runs,
-                                  table_runs)
-from rlstudy.report.text import (bounds_text, fmt_bar, fmt_count, fmt_lr, fmt_pm, fmt_regret,
-                                 fmt_return, interval_text)
+from rlstudy.report.store import (
+    RunStore,
+    figure_runs,
+    many_seed_runs,
+    other_runs,
+    series_runs,
+    table_runs,
+)
+from rlstudy.report.text import (
+    bounds_text,
+    fmt_bar,
+    fmt_count,
+    fmt_lr,
+    fmt_pm,
+    fmt_regret,
+    fmt_return,
+    interval_text,
+)
 from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, t_interval, welch_interval
 
@@ -162,23 +176,13 @@ def _floor(config: dict[str, Any]) -> float:
     return float(config["optimal_return"]) - float(config.get("max_steps") or 500)
 
 
-#: "never learns": no trailing window of this many episodes ...
-NEVER_LEARNED_WINDOW = 20
-#: ... has a mean return this fraction of the return range above the worst return
-NEVER_LEARNED_RISE = 0.05
-
-
 def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WINDOW
                   ) -> np.ndarray:
-    """Per seed (sorted), True when no trailing ``window``-episode mean return ever rises
-    more than :data:`NEVER_LEARNED_RISE` of the return range above the env's floor: [S] bool."""
+    """Per seed (sorted), the study's never-learn rule (:func:`rlstudy.metrics.never_learned`)
+    on one run of ``store``: [S] bool."""
     cfg = store.config(run_id)
-    m = store.matrix(run_id)
-    w = min(window, m.shape[1])
-    kernel = np.ones(w) / w
-    best = np.array([np.convolve(x, kernel, mode="valid").max() for x in m])
-    span = float(cfg["optimal_return"]) - _floor(cfg)
-    return best <= _floor(cfg) + NEVER_LEARNED_RISE * span
+    return metrics.never_learned(store.matrix(run_id), _floor(cfg), float(cfg["optimal_return"]),
+                                 window)
 
 
 def never_learned_rule(envs: Iterable[str] = ("CartPole-v1", "Acrobot-v1")) -> str:
