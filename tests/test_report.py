@@ -11,16 +11,21 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-
-from rlstudy.report import ablations as A
 from rlstudy import layout
 from rlstudy import report as R
-from rlstudy.metrics import regret
 from rlstudy.layout import relative_path
+from rlstudy.metrics import regret
+from rlstudy.report import ablations as A
 
 sys.path.insert(0, str(Path(__file__).parent))
-from report_fixtures import (ROWS, extra_run_ids, write_all_runs, write_extra_runs,  # noqa: E402
-                             write_replica_runs, write_run)
+from report_fixtures import (  # noqa: E402
+    ROWS,
+    extra_run_ids,
+    write_all_runs,
+    write_extra_runs,
+    write_replica_runs,
+    write_run,
+)
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -279,7 +284,7 @@ def test_the_discussion_follows_where_the_published_values_sit(tmp_path, runs_ro
         assert f"holds the published value on {held} of {len(part)} rows" in s
         assert ("does not account" in s) == (2 * held <= len(part))
         mine = eff[eff["single"].astype(bool) & eff["reference"].map(
-            lambda r: store.runs.loc[r, "algorithm"] == algo).astype(bool)]
+            lambda r, algo=algo: store.runs.loc[r, "algorithm"] == algo).astype(bool)]
         assert ("after Holm's adjustment (" in s) == bool(
             (mine["holm_direction"] != "inconclusive").any())
     assert said[2].startswith("Of the ") and "turn" in said[2]
@@ -334,7 +339,7 @@ def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store
 def test_reproduction_places_each_row_against_the_published_value(store):
     rep = R.reproduction(store).set_index("name")
     assert len(rep) == len(ROWS) - 2 and rep.loc["T1.1", "published"] == 160185.8
-    for name, r in rep.iterrows():
+    for _name, r in rep.iterrows():
         ci = r["ours_ci"]
         want = ("below" if ci.high < r["published"] else "above" if ci.low > r["published"]
                 else "within")

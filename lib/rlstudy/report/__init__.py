@@ -16,35 +16,92 @@ one of Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here.
 only re-exports.
 """
 
-from rlstudy.report.ablations import (ABLATIONS, ablation_effects, ablation_figure,
-                                      ablation_sentences, ablation_table, effects_forest)
+from rlstudy.report.ablations import (
+                                      ABLATIONS,
+                                      ablation_effects,
+                                      ablation_figure,
+                                      ablation_sentences,
+                                      ablation_table,
+                                      effects_forest,
+)
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
-from rlstudy.report.explain import (changed_claims, claims_compared, explain_table,
-                                    unexplained_sentences)
-from rlstudy.report.findings import claims_frame, rows_frame, write_findings
-from rlstudy.report.figures import (claims_forest, curves_plot, figure_caption, figure_curves,
-                                    figure_plot, many_seed_plot, scatter_plot)
-from rlstudy.report.html import (bullets_html, caption_html, claims_html, equation_html,
-                                 figure_html, html_table, missing_html, paragraph_html,
-                                 section_html, tables_html)
-from rlstudy.report.method import equations, method_settings, method_text, verdict_rule
-from rlstudy.report.plan import reading
-from rlstudy.report.original import (CITATION, DEFECTS, SECTIONS, SEED_FIGURES, SEED_SOLVED,
-                                     SEED_TABLES, FigureSpec, TableSpec, seed_episodes)
-from rlstudy.report.page import PRINT_CSS
-from rlstudy.report.provenance import (busy_s, elapsed_s, provenance_table, timing_summary,
-                                       timing_table)
-from rlstudy.report.store import (RunStore, discover_runs, figure_runs, load_runs,
-                                  many_seed_runs, other_runs, study_runs, table_runs,
-                                  variant_label)
 from rlstudy.report.conclusions import discussion, limitations
+from rlstudy.report.explain import (
+                                      changed_claims,
+                                      claims_compared,
+                                      explain_table,
+                                      unexplained_sentences,
+)
+from rlstudy.report.figures import (
+                                      claims_forest,
+                                      curves_plot,
+                                      figure_caption,
+                                      figure_curves,
+                                      figure_plot,
+                                      many_seed_plot,
+                                      scatter_plot,
+)
+from rlstudy.report.findings import claims_frame, rows_frame, write_findings
+from rlstudy.report.html import (
+                                      bullets_html,
+                                      caption_html,
+                                      claims_html,
+                                      equation_html,
+                                      figure_html,
+                                      html_table,
+                                      missing_html,
+                                      paragraph_html,
+                                      section_html,
+                                      tables_html,
+)
+from rlstudy.report.method import equations, method_settings, method_text, verdict_rule
+from rlstudy.report.original import (
+                                      CITATION,
+                                      DEFECTS,
+                                      SECTIONS,
+                                      SEED_FIGURES,
+                                      SEED_SOLVED,
+                                      SEED_TABLES,
+                                      FigureSpec,
+                                      TableSpec,
+                                      seed_episodes,
+)
+from rlstudy.report.page import PRINT_CSS
+from rlstudy.report.plan import reading
+from rlstudy.report.provenance import (
+                                      busy_s,
+                                      elapsed_s,
+                                      provenance_table,
+                                      timing_summary,
+                                      timing_table,
+)
+from rlstudy.report.store import (
+                                      RunStore,
+                                      discover_runs,
+                                      figure_runs,
+                                      load_runs,
+                                      many_seed_runs,
+                                      other_runs,
+                                      study_runs,
+                                      table_runs,
+                                      variant_label,
+)
 from rlstudy.report.summary import summary_sentences, summary_table
-from rlstudy.report.tables import (REPLICA, defects_table, failure_table, format_table,
-                                   missing_runs, never_learned_rule,
-                                   other_runs_table, reproduction, run_label, solved_table,
-                                   table_rows)
+from rlstudy.report.tables import (
+                                      REPLICA,
+                                      defects_table,
+                                      failure_table,
+                                      format_table,
+                                      missing_runs,
+                                      never_learned_rule,
+                                      other_runs_table,
+                                      reproduction,
+                                      run_label,
+                                      solved_table,
+                                      table_rows,
+)
 
 __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",

@@ -24,11 +24,17 @@ from rlstudy.report.figures import SMOOTH, VERDICT_COLORS
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import REPLICA, return_range
-from rlstudy.report.text import (fmt_count, fmt_p, fmt_pct, fmt_prob, fmt_regret, fmt_return,
-                                 interval_text)
+from rlstudy.report.text import (
+    fmt_count,
+    fmt_p,
+    fmt_pct,
+    fmt_prob,
+    fmt_regret,
+    fmt_return,
+    interval_text,
+)
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
 from rlstudy.stats import Interval, final_returns, holm, t_interval, variance_ratio_interval
-
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
            "reference", "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",

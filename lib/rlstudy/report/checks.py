@@ -20,10 +20,21 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.report import plan
-from rlstudy.report.claims import (Claim, about_claim, contrast_claim, converged_at,
-                                   missing_claim, smoother_with_more_seeds, solved_claim,
-                                   sooner_claim, spread_claim, time_claim, untestable_claim,
-                                   values_claim, with_holm)
+from rlstudy.report.claims import (
+    Claim,
+    about_claim,
+    contrast_claim,
+    converged_at,
+    missing_claim,
+    smoother_with_more_seeds,
+    solved_claim,
+    sooner_claim,
+    spread_claim,
+    time_claim,
+    untestable_claim,
+    values_claim,
+    with_holm,
+)
 from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import never_learned, return_range, table_rows
@@ -92,9 +103,13 @@ class _Wiring:
         self.out.append(build(cid) if needs else missing_claim(cid, self.section, text,
                                                                missing))
 
-    def m(self, k: int) -> np.ndarray:
+    def ids(self) -> tuple[str, str]:
+        """The widest runs' ids (a claim that reads them is built only when they exist)."""
         assert self.wide is not None
-        return self.store.matrix(self.wide[k])
+        return self.wide
+
+    def m(self, k: int) -> np.ndarray:
+        return self.store.matrix(self.ids()[k])
 
     def r(self, k: int) -> np.ndarray:
         """Per-seed regret of the widest run k over the two runs' common episodes."""
@@ -182,8 +197,10 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
     detail = ""
     if split is not None:
         levels = sorted({split(r) for _, r in rows.iterrows() if side(r) == 0})
-        per = [(lv, cell_contrast(y, cells, _weights(groups(lambda r, lv=lv: split(r) == lv))))
-               for lv in levels]
+        def at(level: Any) -> Callable[[pd.Series], bool]:
+            return lambda r: split(r) == level
+
+        per = [(lv, cell_contrast(y, cells, _weights(groups(at(lv))))) for lv in levels]
         signs = {np.sign(k.estimate) for _, k in per if k.p < plan.ALPHA / len(per)}
         parts = ", ".join(f"{split_name} {lv}: {math.exp(k.estimate):.2f}× (p {fmt_p(k.p)})"
                           for lv, k in per)
@@ -269,13 +286,16 @@ def _dqn_row_claims(w: _Wiring) -> None:
         cid, s, text, WALL_TIME_WHY, w.wide or (),
         "about 20 min each" if w.env == "CartPole-v1" else "30–40 min each"), True, "")
     if w.env == "Acrobot-v1":
-        many = figure_pair(w.store, 4, w.series)
+        many, few = figure_pair(w.store, 4, w.series), w.pair
         text = "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3)."
+        if many is None or few is None:
+            w.out.append(missing_claim(w.prefix + "smoother", s, text,
+                                       "the runs of Figures 3 and 4"))
+            return
         w.add("smoother", text, lambda cid: smoother_with_more_seeds(
-            cid, s, text, {la: w.store.matrix(w.pair[0].name), lb: w.store.matrix(w.pair[1].name)},
+            cid, s, text, {la: w.store.matrix(few[0].name), lb: w.store.matrix(few[1].name)},
             {la: w.store.matrix(many[0].name), lb: w.store.matrix(many[1].name)},
-            (many[0].name, many[1].name), "Figure 4 slightly smoother"),
-            w.pair is not None and many is not None, "the runs of Figures 3 and 4")
+            (many[0].name, many[1].name), "Figure 4 slightly smoother"), True, "")
 
 
 def _solved(w: _Wiring, text: str, original: str) -> None:
@@ -379,28 +399,35 @@ def _reinforce_table_claims(w: _Wiring) -> None:
         not rb.empty, f"the runs of Table {t_b}")
 
 
+def _reach(w: _Wiring, text: str, k: int, label: str, target: float
+           ) -> Callable[[str], Claim]:
+    """The builder of 'variant k reaches -100 by about episode ``target``' (Figure 6)."""
+    def build(cid: str) -> Claim:
+        return time_claim(cid, w.section, text, w.m(k), label, -100.0, 20, target,
+                          (w.ids()[k],), f"about episode {target:.0f}, read from Figure 6")
+    return build
+
+
 def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
-    s, fig, (t_a, t_b) = w.section, w.fig, w.tables
+    s, fig = w.section, w.fig
     la, lb = w.labels
     miss = f"the runs of Figure {fig}"
     n = "" if w.wide is None else f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
     _reinforce_table_claims(w)
     text = f"The baseline lowers the variance across seeds (Figure {fig}{n})."
     w.add("baseline-spread", text, lambda cid: spread_claim(
-        cid, s, text, w.r(1), w.r(0), (lb, la), "lower", (w.wide[1], w.wide[0]),
+        cid, s, text, w.r(1), w.r(0), (lb, la), "lower", (w.ids()[1], w.ids()[0]),
         f"said of Figure {fig}"), w.wide is not None, miss)
     text = f"The baseline variant converges faster (Figure {fig}{n})."
     w.add("baseline-sooner", text, lambda cid: sooner_claim(
-        cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.wide[1], w.wide[0]),
+        cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.ids()[1], w.ids()[0]),
         f"said of Figure {fig}"), w.wide is not None, miss)
     if w.env == "Acrobot-v1":
         for k, label, target in ((1, lb, 200.0), (0, la, 400.0)):
             text = (f"{label.capitalize()} reaches a return of −100 by about episode "
                     f"{target:.0f} (Figure 6{n}).")
-            w.add(f"reach-{target:.0f}", text, lambda cid, k=k, label=label, target=target,
-                  text=text: time_claim(cid, s, text, w.m(k), label, -100.0, 20, target,
-                                        (w.wide[k],), f"about episode {target:.0f}, read from "
-                                                      f"Figure 6"), w.wide is not None, miss)
+            w.add(f"reach-{target:.0f}", text, _reach(w, text, k, label, target),
+                  w.wide is not None, miss)
     text = f"The baseline variant has lower regret (Figure {fig}{n})."
     w.add("baseline-lower", text, lambda cid: w.regret_claim(cid, text, 1, 0,
                                                              w.published_pair()),

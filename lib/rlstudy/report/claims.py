@@ -197,6 +197,8 @@ def both(parts: Sequence[Result]) -> Result:
     ps = [r.p for r in parts]
     finite = [p for p in ps if math.isfinite(p)]
     weakest = max(parts, key=lambda r: r.p if math.isfinite(r.p) else -1.0)
+    p: float
+    out: Outcome
     if all(o == outcomes[0] for o in outcomes) and outcomes[0] in ("confirmed", "equivalent"):
         p, out = (max(finite) if len(finite) == len(ps) else math.nan), outcomes[0]
     elif "refuted" in outcomes:
@@ -208,8 +210,7 @@ def both(parts: Sequence[Result]) -> Result:
     else:
         p, out = (max(finite) if finite else math.nan), "inconclusive"
     reason = "" if out != "inconclusive" else "; ".join(r.reason for r in parts if r.reason)
-    return replace(weakest, p=p, outcome=out,  # type: ignore[arg-type]
-                   reason=reason or weakest.reason)
+    return replace(weakest, p=p, outcome=out, reason=reason or weakest.reason)
 
 
 def _parts_text(parts: Mapping[str, Result], fmt: Fmt) -> str:

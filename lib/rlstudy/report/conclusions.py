@@ -114,7 +114,8 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
                 f"original's own code: none of those conclusions comes from its defects.")
     return (f"Of the {n} claims the replica's runs can check, under the original's own code "
             f"{fmt_count(flipped, 'verdict')} {'turns' if flipped == 1 else 'turn'} from one "
-            f"decided verdict (confirmed, refuted, equivalent) to another, {gained} {'is' if gained == 1 else 'are'} decided there "
+            f"decided verdict (confirmed, refuted, equivalent) to another, {gained} "
+            f"{'is' if gained == 1 else 'are'} decided there "
             f"only and {lost} {'becomes' if lost == 1 else 'become'} inconclusive there "
             f"(Table 14): only a turn between decided verdicts shows a conclusion that comes "
             f"from the defects.")

@@ -12,8 +12,8 @@ import pandas as pd
 
 from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
-from rlstudy.report.plan import reading
 from rlstudy.report.original import DEFECT_NAMES
+from rlstudy.report.plan import reading
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret, fmt_return

@@ -18,7 +18,7 @@ import pandas as pd
 from rlstudy.report.claims import Claim
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
-from rlstudy.report.tables import return_range, reproduction, run_label
+from rlstudy.report.tables import reproduction, return_range, run_label
 from rlstudy.report.text import fmt_bar
 
 __all__ = ["SMOOTH", "VERDICT_COLORS", "figure_curves", "figure_caption", "figure_plot",
@@ -139,8 +139,9 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
     labels = [_short(c) for c in shown]
     fig, ax = plt.subplots(figsize=(7.5, 0.17 * sum(1 + lab.count("\n") for lab in labels)
                                     + 0.12 * len(labels) + 1.0))
-    plot_forest(labels, [c.effect.estimate for c in shown], [c.effect.low for c in shown],
-                [c.effect.high for c in shown], [VERDICT_COLORS[c.verdict] for c in shown],
+    eff = [c.effect for c in shown if c.effect is not None]
+    plot_forest(labels, [e.estimate for e in eff], [e.low for e in eff],
+                [e.high for e in eff], [VERDICT_COLORS[c.verdict] for c in shown],
                 ax=ax, limits=(-clip, clip), fontsize=7,
                 xlabel="effect in the direction the original claims (fraction of the other "
                        "side's mean)")

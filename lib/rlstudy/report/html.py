@@ -9,7 +9,7 @@ from __future__ import annotations
 import base64
 import html
 import io
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import pandas as pd
@@ -34,7 +34,7 @@ SHORT_TABLE_ROWS = 12
 
 
 def html_table(df: pd.DataFrame, classes: str = "", widths: Sequence[float] | None = None,
-               cell_classes: dict[str, Sequence[str]] | None = None) -> str:
+               cell_classes: Mapping[str, Sequence[str]] | None = None) -> str:
     """A plain, print-friendly HTML table (escaped, no index). ``widths``: the columns'
     shares of the width (they wrap within them); ``cell_classes``: column -> one CSS class
     per row (e.g. a verdict's colour). A short table (:data:`SHORT_TABLE_ROWS`) does not

@@ -13,7 +13,6 @@ from rlstudy.report.plan import plan_text
 from rlstudy.report.store import RunStore, study_runs
 from rlstudy.report.text import fmt_count
 
-
 __all__ = ["verdict_rule", "method_settings", "equations", "method_text"]
 
 

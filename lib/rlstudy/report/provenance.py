@@ -17,7 +17,6 @@ from rlstudy.report.store import RunStore, trained_runs
 from rlstudy.report.text import fmt_minutes
 from rlstudy.results import package_versions
 
-
 __all__ = ["timing_table", "timing_summary", "elapsed_s", "busy_s", "provenance_table"]
 
 

@@ -5,8 +5,8 @@ which of its runs fill a table row, a figure or the study. No agent and no torch
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, field
 from collections.abc import Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -17,8 +17,6 @@ from rlstudy import algorithms
 from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.report.original import SEED_FIGURES
 from rlstudy.results import load_evaluation, load_run
-
-
 
 __all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
            "study_runs", "other_runs", "series_runs", "part_of", "trained_runs", "figure_runs",
@@ -186,7 +184,7 @@ def _time_steps_at_source(runs: pd.DataFrame) -> None:
     for rid, src in runs["results_from_dir"].items():
         if not src:
             continue
-        match = runs[runs["path"].map(lambda p: Path(p).as_posix().endswith(str(src)))]
+        match = runs[runs["path"].map(lambda p, src=src: Path(p).as_posix().endswith(str(src)))]
         if not match.empty:
             runs.loc[rid, "time_per_step_s"] = match["time_per_step_s"].iloc[0]
 

@@ -12,8 +12,8 @@ import pandas as pd
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import checkable_claims
-from rlstudy.report.plan import OUTCOMES, READINGS, reading
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES, SECTIONS, SEED_FIGURES
+from rlstudy.report.plan import OUTCOMES, READINGS, reading
 from rlstudy.report.provenance import busy_s
 from rlstudy.report.store import RunStore, many_seed_runs, trained_runs
 from rlstudy.report.tables import never_learned_regrets, reproduction
