@@ -82,7 +82,10 @@ def configuration_text(row: pd.Series | dict[str, Any]) -> str:
         else:
             head = f"softmax τ = {row['temperature']:g}"
         return f"{head}, lr {fmt_lr(row['learning_rate'])}"
-    text = f"policy {int(row['policy_hidden'])} units, lr {fmt_lr(row['learning_rate'])}"
+    hidden = row.get("policy_hidden")
+    if hidden is None or pd.isna(hidden):  # a run without a policy network (uniform policy)
+        return "no policy network"
+    text = f"policy {int(hidden)} units, lr {fmt_lr(row['learning_rate'])}"
     if row.get("baseline"):
         text += (f"; critic {int(row['critic_hidden'])} units, lr "
                  f"{fmt_lr(row['critic_learning_rate'])}")
