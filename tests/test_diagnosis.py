@@ -112,16 +112,18 @@ def test_yardstick_and_dqn_and_sentences(store):
     stick = D.yardstick(store)
     assert (stick.successes, stick.episodes, stick.seeds) == (4, 100, 2)
     assert D.dqn_stuck(store) == (1, 3, 0)
-    diags = [d for label, run in D.FIGURE_RUNS if (d := D.diagnose(store, label, run))]
+    diags = D.diagnoses(store)
+    assert [d.label for d in diags] == [label for label, _ in D.DIAGNOSED]
     text = " ".join(D.diagnosis_sentences(diags, D.fail_rates(store), stick, D.dqn_stuck(store)))
     assert "in 4.0% of episodes (4 of 100" in text
-    assert "5 of 20 seeds never learn, and 5 of them never reach the goal once" in text
+    assert "Figure 6, without baseline: 5 of 20 seeds never learn, and 5 of them never reach the goal once" in text
     assert "collapse" in text and "at episode 10 (median" in text
     assert "No Dueling DQN seed is stuck" in text
     assert "Of the 2 changes tried on 20 seeds, none change" in text  # Holm: 0.094 > 0.05
     rows = D.fail_rate_rows(D.fail_rates(store))
-    assert rows[0]["Seeds that never learn"].startswith("5 of 20 (")
+    assert rows["Seeds that never learn"].iloc[0].startswith("5 of 20 (")
     fig = D.entropy_plot(diags)
-    assert fig is not None and len(fig.axes) == 2
+    assert fig is not None and len(fig.axes) == 3
+    assert "the seeds that never learn keep a spread-out policy" not in text
     assert D.entropy_plot([]) is None
     assert math.isclose(diags[0].uniform_entropy, math.log(3))

@@ -298,7 +298,7 @@ def test_the_discussion_and_summary_say_nothing_of_runs_that_are_not_there(tmp_p
     replica = R.check_claims(store, series=R.REPLICA)
     said = R.discussion(store, claims, replica)
     assert len(said) == 2  # no claims sentence: the replica checks none
-    assert not any("replica" in s or "Figure 9" in s for s in said), said
+    assert not any("replica" in s or "Figure 10" in s for s in said), said
     rep = R.reproduction(store)
     within = int((rep[rep["algorithm"] == "dqn"]["ours_position"] == "within").sum())
     assert said[0].startswith(f"Dueling DQN: our corrected code holds the published value on "
@@ -319,7 +319,7 @@ def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store
         else:
             assert ("short of it" in s) == (r["replica_position"] == "below")
             assert ("overshoot" in s) == (r["replica_position"] == "above")
-    # the single defect named is Table 13's: the one closest to the published value
+    # the single defect named is Table 14's: the one closest to the published value
     from rlstudy.report import explain
 
     row = missed[missed["ours_position"] != "within"].iloc[0]

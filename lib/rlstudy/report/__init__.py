@@ -8,7 +8,7 @@ report as data: citation, tables, figures, sections, defects), ``text`` (number 
 ``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs), ``tables``,
 ``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
 reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
-``findings`` (claims.csv and rows.csv), ``summary`` (the first page), ``conclusions``
+``findings`` (claims.csv and rows.csv), ``diagnosis`` (why seeds never learn), ``summary`` (the first page), ``conclusions``
 (discussion and limitations), ``html``
 (fragments), ``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which
 run belongs where comes from each run's meta.json config: ``table`` and ``row`` place it in
@@ -24,6 +24,9 @@ from rlstudy.report.ablations import (
                                       ablation_table,
                                       effects_forest,
 )
+from rlstudy.report.diagnosis import (diagnoses, diagnosis_runs, diagnosis_sentences, dqn_stuck,
+                                     entropy_caption, entropy_plot, fail_rate_rows, fail_rates,
+                                     study_extras, yardstick)
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
@@ -120,4 +123,6 @@ __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentenc
            "timing_summary",
            "defects_table", "summary_table", "REPLICA", "failure_table", "never_learned_rule",
            "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",
-           "table_rows", "claims_frame", "rows_frame", "write_findings", "reading"]
+           "table_rows", "claims_frame", "rows_frame", "write_findings", "reading",
+           "diagnoses", "diagnosis_runs", "diagnosis_sentences", "dqn_stuck", "entropy_caption",
+           "entropy_plot", "fail_rate_rows", "fail_rates", "study_extras", "yardstick"]

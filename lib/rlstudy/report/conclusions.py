@@ -20,7 +20,7 @@ __all__ = ["discussion", "claims_changed_sentence", "limitations"]
 
 
 def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str) -> str | None:
-    """"Figure 9's single defects that change regret decidedly alone: defect 2 (target sync
+    """"Figure 10's single defects that change regret decidedly alone: defect 2 (target sync
     by episode) in 2 of 4 comparisons after Holm's adjustment (+125% to +181%), 4 before it",
     from one algorithm's single-defect ablations (``eff``: :func:`ablation_effects`); None
     without any."""
@@ -48,8 +48,8 @@ def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str) -> str | 
             items.append(f"{name} in {len(raw)} of {len(rows)}, only before Holm's "
                          f"adjustment ({span(raw)})")
     if not items:
-        return "in Figure 9 no single defect changes regret decidedly on its own"
-    return "Figure 9's single defects that change regret decidedly alone: " + "; ".join(items)
+        return "in Figure 10 no single defect changes regret decidedly on its own"
+    return "Figure 10's single defects that change regret decidedly alone: " + "; ".join(items)
 
 
 def discussion(store: RunStore, claims: list[Claim],
@@ -117,7 +117,7 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
             f"decided verdict (confirmed, refuted, equivalent) to another, {gained} "
             f"{'is' if gained == 1 else 'are'} decided there "
             f"only and {lost} {'becomes' if lost == 1 else 'become'} inconclusive there "
-            f"(Table 14): only a turn between decided verdicts shows a conclusion that comes "
+            f"(Table 15): only a turn between decided verdicts shows a conclusion that comes "
             f"from the defects.")
 
 

@@ -16,14 +16,16 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+import pandas as pd
 from scipy import stats as sp_stats
 
-from rlstudy import envfacts
+from rlstudy import envfacts, layout
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import never_learned
 from rlstudy.stats import Interval, holm, t_interval
 
-__all__ = ["COLLAPSE", "FIGURE_RUNS", "VARIANTS", "SeedCourse", "Diagnosis", "FailRate",
+__all__ = ["COLLAPSE", "FIGURE_RUNS", "DIAGNOSED", "VARIANTS", "YARDSTICK_RUN", "LUCK_EPISODES",
+           "diagnoses", "diagnosis_runs", "study_extras", "SeedCourse", "Diagnosis", "FailRate",
            "Yardstick", "seed_courses", "diagnose", "fail_rate", "fail_rates", "yardstick",
            "dqn_stuck", "exact_interval", "entropy_plot", "entropy_caption",
            "diagnosis_sentences", "fail_rate_rows"]
@@ -32,8 +34,8 @@ __all__ = ["COLLAPSE", "FIGURE_RUNS", "VARIANTS", "SeedCourse", "Diagnosis", "Fa
 COLLAPSE = 0.5
 
 #: Figure 6's 20-seed runs, whose stuck seeds the diagnosis follows (label, run id)
-FIGURE_RUNS = (("without baseline", "reinforce/acrobot/fig6-nobaseline-h32-lr5e-3"),
-               ("with baseline", "reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2"))
+FIGURE_RUNS = (("Figure 6, without baseline", "reinforce/acrobot/fig6-nobaseline-h32-lr5e-3"),
+               ("Figure 6, with baseline", "reinforce/acrobot/fig6-baseline-h32-lr1e-2-clr1e-2"))
 
 _NO_B, _WITH_B = FIGURE_RUNS[0][1], FIGURE_RUNS[1][1]
 #: One change each to a Figure 6 configuration: (what changed, run id, its unchanged run)
@@ -52,8 +54,14 @@ VARIANTS = (
     ("the same start state every episode", "ablations/reset-seed/acrobot-baseline", _WITH_B),
 )
 
+#: the runs whose seeds the entropy figure follows: Figure 6's and the entropy bonus's
+DIAGNOSED = (*FIGURE_RUNS, ("Figure 6 without baseline, entropy bonus 0.01",
+                            "ablations/never-learn/acrobot-nobaseline-entropy0.01"))
+
 #: the uniform random policy's run
 YARDSTICK_RUN = "uniform/acrobot/random"
+#: the early episodes in which a seed without luck gets no success to learn from
+LUCK_EPISODES = 100
 
 
 @dataclass(frozen=True)
@@ -150,6 +158,23 @@ def diagnose(store: RunStore, label: str, run: str) -> Diagnosis | None:
                      entropy)
 
 
+def diagnosis_runs() -> set[str]:
+    """Every run the diagnosis reads (so that no other section lists them as a user's)."""
+    return ({run for _, run in DIAGNOSED} | {run for _, run, _ in VARIANTS}
+            | {YARDSTICK_RUN})
+
+
+def study_extras(store: RunStore) -> set[str]:
+    """The runs of ``store`` that are the study's without a table row or a figure
+    (:data:`rlstudy.layout.STUDY_EXTRAS`: the yardstick, fresh seeds)."""
+    return {run for run in store.returns if layout.study_extra(run)}
+
+
+def diagnoses(store: RunStore) -> list[Diagnosis]:
+    """:func:`diagnose` of every run in :data:`DIAGNOSED` that ``store`` holds with entropy."""
+    return [d for label, run in DIAGNOSED if (d := diagnose(store, label, run)) is not None]
+
+
 def fail_rate(store: RunStore, change: str, run: str, reference: str | None) -> FailRate | None:
     """``run``'s seeds that never learn, against ``reference``'s (None when either is missing)."""
     if run not in store.returns or (reference is not None and reference not in store.returns):
@@ -169,8 +194,7 @@ def fail_rate(store: RunStore, change: str, run: str, reference: str | None) -> 
 def fail_rates(store: RunStore) -> tuple[FailRate, ...]:
     """Figure 6's two runs, then each variant present against its unchanged run, with Holm's
     adjustment over the variants' tests."""
-    out = [fail_rate(store, f"Figure 6, {label} (unchanged)", run, None)
-           for label, run in FIGURE_RUNS]
+    out = [fail_rate(store, f"{label} (unchanged)", run, None) for label, run in FIGURE_RUNS]
     out += [fail_rate(store, change, run, ref) for change, run, ref in VARIANTS]
     found = [r for r in out if r is not None]
     adjusted = holm([math.nan if r.p is None else r.p for r in found])
@@ -211,19 +235,26 @@ def diagnosis_sentences(diagnoses: list[Diagnosis], rates: tuple[FailRate, ...],
         out.append(f"Acting at random reaches Acrobot-v1's goal within 500 steps in "
                    f"{iv.estimate:.1%} of episodes ({stick.successes:,} of {stick.episodes:,}; "
                    f"95% interval {iv.low:.1%}–{iv.high:.1%}): a policy that has not yet "
-                   f"learnt succeeds by luck only now and then.")
+                   f"learnt succeeds by luck only now and then. At that rate a seed plays its "
+                   f"first {LUCK_EPISODES} episodes without one success with probability "
+                   f"{(1 - iv.estimate) ** LUCK_EPISODES:.0%}.")
     for d in diagnoses:
         learners = [c for c in d.courses if c.learned]
         stuck = [c for c in d.courses if not c.learned]
         if not stuck:
-            out.append(f"Figure 6's run {d.label}: every one of its {len(d.courses)} seeds "
-                       "learns.")
+            out.append(f"{d.label}: every one of its {len(d.courses)} seeds learns.")
+            continue
+        if all(c.collapse is None for c in stuck) and stuck:
+            out.append(f"{d.label}: the {len(stuck)} seeds that never learn keep a spread-out "
+                       f"policy (last 20 episodes' entropy "
+                       f"{np.mean([c.final_entropy for c in stuck]):.2f} nats) and still never "
+                       "learn: a collapse is not what stops them.")
             continue
         firsts = [c.first_success for c in learners if c.first_success is not None]
         collapses = [c.collapse for c in stuck if c.collapse is not None]
         never_hit = sum(c.first_success is None for c in stuck)
         out.append(
-            f"Figure 6's run {d.label}: {len(stuck)} of {len(d.courses)} seeds never learn, "
+            f"{d.label}: {len(stuck)} of {len(d.courses)} seeds never learn, "
             f"and {never_hit} of them never reach the goal once. The seeds that learn reach "
             f"it first at episode {_median(firsts)} (median; latest {max(firsts, default=0)}); "
             f"the stuck seeds' policies collapse (entropy below {COLLAPSE:.0%} of a uniform "
@@ -252,7 +283,7 @@ def diagnosis_sentences(diagnoses: list[Diagnosis], rates: tuple[FailRate, ...],
     return out
 
 
-def fail_rate_rows(rates: tuple[FailRate, ...]) -> list[dict[str, Any]]:
+def fail_rate_rows(rates: tuple[FailRate, ...]) -> pd.DataFrame:
     """One table row per variant: change, never learn (k of n, interval), p, learners' regret."""
     rows = []
     for r in rates:
@@ -265,7 +296,9 @@ def fail_rate_rows(rates: tuple[FailRate, ...]) -> list[dict[str, Any]]:
                      f"{r.p:.2g} ({r.p_holm:.2g})",
                      "Regret of the seeds that learn": "–" if reg is None else
                      f"{reg.estimate:,.0f} [{reg.low:,.0f}, {reg.high:,.0f}]"})
-    return rows
+    return pd.DataFrame(rows, columns=["Change (Figure 6 configuration)",
+                                       "Seeds that never learn", "p vs unchanged (Holm)",
+                                       "Regret of the seeds that learn"])
 
 
 def entropy_plot(diagnoses: list[Diagnosis], height: float = 3.2) -> Any:
@@ -295,7 +328,7 @@ def entropy_plot(diagnoses: list[Diagnosis], height: float = 3.2) -> Any:
         ax.plot(firsts, np.zeros(len(firsts)), "|", color=learn_c, ms=10,
                 label="first success (seeds that learn)")
         ax.axhline(d.uniform_entropy, color="0.4", ls=":", lw=1)
-        ax.set_title(f"Figure 6 run, {d.label}", fontsize=9)
+        ax.set_title(d.label, fontsize=9)
         ax.set_xlabel("Episode")
     axes[0][0].set_ylabel("Policy entropy (nats)")
     handles, labels = axes[0][0].get_legend_handles_labels()
@@ -307,8 +340,9 @@ def entropy_plot(diagnoses: list[Diagnosis], height: float = 3.2) -> Any:
 def entropy_caption(number: int, diagnoses: list[Diagnosis]) -> str:
     """The figure's caption (and alt text)."""
     n = ", ".join(f"{len(d.courses)}" for d in diagnoses)
+    runs = "; ".join(d.label for d in diagnoses)
     return (f"Figure {number}: REINFORCE on Acrobot-v1, the policy's mean entropy over each "
-            f"episode's states against episode, for Figure 6's two runs ({n} seeds). Thin "
+            f"episode's states against episode ({runs}; {n} seeds). Thin "
             f"lines: each seed; thick: the mean of the seeds that learn and of those that "
             f"never learn; ticks on the axis: each learning seed's first success; dotted: a "
             f"uniform policy's entropy (log 3 nats).")

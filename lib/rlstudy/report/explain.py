@@ -97,7 +97,7 @@ def explain_table(store: RunStore) -> pd.DataFrame:
 def unexplained_sentences(store: RunStore) -> list[str]:
     """One sentence per table row whose published value lies outside the replica's 95%
     interval: how far the replica's interval stays from it, the single defect that comes
-    closest (Table 13's choice), and the gap no defect we know explains."""
+    closest (Table 14's choice), and the gap no defect we know explains."""
     rep = reproduction(store)
     singles = single_defects(store)
     out = []
