@@ -173,9 +173,10 @@ def test_smoke_report_builds(tmp_path, runs_root):
                     "12 Discussion and limitations", "13 Timing and provenance", "Appendix"):
         assert f">{heading}" in text, heading
     for i, ab in enumerate(A.ABLATIONS):
-        assert f"10.{i + 1} {ab.title}" in text and f"<b>Table {15 + i}:</b>" in html
-        assert f"<b>Figure {10 + i}:</b>" in html
-    for f in (7, 8, 9):
+        assert f"10.{i + 1} {ab.title}" in text and f"<b>Table {16 + i}:</b>" in html
+        assert f"<b>Figure {11 + i}:</b>" in html
+    assert "<b>Table 13:</b>" in html  # seeds that never learn, per change
+    for f in (7, 8, 9, 10):
         assert f"<b>Figure {f}:</b>" in html
     assert "cannot be decided yet" not in html and "not run yet" not in html
     assert "<b>Figure 5b:</b>" in html and "with 8 seeds" in html

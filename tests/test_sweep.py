@@ -22,7 +22,7 @@ import pytest
 import rlstudy.sweep.command
 from rlstudy.cli import main
 from rlstudy.config import ConfigError, config_to_dict, load_config, make_config, with_overrides
-from rlstudy.layout import FULL_PROFILE, run_dir
+from rlstudy.layout import FULL_PROFILE, run_dir, study_extra
 from rlstudy.report.store import load_runs, study_runs, table_runs
 from rlstudy.sweep import (
     Ended,
@@ -349,7 +349,10 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert all(r.cfg is not None and r.error is None for r in everything)
     assert all(r.source_error is None for r in everything)
     assert len({r.inputs_hash for r in everything}) == len(everything)
-    runs = [r for r in everything if not r.name.startswith(("ablations/", "replica/"))]
+    runs = [r for r in everything if not r.name.startswith(("ablations/", "replica/"))
+            and not study_extra(r.name)]
+    extras = sorted(r.name for r in everything if study_extra(r.name))
+    assert extras[-1] == "uniform/acrobot/random" and len(extras) == 4  # and 3 fresh-seed runs
     replica = [r for r in everything if r.name.startswith("replica/")]
     assert len(replica) == 27 and not any(r.derived for r in replica)
     assert {r.name[len("replica/"):] for r in replica} == {r.name for r in runs
