@@ -8,11 +8,11 @@ report as data: citation, tables, figures, sections, defects), ``text`` (number 
 ``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs), ``tables``,
 ``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
 reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
-``findings`` (claims.csv and rows.csv), ``diagnosis`` (why seeds never learn), ``summary`` (the first page), ``conclusions``
-(discussion and limitations), ``html``
-(fragments), ``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which
-run belongs where comes from each run's meta.json config: ``table`` and ``row`` place it in
-one of Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
+``findings`` (claims.csv and rows.csv), ``diagnosis`` (why seeds never learn), ``summary``
+(the first page), ``conclusions`` (discussion and limitations), ``html`` (fragments),
+``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs
+where comes from each run's meta.json config: ``table`` and ``row`` place it in one of
+Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
 only re-exports.
 """
 
@@ -24,13 +24,22 @@ from rlstudy.report.ablations import (
                                       ablation_table,
                                       effects_forest,
 )
-from rlstudy.report.diagnosis import (diagnoses, diagnosis_runs, diagnosis_sentences, dqn_stuck,
-                                     entropy_caption, entropy_plot, fail_rate_rows, fail_rates,
-                                     study_extras, yardstick)
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.conclusions import discussion, limitations
+from rlstudy.report.diagnosis import (
+                                      diagnoses,
+                                      diagnosis_runs,
+                                      diagnosis_sentences,
+                                      dqn_stuck,
+                                      entropy_caption,
+                                      entropy_plot,
+                                      fail_rate_rows,
+                                      fail_rates,
+                                      study_extras,
+                                      yardstick,
+)
 from rlstudy.report.explain import (
                                       changed_claims,
                                       claims_compared,

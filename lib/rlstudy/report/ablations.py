@@ -34,7 +34,14 @@ from rlstudy.report.text import (
     interval_text,
 )
 from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
-from rlstudy.stats import Interval, final_returns, holm, t_interval, variance_ratio_interval
+from rlstudy.stats import (
+    Interval,
+    final_returns,
+    holm,
+    is_number,
+    t_interval,
+    variance_ratio_interval,
+)
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
            "reference", "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
@@ -132,11 +139,11 @@ _RF_SINGLE = ((3, "time limit as termination", "time-limit"),
 
 ABLATIONS: tuple[Ablation, ...] = (
     Ablation("aggregation-scope", "The dueling head's aggregation: per state or over the batch",
-             "The original's head subtracts the mean (type 1) or max (type 2) of the advantages over "
-             "the whole batch, so a state's Q-values depend on the other states sampled with it "
-             "(defect 1). Ours reduces over the actions of each state. Configurations: Tables "
-             "1–2 row 1 on CartPole-v1 (softmax τ = 1, lr 1e-4; Figure 2), Tables 3–4 row 3 on "
-             "Acrobot-v1 (ε-greedy ε = 0.1, lr 1e-3).", "type", (
+             "The original's head subtracts the mean (type 1) or max (type 2) of the advantages "
+             "over the whole batch, so a state's Q-values depend on the other states sampled "
+             "with it (defect 1). Ours reduces over the actions of each state. Configurations: "
+             "Tables 1–2 row 1 on CartPole-v1 (softmax τ = 1, lr 1e-4; Figure 2), Tables 3–4 row 3 "
+             "on Acrobot-v1 (ε-greedy ε = 0.1, lr 1e-3).", "type", (
                  _g("CartPole-v1", ("type 1, per state", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("type 2, per state", f"{_DQN_CP}/type2-softmax-t1-lr1e-4", None),
                     Variant("type 1, batch-wide", f"{_A}/aggregation-scope/cartpole-type1-batch",
@@ -149,17 +156,21 @@ ABLATIONS: tuple[Ablation, ...] = (
                             "", 1),
                     Variant("type 2, batch-wide", f"{_A}/aggregation-scope/acrobot-type2-batch",
                             "type 2, per state", 1)))),
-    Ablation("target-sync", "Target network sync: every 20 steps or the original's every 20th episode",
+    Ablation("target-sync",
+             "Target network sync: every 20 steps or the original's every 20th episode",
              "The original's text copies the target every 20 steps; its listing copies it at every "
              "update of every 20th episode (defect 2). Type 1 runs with each, in Table 1 row 1's "
              "configuration on CartPole-v1 and Table 3 row 3's on Acrobot-v1.", "solved", (
-                 _g("CartPole-v1", ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
+                 _g("CartPole-v1",
+                    ("every 20 gradient steps", f"{_DQN_CP}/type1-softmax-t1-lr1e-4"),
                     Variant("every update of every 20th episode",
                             f"{_A}/target-sync/cartpole-type1-seed-episodes", "", 2)),
-                 _g("Acrobot-v1", ("every 20 gradient steps", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
+                 _g("Acrobot-v1",
+                    ("every 20 gradient steps", f"{_DQN_AC}/type1-egreedy-e0.1-lr1e-3"),
                     Variant("every update of every 20th episode",
                             f"{_A}/target-sync/acrobot-type1-seed-episodes", "", 2)))),
-    Ablation("critic", "The REINFORCE baseline: a trained critic, the original's frozen one, or none",
+    Ablation("critic",
+             "The REINFORCE baseline: a trained critic, the original's frozen one, or none",
              "The original's critic loss is computed on a new tensor made from the critic's "
              "outputs, so no gradient reaches the critic: it is used as a baseline but never "
              "trained (the first half of defect 4). We compare a trained critic, a frozen "
@@ -210,18 +221,21 @@ ABLATIONS: tuple[Ablation, ...] = (
                  _one_at_a_time("Acrobot-v1", _RF_AC_ROW, None, (
                      Variant(label, f"{_A}/reinforce-defects/acrobot-baseline-h24-{file}", "", d)
                      for d, label, file in _RF_SINGLE)),)),
-    Ablation("reinforce-choices", "What the original left open: the critic's target and normalisation",
+    Ablation("reinforce-choices",
+             "What the original left open: the critic's target and normalisation",
              "The original's text does not fix whether G − V is standardised per episode nor what "
              "the critic regresses on. Our default: TD(0) critic (as its text says), "
              "standardised G − V. REINFORCE with baseline, Figures 5–6's configurations.", "gap", (
                  _g("CartPole-v1", ("TD(0) critic, standardised", _RF_CP),
                     ("TD(0) critic, raw", f"{_A}/reinforce-choices/cartpole-td0-raw"),
-                    ("Monte-Carlo critic, standardised", f"{_A}/reinforce-choices/cartpole-mc-normalized"),
+                    ("Monte-Carlo critic, standardised",
+                     f"{_A}/reinforce-choices/cartpole-mc-normalized"),
                     ("Monte-Carlo critic, raw", f"{_A}/reinforce-choices/cartpole-mc-raw"),
                     published_row=_ROW_CP),
                  _g("Acrobot-v1", ("TD(0) critic, standardised", _RF_AC),
                     ("TD(0) critic, raw", f"{_A}/reinforce-choices/acrobot-td0-raw"),
-                    ("Monte-Carlo critic, standardised", f"{_A}/reinforce-choices/acrobot-mc-normalized"),
+                    ("Monte-Carlo critic, standardised",
+                     f"{_A}/reinforce-choices/acrobot-mc-normalized"),
                     ("Monte-Carlo critic, raw", f"{_A}/reinforce-choices/acrobot-mc-raw"),
                     published_row=_ROW_AC))),
 )
@@ -316,7 +330,7 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
               "inconclusive": VERDICT_COLORS["inconclusive"]}
     clip = 2.0
     n = len(eff)
-    tested = int(eff["p"].map(lambda p: p == p).sum())  # a comparison with a p-value
+    tested = int(eff["p"].map(is_number).sum())  # a comparison with a p-value
     decided = int((eff["direction"] != "inconclusive").sum())
     kept = int((eff["holm_direction"] != "inconclusive").sum())
     fig, ax = plt.subplots(figsize=(7.5, 0.2 * n + 1.0))
@@ -455,9 +469,9 @@ def _variance_sentence(store: RunStore, g: Group) -> str:
         st = ("lower" if ci.high < 1 else "higher" if ci.low > 1 else "inconclusive")
         states.append(st)
         parts.append(f"{name} critic / none {interval_text(ci, '{:.2f}'.format)} ({st})")
+    verb = "gives the same answer as" if states[0] == states[1] else "changes the answer of"
     return ("spread of the per-seed regret, " + "; ".join(parts) + ": the original's frozen "
-            f"critic {'gives the same answer as' if states[0] == states[1] else 'changes the answer of'}"
-            f" the trained one.")
+            f"critic {verb} the trained one.")
 
 
 def _gap_sentence(store: RunStore, g: Group) -> str:
@@ -466,7 +480,7 @@ def _gap_sentence(store: RunStore, g: Group) -> str:
     if row is None or not _have(store, row):
         return "no published row to compare with."
     published = store.runs.loc[row, "published_regret"]
-    if published is None or published != published:
+    if not is_number(published):
         return "no published row to compare with."
     pub = float(published) / seed_episodes(int(store.runs.loc[row, "table"]),
                                            int(store.runs.loc[row, "row"]))

@@ -39,7 +39,7 @@ from rlstudy.report.original import SECTIONS, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import never_learned, return_range, table_rows
 from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
-from rlstudy.stats import cell_contrast
+from rlstudy.stats import cell_contrast, is_number
 
 __all__ = ["check_claims", "fresh_params", "WALL_TIME_WHY"]
 
@@ -53,7 +53,7 @@ FRESH_SUFFIX = "-fresh"
 
 def _num(x: Any) -> float:
     """A number from a table cell, nan for None."""
-    return float(x) if x is not None and x == x else math.nan
+    return float(x) if is_number(x) else math.nan
 
 
 def _row_name(table: int, row: int) -> str:
@@ -132,8 +132,8 @@ class _Wiring:
         if self.pair is None:
             return "–"
         p = [(int(x["table"]), int(x["row"]), x["published_regret"]) for x in self.pair
-             if x["table"] == x["table"] and x["table"] is not None]
-        if len(p) < 2 or not all(v == v and v is not None for *_, v in p):
+             if is_number(x["table"])]
+        if len(p) < 2 or not all(is_number(v) for *_, v in p):
             return "–"
         return " vs ".join(f"{_row_name(t, r)} {fmt_regret(v)}" for t, r, v in p)
 

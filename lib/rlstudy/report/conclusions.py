@@ -15,6 +15,7 @@ from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_count, fmt_pct
+from rlstudy.stats import is_number
 
 __all__ = ["discussion", "claims_changed_sentence", "limitations"]
 
@@ -27,7 +28,7 @@ def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str) -> str | 
     eff = eff[eff["single"].astype(bool)]
     mine = eff["reference"].map(lambda r: r in store.runs.index
                                 and store.runs.loc[r, "algorithm"] == algorithm)
-    eff = eff[mine.astype(bool) & eff["defect"].map(lambda d: d is not None and d == d)]
+    eff = eff[mine.astype(bool) & eff["defect"].map(is_number)]
     if eff.empty:
         return None
 

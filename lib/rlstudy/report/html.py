@@ -9,6 +9,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
@@ -25,7 +26,7 @@ __all__ = ["html_table", "caption_html", "figure_html", "tables_html", "section_
 
 
 def _cell(value: Any) -> str:
-    text = "–" if value is None or (isinstance(value, float) and value != value) else str(value)
+    text = "–" if value is None or (isinstance(value, float) and math.isnan(value)) else str(value)
     return html.escape(text).replace("\n", "<br>")
 
 

@@ -16,6 +16,7 @@ from rlstudy import algorithms
 from rlstudy.report.store import RunStore, trained_runs
 from rlstudy.report.text import fmt_minutes
 from rlstudy.results import package_versions
+from rlstudy.stats import is_number
 
 __all__ = ["timing_table", "timing_summary", "elapsed_s", "busy_s", "provenance_table"]
 
@@ -31,14 +32,15 @@ def timing_table(store: RunStore) -> pd.DataFrame:
                       na_position="last")
     return pd.DataFrame({
         "run": r["run_id"],
-        "table": [f"{int(t)}.{int(w)}" if t == t and t is not None else "–"
+        "table": [f"{int(t)}.{int(w)}" if is_number(t) else "–"
                   for t, w in zip(r["table"], r["row"])],
-        "figure": [str(int(f)) if f == f and f is not None else "–" for f in r["figure"]],
+        "figure": [str(int(f)) if is_number(f) else "–" for f in r["figure"]],
         "seeds": r["n_seeds"], "episodes": [f"{int(e):,}" for e in r["episodes_run"]],
         "device": r["device"],
         "wall time (min)": [f"from {src}" if isinstance(src, str) else fmt_minutes(w)
                             for w, src in zip(r["wall_time_s"].astype(float), r["results_from"])],
-        "env steps": [f"{int(n):,}" if n == n else "–" for n in r["seed_steps"].astype(float)],
+        "env steps": [f"{int(n):,}" if not np.isnan(n) else "–"
+                      for n in r["seed_steps"].astype(float)],
         "env steps/s": ["–" if isinstance(src, str) or not w else f"{n / w:,.0f}"
                         for n, w, src in zip(r["seed_steps"].astype(float),
                                              r["wall_time_s"].astype(float), r["results_from"])],
@@ -94,7 +96,7 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
     for m in metas:
         for k, v in (m.get("versions") or {}).items():
             versions.setdefault(k, set()).add(str(v))
-    finished = sorted(m.get("finished_at") for m in metas if m.get("finished_at"))
+    finished = sorted(m["finished_at"] for m in metas if m.get("finished_at"))
     total = float(np.nansum([m.get("wall_time_s") or 0.0 for m in metas]))
     span, busy = elapsed_s(metas), busy_s(metas)
     rows = [

@@ -142,7 +142,8 @@ def load_runs(runs_root: str | Path) -> RunStore:
             continue
         rm, rs = mean_std(r)
         pm, ps = mean_std(rpe)
-        row = {"run_id": run_id, "path": str(d), "name": d.name, "series": meta_series(meta)}
+        row: dict[str, Any] = {"run_id": run_id, "path": str(d), "name": d.name,
+                               "series": meta_series(meta)}
         row.update({k: cfg.get(k) for k in _RUN_FIELDS})
         n_ep = int(ret.groupby("seed")["episode"].count().max())
         source = meta.get("results_from") or {}

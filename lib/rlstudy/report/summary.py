@@ -18,6 +18,7 @@ from rlstudy.report.provenance import busy_s
 from rlstudy.report.store import RunStore, many_seed_runs, trained_runs
 from rlstudy.report.tables import never_learned_regrets, reproduction
 from rlstudy.report.text import and_list, fmt_count, fmt_minutes, fmt_pct, fmt_regret
+from rlstudy.stats import is_number
 
 __all__ = ["summary_table", "summary_sentences", "part_times"]
 
@@ -150,7 +151,7 @@ def _ablation_sentence(store: RunStore) -> list[str]:
         return []
     biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
     d = biggest["defect"]
-    what = (f"defect {int(d)} ({DEFECT_NAMES[int(d)]})" if d is not None and d == d
+    what = (f"defect {int(d)} ({DEFECT_NAMES[int(d)]})" if is_number(d)
             else f"'{biggest['variant']}' (a choice, not a defect)")
     return [f"Of the ablations, switching on {what} alone changes regret most: "
             f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
@@ -183,14 +184,14 @@ def _never_learned(store: RunStore, dead: pd.DataFrame) -> str:
              f"{int(top['seeds'].iloc[0])}")
     fails = [never_learned_regrets(store, r) for r in dead["run_id"]]
     falls = and_list(f"from {fmt_regret(f.regret_all)} to {fmt_regret(f.regret_alive)}"
-                     if f.regret_alive == f.regret_alive else
+                     if not math.isnan(f.regret_alive) else
                      f"from {fmt_regret(f.regret_all)} (no seed learns)"
                      for f in fails if f is not None)
     wide = [(fig, row["variant"], never_learned_regrets(store, str(r))) for fig in SEED_FIGURES
             for r, row in many_seed_runs(store, fig).iterrows()]
-    wide = [(fig, v, f) for fig, v, f in wide if f is not None and f.dead]
-    more = ("" if not wide else "; in the wider figure runs " + and_list(
-        f"{f.dead} of {f.seeds} do (Figure {fig}, {v})" for fig, v, f in wide))
+    failed = [(fig, v, f) for fig, v, f in wide if f is not None and f.dead]
+    more = ("" if not failed else "; in the wider figure runs " + and_list(
+        f"{f.dead} of {f.seeds} do (Figure {fig}, {v})" for fig, v, f in failed))
     return (f"{fmt_count(int(dead['never_learned'].sum()), 'seed')} in "
             f"{fmt_count(len(dead), 'row')} never learn (Table 12: {where}); without them "
             f"{'that row' if len(dead) == 1 else 'those rows'}' regret falls {falls}, against "
@@ -201,8 +202,8 @@ def _configuration(store: RunStore, run_id: str) -> str:
     """'Table 3 row 3's configuration' (or the run's label) for the run an ablation changes."""
     if run_id in store.runs.index:
         r = store.runs.loc[run_id]
-        if r["table"] == r["table"] and r["table"] is not None:
+        if is_number(r["table"]):
             return f"Table {int(r['table'])} row {int(r['row'])}'s configuration"
-        if r["figure"] == r["figure"] and r["figure"] is not None:
+        if is_number(r["figure"]):
             return f"Figure {int(r['figure'])}'s configuration"
     return "its configuration"

@@ -40,7 +40,7 @@ from rlstudy.report.text import (
     interval_text,
 )
 from rlstudy.report.verdicts import at_least
-from rlstudy.stats import Interval, t_interval, welch_interval
+from rlstudy.stats import Interval, is_number, t_interval, welch_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
            "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
@@ -113,8 +113,8 @@ def reproduction(store: RunStore) -> pd.DataFrame:
     for t in SEED_TABLES:
         ours, rep = table_rows(store, t), table_rows(store, t, REPLICA).set_index("row")
         for _, r in ours.iterrows():
-            pub = float(r["published_regret"]) if r["published_regret"] == r["published_regret"] \
-                and r["published_regret"] is not None else math.nan
+            pub = (float(r["published_regret"]) if is_number(r["published_regret"])
+                   else math.nan)
             ci = t_interval(r["seed_regrets"])
             line = {"name": f"T{t}.{int(r['row'])}", "table": t, "row": int(r["row"]),
                     "env": r["env"], "algorithm": r["algorithm"], "variant": r["variant"],
@@ -258,7 +258,9 @@ def return_range(env: str) -> tuple[float, float] | None:
     return return_bounds(env)
 
 
-def _bar(ci: Interval, threshold: float) -> str:
+def _bar(ci: Interval, threshold: float | None) -> str:
+    if threshold is None:  # no bar known for the env
+        return "–"
     return {"confirmed": "yes", "refuted": "no", "inconclusive": "inconclusive"}[
         at_least(ci, threshold)]
 
