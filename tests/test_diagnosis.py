@@ -116,7 +116,8 @@ def test_yardstick_and_dqn_and_sentences(store):
     assert [d.label for d in diags] == [label for label, _ in D.DIAGNOSED]
     text = " ".join(D.diagnosis_sentences(diags, D.fail_rates(store), stick, D.dqn_stuck(store)))
     assert "in 4.0% of episodes (4 of 100" in text
-    assert "Figure 6, without baseline: 5 of 20 seeds never learn, and 5 of them never reach the goal once" in text
+    assert ("Figure 6, without baseline: 5 of 20 seeds never learn, and 5 of them never reach "
+            "the goal once") in text
     assert "collapse" in text and "at episode 10 (median" in text
     assert "No Dueling DQN seed is stuck" in text
     assert "Of the 2 changes tried on 20 seeds, none change" in text  # Holm: 0.094 > 0.05

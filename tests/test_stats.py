@@ -5,12 +5,34 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy import stats as sp_stats
 
-from rlstudy.stats import (Interval, bootstrap, difference_ci, final_returns, holm, iqm, iqm_ci,
-                           mean_ci, poi_ci, probability_of_improvement, t_interval,
-                           variance_ratio_interval, welch_interval, welch_p_value)
+from rlstudy.stats import (
+    Interval,
+    bootstrap,
+    difference_ci,
+    final_returns,
+    holm,
+    iqm,
+    iqm_ci,
+    is_number,
+    mean_ci,
+    poi_ci,
+    probability_of_improvement,
+    t_interval,
+    variance_ratio_interval,
+    welch_interval,
+    welch_p_value,
+)
+
+
+def test_is_number_is_a_real_number_that_is_not_nan():
+    for x in (0, 3, -1.5, math.inf, -math.inf, np.float64(2.5), np.int64(7), np.float32(1)):
+        assert is_number(x), x
+    for x in (math.nan, np.nan, np.float64("nan"), None, True, np.True_, "1", [1], pd.NA):
+        assert not is_number(x), x
 
 
 def test_iqm_is_the_mean_of_the_middle_half():
@@ -36,7 +58,8 @@ def test_mean_ci_matches_the_normal_approximation_for_many_seeds():
     ci = mean_ci(x, n_boot=20000)
     half = 1.96 * x.std(ddof=1) / 10
     assert ci.estimate == 49.5
-    assert ci.low == pytest.approx(49.5 - half, abs=0.8) and ci.high == pytest.approx(49.5 + half, abs=0.8)
+    assert ci.low == pytest.approx(49.5 - half, abs=0.8)
+    assert ci.high == pytest.approx(49.5 + half, abs=0.8)
 
 
 def test_iqm_ci_keeps_a_seeds_episodes_together():
