@@ -376,12 +376,22 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert all(k.startswith("reinforce/") for k in kinds[14:]) and len(kinds) == 27
 
 
+#: Runs that finished in this window were retrained while three engineers' tests, a browser
+#: and the sweep shared the 2-core machine (5-10x their quiet time): their wall times say
+#: nothing of the cost model. Retrained on a quiet machine they count again.
+LOADED_FROM, LOADED_UNTIL = "2026-12-16T17:00", "2026-12-16T21:00"
+
+
 def _committed_timings() -> list[Timing]:
-    """Every trained run of the committed full profile: its meta.json's config and wall time."""
+    """Every trained run of the committed full profile whose algorithm the cost model knows:
+    its meta.json's config and wall time (a params file not trained yet is left out)."""
     timings = []
     for r in plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE, {}, ROOT):
-        if not r.derived:
+        known = r.cfg is not None and r.cfg.algorithm in COST_MODEL.seeds_exponent
+        if not r.derived and known and (r.out_dir / "meta.json").is_file():
             meta = json.loads((r.out_dir / "meta.json").read_text())
+            if LOADED_FROM <= meta.get("finished_at", "") < LOADED_UNTIL:
+                continue
             timings.append(Timing(make_config(meta["config"]), r.variant, meta["wall_time_s"]))
     return timings
 
