@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import scipy.stats
 
 from rlstudy import layout
 from rlstudy import report as R
@@ -172,12 +173,15 @@ def test_smoke_report_builds(tmp_path, runs_root):
                     "9 What explains the original's numbers", "10 Ablations", "11 Other runs",
                     "12 Discussion and limitations", "13 Timing and provenance", "Appendix"):
         assert f">{heading}" in text, heading
+    refs = R.report_numbering(others=len(R.other_runs_table(
+        R.load_runs(runs_root), R.covered_runs(R.load_runs(runs_root)))))
     for i, ab in enumerate(A.ABLATIONS):
-        assert f"10.{i + 1} {ab.title}" in text and f"<b>Table {16 + i}:</b>" in html
-        assert f"<b>Figure {11 + i}:</b>" in html
-    assert "<b>Table 13:</b>" in html  # seeds that never learn, per change
-    for f in (7, 8, 9, 10):
-        assert f"<b>Figure {f}:</b>" in html
+        assert f"10.{i + 1} {ab.title}" in text
+        assert f"<b>{refs.ref('ablation:' + ab.key)}:</b>" in html
+        assert f"<b>{refs.ref('ablation-figure:' + ab.key)}:</b>" in html
+    for kind, first in (("Table", 9), ("Figure", 7)):  # ours, numbered in order of appearance
+        seen = [int(n) for n in re.findall(rf"<b>{kind} (\d+):</b>", html) if int(n) >= first]
+        assert list(dict.fromkeys(seen)) == refs.in_order(kind), kind
     assert "cannot be decided yet" not in html and "not run yet" not in html
     assert "<b>Figure 5b:</b>" in html and "with 8 seeds" in html
     assert "inconclusive" in html and "confirmed" in html
@@ -262,13 +266,22 @@ def test_busy_time_leaves_out_the_pauses_between_runs():
     assert R.busy_s([{"wall_time_s": 1.0}]) is None
 
 
-def test_the_summary_has_at_most_eight_sentences(store):
+def test_the_summary_gives_findings_in_at_most_ten_sentences(store):
+    """Findings, not tallies: the replica, the corrected code per algorithm, the defects by
+    name, the claims in their own words; one sentence per bullet."""
     matched = R.check_claims(store)
     sentences = R.summary_sentences(store, matched, R.check_claims(store, series=R.REPLICA))
-    assert 5 <= len(sentences) <= 8
+    assert 5 <= len(sentences) <= 10
     for s in sentences:  # one sentence per bullet: no full stop before its end
         assert not re.search(r"[a-z0-9)]\. [A-Z]", s), s
-    assert "min of wall time" in sentences[-1]
+    assert sentences[0].startswith("Run as the original's code ran")
+    text = " ".join(sentences)
+    for algo in ("Dueling DQN", "REINFORCE"):
+        assert f"{algo}'s" in text
+    said = [c for c in matched if c.verdict != "inconclusive"]
+    from rlstudy.report.facts import claim_words
+
+    assert said and all(f"“{claim_words(c.text)}”" in text for c in said)
 
 
 def test_the_discussion_follows_where_the_published_values_sit(tmp_path, runs_root, store):
@@ -350,8 +363,15 @@ def test_reproduction_places_each_row_against_the_published_value(store):
                .split(" / "))
     assert (b, w, a) == tuple((rep["ours_position"] == k).sum() for k in
                               ("below", "within", "above"))
-    first = R.summary_sentences(store, R.check_claims(store))[0]
-    assert f"below the published value on {b} rows" in first
+    text = " ".join(R.summary_sentences(store, R.check_claims(store)))
+    for algo, name in (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE")):
+        part = rep[rep["algorithm"] == algo]
+        below, within = int((part["ours_position"] == "below").sum()), \
+            int((part["ours_position"] == "within").sum())
+        assert (f"{name}'s regret is" in text and (
+            f"below them on all {len(part)} rows" in text if below == len(part)
+            else f"below them on {below} of {len(part)} rows" in text)) or \
+            f"{name}'s corrected rows hold the published value on {within} of" in text
 
 
 def test_a_replica_that_holds_the_published_value_is_marked(tmp_path):
@@ -403,7 +423,7 @@ def test_failure_table_finds_a_seed_that_never_learns(tmp_path):
     returns.to_csv(run / "returns.csv", index=False)
     store = R.load_runs(tmp_path)
     failures = R.failure_table(store)
-    assert list(failures["Seeds that never learn: ours / replica"]) == ["1 of 3 / –"]
+    assert list(failures["Seeds that never learn: ours / replica"]) == [f"1 of 3 {_cp(1, 3)} / –"]
     regrets = (-store.matrix("reinforce/acrobot/a")).sum(axis=1)
     assert failures.iloc[0]["Ours: all seeds / without them"] == (
         f"{regrets.mean() / 1000:,.1f}k / {regrets[[0, 2]].mean() / 1000:,.1f}k")
@@ -424,7 +444,21 @@ def test_failure_table_lists_a_row_whose_replica_alone_never_learns(tmp_path):
     returns.to_csv(run / "returns.csv", index=False)
     failures = R.failure_table(R.load_runs(tmp_path))
     assert list(failures["Row"]) == ["T7.1"]
-    assert list(failures["Seeds that never learn: ours / replica"]) == ["0 of 3 / 1 of 3"]
+    assert list(failures["Seeds that never learn: ours / replica"]) == [
+        f"0 of 3 {_cp(0, 3)} / 1 of 3 {_cp(1, 3)}"]
+    rows = R.findings.rows_frame(R.load_runs(tmp_path)).iloc[0]
+    assert (rows["n_seeds"], rows["n_learned"], rows["replica_n_seeds"],
+            rows["replica_n_learned"]) == (3, 3, 3, 2)
+    stuck = scipy.stats.binomtest(1, 3).proportion_ci(method="exact")  # the replica's 1 of 3
+    assert rows["replica_learned_low"] == pytest.approx(1 - stuck.high)
+    assert rows["replica_learned_high"] == pytest.approx(1 - stuck.low)
+    assert rows["learned_high"] == 1.0 and rows["learned_low"] < 0.5  # 3 of 3 learn
+
+
+def _cp(k: int, n: int) -> str:
+    """'(1–91%)': the exact (Clopper-Pearson) 95% interval of k / n as the table prints it."""
+    ci = scipy.stats.binomtest(k, n).proportion_ci(method="exact")
+    return f"({100 * ci.low:.0f}–{100 * ci.high:.0f}%)"
 
 
 def test_other_runs_are_listed(tmp_path, runs_root):
@@ -528,7 +562,10 @@ def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(sto
     rows = pd.read_csv(first["rows"])
     assert list(rows.columns) == ["table", "row", "published", "ours_mean", "ours_sd",
                                   "ours_low", "ours_high", "replica_mean", "replica_sd",
-                                  "replica_low", "replica_high", "n_seeds", "n_learned"]
+                                  "replica_low", "replica_high", "n_seeds", "n_learned",
+                                  "learned_low", "learned_high", "replica_n_seeds",
+                                  "replica_n_learned", "replica_learned_low",
+                                  "replica_learned_high"]
     assert (rows["n_learned"] <= rows["n_seeds"]).all()
 
 

@@ -34,7 +34,7 @@ __all__ = ["is_number", "Interval", "bootstrap", "iqm", "final_returns", "mean_c
            "welch_interval", "t_interval", "variance_ratio_interval", "f_test_p", "holm", "N_BOOT",
            "CONFIDENCE", "Test", "welch_test", "tost_ind", "one_sample_test", "tost_mean",
            "permutation_diff", "brown_forsythe", "Survival", "km_median", "logrank_test",
-           "wilson", "score_p", "fisher_p", "Contrast", "cell_contrast"]
+           "wilson", "exact_interval", "score_p", "fisher_p", "Contrast", "cell_contrast"]
 
 N_BOOT = 5000  # bootstrap resamples per interval
 CONFIDENCE = 0.95
@@ -396,6 +396,14 @@ def wilson(k: int, n: int) -> Interval:
         return Interval(math.nan, 0.0, 1.0)
     low, high = proportion_confint(k, n, alpha=1 - CONFIDENCE, method="wilson")
     return Interval(k / n, float(low), float(high))
+
+
+def exact_interval(k: int, n: int) -> Interval:
+    """The fraction k / n with its Clopper-Pearson (exact) 95% interval (scipy's binomtest)."""
+    if n == 0:
+        return Interval(math.nan, 0.0, 1.0)
+    ci = sp_stats.binomtest(k, n).proportion_ci(confidence_level=CONFIDENCE, method="exact")
+    return Interval(k / n, float(ci.low), float(ci.high))
 
 
 def score_p(k: int, n: int, p0: float = 0.5) -> float:

@@ -8,8 +8,10 @@ report as data: citation, tables, figures, sections, defects), ``text`` (number 
 ``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs), ``tables``,
 ``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
 reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
-``findings`` (claims.csv and rows.csv), ``diagnosis`` (why seeds never learn), ``summary``
-(the first page), ``conclusions`` (discussion and limitations), ``html`` (fragments),
+``numbering`` (our tables' and figures' numbers, by reference), ``findings`` (claims.csv and
+rows.csv), ``diagnosis`` (why seeds never learn), ``facts`` (the headline facts, computed
+once), ``summary`` (the first page: the facts in words), ``conclusions`` (discussion and
+limitations), ``html`` (fragments),
 ``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs
 where comes from each run's meta.json config: ``table`` and ``row`` place it in one of
 Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
@@ -43,9 +45,11 @@ from rlstudy.report.diagnosis import (
 from rlstudy.report.explain import (
                                       changed_claims,
                                       claims_compared,
+                                      compared_sentence,
                                       explain_table,
                                       unexplained_sentences,
 )
+from rlstudy.report.facts import covered_runs, report_facts
 from rlstudy.report.figures import (
                                       claims_forest,
                                       curves_plot,
@@ -69,6 +73,7 @@ from rlstudy.report.html import (
                                       tables_html,
 )
 from rlstudy.report.method import equations, method_settings, method_text, verdict_rule
+from rlstudy.report.numbering import Numbering, report_numbering
 from rlstudy.report.original import (
                                       CITATION,
                                       DEFECTS,
@@ -103,6 +108,7 @@ from rlstudy.report.store import (
 from rlstudy.report.summary import summary_sentences, summary_table
 from rlstudy.report.tables import (
                                       REPLICA,
+                                      all_learn_note,
                                       defects_table,
                                       failure_table,
                                       format_table,
@@ -115,7 +121,9 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
+__all__ = ["compared_sentence", "covered_runs", "report_facts", "Numbering",
+           "report_numbering",
+           "ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",
            "self_contained_html", "Claim", "check_claims", "claims_table",
            "changed_claims", "claims_compared", "explain_table", "unexplained_sentences",
@@ -130,7 +138,8 @@ __all__ = ["ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentenc
            "load_runs", "many_seed_runs", "other_runs", "study_runs", "table_runs",
            "variant_label", "discussion", "limitations", "summary_sentences", "curves_plot",
            "timing_summary",
-           "defects_table", "summary_table", "REPLICA", "failure_table", "never_learned_rule",
+           "defects_table", "summary_table", "REPLICA", "failure_table", "all_learn_note",
+           "never_learned_rule",
            "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",
            "table_rows", "claims_frame", "rows_frame", "write_findings", "reading",
            "diagnoses", "diagnosis_runs", "diagnosis_sentences", "dqn_stuck", "entropy_caption",

@@ -287,7 +287,7 @@ def direction(c: Comparison) -> str:
 def ablation_effects(store: RunStore) -> pd.DataFrame:
     """Every compared variant of every ablation whose runs are finished: the ablation, env,
     whether it is one change (not the replica's all at once), the defect it switches on (or
-    None), the variant's label, the run it changes, a plot label, the effect on regret
+    None), the variant's label and run, the run it changes, a plot label, the effect on regret
     (variant − the run it changes, Welch's 95% interval) as a fraction of that run's mean
     regret, the direction (better / worse / inconclusive), the p-value, and the direction
     after Holm's adjustment over every comparison with a p-value (``holm_direction``); a pair
@@ -304,12 +304,13 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
                 c = _compare(store, v, ref)
                 scale = abs(c.mean_b) or 1.0
                 rows.append({"ablation": ab.title, "env": g.env, "single": v.single,
-                             "defect": v.defect, "variant": v.label, "reference": ref.run,
+                             "defect": v.defect, "variant": v.label, "run": v.run,
+                             "reference": ref.run,
                              "label": f"{g.title}: {v.label} (vs {ref.label})",
                              "effect": Interval(c.diff.estimate / scale, c.diff.low / scale,
                                                 c.diff.high / scale),
                              "direction": direction(c), "p": c.p_value})
-    out = pd.DataFrame(rows, columns=["ablation", "env", "single", "defect", "variant",
+    out = pd.DataFrame(rows, columns=["ablation", "env", "single", "defect", "variant", "run",
                                       "reference", "label", "effect", "direction", "p"])
     adjusted = holm(list(out["p"]))
     out["holm_direction"] = [d if q < 0.05 else "inconclusive"

@@ -11,16 +11,18 @@ import pandas as pd
 from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import changed_claims, checkable_claims
+from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
-from rlstudy.report.text import fmt_count, fmt_pct
+from rlstudy.report.text import and_list, fmt_count, fmt_pct
 from rlstudy.stats import is_number
 
 __all__ = ["discussion", "claims_changed_sentence", "limitations"]
 
 
-def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str) -> str | None:
+def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str,
+                   refs: Numbering = REPORT) -> str | None:
     """"Figure 10's single defects that change regret decidedly alone: defect 2 (target sync
     by episode) in 2 of 4 comparisons after Holm's adjustment (+125% to +181%), 4 before it",
     from one algorithm's single-defect ablations (``eff``: :func:`ablation_effects`); None
@@ -49,12 +51,13 @@ def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str) -> str | 
             items.append(f"{name} in {len(raw)} of {len(rows)}, only before Holm's "
                          f"adjustment ({span(raw)})")
     if not items:
-        return "in Figure 10 no single defect changes regret decidedly on its own"
-    return "Figure 10's single defects that change regret decidedly alone: " + "; ".join(items)
+        return f"in {refs.ref('effects')} no single defect changes regret decidedly on its own"
+    return (f"{refs.ref('effects')}'s single defects that change regret decidedly alone: "
+            + "; ".join(items))
 
 
 def discussion(store: RunStore, claims: list[Claim],
-               replica_claims: list[Claim] | None = None) -> list[str]:
+               replica_claims: list[Claim] | None = None, refs: Numbering = REPORT) -> list[str]:
     """One sentence per algorithm with table rows, and one on the claims when the replica's
     runs can check any (:func:`claims_changed_sentence`)."""
     rep = reproduction(store)
@@ -89,15 +92,15 @@ def discussion(store: RunStore, claims: list[Claim],
             else:
                 parts.append("its published numbers are those of its own code, defects "
                              "included, and correcting the code changes them")
-        alone = _defects_alone(store, eff, algo)
+        alone = _defects_alone(store, eff, algo, refs)
         text = f"{name}: {parts[0]}" + (f": {parts[1]}" if len(parts) > 1 else "")
         out.append(text + (f"; {alone}." if alone else "."))
-    said = claims_changed_sentence(claims, replica_claims)
+    said = claims_changed_sentence(claims, replica_claims, refs)
     return out + ([said] if said else [])
 
 
-def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | None
-                            ) -> str | None:
+def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | None,
+                            refs: Numbering = REPORT) -> str | None:
     """How the verdicts of the claims the replica's runs can check move under the original's
     own code: between confirmed and refuted (a conclusion that comes from the defects),
     decided there only, or undecided there; None when the replica checks none."""
@@ -113,16 +116,15 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
     if not pairs:
         return (f"All {n} claims the replica's runs can check keep their verdict under the "
                 f"original's own code: none of those conclusions comes from its defects.")
-    return (f"Of the {n} claims the replica's runs can check, under the original's own code "
-            f"{fmt_count(flipped, 'verdict')} {'turns' if flipped == 1 else 'turn'} from one "
-            f"decided verdict (confirmed, refuted, equivalent) to another, {gained} "
-            f"{'is' if gained == 1 else 'are'} decided there "
-            f"only and {lost} {'becomes' if lost == 1 else 'become'} inconclusive there "
-            f"(Table 15): only a turn between decided verdicts shows a conclusion that comes "
-            f"from the defects.")
+    said = [f"{fmt_count(flipped, 'claim')} {'turns' if flipped == 1 else 'turn'} from one "
+            "decided verdict to another (a conclusion that comes from the defects)"]
+    said += [f"{gained} {'is' if gained == 1 else 'are'} decided on the original's code only"]
+    said += [f"{lost} {'is' if lost == 1 else 'are'} decided on ours only"]
+    return (f"Of the {n} claims the replica's runs can check, {len(pairs)} get another verdict "
+            f"under the original's own code ({refs.ref('compared')}): " + and_list(said) + ".")
 
 
-def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
+def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) -> list[str]:
     """What the numbers above cannot say, with the numbers that bound it."""
     rep = reproduction(store)
     seeds = sorted(set(int(s) for s in rep["seeds"])) if not rep.empty else []
@@ -144,8 +146,9 @@ def limitations(store: RunStore, claims: list[Claim]) -> list[str]:
            f"in float32; the wall-time claims are not tested: each run was timed once, while "
            f"two runs shared the machine.",
            "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
-           "training return stays below its greedy evaluation (Table 11). The reverse can "
+           f"training return stays below its greedy evaluation ({refs.ref('solved')}). The "
+           "reverse can "
            "happen to REINFORCE: its greedy evaluation takes the policy's most likely action, "
            "which a policy trained by sampling need not make good (on Acrobot-v1 it often "
-           "scores below the last training episodes, Table 11)."]
+           f"scores below the last training episodes, {refs.ref('solved')})."]
     return out

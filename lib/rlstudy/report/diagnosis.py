@@ -17,12 +17,11 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-from scipy import stats as sp_stats
 
 from rlstudy import envfacts, layout
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import never_learned
-from rlstudy.stats import Interval, holm, t_interval
+from rlstudy.stats import Interval, exact_interval, fisher_p, holm, t_interval
 
 __all__ = ["COLLAPSE", "FIGURE_RUNS", "DIAGNOSED", "VARIANTS", "YARDSTICK_RUN", "LUCK_EPISODES",
            "diagnoses", "diagnosis_runs", "study_extras", "SeedCourse", "Diagnosis", "FailRate",
@@ -124,12 +123,6 @@ class Yardstick:
     interval: Interval
 
 
-def exact_interval(k: int, n: int) -> Interval:
-    """Clopper-Pearson 95% interval of a fraction k/n (scipy's binomtest)."""
-    ci = sp_stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="exact")
-    return Interval(k / n, float(ci.low), float(ci.high))
-
-
 def seed_courses(store: RunStore, run: str) -> tuple[SeedCourse, ...]:
     """Every seed of ``run`` (sorted): learned or not, first success, collapse, final entropy."""
     cfg = store.config(run)
@@ -184,8 +177,7 @@ def fail_rate(store: RunStore, change: str, run: str, reference: str | None) -> 
     p = None
     if reference is not None:
         ref = never_learned(store, reference)
-        p = float(sp_stats.fisher_exact([[k, n - k], [int(ref.sum()), int(ref.size - ref.sum())]]
-                                        ).pvalue)
+        p = fisher_p(k, n, int(ref.sum()), int(ref.size))
     learners = store.seed_regrets(run)[~stuck]
     regret = t_interval(learners) if learners.size >= 2 else None
     return FailRate(change, run, k, n, exact_interval(k, n), reference, p, regret)

@@ -12,6 +12,7 @@ import pandas as pd
 
 from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
+from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import DEFECT_NAMES
 from rlstudy.report.plan import reading
 from rlstudy.report.store import RunStore
@@ -19,7 +20,8 @@ from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret, fmt_return
 
 __all__ = ["single_defects", "closest_single", "explain_table", "unexplained_sentences",
-           "claims_compared", "checked_claims", "checkable_claims", "changed_claims"]
+           "claims_compared", "checked_claims", "checkable_claims", "changed_claims",
+           "compared_sentence"]
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -97,7 +99,7 @@ def explain_table(store: RunStore) -> pd.DataFrame:
 def unexplained_sentences(store: RunStore) -> list[str]:
     """One sentence per table row whose published value lies outside the replica's 95%
     interval: how far the replica's interval stays from it, the single defect that comes
-    closest (Table 14's choice), and the gap no defect we know explains."""
+    closest (the explain table's choice), and the gap no defect we know explains."""
     rep = reproduction(store)
     singles = single_defects(store)
     out = []
@@ -146,6 +148,17 @@ def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool 
                      "Replica's estimate [95% CI]": q.estimate if q else "–",
                      "Reading": reading(c.kind, c.verdict, q.verdict if q else None)})
     return pd.DataFrame(rows)
+
+
+def compared_sentence(ours: list[Claim], replica: list[Claim], refs: Numbering = REPORT) -> str:
+    """'Under the original's own code, 9 of the 33 claims get another verdict than under ours
+    (3 cannot be checked on the replica's runs); Table 15 reads each pair.'"""
+    by = checked_claims(replica)
+    changed = changed_claims(ours, replica)
+    unchecked = sum(c.id not in by for c in ours)
+    return (f"Under the original's own code, {len(changed)} of the {len(ours)} claims get "
+            f"another verdict than under ours ({unchecked} cannot be checked on the replica's "
+            f"runs); {refs.ref('compared')} reads each pair.")
 
 
 def checked_claims(claims: list[Claim]) -> dict[str, Claim]:

@@ -15,7 +15,7 @@ import pandas as pd
 
 from rlstudy.report.claims import Claim
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import reproduction
+from rlstudy.report.tables import never_learned_regrets, reproduction
 
 __all__ = ["CLAIM_COLUMNS", "ROW_COLUMNS", "claims_frame", "rows_frame", "write_findings"]
 
@@ -23,7 +23,8 @@ CLAIM_COLUMNS = ["claim_id", "claim", "quantity", "runs", "n_a", "n_b", "estimat
                  "high", "clipped", "test", "p", "p_holm", "outcome_ours", "outcome_replica"]
 ROW_COLUMNS = ["table", "row", "published", "ours_mean", "ours_sd", "ours_low", "ours_high",
                "replica_mean", "replica_sd", "replica_low", "replica_high", "n_seeds",
-               "n_learned"]
+               "n_learned", "learned_low", "learned_high", "replica_n_seeds",
+               "replica_n_learned", "replica_learned_low", "replica_learned_high"]
 
 
 def _num(x: float) -> float | None:
@@ -51,7 +52,9 @@ def claims_frame(ours: list[Claim], replica: list[Claim] | None = None) -> pd.Da
 def rows_frame(store: RunStore) -> pd.DataFrame:
     """One line per table row (:data:`ROW_COLUMNS`): the published regret, ours and the
     replica's mean, sd and 95% t interval of per-seed regret (summed over the row's
-    episodes), the row's seeds and how many of ours learn."""
+    episodes), and for each code the row's seeds, how many learn (not
+    :func:`metrics.never_learned`) and the exact 95% interval of that fraction (empty cells
+    where the replica has no run)."""
     rep = reproduction(store)
     out = []
     for _, r in rep.iterrows():
@@ -63,9 +66,20 @@ def rows_frame(store: RunStore) -> pd.DataFrame:
                     "replica_sd": _num(r["replica_std"]),
                     "replica_low": _num(rci.low) if rci is not None else None,
                     "replica_high": _num(rci.high) if rci is not None else None,
-                    "n_seeds": int(r["seeds"]),
-                    "n_learned": int(r["seeds"]) - int(r["never_learned"])})
+                    **_learned(store, r["run_id"], ""),
+                    **_learned(store, r["replica_run_id"], "replica_")})
     return pd.DataFrame(out, columns=ROW_COLUMNS)
+
+
+def _learned(store: RunStore, run_id: str | None, prefix: str) -> dict[str, float | None]:
+    """``{prefix}n_seeds``, ``{prefix}n_learned`` and the exact interval of the fraction that
+    learns (``{prefix}learned_low/high``); all None for a run that is not there."""
+    f = never_learned_regrets(store, run_id)
+    keys = [f"{prefix}{k}" for k in ("n_seeds", "n_learned", "learned_low", "learned_high")]
+    if f is None:
+        return dict.fromkeys(keys)
+    ci = f.rate  # of the seeds that never learn: the fraction that learns is its complement
+    return dict(zip(keys, (f.seeds, f.seeds - f.dead, 1 - ci.high, 1 - ci.low)))
 
 
 def _write(frame: pd.DataFrame, path: Path) -> None:

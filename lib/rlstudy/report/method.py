@@ -5,13 +5,16 @@ equations and the architecture paragraph.
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 
 import pandas as pd
 
+from rlstudy.report.claims import Claim
 from rlstudy.report.original import EQUATIONS
 from rlstudy.report.plan import plan_text
 from rlstudy.report.store import RunStore, study_runs
 from rlstudy.report.text import fmt_count
+from rlstudy.stats import is_number
 
 __all__ = ["verdict_rule", "method_settings", "equations", "method_text"]
 
@@ -121,7 +124,7 @@ def method_text(store: RunStore, algorithm: str) -> str:
             f"updates the policy (and the critic) once per episode, on the whole episode.")
 
 
-def verdict_rule(n_claims: int, n_tests: int) -> str:
+def verdict_rule(claims: Sequence[Claim]) -> str:
     """The report's analysis plan (:func:`rlstudy.report.plan.plan_text`), with the number
-    of checks and of tests."""
-    return plan_text(n_claims, n_tests)
+    of checks and of those decided by a test (a p-value)."""
+    return plan_text(len(claims), sum(is_number(c.p_value) for c in claims))

@@ -1,6 +1,7 @@
-"""The report's first page: a few generated sentences and one small table of what was found
-(rows against the published values, by interval; the claims' verdicts; the replica; seeds
-that never learn; the largest single-defect effect; wall time), all from the data.
+"""The report's first page: the findings in plain sentences, worded from the build's
+headline facts (:mod:`rlstudy.report.facts`), then one small table that counts them per part
+of the study (rows against the published values, by interval; the claims' verdicts; the
+replica; the row furthest from its published value; training time).
 """
 
 from __future__ import annotations
@@ -9,16 +10,29 @@ import math
 
 import pandas as pd
 
-from rlstudy.report.ablations import ablation_effects
 from rlstudy.report.claims import Claim
-from rlstudy.report.explain import checkable_claims
-from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES, SECTIONS, SEED_FIGURES
-from rlstudy.report.plan import OUTCOMES, READINGS, reading
+from rlstudy.report.facts import (
+    ClaimFact,
+    DefectCost,
+    PartFacts,
+    StuckFacts,
+    Unexplained,
+    report_facts,
+)
+from rlstudy.report.numbering import REPORT, Numbering
+from rlstudy.report.original import SECTIONS
+from rlstudy.report.plan import OUTCOMES
 from rlstudy.report.provenance import busy_s
-from rlstudy.report.store import RunStore, many_seed_runs, trained_runs
-from rlstudy.report.tables import never_learned_regrets, reproduction
-from rlstudy.report.text import and_list, fmt_count, fmt_minutes, fmt_pct, fmt_regret
-from rlstudy.stats import is_number
+from rlstudy.report.store import RunStore, trained_runs
+from rlstudy.report.tables import reproduction
+from rlstudy.report.text import (
+    and_list,
+    fmt_count,
+    fmt_minutes,
+    fmt_pct,
+    fmt_regret,
+    number_word,
+)
 
 __all__ = ["summary_table", "summary_sentences", "part_times"]
 
@@ -83,79 +97,198 @@ def part_times(store: RunStore) -> list[tuple[str, int, float]]:
 
 
 def summary_sentences(store: RunStore, claims: list[Claim],
-                      replica_claims: list[Claim] | None = None) -> list[str]:
-    """At most 8 sentences, each generated from the numbers: the reproduction per algorithm, the
-    replica, the claims, the seeds that never learn, the largest defect, the wall time."""
-    rep = reproduction(store)
-    out: list[str] = []
-    if rep.empty:
+                      replica_claims: list[Claim] | None = None,
+                      refs: Numbering = REPORT) -> list[str]:
+    """The findings, six to ten plain sentences worded from :func:`report_facts`: did the
+    reproduction reproduce the published numbers (with the original's code, with correct
+    code), what the defects were and what each costs, which of the original's conclusions
+    hold, what stays unexplained, what never learns; then the training time."""
+    f = report_facts(store, claims, replica_claims)
+    if not f.parts:
         return ["No table row has a finished run yet: every section below says what is missing."]
-    b, w, a = _counts(rep, "ours_position")
-    seeds = sorted(set(int(s) for s in rep["seeds"]))
-    out.append(f"We re-ran {len(rep)} table rows of the original report with corrected code "
-               f"({' or '.join(map(str, seeds))} seeds each): our regret is below the published "
-               f"value on {b} rows, holds it within its 95% interval on {w} and is above it "
-               f"on {a}.")
-    for algo, name in ALGORITHMS:
-        part = rep[rep["algorithm"] == algo]
-        if part.empty:
-            continue
-        ratio = (part["ours_mean"] / part["published"]).astype(float)
-        ratio = ratio[ratio.map(math.isfinite)]
-        pb, pw, pa = _counts(part, "ours_position")
-        if not ratio.empty:
-            out.append(f"{name}: our regret is {ratio.min():.2f}–{ratio.max():.2f}× the "
-                       f"published value over its {len(part)} rows ({pb} below, {pw} within, "
-                       f"{pa} above).")
-    run = rep[rep["replica_ci"].map(lambda c: c is not None)]
-    if not run.empty:
-        held = int((run["replica_position"] == "within").sum())
-        out.append(f"Run as the original's code ran, all its defects at once, the replica holds "
-                   f"the published value within its interval on {held} of {len(run)} rows.")
-    if claims:
-        out.append(_claims_sentence(claims, replica_claims))
-    dead = rep[rep["never_learned"] > 0]
-    if not dead.empty:
-        out.append(_never_learned(store, dead))
-    out += _ablation_sentence(store) + _timing_sentence(store)
+    out = [s for s in (_replica_finding(f.parts),) if s]
+    out += [_corrected_finding(p, replica=any(q.replica_rows for q in f.parts)) for p in f.parts]
+    out += [s for s in (_defects_finding(f.defects), *_claims_findings(f.claims, refs),
+                        _unexplained_finding(f.unexplained), *_stuck_findings(f.stuck, refs)) if s]
     return out
 
 
-def _claims_sentence(claims: list[Claim], replica_claims: list[Claim] | None) -> str:
-    """'Of 33 claims of the original, one check each (after Holm's adjustment), our
-    corrected runs confirm 8, refute 6, find 3 equivalent and leave 16 undecided (4 of them
-    not testable here, 2 awaiting runs); read on both codes: ...'."""
-    n = {v: sum(c.verdict == v for c in claims) for v in OUTCOMES}
-    untestable = sum(c.reason.startswith("not testable") for c in claims)
-    waiting = sum(c.reason.startswith("awaiting") for c in claims)
-    why = [f"{untestable} of them not testable from these runs"] if untestable else []
-    why += [f"{waiting} awaiting runs"] if waiting else []
-    text = (f"Of {len(claims)} claims of the original, one check each (headline verdicts, "
-            f"after Holm's adjustment), our corrected runs confirm {n['confirmed']}, refute "
-            f"{n['refuted']}, find {n['equivalent']} equivalent and leave "
-            f"{n['inconclusive']} undecided" + (f" ({', '.join(why)})" if why else ""))
-    if checkable_claims(claims, replica_claims or []):
-        by = {c.id: c for c in replica_claims or []}
-        read = [reading(c.kind, c.verdict, by[c.id].verdict if c.id in by else None)
-                for c in claims]
-        counts = [(r, read.count(r)) for r in READINGS if read.count(r)]
-        text += "; read on both codes: " + and_list(f"{k} {r}" for r, k in counts)
-    return text + "."
+def _replica_finding(parts: tuple[PartFacts, ...]) -> str | None:
+    """'Run as the original's code ran ..., its published regrets come back: ...'."""
+    ran = [p for p in parts if p.replica_rows]
+    if not ran:
+        return None
+    held, rows = sum(p.replica_held for p in ran), sum(p.replica_rows for p in ran)
+    verb = "come back" if 2 * held > rows else "do not come back"
+    return (f"Run as the original's code ran (our replica of its listings, every defect on), "
+            f"its published regrets {verb}: the replica's 95% interval holds the published "
+            f"value on " + and_list(f"{p.replica_held} of {p.replica_rows} {p.name} rows"
+                                    for p in ran) + ".")
 
 
-def _ablation_sentence(store: RunStore) -> list[str]:
-    """The single change of the ablations that moves regret most (none without ablations)."""
-    eff = ablation_effects(store)
-    eff = eff[eff["single"].astype(bool)]
-    if eff.empty:
+def _ratio(p: PartFacts) -> str:
+    return (f"{p.ratio_low:.2f}–{p.ratio_high:.2f}×" if math.isfinite(p.ratio_low) else "–")
+
+
+def _corrected_finding(p: PartFacts, replica: bool) -> str:
+    """What correcting the code does to one algorithm's rows."""
+    seeds = " or ".join(map(str, p.seeds))
+    if p.below == p.rows or p.above == p.rows:
+        side = "below" if p.below == p.rows else "above"
+        return (f"With the defects corrected, {p.name}'s regret is {_ratio(p)} the published "
+                f"values, {side} them on all {p.rows} rows"
+                + (": the published numbers are those of the original's defects" if replica
+                   and 2 * p.replica_held > p.replica_rows else "") + ".")
+    if 2 * p.within > p.rows:
+        both = replica and 2 * p.replica_held > p.replica_rows
+        return (f"{p.name}'s corrected rows hold the published value on {p.within} of "
+                f"{p.rows} rows ({_ratio(p)} of it)"
+                + (f": they agree with either code, and at {seeds} seeds they cannot tell the "
+                   "two apart" if both else "") + ".")
+    return (f"With the defects corrected, {p.name}'s regret is {_ratio(p)} the published "
+            f"values: below them on {p.below} of {p.rows} rows, within our interval on "
+            f"{p.within}, above on {p.above}.")
+
+
+def _defects_finding(defects: tuple[DefectCost, ...]) -> str | None:
+    """Each defect named, with what it costs alone; the costliest first."""
+    if not defects:
+        return None
+    items = []
+    for d in sorted(defects, key=lambda d: -abs(d.largest)):
+        lo, hi = min(d.effects), max(d.effects)
+        span = fmt_pct(lo) if len(d.effects) == 1 else f"{fmt_pct(lo)} to {fmt_pct(hi)}"
+        said = (f"{d.decided} of {d.comparisons} comparisons decided after Holm's adjustment, "
+                f"the largest {fmt_pct(d.largest)} in {d.largest_where}'s configuration on "
+                f"{d.largest_env}" if d.decided else
+                f"no comparison of {d.comparisons} decided after Holm's adjustment")
+        reach = (f"; alone it brings {and_list(d.reaches)} to the published value"
+                 if d.reaches else "")
+        items.append(f"({d.number}) {d.name}: {span} ({said}){reach}")
+    return ("Switched on one at a time in runs of ours, the original's defects change regret "
+            "by: " + "; ".join(items) + ".")
+
+
+_VERDICT_WORDS = {"confirmed": "confirmed", "refuted": "refuted",
+                  "equivalent": "no difference beyond the margin", "inconclusive": "undecided"}
+
+
+def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str]:
+    """The original's conclusions that our runs support, then those they contradict, each in
+    its own words with the env(s) it is checked on, and how the same checks come out on the
+    original's own code (the replica); the undecided counted."""
+    if not claims:
         return []
-    biggest = eff.loc[eff["effect"].map(lambda e: abs(e.estimate)).idxmax()]
-    d = biggest["defect"]
-    what = (f"defect {int(d)} ({DEFECT_NAMES[int(d)]})" if is_number(d)
-            else f"'{biggest['variant']}' (a choice, not a defect)")
-    return [f"Of the ablations, switching on {what} alone changes regret most: "
-            f"{fmt_pct(biggest['effect'].estimate)} on {biggest['env']}, in "
-            f"{_configuration(store, biggest['reference'])} ({biggest['direction']})."]
+    out = []
+    for holds, head in ((True, "Of the original's conclusions, our corrected runs support"),
+                        (False, "They contradict")):
+        mine = [c for c in claims if c.holds is holds]
+        if not mine:
+            continue
+        items = []
+        for words in dict.fromkeys(c.words for c in mine):
+            same = [c for c in mine if c.words == words]
+            envs = [c.section.split(" on ")[-1] + ("" if c.ours in ("confirmed", "refuted")
+                                                   else f", {_VERDICT_WORDS[c.ours]}")
+                    for c in same]
+            items.append(f"“{words}” ({'; '.join(envs)})")
+        out.append(f"{head} " + and_list(items) + _replica_clause(mine) + ".")
+    open_ = sum(c.holds is None for c in claims)
+    if open_ == len(claims):
+        return [f"All {len(claims)} checks of the original's conclusions stay undecided at "
+                f"these seeds ({refs.ref('claims')} says what each would need)."]
+    if open_ and out:
+        out[0] = (f"Of {len(claims)} checks of the original's conclusions, {open_} stay "
+                  f"undecided at these seeds ({refs.ref('claims')} says what each would "
+                  f"need); our corrected runs support" + out[0].split("support", 1)[1])
+    return out
+
+
+def _replica_clause(mine: list[ClaimFact]) -> str:
+    """'; on the original's own code, “...” (Acrobot-v1) comes out the same and the rest are
+    undecided' ('' when the replica checks none of them)."""
+    checked = [c for c in mine if c.replica is not None]
+    if not checked:
+        return ""
+    same = [c for c in checked if c.reading in ("true of both codes", "true of neither")]
+    undecided = sum(c.reading == "undecided" for c in checked)
+    turned = len(checked) - len(same) - undecided
+    if not same and not turned:
+        return "; on the original's own code (the replica) none of them is decided either way"
+    said = ([and_list(f"“{c.words}” ({c.section.split(' on ')[-1]})" for c in same)
+             + f" {'comes' if len(same) == 1 else 'come'} out the same"] if same else [])
+    said += [f"{turned} {'turns' if turned == 1 else 'turn'} the other way"] if turned else []
+    said += [f"{undecided} {'is' if undecided == 1 else 'are'} undecided"] if undecided else []
+    return "; on the original's own code (the replica) " + and_list(said)
+
+
+def _unexplained_finding(rows: tuple[Unexplained, ...]) -> str | None:
+    """'Three published values are explained by no defect we know: T1.3 and T1.4, ... short,
+    and T3.3, ...'."""
+    if not rows:
+        return None
+    short = [r for r in rows if r.side == "below"]
+    over = [r for r in rows if r.side == "above"]
+    parts = []
+    if short:
+        gaps = sorted(r.gap for r in short)
+        parts.append(f"{and_list(r.row for r in short)}, which even all defects at once leave "
+                     f"{_span(gaps)} short")
+    if over:
+        gaps = sorted(r.gap for r in over)
+        parts.append(f"{and_list(r.row for r in over)}, which the original's code overshoots by "
+                     f"at least {_span(gaps)}")
+    n = len(rows)
+    return (f"{number_word(n)} published value{'' if n == 1 else 's'} "
+            f"{'is' if n == 1 else 'are'} explained by no defect we know: "
+            + ", and ".join(parts) + ".")
+
+
+def _span(values: list[float]) -> str:
+    """'34.1–39.8k' or '12.4k'."""
+    lo, hi = fmt_regret(values[0]), fmt_regret(values[-1])
+    return lo if lo == hi else f"{lo[:-1]}–{hi}"
+
+
+def _stuck_findings(s: StuckFacts, refs: Numbering) -> list[str]:
+    """Which seeds never learn and how often; then what the diagnosis says about why."""
+    if not (s.wide or s.rows):
+        runs, seeds, _ = s.dqn
+        return ([f"Every seed learns: none of the table rows or wider runs has a seed that "
+                 f"never reaches the goal ({seeds:,} Dueling DQN seeds among them)."]
+                if runs else [])
+    figs = dict.fromkeys(label.split(",")[0] for label, _, _ in s.wide)
+    where = [and_list(f"{k} of {n} {label.split(', ', 1)[-1]}" for label, k, n in s.wide
+                      if label.startswith(fig + ",")) + f" in {fig}'s wider runs" for fig in figs]
+    for n in sorted({m for _, k, m in s.rows if k == 1}):
+        ones = [r for r, k, m in s.rows if k == 1 and m == n]
+        where.append(f"1 of {n} in {'each of ' if len(ones) > 1 else ''}{and_list(ones)}")
+    where += [f"{k} of {n} in {row}" for row, k, n in s.rows if k != 1]
+    runs, seeds, dqn = s.dqn
+    dqn_text = (f"; no Dueling DQN seed of {seeds:,} does" if runs and not dqn else
+                f"; {dqn} of {seeds:,} Dueling DQN seeds do" if runs else "")
+    first = ("Some REINFORCE seeds never learn (every episode at the worst return): "
+             + and_list(where) + dqn_text + ".")
+    text = ""
+    if s.first_success is not None and s.collapse is not None:
+        if s.collapse > s.first_success:
+            text += (f"What they lack is an early success, not a policy that collapsed too "
+                     f"soon: seeds that learn first reach the goal by episode "
+                     f"{s.first_success:.0f} (median), a stuck seed's policy collapses only "
+                     f"at episode {s.collapse:.0f} (median)")
+            if s.spread_still_fail:
+                text += ", and with an entropy bonus that keeps it spread out it still fails"
+        else:
+            text += (f"A stuck seed's policy collapses (median episode {s.collapse:.0f}) "
+                     f"before the learners' first success (median episode "
+                     f"{s.first_success:.0f})")
+    if s.best_change is not None:
+        change, k, n, learners, base = s.best_change
+        text += (f"{'; o' if text else 'O'}f the changes tried, {change} leaves fewest "
+                 f"stuck ({k} of {n}), at "
+                 f"{learners / base:.1f}× the learners' regret")
+    return [first] + ([text + f" ({refs.ref('entropy')}, {refs.ref('fail-rates')})."]
+                      if text else [])
 
 
 def _timing_sentence(store: RunStore) -> list[str]:
@@ -171,39 +304,3 @@ def _timing_sentence(store: RunStore) -> list[str]:
     return [f"The {fmt_count(sum(n for _, n, _ in times), 'trained run')} took "
             f"{fmt_minutes(sum(t for _, _, t in times))} min of training, summed "
             f"({', '.join(f'{part} {fmt_minutes(t)}' for part, _, t in times)}){wall}."]
-
-
-def _never_learned(store: RunStore, dead: pd.DataFrame) -> str:
-    """'2 seeds in 2 rows never learn (Table 12: 1 of 5 each in T7.2 and T8.4); without them
-    those rows' regret falls from ... to ..., against the published ...; in the wider figure
-    runs 5 of 20 do (Figure 6, without baseline) ...'."""
-    most = int(dead["never_learned"].max())
-    top = dead[dead["never_learned"] == most]
-    where = (f"{most} of {int(top['seeds'].iloc[0])} each in {and_list(top['name'])}"
-             if len(top) > 1 else f"most in {top['name'].iloc[0]}, {most} of "
-             f"{int(top['seeds'].iloc[0])}")
-    fails = [never_learned_regrets(store, r) for r in dead["run_id"]]
-    falls = and_list(f"from {fmt_regret(f.regret_all)} to {fmt_regret(f.regret_alive)}"
-                     if not math.isnan(f.regret_alive) else
-                     f"from {fmt_regret(f.regret_all)} (no seed learns)"
-                     for f in fails if f is not None)
-    wide = [(fig, row["variant"], never_learned_regrets(store, str(r))) for fig in SEED_FIGURES
-            for r, row in many_seed_runs(store, fig).iterrows()]
-    failed = [(fig, v, f) for fig, v, f in wide if f is not None and f.dead]
-    more = ("" if not failed else "; in the wider figure runs " + and_list(
-        f"{f.dead} of {f.seeds} do (Figure {fig}, {v})" for fig, v, f in failed))
-    return (f"{fmt_count(int(dead['never_learned'].sum()), 'seed')} in "
-            f"{fmt_count(len(dead), 'row')} never learn (Table 12: {where}); without them "
-            f"{'that row' if len(dead) == 1 else 'those rows'}' regret falls {falls}, against "
-            f"the published {and_list(fmt_regret(p) for p in dead['published'])}{more}.")
-
-
-def _configuration(store: RunStore, run_id: str) -> str:
-    """'Table 3 row 3's configuration' (or the run's label) for the run an ablation changes."""
-    if run_id in store.runs.index:
-        r = store.runs.loc[run_id]
-        if is_number(r["table"]):
-            return f"Table {int(r['table'])} row {int(r['row'])}'s configuration"
-        if is_number(r["figure"]):
-            return f"Figure {int(r['figure'])}'s configuration"
-    return "its configuration"

@@ -40,10 +40,11 @@ from rlstudy.report.text import (
     interval_text,
 )
 from rlstudy.report.verdicts import at_least
-from rlstudy.stats import Interval, is_number, t_interval, welch_interval
+from rlstudy.stats import Interval, exact_interval, is_number, t_interval, welch_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
            "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
+           "all_learn_note",
            "Failures", "never_learned_regrets", "failure_table", "solved_table",
            "other_runs_table", "missing_runs", "REPLICA"]
 
@@ -206,9 +207,16 @@ class Failures:
     regret_all: float
     regret_alive: float
 
+    @property
+    def rate(self) -> Interval:
+        """The fraction of seeds that never learn, with its exact 95% interval."""
+        return exact_interval(self.dead, self.seeds)
+
     def text(self) -> tuple[str, str]:
-        """('1 of 5', '128.6k / 98.2k')."""
-        return (f"{self.dead} of {self.seeds}",
+        """('1 of 5 (1–72%)', '128.6k / 98.2k'): the seeds that never learn with the exact
+        interval of their fraction, and the mean regret with all seeds / without them."""
+        ci = self.rate
+        return (f"{self.dead} of {self.seeds} ({100 * ci.low:.0f}–{100 * ci.high:.0f}%)",
                 f"{fmt_regret(self.regret_all)} / {fmt_regret(self.regret_alive)}")
 
 
@@ -250,6 +258,23 @@ def failure_table(store: RunStore) -> pd.DataFrame:
         columns=["Row", "Configuration", "Seeds that never learn: ours / replica",
                  "Ours: all seeds / without them", "Replica: all seeds / without them",
                  "Published"])
+
+
+def all_learn_note(store: RunStore) -> str:
+    """'Every other table row (21 of 27) learns on all its seeds, ours and the replica's; with
+    no failure in 5 seeds the fail rate may still be up to 52% (exact 95% interval).'
+    ('' without such rows)."""
+    rep = reproduction(store)
+    clean = [int(r["seeds"]) for _, r in rep.iterrows()
+             if all(f is None or not f.dead for f in (never_learned_regrets(store, r["run_id"]),
+                    never_learned_regrets(store, r["replica_run_id"])))]
+    if not clean:
+        return ""
+    fewest = min(clean)
+    return (f"{'Every other' if len(clean) < len(rep) else 'Every'} table row ({len(clean)} of "
+            f"{len(rep)}) learns on all its seeds, ours and the replica's; with no failure in "
+            f"{fewest} seeds the fail rate may still be up to "
+            f"{100 * exact_interval(0, fewest).high:.0f}% (exact 95% interval).")
 
 
 def return_range(env: str) -> tuple[float, float] | None:

@@ -16,7 +16,8 @@ import numpy as np
 
 from rlstudy.stats import Interval
 
-__all__ = ["fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr", "fmt_minutes", "fmt_bar",
+__all__ = ["number_word",
+           "fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr", "fmt_minutes", "fmt_bar",
            "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "fmt_count", "interval_text",
            "bounds_text", "minus", "and_list"]
 
@@ -78,6 +79,13 @@ def fmt_episodes(x: Any) -> str:
 def fmt_count(n: int, noun: str) -> str:
     """A count with its noun: '1 run', '18 runs'."""
     return f"{n:,} {noun}{'' if n == 1 else 's'}"
+
+
+def number_word(n: int) -> str:
+    """'Three' for a count that starts a sentence (one to ten), else its digits."""
+    words = ("Zero", "One", "Two", "Three", "Four", "Five", "Six", "Seven", "Eight", "Nine",
+             "Ten")
+    return words[n] if 0 <= n < len(words) else f"{n:,}"
 
 
 def and_list(items: Iterable[str]) -> str:

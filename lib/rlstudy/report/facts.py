@@ -1,0 +1,266 @@
+"""The report's headline facts, computed once per build into frozen dataclasses: how each
+algorithm's table rows sit against the published values (ours and the replica's), what each
+defect of the original's code costs alone, the original's claims with their verdicts on both
+codes, the published values no defect explains, and the seeds that never learn. The summary
+words these facts (:mod:`rlstudy.report.summary`) and computes nothing of its own.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from rlstudy.report.ablations import ablation_effects, ablation_runs
+from rlstudy.report.claims import Claim
+from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
+from rlstudy.report.explain import checked_claims
+from rlstudy.report.original import ALGORITHMS, DEFECTS
+from rlstudy.report.plan import reading, supports
+from rlstudy.report.store import RunStore, many_seed_runs
+from rlstudy.report.tables import never_learned_regrets, reproduction, run_label
+from rlstudy.stats import is_number, t_interval
+
+__all__ = ["PartFacts", "DefectCost", "ClaimFact", "Unexplained", "StuckFacts", "Facts",
+           "report_facts", "claim_words", "covered_runs"]
+
+
+@dataclass(frozen=True)
+class PartFacts:
+    """One algorithm's table rows: how many, their seeds, ours below / within / above the
+    published value (95% t interval), the range of ours / published, and the rows the
+    replica ran and the rows whose published value its interval holds."""
+
+    algorithm: str
+    name: str
+    rows: int
+    seeds: tuple[int, ...]
+    below: int
+    within: int
+    above: int
+    ratio_low: float
+    ratio_high: float
+    replica_rows: int
+    replica_held: int
+
+
+@dataclass(frozen=True)
+class DefectCost:
+    """One defect switched on alone in runs of ours: its comparisons, the effects on regret
+    (fractions of the run it changes), the comparisons that decide after Holm's adjustment,
+    the largest effect's env and configuration ('T3.3'), and the table rows whose published
+    value the defect's run alone holds in its 95% interval."""
+
+    number: int
+    name: str
+    algorithm: str
+    comparisons: int
+    effects: tuple[float, ...]
+    decided: int
+    largest: float
+    largest_env: str
+    largest_where: str
+    reaches: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class ClaimFact:
+    """One claim of the original: its words, its section, its headline verdicts on our runs
+    and the replica's (None: not checked there), and the plain reading of the pair."""
+
+    id: str
+    words: str
+    section: str
+    ours: str
+    replica: str | None
+    reading: str
+    holds: bool | None  # True: our runs support it; False: they contradict it; None: neither
+
+
+@dataclass(frozen=True)
+class Unexplained:
+    """A published value outside the replica's interval that our run does not hold either:
+    the row, the side the replica is on ('below': all defects at once leave it short) and the
+    gap from the replica's interval to the published value."""
+
+    row: str
+    side: str
+    gap: float
+
+
+@dataclass(frozen=True)
+class StuckFacts:
+    """Seeds that never learn: per wider figure run (label, stuck, seeds), per table row
+    with any (row, stuck, seeds), Dueling DQN's (runs, seeds, stuck), the learners' median
+    first success and the stuck seeds' median collapse (episodes, None: none), whether the
+    stuck seeds of a run whose policy stays spread out (an entropy bonus) still fail, and
+    the change that leaves fewest stuck with its count and its learners' regret against the
+    unchanged run's."""
+
+    wide: tuple[tuple[str, int, int], ...]
+    rows: tuple[tuple[str, int, int], ...]
+    dqn: tuple[int, int, int]
+    first_success: float | None
+    collapse: float | None
+    spread_still_fail: bool
+    best_change: tuple[str, int, int, float, float] | None
+
+
+@dataclass(frozen=True)
+class Facts:
+    """Everything the summary says, computed once."""
+
+    parts: tuple[PartFacts, ...]
+    defects: tuple[DefectCost, ...]
+    claims: tuple[ClaimFact, ...]
+    unexplained: tuple[Unexplained, ...]
+    stuck: StuckFacts
+
+
+def covered_runs(store: RunStore) -> set[str]:
+    """The runs a section of the report covers beyond the original's tables and figures: the
+    ablations', the diagnosis's and the study's extras (the rest are "other runs")."""
+    return ablation_runs() | diagnosis_runs() | study_extras(store)
+
+
+def claim_words(text: str) -> str:
+    """The claim's words without its trailing reference: 'Type 1 has lower regret than type 2
+    (Tables 1, 2).' -> 'Type 1 has lower regret than type 2'."""
+    return re.sub(r"\s*\([^()]*\)\.?$", "", text.strip()).rstrip(".")
+
+
+def _parts(rep: pd.DataFrame) -> tuple[PartFacts, ...]:
+    out = []
+    for algo, name in ALGORITHMS:
+        part = rep[rep["algorithm"] == algo] if not rep.empty else rep
+        if part.empty:
+            continue
+        ratio = (part["ours_mean"] / part["published"]).astype(float)
+        ratio = ratio[ratio.map(math.isfinite)]
+        ran = part[part["replica_ci"].map(lambda c: c is not None)]
+        b, w, a = (int((part["ours_position"] == k).sum()) for k in ("below", "within", "above"))
+        out.append(PartFacts(
+            algo, name, len(part), tuple(sorted({int(s) for s in part["seeds"]})), b, w, a,
+            float(ratio.min()) if len(ratio) else math.nan,
+            float(ratio.max()) if len(ratio) else math.nan,
+            len(ran), int((ran["replica_position"] == "within").sum())))
+    return tuple(out)
+
+
+def _where(store: RunStore, rep: pd.DataFrame, run_id: str) -> str:
+    """'T3.3' for a table row's run, 'Figure 5' for a figure's, else the run's label."""
+    named = rep[rep["run_id"] == run_id] if not rep.empty else rep
+    if len(named):
+        return str(named["name"].iloc[0])
+    if run_id in store.runs.index and is_number(store.runs.loc[run_id, "figure"]):
+        return f"Figure {int(store.runs.loc[run_id, 'figure'])}"
+    return run_label(store.runs.loc[run_id]) if run_id in store.runs.index else run_id
+
+
+def _reaches(store: RunStore, rep: pd.DataFrame, variant_run: str, reference: str) -> list[str]:
+    """The table row of ``reference`` when our corrected run misses its published value and
+    ``variant_run`` (one defect switched on, same episodes) moves towards it and holds it in
+    its 95% interval; else nothing."""
+    row = rep[rep["run_id"] == reference] if not rep.empty else rep
+    if row.empty or variant_run not in store.returns:
+        return []
+    r = row.iloc[0]
+    regrets = store.seed_regrets(variant_run)
+    if (r["ours_position"] == "within" or regrets.size < 2
+            or store.matrix(variant_run).shape[1] != int(r["episodes"])):
+        return []
+    ci, pub = t_interval(regrets), float(r["published"])
+    closer = abs(ci.estimate - pub) < abs(float(r["ours_mean"]) - pub)
+    return [str(r["name"])] if closer and ci.low <= pub <= ci.high else []
+
+
+def _defects(store: RunStore, rep: pd.DataFrame) -> tuple[DefectCost, ...]:
+    eff = ablation_effects(store)
+    eff = eff[eff["single"].astype(bool) & eff["defect"].map(is_number)] if not eff.empty else eff
+    out = []
+    for d in DEFECTS:
+        mine = eff[eff["defect"].map(lambda x, n=d.number: is_number(x) and int(x) == n)]
+        if mine.empty:
+            continue
+        est = [float(e.estimate) for e in mine["effect"]]
+        k = int(np.argmax(np.abs(est)))
+        top = mine.iloc[k]
+        reaches = sorted({name for _, r in mine.iterrows()
+                          for name in _reaches(store, rep, str(r["run"]), str(r["reference"]))})
+        algo = str(store.runs.loc[top["reference"], "algorithm"])
+        out.append(DefectCost(d.number, d.name, algo, len(mine), tuple(est),
+                              int((mine["holm_direction"] != "inconclusive").sum()), est[k],
+                              str(top["env"]), _where(store, rep, str(top["reference"])),
+                              tuple(reaches)))
+    return tuple(out)
+
+
+def _claims(claims: list[Claim], replica: list[Claim] | None) -> tuple[ClaimFact, ...]:
+    by = checked_claims(replica or [])
+    out = []
+    for c in claims:
+        q = by.get(c.id)
+        out.append(ClaimFact(c.id, claim_words(c.text), c.section, c.verdict,
+                             q.verdict if q else None,
+                             reading(c.kind, c.verdict, q.verdict if q else None),
+                             supports(c.kind, c.verdict)))
+    return tuple(out)
+
+
+def _unexplained(rep: pd.DataFrame) -> tuple[Unexplained, ...]:
+    out = []
+    for _, r in rep.iterrows() if not rep.empty else ():
+        side = r["replica_position"]
+        if side not in ("below", "above") or r["ours_position"] == "within":
+            continue
+        ci, pub = r["replica_ci"], float(r["published"])
+        out.append(Unexplained(str(r["name"]), side,
+                               abs((ci.high if side == "below" else ci.low) - pub)))
+    return tuple(out)
+
+
+def _stuck(store: RunStore, rep: pd.DataFrame) -> StuckFacts:
+    from rlstudy.report.original import SEED_FIGURES
+
+    wide = []
+    for fig in SEED_FIGURES:
+        for run_id, r in many_seed_runs(store, fig).iterrows():
+            f = never_learned_regrets(store, str(run_id))
+            if f is not None and f.dead:
+                wide.append((f"Figure {fig}, {r['variant']}", f.dead, f.seeds))
+    rows = []
+    for _, r in rep.iterrows() if not rep.empty else ():
+        f = never_learned_regrets(store, r["run_id"])
+        if f is not None and f.dead:
+            rows.append((str(r["name"]), f.dead, f.seeds))
+    diag = diagnoses(store)
+    firsts = [c.first_success for d in diag for c in d.courses
+              if c.learned and c.first_success is not None]
+    collapses = [c.collapse for d in diag for c in d.courses
+                 if not c.learned and c.collapse is not None]
+    spread = any(any(not c.learned for c in d.courses)
+                 and all(c.collapse is None for c in d.courses if not c.learned) for d in diag)
+    rates = fail_rates(store)
+    base = {r.run: r for r in rates}
+    tried = [r for r in rates if r.reference is not None and r.learner_regret is not None
+             and r.reference in base and base[r.reference].learner_regret is not None]
+    best = min(tried, key=lambda r: (r.stuck, r.learner_regret.estimate), default=None)  # type: ignore[union-attr]
+    best_change = None
+    if best is not None and best.learner_regret is not None:
+        ref = base[best.reference]  # type: ignore[index]
+        best_change = (best.change, best.stuck, best.seeds, best.learner_regret.estimate,
+                       ref.learner_regret.estimate)  # type: ignore[union-attr]
+    return StuckFacts(tuple(wide), tuple(rows), dqn_stuck(store),
+                      float(np.median(firsts)) if firsts else None,
+                      float(np.median(collapses)) if collapses else None, spread, best_change)
+
+
+def report_facts(store: RunStore, claims: list[Claim],
+                 replica_claims: list[Claim] | None = None) -> Facts:
+    """The headline facts of one build (reads every run once through ``store``)."""
+    rep = reproduction(store)
+    return Facts(_parts(rep), _defects(store, rep), _claims(claims, replica_claims),
+                 _unexplained(rep), _stuck(store, rep))
