@@ -139,9 +139,9 @@ def test_variance_sentence_follows_the_spread():
 
     quiet = spread(60.0)
     assert all("trained critic / none" in s and "(lower)" in s for s in quiet)
-    assert all("changes the answer" in s for s in quiet)
+    assert all("answers otherwise than the trained one" in s for s in quiet)
     same = spread(1.0)
-    assert all("gives the same answer" in s for s in same)
+    assert all("answers as the trained one does" in s for s in same)
 
 
 def test_gap_sentence_finds_the_variant_at_the_published_regret():

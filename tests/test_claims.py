@@ -107,3 +107,4 @@ def test_holm_sets_the_headline_and_the_table_shows_both():
     table = C.claims_table(family)
     assert list(table.columns) == ["Claim", "The original", "Our estimate [95% CI]", "Test",
                                    "p / Holm", "Verdict", "Unadjusted"]
+

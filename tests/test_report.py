@@ -588,3 +588,20 @@ def test_a_best_row_claim_is_decided_on_its_fresh_seeds_once_they_are_run(tmp_pa
     assert best and all(not c.reason.startswith("awaiting") for c in best)
     assert all(c.sentence.startswith("On fresh seeds") for c in best)
     assert all(any(r.endswith("-fresh") for r in c.runs) for c in best)
+
+
+def test_every_inference_of_the_original_is_checked_or_says_why_not(store):
+    """The appendix's list: each inference names checks that exist, or why none does; and
+    every check the report runs covers some inference."""
+    from rlstudy.report.original import INFERENCES
+
+    ids = {c.id for c in R.check_claims(store)}
+    named = {cid for inf in INFERENCES for cid in inf.checks}
+    matched = {f"reinforce-{env}/baseline-matched" for env in ("cartpole", "acrobot")}
+    assert named - ids <= matched, named - ids  # those need the matched ablation runs
+    assert ids <= named, ids - named
+    assert all(bool(inf.checks) != bool(inf.untested) for inf in INFERENCES)
+    table = R.inferences_table(R.check_claims(store))
+    assert len(table) == len(INFERENCES)
+    assert table["Checked by (our verdict)"].str.startswith("not tested: ").sum() == sum(
+        not inf.checks for inf in INFERENCES)

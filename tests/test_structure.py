@@ -103,3 +103,22 @@ def test_the_report_imports_no_torch():
         if _side(name) == "report":
             text = path.read_text()
             assert "import torch" not in text, name
+
+
+def test_report_modules_import_only_those_above_them_in_the_package_docstring():
+    """rlstudy/report/__init__.py lists its modules so that each imports only modules named
+    before it: the list is the map, and it stays true."""
+    import ast
+    import re
+
+    root = Path(__file__).resolve().parents[1] / "lib/rlstudy/report"
+    doc = ast.get_docstring(ast.parse((root / "__init__.py").read_text())) or ""
+    order = [m for m in re.findall(r"``(\w+)``", doc) if (root / f"{m}.py").exists()]
+    modules = {p.stem for p in root.glob("*.py")} - {"__init__"}
+    assert set(order) == modules, modules ^ set(order)
+    for i, m in enumerate(order):
+        for node in ast.walk(ast.parse((root / f"{m}.py").read_text())):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith(
+                    "rlstudy.report."):
+                dep = node.module.rsplit(".", 1)[1]
+                assert order.index(dep) < i, f"{m} imports {dep}, listed after it"

@@ -5,7 +5,7 @@ takes ``ax=None`` and returns the Axes; none reads files."""
 from __future__ import annotations
 
 import io
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from typing import Any, Literal
 
 import matplotlib.pyplot as plt
@@ -15,16 +15,29 @@ import seaborn as sns
 
 from rlstudy.metrics import returns_matrix
 
-__all__ = ["plot_learning_curves", "plot_forest", "spread_labels", "plot_scatter", "render_math"]
+__all__ = ["PALETTE", "palette", "plot_learning_curves", "plot_forest", "spread_labels",
+           "plot_scatter", "render_math"]
+
+
+#: Paul Tol's "bright" qualitative scheme: seven hues a colour-blind reader tells apart (no two
+#: shades of one hue), in the order curves take them
+PALETTE = ("#4477AA", "#EE6677", "#228833", "#CCBB44", "#66CCEE", "#AA3377", "#BBBBBB")
+
+
+def palette(n: int) -> list[str]:
+    """The first ``n`` colours of :data:`PALETTE` (cycling past seven)."""
+    return [PALETTE[k % len(PALETTE)] for k in range(max(n, 1))]
 
 
 def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
                          title: str | None = None, smooth: int = 1,
                          optimal: float | None = None,
                          band: Literal["ci", "std"] = "ci",
-                         limits: tuple[float, float] | None = None) -> plt.Axes:
+                         limits: tuple[float, float] | None = None,
+                         banded: Collection[str] | None = None) -> plt.Axes:
     """One line per label: mean return over seeds with a band: ``ci`` the 95% t interval of
-    the mean (two curves whose bands do not overlap differ), ``std`` ±1 std across seeds.
+    the mean (two curves whose bands do not overlap differ), ``std`` ±1 std across seeds;
+    ``banded``: the labels that get a band (None: all).
 
     ``curves`` maps a label to a tidy returns frame (seed, episode, return). ``smooth`` > 1
     applies a trailing moving average of that many episodes to each seed first.
@@ -35,8 +48,7 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
 
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
-    palette = sns.color_palette("colorblind", n_colors=max(len(curves), 1))
-    for color, (label, returns) in zip(palette, curves.items()):
+    for color, (label, returns) in zip(palette(len(curves)), curves.items()):
         seeds, m = returns_matrix(returns)
         if smooth > 1:
             kernel = np.ones(smooth) / smooth
@@ -52,7 +64,8 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
         low, high = mean - half, mean + half
         if limits is not None:
             low, high = np.clip(low, *limits), np.clip(high, *limits)
-        ax.fill_between(episodes, low, high, color=color, alpha=0.2, linewidth=0)
+        if banded is None or label in banded:
+            ax.fill_between(episodes, low, high, color=color, alpha=0.2, linewidth=0)
     if optimal is not None:
         ax.axhline(optimal, color="grey", linestyle=":", linewidth=1)
     ax.set_xlabel("episode")
@@ -147,24 +160,29 @@ def _label_points(ax: plt.Axes, x: np.ndarray, y: np.ndarray, names: Sequence[st
 
 
 def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
-                 xlabel: str = "published", ylabel: str = "ours", log: bool = True) -> plt.Axes:
+                 xlabel: str = "published", ylabel: str = "ours", log: bool = True,
+                 limits: tuple[float, float] | None = None,
+                 colors: Sequence[str] | None = None) -> plt.Axes:
     """Ours against published, one colour per series (label -> frame with columns x, y,
     low, high, name): each point with its interval as a vertical bar and the line y = x.
     The first series' points are named; a later series' point is joined to the first
     series' point of the same name by a thin line (same x), so each row is read once. A bar
-    cut at the axis ends in a triangle."""
+    cut at the axis ends in a triangle. ``limits``: both axes' range (default: the data's,
+    widened 1.6× each way); ``colors``: one per series (default: :func:`palette`)."""
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 6))
-    palette = sns.color_palette("colorblind", n_colors=max(len(points), 1))
+    colors = list(colors) if colors is not None else palette(len(points))
     frames = [df for df in points.values() if not df.empty]
     lo = hi = 1.0
     if frames:
         values = np.concatenate([np.r_[df["x"].to_numpy(float), df["y"].to_numpy(float)]
                                  for df in frames])
         lo, hi = values.min() / 1.6, values.max() * 1.6
+    if limits is not None:
+        lo, hi = limits
     first = next(iter(points.values()), pd.DataFrame())
     anchor = dict(zip(first.get("name", []), first.get("y", [])))
-    for k, (color, (label, df)) in enumerate(zip(palette, points.items())):
+    for k, (color, (label, df)) in enumerate(zip(colors, points.items())):
         if df.empty:
             continue
         raw_low = df["low"].to_numpy(float)
@@ -189,19 +207,24 @@ def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)
     if log:
-        from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        for axis in (ax.xaxis, ax.yaxis):  # ticks at 1, 2, 5 x 10^k, written 20k, 50k, 100k
-            axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-            axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v / 1000:g}k" if v >= 1000
-                                                   else f"{v:g}"))
-            axis.set_minor_formatter(NullFormatter())
+        _log_axes(ax)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.legend(loc="upper left", frameon=True, fontsize=8)
     return ax
+
+
+def _log_axes(ax: plt.Axes) -> None:
+    """Both axes logarithmic, ticked at 1, 2, 5 × 10^k and written 20k, 50k, 100k."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v / 1000:g}k" if v >= 1000
+                                               else f"{v:g}"))
+        axis.set_minor_formatter(NullFormatter())
 
 
 def render_math(tex: str, fontsize: float = 15, dpi: int = 150) -> bytes:

@@ -24,7 +24,11 @@ __all__ = ["train"]
 def train(cfg: DQNConfig, device: torch.device, progress: Any = False) -> Trained:
     """Train every seed of ``cfg`` in lock-step: each global step, every unfinished seed takes
     one env step and (once its buffer holds more than batch_size transitions) one gradient
-    step; a seed that has played all its episodes leaves the stack."""
+    step; a seed that has played all its episodes leaves the stack.
+
+    Longer than 60 lines on purpose, for now: the loop's steps share a dozen per-seed arrays,
+    and splitting it changes the code the DQN runs' cache key hashes, which retrains all 46
+    of them (about 3 h here); it is split with the speed work, which retrains them anyway."""
     seeds = list(cfg.seeds)
     # load_config fills max_steps with the env's time limit
     envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)  # type: ignore[arg-type]

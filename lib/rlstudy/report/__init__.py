@@ -2,17 +2,18 @@
 ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
 ``python -m rlstudy report``.
 
-Modules, each one concept, imports pointing down the list: ``original`` (the original
-report as data: citation, tables, figures, sections, defects), ``text`` (number formats),
-``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes' reading),
-``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs), ``tables``,
-``method``, ``provenance``, ``claims`` (the checks), ``checks`` (which runs each claim
-reads), ``figures``, ``ablations``, ``explain`` (what explains the original's numbers),
-``numbering`` (our tables' and figures' numbers, by reference), ``findings`` (claims.csv and
-rows.csv), ``diagnosis`` (why seeds never learn), ``facts`` (the headline facts, computed
-once), ``summary`` (the first page: the facts in words), ``conclusions`` (discussion and
-limitations), ``html`` (fragments),
-``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs
+Modules, each one concept, imports pointing up the list: ``original`` (the original
+report as data: citation, tables, figures, sections, defects, inferences), ``text`` (number
+formats), ``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes'
+reading), ``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs),
+``tables``, ``provenance``, ``claims`` (the checks), ``method``, ``checks`` (which runs each
+claim reads), ``figures``, ``ablation_plan`` (which runs each ablation compares),
+``numbering`` (our tables' and figures' numbers, by reference), ``ablations``, ``explain``
+(what explains the original's numbers), ``findings`` (claims.csv and rows.csv),
+``diagnosis`` (why seeds never learn), ``facts`` (the headline facts, computed once),
+``summary`` (the first page: the facts in words), ``conclusions`` (discussion and
+limitations), ``html`` (fragments), ``page`` (the CSS), ``build`` (papermill -> nbconvert ->
+WeasyPrint). Which run belongs
 where comes from each run's meta.json config: ``table`` and ``row`` place it in one of
 Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
 only re-exports.
@@ -47,6 +48,7 @@ from rlstudy.report.explain import (
                                       claims_compared,
                                       compared_sentence,
                                       explain_table,
+                                      inferences_table,
                                       unexplained_sentences,
 )
 from rlstudy.report.facts import covered_runs, report_facts
@@ -64,6 +66,7 @@ from rlstudy.report.html import (
                                       bullets_html,
                                       caption_html,
                                       claims_html,
+                                      claims_summary_html,
                                       equation_html,
                                       figure_html,
                                       html_table,
@@ -75,6 +78,7 @@ from rlstudy.report.html import (
 from rlstudy.report.method import equations, method_settings, method_text, verdict_rule
 from rlstudy.report.numbering import Numbering, report_numbering
 from rlstudy.report.original import (
+                                      ALGORITHMS,
                                       CITATION,
                                       DEFECTS,
                                       SECTIONS,
@@ -121,8 +125,8 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["compared_sentence", "covered_runs", "report_facts", "Numbering",
-           "report_numbering",
+__all__ = ["ALGORITHMS", "inferences_table", "claims_summary_html", "compared_sentence",
+           "covered_runs", "report_facts", "Numbering", "report_numbering",
            "ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",
            "self_contained_html", "Claim", "check_claims", "claims_table",

@@ -227,14 +227,17 @@ def build_report(profile: str = "full", runs_root: str | Path | None = None,
     tmp = {k: Path(tempfile.mkstemp(prefix=".tmp-report-", suffix=f".{k}", dir=out_dir)[1])
            for k in paths}
     try:
-        cwd = Path.cwd()  # papermill runs the notebook there (--cwd .): paths shown below it
+        # papermill runs the notebook in the project root; the notebook resolves its paths
+        # there too (so it reads the same runs opened in JupyterLab from notebooks/)
+        cwd = layout.project_root()
         args = {"input": str(notebook), "output": str(tmp["ipynb"]), "timeout": timeout_s,
                 "parameters": {"runs_dir": relative_path(runs, cwd), "profile": profile,
                                "params_dir": (relative_path(Path(params_dir), cwd)
                                               if params_dir else ""),
                                "findings_dir": relative_path(out_dir, cwd)}}
         log.info("executing %s", notebook)
-        subprocess.run([sys.executable, "-c", _PAPERMILL, json.dumps(args)], check=True)
+        subprocess.run([sys.executable, "-c", _PAPERMILL, json.dumps(args)], check=True,
+                       cwd=cwd)
         nb = normalise_notebook(nbformat.read(tmp["ipynb"], as_version=4),
                                 relative_path(paths["ipynb"], cwd))
         nbformat.write(nb, tmp["ipynb"])

@@ -35,7 +35,7 @@ from rlstudy.report.claims import (
     values_claim,
     with_holm,
 )
-from rlstudy.report.original import SECTIONS, SEED_SOLVED
+from rlstudy.report.original import SECTIONS, SEED_SOLVED, STATED, STATED_WALL_TIME
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import never_learned, return_range, table_rows
 from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
@@ -246,19 +246,22 @@ def _dqn_claims(w: _Wiring) -> None:
         w.add("type1-sooner", text, lambda cid: sooner_claim(
             cid, s, text, w.m(0), w.m(1), w.labels, w.threshold, 100, w.wide or (),
             f"said of Figure {fig}"), w.wide is not None, miss)
-        text = "Both types converge to an episodic return of about 250 (Figure 2)."
+        about = STATED["dqn-cartpole return, about"]
+        text = f"Both types converge to an episodic return of about {about:g} (Figure 2)."
         w.add("about-250", text, lambda cid: about_claim(
             cid, s, text, {la: w.m(0)[:, -100:].mean(axis=1), lb: w.m(1)[:, -100:].mean(axis=1)},
-            250.0, "return over the last 100 episodes", fmt_return, w.wide or (),
-            "about 250, read from Figure 2", limits), w.wide is not None, miss)
+            about, "return over the last 100 episodes", fmt_return, w.wide or (),
+            f"about {about:g}, read from Figure 2", limits), w.wide is not None, miss)
         _solved(w, f"Both types solve CartPole-v1: a last-100 mean return above "
                    f"{w.threshold:g} (Figure {fig}).", "solved, from Figure 2")
     else:
-        text = f"Both types converge after about 600 episodes (Figure {fig}{wide})."
+        around = STATED["dqn-acrobot episodes to converge, around"]
+        text = f"Both types converge after about {around:g} episodes (Figure {fig}{wide})."
         w.add("converge-600", text, lambda cid: about_claim(
             cid, s, text, {la: converged_at(w.m(0), 500.0), lb: converged_at(w.m(1), 500.0)},
-            600.0, "episode where the 100-episode mean reaches its final level (within 25)",
-            fmt_episodes, w.wide or (), "about 600 episodes, read from Figure 3"),
+            around, "episode where the 100-episode mean reaches its final level (within 25; "
+            "the earliest possible is episode 99, counted from 0)",
+            fmt_episodes, w.wide or (), f"about {around:g} episodes, read from Figure 3"),
             w.wide is not None, miss)
     text = f"Type 1 has lower regret than type 2 (Figure {fig}'s configuration{wide})."
     w.add("type1-lower", text, lambda cid: w.regret_claim(cid, text, 0, 1, w.published_pair()),
@@ -284,18 +287,27 @@ def _dqn_row_claims(w: _Wiring) -> None:
     text = "Both types take about the same wall time."
     w.add("wall-time", text, lambda cid: untestable_claim(
         cid, s, text, WALL_TIME_WHY, w.wide or (),
-        "about 20 min each" if w.env == "CartPole-v1" else "30–40 min each"), True, "")
+        STATED_WALL_TIME[w.prefix.rstrip("/")]), True, "")
     if w.env == "Acrobot-v1":
-        many, few = figure_pair(w.store, 4, w.series), w.pair
-        text = "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3)."
-        if many is None or few is None:
-            w.out.append(missing_claim(w.prefix + "smoother", s, text,
-                                       "the runs of Figures 3 and 4"))
-            return
-        w.add("smoother", text, lambda cid: smoother_with_more_seeds(
-            cid, s, text, {la: w.store.matrix(few[0].name), lb: w.store.matrix(few[1].name)},
-            {la: w.store.matrix(many[0].name), lb: w.store.matrix(many[1].name)},
-            (many[0].name, many[1].name), "Figure 4 slightly smoother"), True, "")
+        many = figure_pair(w.store, 4, w.series)
+        _smoother(w, "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3).",
+                  (many[0].name, many[1].name) if many is not None else None,
+                  "the runs of Figures 3 and 4", "Figure 4 slightly smoother")
+
+
+def _smoother(w: _Wiring, text: str, many: tuple[str, str] | None, missing: str,
+              original: str) -> None:
+    """'More seeds give a smoother curve': the figure's own 5-seed runs against ``many``
+    (the same configurations with more seeds)."""
+    la, lb = w.labels
+    few = w.pair
+    if many is None or few is None or many == (few[0].name, few[1].name):
+        w.out.append(missing_claim(w.prefix + "smoother", w.section, text, missing))
+        return
+    w.add("smoother", text, lambda cid: smoother_with_more_seeds(
+        cid, w.section, text,
+        {la: w.store.matrix(few[0].name), lb: w.store.matrix(few[1].name)},
+        {la: w.store.matrix(many[0]), lb: w.store.matrix(many[1])}, many, original), True, "")
 
 
 def _solved(w: _Wiring, text: str, original: str) -> None:
@@ -423,7 +435,8 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
         cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.ids()[1], w.ids()[0]),
         f"said of Figure {fig}"), w.wide is not None, miss)
     if w.env == "Acrobot-v1":
-        for k, label, target in ((1, lb, 200.0), (0, la, 400.0)):
+        for k, label in ((1, lb), (0, la)):
+            target = STATED[f"reinforce-acrobot {label} reaches -100 by episode"]
             text = (f"{label.capitalize()} reaches a return of −100 by about episode "
                     f"{target:.0f} (Figure 6{n}).")
             w.add(f"reach-{target:.0f}", text, _reach(w, text, k, label, target),
@@ -444,10 +457,23 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
             original="not run in the original"), True, "")
     _solved(w, f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
                f"(Figure {fig}{n}).", f"solved, from Figure {fig}")
+    if w.env == "CartPole-v1":
+        almost = STATED["reinforce-cartpole return, almost"]
+        text = (f"Both variants converge to an episodic return of almost {almost:g} "
+                f"(Figure {fig}{n}).")
+        w.add("about-500", text, lambda cid: about_claim(
+            cid, s, text, {lab: w.store.matrix(r)[:, -100:].mean(axis=1)
+                           for lab, r in zip(w.labels, w.ids())}, almost,
+            "return over the last 100 episodes", fmt_return, w.ids(),
+            f"almost {almost:g}, read from Figure 5", return_range(w.env)), w.wide is not None,
+            miss)
+    _smoother(w, f"Averaging over more seeds gives a smoother learning curve (Figure {fig}b vs "
+                 f"{fig}).", w.wide, f"the wider runs of Figure {fig}",
+              "said of Figure " + str(fig))
     text = "The baseline variant takes longer to train (it also trains a critic)."
     w.add("wall-time", text, lambda cid: untestable_claim(
         cid, s, text, WALL_TIME_WHY, w.wide or (),
-        "2.6 vs 1.2 min" if w.env == "CartPole-v1" else "1.2 vs 1 min"), True, "")
+        STATED_WALL_TIME[w.prefix.rstrip("/")]), True, "")
 
 
 def check_claims(store: RunStore, series: str | None = None,

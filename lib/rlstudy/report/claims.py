@@ -184,7 +184,8 @@ def sooner_claim(cid: str, section: str, text: str, mat_a: np.ndarray, mat_b: np
     sentence = (f"Median first episode with a {window}-episode mean ≥ {fmt_bar(threshold)} "
                 f"(Kaplan–Meier): {labels[0]} {med[0]}, {labels[1]} {med[1]}; seeds that "
                 f"reach it: {int(ra.sum())} of {ra.size} and {int(rb.sum())} of {rb.size} "
-                f"(log-rank p {fmt_p(r.p)}).")
+                f"(log-rank p {fmt_p(r.p)}); episodes count from 0, so the earliest possible "
+                f"is {window - 1}, the first with {window} episodes behind it.")
     return _claim(cid, section, text, r, sentence, runs,
                   f"{labels[0]} {med[0]} vs {labels[1]} {med[1]}", original)
 
@@ -241,7 +242,8 @@ def time_claim(cid: str, section: str, text: str, mat: np.ndarray, label: str,
                 f"(Kaplan–Meier, {int(reached.sum())} of {reached.size} seeds reach it): "
                 f"{label} {estimate_text(r, _episodes)}; 'about {target:.0f}' is "
                 f"{lo:.0f}–{hi:.0f}" + ("; † the interval's upper end lies past the run"
-                                        if r.clipped else "") + ".")
+                                        if r.clipped else "")
+                + f"; the earliest possible is episode {window - 1} (counted from 0).")
     return _claim(cid, section, text, r, sentence, runs,
                   f"{label} {estimate_text(r, _episodes)}", original)
 

@@ -121,7 +121,7 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
     said += [f"{gained} {'is' if gained == 1 else 'are'} decided on the original's code only"]
     said += [f"{lost} {'is' if lost == 1 else 'are'} decided on ours only"]
     return (f"Of the {n} claims the replica's runs can check, {len(pairs)} get another verdict "
-            f"under the original's own code ({refs.ref('compared')}): " + and_list(said) + ".")
+            f"under the original's own code ({refs.ref('claims')}): " + and_list(said) + ".")
 
 
 def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) -> list[str]:

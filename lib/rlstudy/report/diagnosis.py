@@ -300,9 +300,10 @@ def entropy_plot(diagnoses: list[Diagnosis], height: float = 3.2) -> Any:
     if not diagnoses:
         return None
     import matplotlib.pyplot as plt
-    import seaborn as sns
 
-    learn_c, stuck_c = sns.color_palette("colorblind")[0], sns.color_palette("colorblind")[3]
+    from rlstudy.plots import PALETTE
+
+    learn_c, stuck_c = PALETTE[0], PALETTE[1]
     fig, axes = plt.subplots(1, len(diagnoses), figsize=(3.6 * len(diagnoses) + 0.4, height),
                              sharey=True, squeeze=False)
     for ax, d in zip(axes[0], diagnoses):

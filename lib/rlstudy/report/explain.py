@@ -13,7 +13,7 @@ import pandas as pd
 from rlstudy.report.ablations import ABLATIONS, reference
 from rlstudy.report.claims import Claim
 from rlstudy.report.numbering import REPORT, Numbering
-from rlstudy.report.original import DEFECT_NAMES
+from rlstudy.report.original import DEFECT_NAMES, INFERENCES
 from rlstudy.report.plan import reading
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
@@ -21,7 +21,7 @@ from rlstudy.report.text import fmt_regret, fmt_return
 
 __all__ = ["single_defects", "closest_single", "explain_table", "unexplained_sentences",
            "claims_compared", "checked_claims", "checkable_claims", "changed_claims",
-           "compared_sentence"]
+           "compared_sentence", "inferences_table"]
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -133,32 +133,47 @@ def unexplained_sentences(store: RunStore) -> list[str]:
 
 def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool = False
                     ) -> pd.DataFrame:
-    """The original's claims decided on our corrected runs and on the replica's, side by side
-    (matched by claim id; "not checked" where the replica has no runs for it), with the
-    plain reading of the pair (:func:`rlstudy.report.plan.reading`); ``changed_only``: just
-    those whose verdicts differ (:func:`changed_claims`)."""
+    """The report's claims table, one row per claim: the original's words, where it is
+    checked, our estimate with its 95% interval, the headline verdicts on our corrected runs
+    and on the replica's (matched by claim id; "not checked" where the replica has no runs
+    for it) and the plain reading of the pair (:func:`rlstudy.report.plan.reading`);
+    ``changed_only``: just those whose verdicts differ (:func:`changed_claims`)."""
     by = checked_claims(replica)
     rows = []
     for c in ours:
         q = by.get(c.id)
         if changed_only and (q is None or q.verdict == c.verdict):
             continue
-        rows.append({"Claim": c.text, "Section": c.section, "Corrected code": c.verdict,
-                     "Original's code (replica)": q.verdict if q else "not checked",
-                     "Replica's estimate [95% CI]": q.estimate if q else "–",
+        rows.append({"Claim (the original's words)": c.text,
+                     "Checked on": c.section.replace(" on ", ", "),
+                     "Our estimate [95% CI]": c.estimate, "Our code": c.verdict,
+                     "The original's code": q.verdict if q else "not checked",
                      "Reading": reading(c.kind, c.verdict, q.verdict if q else None)})
     return pd.DataFrame(rows)
 
 
 def compared_sentence(ours: list[Claim], replica: list[Claim], refs: Numbering = REPORT) -> str:
     """'Under the original's own code, 9 of the 33 claims get another verdict than under ours
-    (3 cannot be checked on the replica's runs); Table 15 reads each pair.'"""
+    (3 cannot be checked on the replica's runs); Table 10 reads each pair.'"""
     by = checked_claims(replica)
     changed = changed_claims(ours, replica)
     unchecked = sum(c.id not in by for c in ours)
     return (f"Under the original's own code, {len(changed)} of the {len(ours)} claims get "
             f"another verdict than under ours ({unchecked} cannot be checked on the replica's "
-            f"runs); {refs.ref('compared')} reads each pair.")
+            f"runs); {refs.ref('claims')} reads each pair.")
+
+
+def inferences_table(claims: list[Claim]) -> pd.DataFrame:
+    """Every sentence of the original's inferences (:data:`INFERENCES`) with the checks that
+    cover it and their verdicts on our runs, or why none does."""
+    by = {c.id: c for c in claims}
+    rows = []
+    for inf in INFERENCES:
+        said = "; ".join(f"{cid.split('/', 1)[1]}: {by[cid].verdict}" for cid in inf.checks
+                         if cid in by)
+        rows.append({"Part": inf.section.replace(" on ", ", "), "The original infers": inf.words,
+                     "Checked by (our verdict)": said or f"not tested: {inf.untested}"})
+    return pd.DataFrame(rows)
 
 
 def checked_claims(claims: list[Claim]) -> dict[str, Claim]:

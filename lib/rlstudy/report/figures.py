@@ -18,21 +18,24 @@ import pandas as pd
 from rlstudy.report.claims import Claim
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.store import RunStore, figure_runs, many_seed_runs
-from rlstudy.report.tables import reproduction, return_range, run_label
+from rlstudy.report.tables import REPLICA, reproduction, return_range, run_label
 from rlstudy.report.text import fmt_bar
 
-__all__ = ["SMOOTH", "VERDICT_COLORS", "figure_curves", "figure_caption", "figure_plot",
-           "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
+__all__ = ["SMOOTH", "MAX_BANDS", "VERDICT_COLORS", "figure_curves", "figure_caption",
+           "figure_plot", "many_seed_plot", "scatter_plot", "claims_forest", "curves_plot"]
 
 SMOOTH = 10  # episodes of the trailing moving average applied to every learning curve
+MAX_BANDS = 4  # a panel with more lines shades fewer bands, so that they stay readable
 VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "equivalent": "#0072b2",
                   "inconclusive": "#8a8a8a"}
 
 
-def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
-    """label -> tidy returns of every run in one figure (for plots.plot_learning_curves)."""
+def figure_curves(store: RunStore, figure: int, series: str | None = None
+                  ) -> dict[str, pd.DataFrame]:
+    """label -> tidy returns of every run in one figure (for plots.plot_learning_curves);
+    ``series``: the replica's runs of it instead of ours."""
     out: dict[str, pd.DataFrame] = {}
-    for run_id, row in figure_runs(store, figure).iterrows():
+    for run_id, row in figure_runs(store, figure, series).iterrows():
         label = run_label(row)
         if label in out:
             label = f"{label} [{row['name']}]"
@@ -41,41 +44,67 @@ def figure_curves(store: RunStore, figure: int) -> dict[str, pd.DataFrame]:
 
 
 def _band_text(env: str) -> str:
-    return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
-            f"interval, episode by episode (cut at the possible returns); dotted: the "
-            f"original's solved bar ({fmt_bar(SEED_SOLVED[env])}).")
+    return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: the 95% "
+            f"interval of that mean, episode by episode (the original drew ±1 std), cut at "
+            f"the possible returns; dotted: the original's solved bar "
+            f"({fmt_bar(SEED_SOLVED[env])}).")
+
+
+def _seeds_text(runs: pd.DataFrame) -> str:
+    seeds = sorted(set(int(s) for s in runs["n_seeds"])) if not runs.empty else []
+    return " / ".join(str(x) for x in seeds) if seeds else "no"
 
 
 def figure_caption(store: RunStore, figure: int) -> str:
-    """'Figure N: <the original's caption>, S seeds. Lines ..., bands ...' from the data."""
-    runs = figure_runs(store, figure)
-    seeds = sorted(set(int(s) for s in runs["n_seeds"])) if not runs.empty else []
-    s = " / ".join(str(x) for x in seeds) if seeds else "no"
-    return (f"Figure {figure}: {SEED_FIGURES[figure].caption}, {s} seeds. "
-            f"{_band_text(SEED_FIGURES[figure].env)}")
+    """'Figure N: <the original's caption>, S seeds; right: the replica's ... Lines ...,
+    bands ...' from the data."""
+    ours, rep = figure_runs(store, figure), figure_runs(store, figure, REPLICA)
+    side = (f"; left: our corrected code, right: the replica (the original's code), "
+            f"{_seeds_text(rep)} seeds" if not rep.empty and not ours.empty else "")
+    return (f"Figure {figure}: {SEED_FIGURES[figure].caption}, {_seeds_text(ours)} seeds"
+            f"{side}. {_band_text(SEED_FIGURES[figure].env)}")
 
 
-def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6) -> Any:
+def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6,
+                right: dict[str, pd.DataFrame] | None = None,
+                titles: tuple[str, str] = ("", "")) -> Any:
     """A matplotlib Figure of learning curves (smoothed, 95% bands) with the original's
-    solved bar dotted (none for an env the original did not run)."""
+    solved bar dotted (none for an env the original did not run); with ``right``, a second
+    panel beside it on the same axes (same labels, same colours), each panel titled."""
     import matplotlib.pyplot as plt
 
     from rlstudy.plots import plot_learning_curves
 
-    fig, ax = plt.subplots(figsize=(7.5, height))
-    plot_learning_curves(curves, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH, band="ci",
-                         limits=return_range(env))
-    # the legend under the plot, in two columns, so that it never covers a curve
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False, fontsize=8)
-    fig.tight_layout()
+    panels = [curves] + ([right] if right else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(7.5, height), sharey=True, squeeze=False)
+    for ax, data, title in zip(axes[0], panels, titles):
+        plot_learning_curves(data, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH,
+                             band="ci", limits=return_range(env), title=title or None)
+        if right:
+            ax.title.set_fontsize(9)
+    if not right:  # the legend under the plot, so that it never covers a curve
+        axes[0][0].legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2,
+                          frameon=False, fontsize=8)
+        fig.tight_layout()
+        return fig
+    handles, labels = axes[0][0].get_legend_handles_labels()  # one legend for both panels
+    for ax in axes[0]:
+        ax.get_legend().remove()
+    labels = [label.rsplit(" (", 1)[0] for label in labels]  # seeds: in the caption
+    fig.legend(handles, labels, loc="lower center", ncol=1, frameon=False, fontsize=8)
+    fig.tight_layout(rect=(0, 0.055 * len(labels), 1, 1))
     return fig
 
 
 def figure_plot(store: RunStore, figure: int) -> tuple[Any, str]:
-    """(the original's Figure ``figure`` from our runs, or None without runs; its caption)."""
-    curves = figure_curves(store, figure)
+    """(the original's Figure ``figure`` from our runs beside the replica's, or None without
+    runs of ours; its caption)."""
+    curves, replica = figure_curves(store, figure), figure_curves(store, figure, REPLICA)
     caption = figure_caption(store, figure)
-    return (curves_plot(curves, SEED_FIGURES[figure].env) if curves else None), caption
+    if not curves:
+        return None, caption
+    return curves_plot(curves, SEED_FIGURES[figure].env, right=replica or None,
+                       titles=("Corrected code (ours)", "The original's code (replica)")), caption
 
 
 def many_seed_plot(store: RunStore, figure: int) -> tuple[Any, str]:
@@ -96,7 +125,7 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
     row named (T1.1 ...), 95% t intervals as bars, log axes, the line y = x."""
     import matplotlib.pyplot as plt
 
-    from rlstudy.plots import plot_scatter
+    from rlstudy.plots import palette, plot_scatter
 
     rep = reproduction(store)
     if rep.empty:
@@ -110,17 +139,27 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
                              "low": [c.low for c in r[f"{prefix}_ci"]],
                              "high": [c.high for c in r[f"{prefix}_ci"]], "name": r["name"]})
 
-    fig, ax = plt.subplots(figsize=(7.2, 6.2))
-    points = {"ours (corrected code)": frame("ours")}
+    panels = {"Corrected code (ours)": frame("ours")}
     if rep["replica_ci"].map(lambda c: c is not None).any():
-        points["replica (the original's code)"] = frame("replica")
-    plot_scatter(points, ax=ax, xlabel="published regret (the original report)",
-                 ylabel="regret, ours and the replica's (mean, 95% interval)")
+        panels["The original's code (replica)"] = frame("replica")
+    values = np.concatenate([np.r_[f["x"].to_numpy(float), f["y"].to_numpy(float)]
+                             for f in panels.values()])
+    limits = (float(values.min()) / 1.6, float(values.max()) * 1.6)
+    fig, axes = plt.subplots(1, len(panels), figsize=(7.5, 4.4 if len(panels) > 1 else 6.2),
+                             squeeze=False)
+    for k, (ax, (title, points), color) in enumerate(zip(axes[0], panels.items(),
+                                                        palette(len(panels)))):
+        plot_scatter({title: points}, ax=ax, xlabel="published regret (the original report)",
+                     ylabel="regret: mean and 95% interval" if k == 0 else "", limits=limits,
+                     colors=[color])
+        ax.set_title(title, fontsize=9)
+        ax.get_legend().remove()
     fig.tight_layout()
-    caption = (f"Figure {number}: regret of every table row, ours and the replica's against "
-               f"the published value (log axes). Points on the dashed line y = x match the "
-               f"original; a bar that crosses it holds the published value. A thin line joins "
-               f"a row's two points; a triangle marks a bar cut at the axis.")
+    caption = (f"Figure {number}: regret of every table row against the published value (log "
+               f"axes), our corrected run" + (" (left) and the replica's (right)"
+                                              if len(panels) > 1 else "")
+               + ". Points on the dashed line y = x match the original; a bar that crosses it "
+               "holds the published value; a triangle marks a bar cut at the axis.")
     return fig, caption
 
 

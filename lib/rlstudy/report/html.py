@@ -16,13 +16,15 @@ from typing import Any
 import pandas as pd
 
 from rlstudy.report.claims import Claim, claims_table
+from rlstudy.report.explain import claims_compared
 from rlstudy.report.original import SEED_TABLES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import format_table
 from rlstudy.report.text import fmt_count
 
 __all__ = ["html_table", "caption_html", "figure_html", "tables_html", "section_html",
-           "paragraph_html", "bullets_html", "missing_html", "claims_html", "equation_html"]
+           "paragraph_html", "bullets_html", "missing_html", "claims_html", "equation_html",
+           "claims_summary_html"]
 
 
 def _cell(value: Any) -> str:
@@ -141,7 +143,20 @@ def claims_html(claims: list[Claim], sentences: bool = True) -> str:
             and c.reason.lower() not in c.sentence.lower() else "") for c in claims]
     classes = {"Verdict": [f"verdict-{v}" for v in df["Verdict"]],
                "Unadjusted": [f"verdict-{v}" for v in df["Unadjusted"]]}
-    return html_table(df, widths=[40, 12, 16, 10, 8, 7, 7], cell_classes=classes)
+    return html_table(df, classes="rl-dense", widths=[40, 12, 16, 10, 8, 7, 7],
+                      cell_classes=classes)
+
+
+def claims_summary_html(ours: list[Claim], replica: list[Claim]) -> str:
+    """The body's claims table (:func:`~rlstudy.report.explain.claims_compared`): one row per
+    claim, both codes' verdicts coloured, printed larger than the other tables."""
+    df = claims_compared(ours, replica)
+    if df.empty:
+        return "<p>No claim is checked yet.</p>"
+    classes = {c: [f"verdict-{v}" if v != "not checked" else "" for v in df[c]]
+               for c in ("Our code", "The original's code")}
+    return html_table(df, classes="rl-claims", widths=[36, 13, 19, 10, 10, 12],
+                      cell_classes=classes)
 
 
 def equation_html(name: str, tex: str, scale: float = 0.5) -> str:

@@ -112,7 +112,8 @@ def method_text(store: RunStore, algorithm: str) -> str:
                 f"{g('target_update_every', '?')} gradient steps; the replay buffer holds "
                 f"{g('buffer_size', '?')} transitions, a batch has {g('batch_size', '?')}, "
                 f"γ = {g('gamma', '?')}, an episode lasts at most {g('max_steps', '?')} steps and "
-                f"an episode cut by that limit still bootstraps. Adam minimises the mean squared "
+                f"the last step of an episode cut by that limit still adds the target network's "
+                f"estimate of what would follow. Adam minimises the mean squared "
                 f"TD error, one gradient step per environment step once the buffer holds more "
                 f"than one batch; on the ε-greedy rows ε is multiplied by "
                 f"{g('epsilon_decay', '?')} after every episode, down to {g('epsilon_min', '?')}.")

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from rlstudy.report.ablations import ABLATIONS
+from rlstudy.report.ablation_plan import ABLATIONS
 
 __all__ = ["FIRST_TABLE", "FIRST_FIGURE", "Numbering", "numbering", "report_numbering",
            "REPORT"]
@@ -24,9 +24,10 @@ FIRST_FIGURE = 7  # the original's Figures 1-6 keep theirs
 _HEAD: tuple[tuple[str, str], ...] = (
     ("Table", "summary"), ("Figure", "scatter"), ("Table", "claims"), ("Figure", "claims-forest"),
     ("Table", "solved"), ("Table", "failures"), ("Figure", "entropy"), ("Table", "fail-rates"),
-    ("Table", "explain"), ("Table", "compared"), ("Figure", "effects"))
-#: ... and after the ablations and the other runs
-_TAIL: tuple[tuple[str, str], ...] = (("Table", "timing"), ("Table", "provenance"))
+    ("Table", "explain"), ("Figure", "effects"))
+#: ... and after the ablations and the other runs (the claims' details in the appendix)
+_TAIL: tuple[tuple[str, str], ...] = (("Table", "timing"), ("Table", "provenance"),
+                                      ("Table", "claims-detail"), ("Table", "inferences"))
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,8 @@ from dataclasses import dataclass
 
 __all__ = ["CITATION", "Defect", "DEFECTS", "DEFECT_NAMES", "TableSpec", "FigureSpec",
            "SEED_TABLES", "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS",
-           "ALGORITHMS"]
+           "ALGORITHMS", "Inference", "INFERENCES",
+           "STATED", "STATED_WALL_TIME"]
 
 #: The study's two algorithms (config name, the report's words), in the report's order.
 ALGORITHMS = (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE"))
@@ -30,6 +31,8 @@ class Defect:
     original: str
     ours: str
     option: str  # the config field = value that turns it on (appendix only)
+    quote: str = ""  # the offending line of the original's listing, quoted short
+    listing: str = ""  # where it stands: 'Listing 2'
 
 
 DEFECTS: tuple[Defect, ...] = (
@@ -37,33 +40,42 @@ DEFECTS: tuple[Defect, ...] = (
            "the dueling head subtracts the mean (type 1) or max (type 2) of the advantages over "
            "the whole batch, so a state's Q-values depend on the other states sampled with it",
            "the mean or max is taken per state, over its actions",
-           "aggregation_scope: batch"),
+           "aggregation_scope: batch",
+           "self.q = self.value + self.advantage - self.advantage.mean()", "Listing 2"),
     Defect(2, "target sync by episode",
            "its text copies the target network every 20 steps, its code at every update of "
            "every 20th episode and never in between",
            "the target is copied every 20 gradient steps",
-           "target_sync: seed_episodes"),
+           "target_sync: seed_episodes",
+           "if episode % 20 == 0: … target_param.data.copy_(param.data)", "Listing 3"),
     Defect(3, "time limit as termination",
            "the old gym API's one done flag ends the 500-step time limit like a failure, so the "
-           "last step of a cut episode does not bootstrap",
-           "a cut episode bootstraps; only a real termination stops it",
-           "time_limit_as_termination: true"),
+           "last step of a cut episode is scored as if nothing could follow it",
+           "a cut episode's last step still adds the estimated value of what would follow; "
+           "only a real termination adds nothing",
+           "time_limit_as_termination: true",
+           "next_state, reward, done, _ = env.step(action)", "Listing 4"),
     Defect(4, "an untrained, mis-scaled baseline",
            "the critic's loss is computed on a new tensor made from its outputs, so no gradient "
            "reaches the critic and it never learns; and its raw value is subtracted from "
            "standardised returns",
            "the critic learns by TD(0) as the text says, and the baseline is subtracted before "
            "standardising, detached in the actor's loss",
-           "critic_trained: false, baseline_scale: raw"),
+           "critic_trained: false, baseline_scale: raw",
+           "value_list = torch.tensor(value_list, requires_grad = True) … "
+           "-log_prob * (Gt - value)", "Listing 8"),
     Defect(5, "the same start state every episode",
            "the environment is reset with the same seed at every episode",
            "each environment is seeded once, at its first reset",
-           "reset_seed_every_episode: true"),
+           "reset_seed_every_episode: true",
+           "for episode in range(num_episodes): state = env.reset(seed = seed)",
+           "Listing 9"),
     Defect(6, "weights built before seeding",
            "the REINFORCE networks are built before the seed is set, so their initial weights "
            "are not reproducible",
            "every network is built after seeding, from its seed alone",
-           "(not an option: it only changes which initial weights a seed gets)"),
+           "(not an option: it only changes which initial weights a seed gets)",
+           "self.policy = ReinforcePolicyT1(...) … torch.manual_seed(self.seed)", "Listing 6"),
     Defect(7, "totals over runs of different lengths",
            "Tables 5–8 compare total regret of 500- and 1000-episode rows",
            "regret per episode is shown beside the total, and rows of different lengths are "
@@ -158,3 +170,107 @@ EQUATIONS = {
     ("reinforce", True): ("With baseline", r"\theta \leftarrow \theta + \alpha\, (G_t - "
                           r"V(S_t; \phi))\, \nabla_\theta \ln \pi(A_t \mid S_t, \theta)"),
 }
+
+
+#: The values the original's text states (its words in the key), which the checks test.
+STATED: dict[str, float] = {
+    "dqn-cartpole return, about": 250.0,  # "converge to ... approximately 250"
+    "dqn-acrobot episodes to converge, around": 600.0,  # "around 600 episodes"
+    "reinforce-cartpole return, almost": 500.0,  # "almost 500"
+    "reinforce-acrobot with baseline reaches -100 by episode": 200.0,  # "around 200 episodes"
+    "reinforce-acrobot without baseline reaches -100 by episode": 400.0,  # "around 400"
+}
+#: Its stated wall time per training run, per part ("about 20 minutes for both types").
+STATED_WALL_TIME: dict[str, str] = {
+    "dqn-cartpole": "about 20 min each", "dqn-acrobot": "30–40 min each",
+    "reinforce-cartpole": "2.6 vs 1.2 min", "reinforce-acrobot": "1.2 vs 1 min"}
+
+
+@dataclass(frozen=True)
+class Inference:
+    """One sentence of the original's inferences (its sections 1.3 and 2.3, and the tuning
+    remarks of its method), paraphrased, with the ids of the checks that test it, or why
+    none does."""
+
+    section: str  # as in SECTIONS, e.g. "Dueling DQN on CartPole-v1"
+    words: str
+    checks: tuple[str, ...] = ()  # claim ids (rlstudy.report.checks)
+    untested: str = ""  # why no check covers it (empty when checks do)
+
+
+_DC, _DA = "Dueling DQN on CartPole-v1", "Dueling DQN on Acrobot-v1"
+_RC, _RA = "REINFORCE on CartPole-v1", "REINFORCE on Acrobot-v1"
+_MECHANISM = "a stated mechanism: no run isolates it (its consequence is checked above)"
+
+#: Every inference of the original and what covers it, in the original's order.
+INFERENCES: tuple[Inference, ...] = (
+    Inference(_DC, "Target copied every 20 steps beat Polyak averaging (its method).",
+              untested="no Polyak-averaging run: the original gives no rate to run it at"),
+    Inference(_DC, "A batch size of 64 worked best (its method).",
+              untested="no run at another batch size: the original names none it tried"),
+    Inference(_DC, "In general softmax does better than ε-greedy, with some exceptions.",
+              ("dqn-cartpole/softmax-general",)),
+    Inference(_DC, "Both types' learning curves vary nearly the same.",
+              ("dqn-cartpole/spread-same",)),
+    Inference(_DC, "Type 1 converges sooner than type 2.", ("dqn-cartpole/type1-sooner",)),
+    Inference(_DC, "Both types converge to about 250 and so solve CartPole (above 195).",
+              ("dqn-cartpole/about-250", "dqn-cartpole/solved")),
+    Inference(_DC, "Type 1 does slightly better than type 2 (Figure 2, Tables 1 and 2).",
+              ("dqn-cartpole/type1-lower", "dqn-cartpole/type1-rows")),
+    Inference(_DC, "Because subtracting the mean advantage removes a common bias.",
+              untested=_MECHANISM),
+    Inference(_DC, "A training run takes about 20 minutes for either type.",
+              ("dqn-cartpole/wall-time",)),
+    Inference(_DC, "More seeds give smoother learning curves.",
+              untested="Figure 2 has no wider run; checked on Acrobot-v1 and for REINFORCE"),
+    Inference(_DA, "In general softmax does better than ε-greedy, with some exceptions.",
+              ("dqn-acrobot/softmax-general",)),
+    Inference(_DA, "The variances of the learning curves are similar.",
+              ("dqn-acrobot/spread-same",)),
+    Inference(_DA, "Type 1 does slightly better than type 2 (Tables 3 and 4).",
+              ("dqn-acrobot/type1-lower", "dqn-acrobot/type1-rows")),
+    Inference(_DA, "As expected: type 1 removes bias, type 2 may over- or underestimate.",
+              untested=_MECHANISM),
+    Inference(_DA, "Both types take around 600 episodes to converge.",
+              ("dqn-acrobot/converge-600",)),
+    Inference(_DA, "A training run takes 30–40 minutes for either type.",
+              ("dqn-acrobot/wall-time",)),
+    Inference(_DA, "Averaging 10 seeds instead of 5 slightly smooths the curve (Figure 4).",
+              ("dqn-acrobot/smoother",)),
+    Inference(_RC, "The 32-neuron rows converge so fast that 500 episodes suffice.",
+              ("reinforce-cartpole/short-rows",)),
+    Inference(_RC, "The lowest-regret row's critic rate is below its policy rate.",
+              ("reinforce-cartpole/best-row",)),
+    Inference(_RC, "The baseline variant's curves vary much less (Figure 5).",
+              ("reinforce-cartpole/baseline-spread",)),
+    Inference(_RC, "Because a baseline lowers the variance of the policy gradient.",
+              untested=_MECHANISM),
+    Inference(_RC, "The baseline variant converges faster and has lower regret.",
+              ("reinforce-cartpole/baseline-sooner", "reinforce-cartpole/baseline-lower",
+               "reinforce-cartpole/baseline-matched")),
+    Inference(_RC, "Both converge to almost 500 and so solve CartPole (above 195).",
+              ("reinforce-cartpole/about-500", "reinforce-cartpole/solved")),
+    Inference(_RC, "A run takes 1.2 min without baseline, 2.6 min with it.",
+              ("reinforce-cartpole/wall-time",)),
+    Inference(_RC, "Because the baseline variant has more parameters (a critic).",
+              untested=_MECHANISM),
+    Inference(_RC, "More seeds give smoother learning curves.",
+              ("reinforce-cartpole/smoother",)),
+    Inference(_RA, "The 32-neuron rows converge so fast that 500 episodes suffice.",
+              ("reinforce-acrobot/short-rows",)),
+    Inference(_RA, "The lowest-regret row's critic rate equals its policy rate.",
+              ("reinforce-acrobot/best-row",)),
+    Inference(_RA, "The baseline variant's curves vary much less (Figure 6).",
+              ("reinforce-acrobot/baseline-spread",)),
+    Inference(_RA, "The baseline converges much faster and has lower regret: −100 by episode "
+              "200, against 400 without.",
+              ("reinforce-acrobot/baseline-sooner", "reinforce-acrobot/baseline-lower",
+               "reinforce-acrobot/baseline-matched", "reinforce-acrobot/reach-200",
+               "reinforce-acrobot/reach-400")),
+    Inference(_RA, "Both converge to around −100 in 500 episodes and so solve Acrobot.",
+              ("reinforce-acrobot/solved",)),
+    Inference(_RA, "A run takes 1 min without baseline, 1.2 min with it; more parameters.",
+              ("reinforce-acrobot/wall-time",)),
+    Inference(_RA, "More seeds give smoother learning curves.",
+              ("reinforce-acrobot/smoother",)),
+)

@@ -5,7 +5,8 @@ Every table fits the page: at 1280 px in a browser and on A4 in the PDF, with no
 column and no horizontal scroll bar (tests/test_build.py lays both out). Every cell and
 header wraps at spaces, hyphens and slashes (a run id breaks at its / and -), a token too
 long for its column breaks inside, and in tables with given column shares (``rl-fixed``)
-anywhere; print uses 7 pt tables. JupyterLab's output wrappers (display: table, padding,
+anywhere; print uses 8 pt tables in the body (8.5 pt for the claims table, 7 pt for the
+appendix's, class ``rl-dense``). JupyterLab's output wrappers (display: table, padding,
 ``overflow: auto``) become plain blocks, so they neither add a scroll bar nor push content
 past the page's edge. Numbers stay right-aligned (JupyterLab's table style).
 """
@@ -53,6 +54,7 @@ PRINT_CSS = """
   .verdict-refuted { color: #b42318; font-weight: bold; }
   .verdict-equivalent { color: #0072b2; font-weight: bold; }
   .verdict-inconclusive { color: #6b6b6b; font-weight: bold; }
+  td.rl-code { font-family: "DejaVu Sans Mono", monospace; font-size: 0.92em; }
   div.missing { border: 2px solid #b42318; padding: 0.4em 0.8em; background: #fff4f2; }
   @page { size: A4; margin: 14mm 12mm 16mm 12mm;
           @bottom-center { content: counter(page) " / " counter(pages); font-size: 8pt; } }
@@ -61,7 +63,9 @@ PRINT_CSS = """
     .jp-Cell, .jp-Cell-outputWrapper, .jp-OutputArea, .jp-OutputArea-child,
     .jp-OutputArea-output { break-inside: auto !important; page-break-inside: auto !important; }
     ol.claims li { break-inside: avoid; }
-    table.rl-table { font-size: 7pt; }
+    table.rl-table { font-size: 8pt; }  /* the body's tables */
+    table.rl-table.rl-claims { font-size: 8.5pt; }  /* the claims table */
+    table.rl-table.rl-dense { font-size: 7pt; }  /* the appendix's */
     table.rl-table th, table.rl-table td { padding: 1px 3px; }
     img, figure.rl-figure { break-inside: avoid; }
     table.rl-table tr, table.rl-short { break-inside: avoid; }  /* no row or short table cut */

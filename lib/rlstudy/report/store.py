@@ -114,6 +114,36 @@ def _stray(run_id: str, meta: dict[str, Any]) -> str | None:
     return None
 
 
+def _run_row(run_id: str, d: Path, ret: pd.DataFrame, meta: dict[str, Any], r: pd.Series,
+             rpe: pd.Series) -> dict[str, Any]:
+    """One line of ``RunStore.runs``: the run's config fields, its variant, seeds, regret
+    (per seed ``r`` and per episode ``rpe``, mean and std) and provenance."""
+    cfg = meta["config"]
+    rm, rs = mean_std(r)
+    pm, ps = mean_std(rpe)
+    row: dict[str, Any] = {"run_id": run_id, "path": str(d), "name": d.name,
+                           "series": meta_series(meta)}
+    row.update({k: cfg.get(k) for k in _RUN_FIELDS})
+    source = meta.get("results_from") or {}
+    wall = meta.get("wall_time_s")
+    row.update({
+        "variant": variant_label(cfg), "variant_key": _variant_key(cfg),
+        "n_seeds": int(ret["seed"].nunique()),
+        "episodes_run": int(ret.groupby("seed")["episode"].count().max()),
+        "regret_mean": rm, "regret_std": rs, "seed_regrets": r.to_numpy(),
+        "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
+        "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
+        "time_per_step_s": (float(wall) / float(meta["seed_steps"])
+                            if wall and meta.get("seed_steps") else None),
+        "results_from": (Path(source["params_file"]).stem if source.get("params_file")
+                         else None),
+        "results_from_dir": source.get("run_dir"),
+        "device": meta.get("device"), "git_commit": meta.get("git_commit"),
+        "finished_at": meta.get("finished_at"), "config_hash": meta.get("config_hash"),
+    })
+    return row
+
+
 def load_runs(runs_root: str | Path) -> RunStore:
     """Read every finished run under ``runs_root`` into a :class:`RunStore`.
 
@@ -140,29 +170,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
             skipped[run_id] = why
             log.warning("skipping run %s: %s", run_id, why)
             continue
-        rm, rs = mean_std(r)
-        pm, ps = mean_std(rpe)
-        row: dict[str, Any] = {"run_id": run_id, "path": str(d), "name": d.name,
-                               "series": meta_series(meta)}
-        row.update({k: cfg.get(k) for k in _RUN_FIELDS})
-        n_ep = int(ret.groupby("seed")["episode"].count().max())
-        source = meta.get("results_from") or {}
-        wall = meta.get("wall_time_s")
-        row.update({
-            "variant": variant_label(cfg), "variant_key": _variant_key(cfg),
-            "n_seeds": int(ret["seed"].nunique()), "episodes_run": n_ep,
-            "regret_mean": rm, "regret_std": rs, "seed_regrets": r.to_numpy(),
-            "regret_per_episode_mean": pm, "regret_per_episode_std": ps,
-            "wall_time_s": wall, "seed_steps": meta.get("seed_steps"),
-            "time_per_step_s": (float(wall) / float(meta["seed_steps"])
-                                if wall and meta.get("seed_steps") else None),
-            "results_from": (Path(source["params_file"]).stem if source.get("params_file")
-                             else None),
-            "results_from_dir": source.get("run_dir"),
-            "device": meta.get("device"), "git_commit": meta.get("git_commit"),
-            "finished_at": meta.get("finished_at"), "config_hash": meta.get("config_hash"),
-        })
-        rows.append(row)
+        rows.append(_run_row(run_id, d, ret, meta, r, rpe))
         returns[run_id] = ret
         metas[run_id] = meta
         if ev is not None:

@@ -52,13 +52,16 @@ REPLICA = "replica"  # the variant that runs the original's code, defects and al
 
 
 def defects_table(options: bool = False) -> pd.DataFrame:
-    """The original's defects, numbered: what its code does and what ours does instead, or
-    (``options``) the config option that switches each back on."""
+    """The original's defects, numbered: what its code does, its offending line quoted from
+    its listing, and what ours does instead; or (``options``) the config option that switches
+    each back on."""
     if options:
         return pd.DataFrame({"#": [d.number for d in DEFECTS], "Defect": [d.name for d in DEFECTS],
                              "Option": [d.option for d in DEFECTS]})
     return pd.DataFrame({"#": [d.number for d in DEFECTS], "Defect": [d.name for d in DEFECTS],
                          "The original's code": [d.original for d in DEFECTS],
+                         "Its line": [f"{d.listing}: {d.quote}" if d.quote else "–"
+                                      for d in DEFECTS],
                          "Ours": [d.ours for d in DEFECTS]})
 
 
@@ -192,9 +195,9 @@ def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WIND
 def never_learned_rule(envs: Iterable[str] = ("CartPole-v1", "Acrobot-v1")) -> str:
     """The rule of :func:`never_learned` in words, with each env's worst return."""
     worst = ", ".join(f"{fmt_bar(r[0])} on {e}" for e in envs if (r := return_range(e)))
-    return (f"no {NEVER_LEARNED_WINDOW}-episode stretch of returns rises "
-            f"{NEVER_LEARNED_RISE:.0%} of the return range above the worst return"
-            + (f" ({worst})" if worst else ""))
+    return (f"the mean return over any {NEVER_LEARNED_WINDOW} episodes in a row never rises "
+            f"more than {NEVER_LEARNED_RISE:.0%} of the way from the worst return"
+            + (f" ({worst})" if worst else "") + " to the best")
 
 
 @dataclass(frozen=True)
@@ -420,7 +423,8 @@ def missing_runs(store: RunStore, params_dir: str | Path | None = None) -> pd.Da
             run_dir = store.root / layout.run_id(y, pdir)
             if not (run_dir / "meta.json").is_file():
                 out.append({"what": f"params/{y.relative_to(pdir).as_posix()}",
-                            "detail": f"no finished run in {run_dir}"})
+                            "detail": "no finished run in "
+                                      f"{layout.relative_path(run_dir, layout.project_root())}"})
     for run_id, why in store.skipped.items():
         out.append({"what": f"run folder {run_id}", "detail": f"left out: {why}"})
     return pd.DataFrame(out, columns=["what", "detail"])
