@@ -1,6 +1,7 @@
 """Report: runs -> tables, figures, claims; and the smoke report built end to end."""
 
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -605,3 +606,26 @@ def test_every_inference_of_the_original_is_checked_or_says_why_not(store):
     assert len(table) == len(INFERENCES)
     assert table["Checked by (our verdict)"].str.startswith("not tested: ").sum() == sum(
         not inf.checks for inf in INFERENCES)
+
+
+@pytest.mark.slow
+def test_the_report_notebook_runs_where_jupyterlab_starts_it(tmp_path, runs_root):
+    """Opened in JupyterLab, report.ipynb's kernel starts in notebooks/: its default
+    runs_dir ("reports/runs") is the project root's, found above that folder."""
+    from conftest import papermill_command
+
+    project = tmp_path / "project"
+    (project / "params").mkdir(parents=True)
+    (project / "notebooks").mkdir()
+    shutil.copytree(runs_root, project / "reports/runs")
+    out = tmp_path / "report.ipynb"
+    env = {k: v for k, v in os.environ.items() if k != layout.ROOT_ENV}
+    proc = subprocess.run(papermill_command(REPO / "notebooks/report.ipynb", out, "-p",
+                                            "profile", "smoke", "-p", "params_dir", "",
+                                            cwd=project / "notebooks"),
+                          cwd=project / "notebooks", capture_output=True, text=True,
+                          timeout=600, env=env)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    text = out.read_text()
+    n = len(R.load_runs(runs_root).runs)
+    assert f"from {n} finished runs" in text

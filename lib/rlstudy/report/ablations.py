@@ -136,7 +136,7 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
     tested = int(eff["p"].map(is_number).sum())  # a comparison with a p-value
     decided = int((eff["direction"] != "inconclusive").sum())
     kept = int((eff["holm_direction"] != "inconclusive").sum())
-    fig, ax = plt.subplots(figsize=(7.5, 0.2 * n + 1.0))
+    fig, ax = plt.subplots(figsize=(7.5, 0.14 * n + 0.9))
     plot_forest(list(eff["label"]), [e.estimate for e in eff["effect"]],
                 [e.low for e in eff["effect"]], [e.high for e in eff["effect"]],
                 [colors[d] for d in eff["direction"]], ax=ax, limits=(-1.0, clip), fontsize=7,
@@ -195,13 +195,11 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
     from rlstudy.plots import plot_learning_curves
 
     groups = [g for g in ablation.groups if any(_have(store, v.run) for v in g.variants)]
-    caption = (f"Figure {number}: {ablation.title}. Lines: mean over seeds of a "
-               f"{SMOOTH}-episode moving average; bands: its 95% interval (cut at the possible "
-               f"returns; in a panel of more than {MAX_BANDS} lines, only the run the others "
-               f"change and the replica have one); dotted: the original's solved bar.")
+    caption = (f"Figure {number}: {ablation.title}: mean return over seeds with 95% interval "
+               f"bands (lines and bands as said in section 10's introduction).")
     if not groups:
         return None, caption + " No run is finished yet."
-    fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 3.2), squeeze=False)
+    fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 2.6), squeeze=False)
     legend: dict[str, Any] = {}  # one legend for the panels: a variant has one colour in all
     for ax, g in zip(axes[0], groups):
         curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
@@ -215,8 +213,8 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
         if ax.get_legend() is not None:
             ax.get_legend().remove()
     fig.tight_layout()
-    fig.legend(list(legend.values()), list(legend), loc="upper center", ncol=2,
-               bbox_to_anchor=(0.5, 0.0), frameon=False, fontsize=7.5)
+    fig.legend(list(legend.values()), list(legend), loc="upper center", ncol=3,
+               bbox_to_anchor=(0.5, 0.0), frameon=False, fontsize=7)
     return fig, caption
 
 

@@ -44,9 +44,8 @@ def figure_curves(store: RunStore, figure: int, series: str | None = None
 
 
 def _band_text(env: str) -> str:
-    return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: the 95% "
-            f"interval of that mean, episode by episode (the original drew ±1 std), cut at "
-            f"the possible returns; dotted: the original's solved bar "
+    return (f"Lines: mean over seeds of a {SMOOTH}-episode moving average; bands: its 95% "
+            f"interval (not the original's ±1 std); dotted: the original's solved bar "
             f"({fmt_bar(SEED_SOLVED[env])}).")
 
 
@@ -65,7 +64,7 @@ def figure_caption(store: RunStore, figure: int) -> str:
             f"{side}. {_band_text(SEED_FIGURES[figure].env)}")
 
 
-def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6,
+def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.0,
                 right: dict[str, pd.DataFrame] | None = None,
                 titles: tuple[str, str] = ("", "")) -> Any:
     """A matplotlib Figure of learning curves (smoothed, 95% bands) with the original's
@@ -79,7 +78,8 @@ def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6,
     fig, axes = plt.subplots(1, len(panels), figsize=(7.5, height), sharey=True, squeeze=False)
     for ax, data, title in zip(axes[0], panels, titles):
         plot_learning_curves(data, ax=ax, optimal=SEED_SOLVED.get(env), smooth=SMOOTH,
-                             band="ci", limits=return_range(env), title=title or None)
+                             band="ci", limits=return_range(env),
+                             title=(title or None) if right else None)
         if right:
             ax.title.set_fontsize(9)
     if not right:  # the legend under the plot, so that it never covers a curve
@@ -91,8 +91,8 @@ def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.6,
     for ax in axes[0]:
         ax.get_legend().remove()
     labels = [label.rsplit(" (", 1)[0] for label in labels]  # seeds: in the caption
-    fig.legend(handles, labels, loc="lower center", ncol=1, frameon=False, fontsize=8)
-    fig.tight_layout(rect=(0, 0.055 * len(labels), 1, 1))
+    fig.legend(handles, labels, loc="lower center", ncol=2, frameon=False, fontsize=7.5)
+    fig.tight_layout(rect=(0, 0.05 * ((len(labels) + 1) // 2) + 0.02, 1, 1))
     return fig
 
 
@@ -176,8 +176,8 @@ def claims_forest(claims: list[Claim], number: int, title: str = "") -> tuple[An
         return None, f"Figure {number}: no claim has an effect to draw."
     clip = 1.5
     labels = [_short(c) for c in shown]
-    fig, ax = plt.subplots(figsize=(7.5, 0.17 * sum(1 + lab.count("\n") for lab in labels)
-                                    + 0.12 * len(labels) + 1.0))
+    fig, ax = plt.subplots(figsize=(7.5, 0.12 * sum(1 + lab.count("\n") for lab in labels)
+                                    + 0.08 * len(labels) + 0.9))
     eff = [c.effect for c in shown if c.effect is not None]
     plot_forest(labels, [e.estimate for e in eff], [e.low for e in eff],
                 [e.high for e in eff], [VERDICT_COLORS[c.verdict] for c in shown],

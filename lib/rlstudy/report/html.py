@@ -93,11 +93,11 @@ def tables_html(store: RunStore, tables: Iterable[int]) -> str:
     for t in tables:
         spec = SEED_TABLES[t]
         df = format_table(store, t)
-        parts.append(caption_html(
-            f"Table {t}: {spec.caption}. Regret is mean ± std over seeds with the 95% interval "
-            f"of the mean below it, for our corrected code and for the replica of the "
-            f"original's code; the published regret is beside them, and ✓ marks it inside an "
-            f"interval."))
+        how = ("Regret is mean ± std over seeds with the 95% interval of the mean below it, "
+               "for our corrected code and for the replica of the original's code; the "
+               "published regret is beside them, and ✓ marks it inside an interval"
+               if t == min(SEED_TABLES) else f"Columns as in Table {min(SEED_TABLES)}")
+        parts.append(caption_html(f"Table {t}: {spec.caption}. {how}."))
         parts.append("<p class='missing'>No runs for this table.</p>" if df.empty else
                      html_table(df, widths=[4, 20, 10, 15, 15, 8, 13, 15]))
     return "".join(parts)

@@ -188,18 +188,20 @@ def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str
         items = []
         for words in dict.fromkeys(c.words for c in mine):
             same = [c for c in mine if c.words == words]
-            envs = [c.section.split(" on ")[-1] + ("" if c.ours in ("confirmed", "refuted")
-                                                   else f", {_VERDICT_WORDS[c.ours]}")
+            algos = {c.section.split(" on ")[0] for c in same}
+            envs = [(c.section.replace(" on ", ", ") if len(algos) > 1
+                     else c.section.split(" on ")[-1])
+                    + ("" if c.ours in ("confirmed", "refuted") else f", {_VERDICT_WORDS[c.ours]}")
                     for c in same]
             items.append(f"“{words}” ({'; '.join(envs)})")
         out.append(f"{head} " + and_list(items) + _replica_clause(mine) + ".")
     open_ = sum(c.holds is None for c in claims)
     if open_ == len(claims):
         return [f"All {len(claims)} checks of the original's conclusions stay undecided at "
-                f"these seeds ({refs.ref('claims')} says what each would need)."]
+                f"these seeds ({refs.ref('claims-detail')} says what each would need)."]
     if open_ and out:
         out[0] = (f"Of {len(claims)} checks of the original's conclusions, {open_} stay "
-                  f"undecided at these seeds ({refs.ref('claims')} says what each would "
+                  f"undecided at these seeds ({refs.ref('claims-detail')} says what each would "
                   f"need); our corrected runs support" + out[0].split("support", 1)[1])
     return out
 

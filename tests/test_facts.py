@@ -1,0 +1,96 @@
+"""report/facts.py: the headline facts, on hand-made stores (the fixture's synthetic runs),
+against counts made here from the same store; and the summary worded from them."""
+
+import math
+import shutil
+
+import pandas as pd
+import pytest
+
+from report_fixtures import write_all_runs, write_extra_runs, write_replica_runs, write_run
+from rlstudy import report as R
+from rlstudy.report import facts as F
+from rlstudy.report import plan
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory) -> R.RunStore:
+    root = tmp_path_factory.mktemp("facts") / "runs"
+    return R.load_runs(write_replica_runs(write_extra_runs(write_all_runs(root))))
+
+
+def test_claim_words_drop_the_reference_only():
+    assert F.claim_words("Type 1 has lower regret than type 2 (Tables 1, 2).") == \
+        "Type 1 has lower regret than type 2"
+    assert F.claim_words("Both solve it: a mean above 195 (Figure 5, 20 seeds).") == \
+        "Both solve it: a mean above 195"
+    assert F.claim_words("No reference here.") == "No reference here"
+
+
+def test_parts_count_the_rows_as_the_reproduction_places_them(store):
+    rep = R.reproduction(store)
+    facts = F.report_facts(store, R.check_claims(store), R.check_claims(store, series=R.REPLICA))
+    assert [p.algorithm for p in facts.parts] == ["dqn", "reinforce"]
+    for p in facts.parts:
+        part = rep[rep["algorithm"] == p.algorithm]
+        assert p.rows == len(part)
+        assert (p.below, p.within, p.above) == tuple(
+            int((part["ours_position"] == k).sum()) for k in ("below", "within", "above"))
+        ratio = part["ours_mean"] / part["published"]
+        assert p.ratio_low == pytest.approx(ratio.min()) and p.ratio_high == pytest.approx(
+            ratio.max())
+        assert p.replica_held == int((part["replica_position"] == "within").sum())
+
+
+def test_claims_carry_both_verdicts_and_whether_our_runs_support_them(store):
+    ours, replica = R.check_claims(store), R.check_claims(store, series=R.REPLICA)
+    facts = F.report_facts(store, ours, replica)
+    assert [c.id for c in facts.claims] == [c.id for c in ours]
+    for fact, claim in zip(facts.claims, ours):
+        assert fact.ours == claim.verdict
+        assert fact.holds is plan.supports(claim.kind, claim.verdict)
+        assert (fact.holds is None) == (claim.verdict == "inconclusive")
+        assert fact.words == F.claim_words(claim.text)
+
+
+def test_unexplained_rows_are_those_neither_code_holds(store):
+    rep = R.reproduction(store)
+    facts = F.report_facts(store, [])
+    missed = rep[rep["replica_position"].isin(["below", "above"])
+                 & (rep["ours_position"] != "within")]
+    assert [u.row for u in facts.unexplained] == list(missed["name"])
+    for u, (_, r) in zip(facts.unexplained, missed.iterrows()):
+        ci = r["replica_ci"]
+        edge = ci.high if u.side == "below" else ci.low
+        assert u.gap == pytest.approx(abs(edge - r["published"])) and u.gap >= 0
+
+
+def test_a_stuck_seed_is_counted_where_it_is(tmp_path):
+    raw = dict(algorithm="reinforce", env="Acrobot-v1", episodes=60, table=7, row=1,
+               published_regret=150000.0, seeds=[0, 1, 2])
+    run = write_run(tmp_path / "reinforce/acrobot/a", raw, speed=2.0, seed=3)
+    store = R.load_runs(tmp_path)
+    assert F.report_facts(store, []).stuck.rows == ()
+    returns = pd.read_csv(run / "returns.csv")
+    returns.loc[returns["seed"] == 1, "return"] = -500.0
+    returns.to_csv(run / "returns.csv", index=False)
+    stuck = F.report_facts(R.load_runs(tmp_path), []).stuck
+    assert stuck.rows == (("T7.1", 1, 3),) and stuck.dqn == (0, 0, 0)
+    said = R.summary_sentences(R.load_runs(tmp_path), [])
+    assert any("1 of 3 in T7.1" in s for s in said)
+
+
+def test_each_defect_is_named_with_its_costliest_effect_first(tmp_path, store):
+    """Every defect with a single-defect run has its effects, the largest first in the
+    summary's sentence."""
+    root = tmp_path / "runs"
+    shutil.copytree(store.root, root)
+    base = R.load_runs(root)
+    facts = F.report_facts(base, [])
+    for d in facts.defects:
+        assert d.comparisons == len(d.effects) and abs(d.largest) == max(map(abs, d.effects))
+        assert all(not math.isnan(e) for e in d.effects)
+    costliest = sorted(facts.defects, key=lambda d: -abs(d.largest))
+    assert costliest, "the fixture has single-defect ablation runs"
+    said = " ".join(R.summary_sentences(base, []))
+    assert f"({costliest[0].number}) {costliest[0].name}" in said
