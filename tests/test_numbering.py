@@ -30,8 +30,10 @@ def test_numbers_follow_the_order_of_appearance():
 def test_the_reports_numbering_has_every_ablation_and_moves_the_tail_for_other_runs():
     plain, more = N.report_numbering(), N.report_numbering(others=2)
     assert plain.ref("claims") == "Table 10" and plain.ref("effects") == "Figure 10"
-    for ab in A.ABLATIONS:
-        assert plain.number(f"ablation:{ab.key}") == more.number(f"ablation:{ab.key}")
+    for ab in A.ABLATIONS:  # figures in section 10; tables in the appendix, after the others'
+        key = f"ablation-figure:{ab.key}"
+        assert plain.number(key) == more.number(key)
+        assert more.number(f"ablation:{ab.key}") == plain.number(f"ablation:{ab.key}") + 1
     assert more.number("timing") == plain.number("timing") + 1  # the other runs' table
     assert more.ref("other:1") == f"Figure {more.number('other:0') + 1}"
     with pytest.raises(KeyError):

@@ -349,6 +349,8 @@ def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store
     assert f"{label} comes closest" in said
     table = explain.explain_table(store).set_index("Row")
     assert table.loc[row["name"], "Closest single defect (per episode)"].startswith(label)
+    short = explain.explain_table(store, missed_only=True)
+    assert list(short["Row"]) == list(missed["name"]) and len(short) < len(table)
 
 
 def test_reproduction_places_each_row_against_the_published_value(store):

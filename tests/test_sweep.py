@@ -376,10 +376,12 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert all(k.startswith("reinforce/") for k in kinds[14:]) and len(kinds) == 27
 
 
-#: Runs that finished in this window were retrained while three engineers' tests, a browser
-#: and the sweep shared the 2-core machine (5-10x their quiet time): their wall times say
-#: nothing of the cost model. Retrained on a quiet machine they count again.
-LOADED_FROM, LOADED_UNTIL = "2026-12-16T17:00", "2026-12-16T21:00"
+#: Runs that finished in this window were retrained on slow machines: first while three
+#: engineers' tests, a browser and the sweep shared the 2-core machine, then (from 20:05) on a
+#: machine whose cores ran about 7x slower than the ones that timed the rest (a 20-seed
+#: Acrobot REINFORCE run: 144 s at 80cc526, 1,050 s here, same 3.1 M steps). Their wall
+#: times say nothing of the cost model; retrained on a machine like the others, they count.
+LOADED_FROM, LOADED_UNTIL = "2026-12-16T17:00", "2026-12-17T00:00"
 
 
 def _committed_timings() -> list[Timing]:

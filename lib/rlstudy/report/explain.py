@@ -61,17 +61,20 @@ def closest_single(store: RunStore, row: pd.Series,
     return label, _per_episode(store, run)
 
 
-def explain_table(store: RunStore) -> pd.DataFrame:
+def explain_table(store: RunStore, missed_only: bool = False) -> pd.DataFrame:
     """One line per table row: published, replica and corrected regret (mean ± std over
     seeds), whether the published value lies in the replica's 95% interval, and for a row
     it does not: the single-defect run closest to the published value (per episode) and the
-    gap that remains."""
+    gap that remains. ``missed_only``: just the rows the replica misses (the others say
+    nothing Tables 1-8 do not)."""
     rep = reproduction(store)
     if rep.empty:
         return pd.DataFrame()
     singles = single_defects(store)
     rows = []
     for _, r in rep.iterrows():
+        if missed_only and r["replica_position"] not in ("below", "above"):
+            continue
         line = {"Row": r["name"], "Configuration": r["configuration"],
                 "Published": fmt_regret(r["published"]),
                 "Replica": (f"{fmt_regret(r['replica_mean'])} ± {fmt_regret(r['replica_std'])}"

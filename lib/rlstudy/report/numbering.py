@@ -71,15 +71,14 @@ def numbering(order: Sequence[tuple[str, str]]) -> Numbering:
 
 
 def report_numbering(others: int = 0) -> Numbering:
-    """The report's numbering: the fixed tables and figures, one figure and one table per
-    ablation (keys ``ablation-figure:<key>``, ``ablation:<key>``), the other runs' table and
-    ``others`` figures (``other:<k>``, when there are other runs), then timing and provenance."""
-    order = list(_HEAD)
-    for ab in ABLATIONS:
-        order += [("Figure", f"ablation-figure:{ab.key}"), ("Table", f"ablation:{ab.key}")]
+    """The report's numbering: the fixed tables and figures, one figure per ablation (key
+    ``ablation-figure:<key>``), the other runs' table and ``others`` figures (``other:<k>``,
+    when there are other runs), timing and provenance, then the appendix's tables: the
+    claims' checks, the inferences and one table per ablation (``ablation:<key>``)."""
+    order = list(_HEAD) + [("Figure", f"ablation-figure:{ab.key}") for ab in ABLATIONS]
     if others:
         order += [("Table", "others")] + [("Figure", f"other:{k}") for k in range(others)]
-    return numbering(order + list(_TAIL))
+    return numbering(order + list(_TAIL) + [("Table", f"ablation:{ab.key}") for ab in ABLATIONS])
 
 
 #: the numbering of everything up to the ablations, which depends on no run (library
