@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -404,13 +405,22 @@ def test_the_cost_model_is_the_fit_of_the_committed_runs():
     docstring states (14% median, 115% worst), so the model cannot drift from the data
     unnoticed."""
     timings = _committed_timings()
-    assert len(timings) >= 80 and sum(t.variant == "replica" for t in timings) >= 20
+    # fewer while runs retrained on slow machines are left out (LOADED_FROM/UNTIL): every
+    # (algorithm, env) and the replica still have runs of their own to fit
+    assert len(timings) >= 50 and sum(t.variant == "replica" for t in timings) >= 15
     fit = fit_cost_model(timings)
+    # a coefficient is held to the data only where at least 3 timings of its own pin it (while
+    # REINFORCE Acrobot's runs are all left out, its per-episode cost is not identified)
+    runs = Counter((t.cfg.algorithm, t.cfg.env) for t in timings if t.variant is None)
+    variants = Counter((t.variant, t.cfg.algorithm, t.cfg.env) for t in timings if t.variant)
+    pinned = {k for k, n in runs.items() if n >= 3} | {k for k, n in variants.items() if n >= 3
+                                                       and k[1:] in runs and runs[k[1:]] >= 3}
     for have, want in ((COST_MODEL.per_episode, fit.per_episode),
                        (COST_MODEL.seeds_exponent, fit.seeds_exponent),
                        (COST_MODEL.variant_factor, fit.variant_factor)):
         assert have.keys() == want.keys()
-        assert all(abs(have[k] / want[k] - 1) < 0.25 for k in want), (have, want)
+        held = [k for k in want if k in pinned or k in {p[0] for p in pinned if len(p) == 2}]
+        assert held and all(abs(have[k] / want[k] - 1) < 0.25 for k in held), (have, want)
     off = sorted(abs(t.wall_s / COST_MODEL.estimate(t.cfg, t.variant) - 1) for t in timings)
     assert off[len(off) // 2] < 0.2 and off[-1] < 1.5
 

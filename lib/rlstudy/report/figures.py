@@ -59,7 +59,9 @@ def figure_caption(store: RunStore, figure: int) -> str:
     bands ...' from the data."""
     ours, rep = figure_runs(store, figure), figure_runs(store, figure, REPLICA)
     side = (f"; left: our corrected code, right: the replica (the original's code), "
-            f"{_seeds_text(rep)} seeds" if not rep.empty and not ours.empty else "")
+            f"{_seeds_text(rep)} seeds" if not rep.empty and not ours.empty else
+            "; ours only: the replica ran the original's table rows, not these seeds"
+            if not ours.empty else "")
     return (f"Figure {figure}: {SEED_FIGURES[figure].caption}, {_seeds_text(ours)} seeds"
             f"{side}. {_band_text(SEED_FIGURES[figure].env)}")
 
