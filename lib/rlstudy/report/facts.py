@@ -18,7 +18,7 @@ from rlstudy.report.ablations import ablation_effects, ablation_runs
 from rlstudy.report.claims import Claim
 from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
 from rlstudy.report.explain import checked_claims
-from rlstudy.report.original import ALGORITHMS, DEFECTS
+from rlstudy.report.original import ALGORITHMS, DEFECTS, SEED_FIGURES
 from rlstudy.report.plan import reading, supports
 from rlstudy.report.store import RunStore, many_seed_runs
 from rlstudy.report.tables import never_learned_regrets, reproduction, run_label
@@ -223,8 +223,6 @@ def _unexplained(rep: pd.DataFrame) -> tuple[Unexplained, ...]:
 
 
 def _stuck(store: RunStore, rep: pd.DataFrame) -> StuckFacts:
-    from rlstudy.report.original import SEED_FIGURES
-
     wide = []
     for fig in SEED_FIGURES:
         for run_id, r in many_seed_runs(store, fig).iterrows():

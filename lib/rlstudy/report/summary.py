@@ -22,12 +22,10 @@ from rlstudy.report.facts import (
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import SECTIONS
 from rlstudy.report.plan import OUTCOMES
-from rlstudy.report.provenance import busy_s
 from rlstudy.report.store import RunStore, trained_runs
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import (
     and_list,
-    fmt_count,
     fmt_minutes,
     fmt_pct,
     fmt_regret,
@@ -102,7 +100,7 @@ def summary_sentences(store: RunStore, claims: list[Claim],
     """The findings, six to ten plain sentences worded from :func:`report_facts`: did the
     reproduction reproduce the published numbers (with the original's code, with correct
     code), what the defects were and what each costs, which of the original's conclusions
-    hold, what stays unexplained, what never learns; then the training time."""
+    hold, what stays unexplained, what never learns (training time: Table 9, section 13)."""
     f = report_facts(store, claims, replica_claims)
     if not f.parts:
         return ["No table row has a finished run yet: every section below says what is missing."]
@@ -269,7 +267,7 @@ def _stuck_findings(s: StuckFacts, refs: Numbering) -> list[str]:
     runs, seeds, dqn = s.dqn
     dqn_text = (f"; no Dueling DQN seed of {seeds:,} does" if runs and not dqn else
                 f"; {dqn} of {seeds:,} Dueling DQN seeds do" if runs else "")
-    first = ("Some REINFORCE seeds never learn (every episode at the worst return): "
+    first = ("Some seeds never learn (every episode at the worst return): "
              + and_list(where) + dqn_text + ".")
     text = ""
     if s.first_success is not None and s.collapse is not None:
@@ -291,18 +289,3 @@ def _stuck_findings(s: StuckFacts, refs: Numbering) -> list[str]:
                  f"{learners / base:.1f}× the learners' regret")
     return [first] + ([text + f" ({refs.ref('entropy')}, {refs.ref('fail-rates')})."]
                       if text else [])
-
-
-def _timing_sentence(store: RunStore) -> list[str]:
-    """Training summed per part and the wall time while runs trained (none without runs)."""
-    times = part_times(store)
-    if not times:
-        return []
-    cpus = sorted({str((m.get("machine") or {}).get("cpus")) for m in store.meta.values()
-                   if (m.get("machine") or {}).get("cpus")})
-    busy = busy_s(store.meta[i] for i in trained_runs(store).index)
-    wall = (f", and {fmt_minutes(busy)} min of wall time, side by side on a "
-            f"{'/'.join(cpus) or '?'}-core machine" if busy is not None else "")
-    return [f"The {fmt_count(sum(n for _, n, _ in times), 'trained run')} took "
-            f"{fmt_minutes(sum(t for _, _, t in times))} min of training, summed "
-            f"({', '.join(f'{part} {fmt_minutes(t)}' for part, _, t in times)}){wall}."]
