@@ -19,6 +19,7 @@ Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This f
 only re-exports.
 """
 
+from rlstudy.report.ablation_plan import MATCHED_BASELINE
 from rlstudy.report.ablations import (
                                       ABLATIONS,
                                       ablation_effects,
@@ -125,7 +126,8 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["ALGORITHMS", "inferences_table", "claims_summary_html", "compared_sentence",
+__all__ = ["MATCHED_BASELINE", "ALGORITHMS", "inferences_table", "claims_summary_html",
+           "compared_sentence",
            "covered_runs", "report_facts", "Numbering", "report_numbering",
            "ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",
            "ablation_table", "effects_forest", "add_parser", "build_report", "external_refs",

@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 from rlstudy.report.tables import REPLICA
 
-__all__ = ["Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs", "reference"]
+__all__ = ["Variant", "Group", "Ablation", "ABLATIONS", "MATCHED_BASELINE", "ablation_runs",
+           "reference"]
 
 
 @dataclass(frozen=True)
@@ -201,6 +202,14 @@ ABLATIONS: tuple[Ablation, ...] = (
                     ("Monte-Carlo critic, raw", f"{_A}/reinforce-choices/acrobot-mc-raw"),
                     published_row=_ROW_AC))),
 )
+
+
+#: env -> (with-baseline run, the same run without a baseline at the same policy step size):
+#: the critic ablation's pair that the claim "the baseline has lower regret, at the same
+#: step size" reads (checks.check_claims' ``matched``)
+MATCHED_BASELINE: dict[str, tuple[str, str]] = {
+    "CartPole-v1": (_RF_CP, f"{_A}/critic/cartpole-none"),
+    "Acrobot-v1": (_RF_AC, f"{_A}/critic/acrobot-none")}
 
 
 def ablation_runs() -> set[str]:
