@@ -97,8 +97,8 @@ class StuckFacts:
     with any (row, stuck, seeds), Dueling DQN's (runs, seeds, stuck), the learners' median
     first success and the stuck seeds' median collapse (episodes, None: none), whether the
     stuck seeds of a run whose policy stays spread out (an entropy bonus) still fail, and
-    the change that leaves fewest stuck with its count and its learners' regret against the
-    unchanged run's."""
+    the change that leaves fewest stuck with its count, its learners' regret against the
+    unchanged run's and its Fisher p after Holm's adjustment (nan: none)."""
 
     wide: tuple[tuple[str, int, int], ...]
     rows: tuple[tuple[str, int, int], ...]
@@ -106,7 +106,7 @@ class StuckFacts:
     first_success: float | None
     collapse: float | None
     spread_still_fail: bool
-    best_change: tuple[str, int, int, float, float] | None
+    best_change: tuple[str, int, int, float, float, float] | None
 
 
 @dataclass(frozen=True)
@@ -250,7 +250,8 @@ def _stuck(store: RunStore, rep: pd.DataFrame) -> StuckFacts:
     if best is not None and best.learner_regret is not None:
         ref = base[best.reference]  # type: ignore[index]
         best_change = (best.change, best.stuck, best.seeds, best.learner_regret.estimate,
-                       ref.learner_regret.estimate)  # type: ignore[union-attr]
+                       ref.learner_regret.estimate,  # type: ignore[union-attr]
+                       best.p_holm if best.p_holm is not None else math.nan)
     return StuckFacts(tuple(wide), tuple(rows), dqn_stuck(store),
                       float(np.median(firsts)) if firsts else None,
                       float(np.median(collapses)) if collapses else None, spread, best_change)

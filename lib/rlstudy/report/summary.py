@@ -283,9 +283,11 @@ def _stuck_findings(s: StuckFacts, refs: Numbering) -> list[str]:
                      f"before the learners' first success (median episode "
                      f"{s.first_success:.0f})")
     if s.best_change is not None:
-        change, k, n, learners, base = s.best_change
+        change, k, n, learners, base, p_holm = s.best_change
+        chance = ("" if not math.isfinite(p_holm) else
+                  f"; Holm's p {p_holm:.2g}: "
+                  + ("beyond chance" if p_holm < 0.05 else "not beyond chance"))
         text += (f"{'; o' if text else 'O'}f the changes tried, {change} leaves fewest "
-                 f"stuck ({k} of {n}), at "
-                 f"{learners / base:.1f}× the learners' regret")
+                 f"stuck ({k} of {n}{chance}), at {learners / base:.1f}× the learners' regret")
     return [first] + ([text + f" ({refs.ref('entropy')}, {refs.ref('fail-rates')})."]
                       if text else [])
