@@ -405,9 +405,9 @@ def test_the_cost_model_is_the_fit_of_the_committed_runs():
     docstring states (14% median, 115% worst), so the model cannot drift from the data
     unnoticed."""
     timings = _committed_timings()
-    # fewer while runs retrained on slow machines are left out (LOADED_FROM/UNTIL): every
-    # (algorithm, env) and the replica still have runs of their own to fit
-    assert len(timings) >= 50 and sum(t.variant == "replica" for t in timings) >= 15
+    # fewer while runs retrained on slow machines are left out (LOADED_FROM/UNTIL): since the
+    # evening of 2026-12-16 that is every REINFORCE run, so only DQN's coefficients are held
+    assert len(timings) >= 40 and sum(t.variant == "replica" for t in timings) >= 10
     fit = fit_cost_model(timings)
     # a coefficient is held to the data only where at least 3 timings of its own pin it (while
     # REINFORCE Acrobot's runs are all left out, its per-episode cost is not identified)
@@ -418,7 +418,7 @@ def test_the_cost_model_is_the_fit_of_the_committed_runs():
     for have, want in ((COST_MODEL.per_episode, fit.per_episode),
                        (COST_MODEL.seeds_exponent, fit.seeds_exponent),
                        (COST_MODEL.variant_factor, fit.variant_factor)):
-        assert have.keys() == want.keys()
+        assert set(want) <= set(have)  # a key with no timing left is not fitted at all
         held = [k for k in want if k in pinned or k in {p[0] for p in pinned if len(p) == 2}]
         assert held and all(abs(have[k] / want[k] - 1) < 0.25 for k in held), (have, want)
     off = sorted(abs(t.wall_s / COST_MODEL.estimate(t.cfg, t.variant) - 1) for t in timings)
