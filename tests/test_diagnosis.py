@@ -128,3 +128,21 @@ def test_yardstick_and_dqn_and_sentences(store):
     assert "the seeds that never learn keep a spread-out policy" not in text
     assert D.entropy_plot([]) is None
     assert math.isclose(diags[0].uniform_entropy, math.log(3))
+
+
+def test_the_baseline_claims_are_read_in_the_fail_rates_light(store):
+    """Figure 6's two runs: the stuck share on each side with Fisher's p, then regret and the
+    first -100 among the learners only; nothing without both runs."""
+    said = D.baseline_in_light(store, threshold=-200.0)
+    assert len(said) == 2
+    assert "3 of 20 with it, 5 of 20 without" in said[0] and "no difference shown" in said[0]
+    # learners score -100 from episode 3-5 on: the 40-episode window (cut to the run) first
+    # reaches -200 at its last episode, 39; with -100 as the bar none gets there
+    assert ("first 40-episode mean of −200 or better: episode 39 (median of the 17 of 17 that "
+            "get there) with the baseline, episode 39 (median of the 15 of 15") in said[1]
+    assert "none of the 17 gets there" in D.baseline_in_light(store)[1]
+
+
+def test_no_reading_without_figure_6s_runs(tmp_path):
+    _run(tmp_path / "runs", D.FIGURE_RUNS[0][1], stuck=[1])
+    assert D.baseline_in_light(load_runs(tmp_path / "runs")) == []

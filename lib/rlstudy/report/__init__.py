@@ -33,6 +33,7 @@ from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.conclusions import discussion, limitations
 from rlstudy.report.diagnosis import (
+                                      baseline_in_light,
                                       diagnoses,
                                       diagnosis_runs,
                                       diagnosis_sentences,
@@ -126,7 +127,8 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["MATCHED_BASELINE", "ALGORITHMS", "inferences_table", "claims_summary_html",
+__all__ = ["baseline_in_light", "MATCHED_BASELINE", "ALGORITHMS", "inferences_table",
+           "claims_summary_html",
            "compared_sentence",
            "covered_runs", "report_facts", "Numbering", "report_numbering",
            "ABLATIONS", "ablation_effects", "ablation_figure", "ablation_sentences",

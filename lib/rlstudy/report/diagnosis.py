@@ -19,11 +19,14 @@ import numpy as np
 import pandas as pd
 
 from rlstudy import envfacts, layout
+from rlstudy.metrics import first_solved_episode
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import never_learned
-from rlstudy.stats import Interval, exact_interval, fisher_p, holm, t_interval
+from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, interval_text
+from rlstudy.stats import Interval, exact_interval, fisher_p, holm, t_interval, welch_interval
 
-__all__ = ["COLLAPSE", "FIGURE_RUNS", "DIAGNOSED", "VARIANTS", "YARDSTICK_RUN", "LUCK_EPISODES",
+__all__ = ["baseline_in_light", "COLLAPSE", "FIGURE_RUNS", "DIAGNOSED", "VARIANTS",
+           "YARDSTICK_RUN", "LUCK_EPISODES",
            "diagnoses", "diagnosis_runs", "study_extras", "SeedCourse", "Diagnosis", "FailRate",
            "Yardstick", "seed_courses", "diagnose", "fail_rate", "fail_rates", "yardstick",
            "dqn_stuck", "exact_interval", "entropy_plot", "entropy_caption",
@@ -272,6 +275,43 @@ def diagnosis_sentences(diagnoses: list[Diagnosis], rates: tuple[FailRate, ...],
                    "runs)." if stuck_dqn == 0 else
                    f"{stuck_dqn} of {seeds:,} Dueling DQN seeds ({runs} runs) never learn by "
                    "the same rule.")
+    return out
+
+
+def baseline_in_light(store: RunStore, threshold: float = -100.0) -> list[str]:
+    """The original's "the baseline has lower regret / converges faster" on Acrobot-v1 read in
+    the fail rate's light, on Figure 6's two runs: the share of seeds that never learn on each
+    side (Fisher's exact test), then, among the seeds that learn, the regret (Welch's interval
+    of the difference) and the first episode whose trailing 100-episode mean reaches
+    ``threshold`` (medians). One sentence each; none without both runs."""
+    (_, without), (_, with_b) = FIGURE_RUNS
+    if without not in store.returns or with_b not in store.returns:
+        return []
+    sa, sb = never_learned(store, without), never_learned(store, with_b)
+    p = fisher_p(int(sb.sum()), int(sb.size), int(sa.sum()), int(sa.size))
+    out = [f"Read in this light, the original's \u201cthe baseline has lower regret and "
+           f"converges faster\u201d (Figure 6, Acrobot-v1) asks two things; first, does the "
+           f"baseline leave fewer seeds stuck: {int(sb.sum())} of {sb.size} with it, "
+           f"{int(sa.sum())} of {sa.size} without (Fisher's p {fmt_p(p)}), "
+           + ("a difference beyond chance." if p < 0.05 else "no difference shown.")]
+    ra, rb = store.seed_regrets(without)[~sa], store.seed_regrets(with_b)[~sb]
+    if ra.size >= 2 and rb.size >= 2:
+        diff = welch_interval(rb, ra)
+        side = ("lower" if diff.high < 0 else "higher" if diff.low > 0 else "neither lower nor "
+                "higher, as far as these seeds show")
+        ma, mb = store.matrix(without)[~sa], store.matrix(with_b)[~sb]
+        w = min(100, ma.shape[1], mb.shape[1])
+        ta, tb = first_solved_episode(ma, threshold, w), first_solved_episode(mb, threshold, w)
+
+        def med(t: np.ndarray) -> str:
+            hit = t[t >= 0]
+            return (f"episode {int(np.median(hit))} (median of the {hit.size} of {t.size} that "
+                    f"get there)" if hit.size else f"none of the {t.size} gets there")
+
+        out.append(f"Second, among the seeds that learn, the baseline's regret is {side} (with "
+                   f"minus without: {interval_text(diff, fmt_regret)}, Welch); their first "
+                   f"{w}-episode mean of {fmt_bar(threshold)} or better: {med(tb)} with the "
+                   f"baseline, {med(ta)} without.")
     return out
 
 
