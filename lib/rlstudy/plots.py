@@ -16,7 +16,7 @@ import seaborn as sns
 from rlstudy.metrics import returns_matrix
 
 __all__ = ["PALETTE", "palette", "plot_learning_curves", "plot_forest", "spread_labels",
-           "plot_scatter", "render_math"]
+           "scatter_limits", "plot_scatter", "render_math"]
 
 
 #: Paul Tol's "bright" qualitative scheme: seven hues a colour-blind reader tells apart (no two
@@ -159,6 +159,17 @@ def _label_points(ax: plt.Axes, x: np.ndarray, y: np.ndarray, names: Sequence[st
                                 "alpha": 0.7, "shrinkA": 0, "shrinkB": 2} if moved else None)
 
 
+def scatter_limits(frames: Sequence[pd.DataFrame]) -> tuple[float, float]:
+    """Both axes' range for :func:`plot_scatter`: every x and y of ``frames`` (columns x, y),
+    widened 1.6× each way on the log scale; (1, 1) without points."""
+    frames = [df for df in frames if not df.empty]
+    if not frames:
+        return 1.0, 1.0
+    values = np.concatenate([np.r_[df["x"].to_numpy(float), df["y"].to_numpy(float)]
+                             for df in frames])
+    return float(values.min()) / 1.6, float(values.max()) * 1.6
+
+
 def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
                  xlabel: str = "published", ylabel: str = "ours", log: bool = True,
                  limits: tuple[float, float] | None = None,
@@ -173,13 +184,7 @@ def plot_scatter(points: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
         _, ax = plt.subplots(figsize=(7, 6))
     colors = list(colors) if colors is not None else palette(len(points))
     frames = [df for df in points.values() if not df.empty]
-    lo = hi = 1.0
-    if frames:
-        values = np.concatenate([np.r_[df["x"].to_numpy(float), df["y"].to_numpy(float)]
-                                 for df in frames])
-        lo, hi = values.min() / 1.6, values.max() * 1.6
-    if limits is not None:
-        lo, hi = limits
+    lo, hi = limits if limits is not None else scatter_limits(frames)
     first = next(iter(points.values()), pd.DataFrame())
     anchor = dict(zip(first.get("name", []), first.get("y", [])))
     for k, (color, (label, df)) in enumerate(zip(colors, points.items())):

@@ -239,7 +239,7 @@ def diagnosis_sentences(diagnoses: list[Diagnosis], rates: tuple[FailRate, ...],
         if not stuck:
             out.append(f"{d.label}: every one of its {len(d.courses)} seeds learns.")
             continue
-        if all(c.collapse is None for c in stuck) and stuck:
+        if all(c.collapse is None for c in stuck):
             out.append(f"{d.label}: the {len(stuck)} seeds that never learn keep a spread-out "
                        f"policy (last 20 episodes' entropy "
                        f"{np.mean([c.final_entropy for c in stuck]):.2f} nats) and still never "

@@ -21,7 +21,7 @@ from rlstudy.report.text import fmt_regret, fmt_return
 
 __all__ = ["single_defects", "closest_single", "explain_table", "unexplained_sentences",
            "claims_compared", "checked_claims", "checkable_claims", "changed_claims",
-           "compared_sentence", "inferences_table"]
+           "compared_sentence", "inferences_table", "replica_gap"]
 
 
 def single_defects(store: RunStore) -> dict[str, list[tuple[str, str]]]:
@@ -99,6 +99,13 @@ def explain_table(store: RunStore, missed_only: bool = False) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def replica_gap(row: pd.Series) -> float:
+    """For a row of :func:`~rlstudy.report.tables.reproduction` whose published value lies
+    outside the replica's 95% interval: how far that interval stays from it (>= 0)."""
+    ci, pub = row["replica_ci"], float(row["published"])
+    return abs((ci.high if row["replica_position"] == "below" else ci.low) - pub)
+
+
 def unexplained_sentences(store: RunStore) -> list[str]:
     """One sentence per table row whose published value lies outside the replica's 95%
     interval: how far the replica's interval stays from it, the single defect that comes
@@ -111,7 +118,7 @@ def unexplained_sentences(store: RunStore) -> list[str]:
         if side not in ("below", "above"):
             continue
         ci, pub = r["replica_ci"], float(r["published"])
-        gap = (ci.high if side == "below" else ci.low) - pub
+        gap = replica_gap(r)
         head = (f"{r['name']}: the replica's {fmt_regret(r['replica_mean'])} "
                 f"[{fmt_regret(ci.low)}, {fmt_regret(ci.high)}] is {side} the published "
                 f"{fmt_regret(pub)}")
@@ -124,10 +131,10 @@ def unexplained_sentences(store: RunStore) -> list[str]:
         what = (f"; of the single defects, {best[0]} comes closest, to "
                 f"{fmt_regret(best[1] * r['episodes'])}" if best is not None else
                 "; no single-defect run of this row exists")
-        rest = (f"even all defects at once stay at least {fmt_regret(abs(gap))} short of it "
+        rest = (f"even all defects at once stay at least {fmt_regret(gap)} short of it "
                 f"(the replica's interval to the published value): a gap no defect we know "
                 f"explains" if side == "below" else
-                f"all defects at once overshoot it by at least {fmt_regret(abs(gap))} (the "
+                f"all defects at once overshoot it by at least {fmt_regret(gap)} (the "
                 f"replica's interval to the published value): the original's run did better "
                 f"than its own code does here")
         out.append(f"{head}{what}; {rest}.")

@@ -17,11 +17,11 @@ import pandas as pd
 from rlstudy.report.ablations import ablation_effects, ablation_runs
 from rlstudy.report.claims import Claim
 from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
-from rlstudy.report.explain import checked_claims
-from rlstudy.report.original import ALGORITHMS, DEFECTS, SEED_FIGURES
+from rlstudy.report.explain import checked_claims, replica_gap
+from rlstudy.report.original import ALGORITHMS, DEFECTS
 from rlstudy.report.plan import reading, supports
-from rlstudy.report.store import RunStore, many_seed_runs
-from rlstudy.report.tables import never_learned_regrets, reproduction, run_label
+from rlstudy.report.store import RunStore
+from rlstudy.report.tables import reproduction, row_failures, run_label, wide_failures
 from rlstudy.stats import is_number, t_interval
 
 __all__ = ["PartFacts", "DefectCost", "ClaimFact", "Unexplained", "StuckFacts", "Facts",
@@ -216,24 +216,15 @@ def _unexplained(rep: pd.DataFrame) -> tuple[Unexplained, ...]:
         side = r["replica_position"]
         if side not in ("below", "above") or r["ours_position"] == "within":
             continue
-        ci, pub = r["replica_ci"], float(r["published"])
-        out.append(Unexplained(str(r["name"]), side,
-                               abs((ci.high if side == "below" else ci.low) - pub)))
+        out.append(Unexplained(str(r["name"]), side, replica_gap(r)))
     return tuple(out)
 
 
 def _stuck(store: RunStore, rep: pd.DataFrame) -> StuckFacts:
-    wide = []
-    for fig in SEED_FIGURES:
-        for run_id, r in many_seed_runs(store, fig).iterrows():
-            f = never_learned_regrets(store, str(run_id))
-            if f is not None and f.dead:
-                wide.append((f"Figure {fig}, {r['variant']}", f.dead, f.seeds))
-    rows = []
-    for _, r in rep.iterrows() if not rep.empty else ():
-        f = never_learned_regrets(store, r["run_id"])
-        if f is not None and f.dead:
-            rows.append((str(r["name"]), f.dead, f.seeds))
+    wide = [(f"Figure {fig}, {r['variant']}", f.dead, f.seeds)
+            for fig, r, f in wide_failures(store) if f.dead]
+    rows = [(str(r["name"]), f.dead, f.seeds)
+            for r, f, _ in row_failures(store, rep) if f is not None and f.dead]
     diag = diagnoses(store)
     firsts = [c.first_success for d in diag for c in d.courses
               if c.learned and c.first_success is not None]

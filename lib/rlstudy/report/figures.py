@@ -127,7 +127,7 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
     row named (T1.1 ...), 95% t intervals as bars, log axes, the line y = x."""
     import matplotlib.pyplot as plt
 
-    from rlstudy.plots import palette, plot_scatter
+    from rlstudy.plots import palette, plot_scatter, scatter_limits
 
     rep = reproduction(store)
     if rep.empty:
@@ -144,9 +144,7 @@ def scatter_plot(store: RunStore, number: int) -> tuple[Any, str]:
     panels = {"Corrected code (ours)": frame("ours")}
     if rep["replica_ci"].map(lambda c: c is not None).any():
         panels["The original's code (replica)"] = frame("replica")
-    values = np.concatenate([np.r_[f["x"].to_numpy(float), f["y"].to_numpy(float)]
-                             for f in panels.values()])
-    limits = (float(values.min()) / 1.6, float(values.max()) * 1.6)
+    limits = scatter_limits(list(panels.values()))
     fig, axes = plt.subplots(1, len(panels), figsize=(7.5, 4.4 if len(panels) > 1 else 6.2),
                              squeeze=False)
     for k, (ax, (title, points), color) in enumerate(zip(axes[0], panels.items(),

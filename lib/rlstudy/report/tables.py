@@ -45,7 +45,8 @@ from rlstudy.stats import Interval, exact_interval, is_number, t_interval, welch
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
            "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
            "all_learn_note",
-           "Failures", "never_learned_regrets", "failure_table", "solved_table",
+           "Failures", "never_learned_regrets", "row_failures", "wide_failures", "failure_table",
+           "solved_table",
            "other_runs_table", "missing_runs", "REPLICA"]
 
 REPLICA = "replica"  # the variant that runs the original's code, defects and all
@@ -234,21 +235,35 @@ def never_learned_regrets(store: RunStore, run_id: str | None) -> Failures | Non
                     float(alive.mean()) if alive.size else math.nan)
 
 
+def row_failures(store: RunStore, rep: pd.DataFrame | None = None
+                 ) -> list[tuple[pd.Series, Failures | None, Failures | None]]:
+    """Per table row of :func:`reproduction` (``rep``, computed when not given): the row,
+    our run's :class:`Failures` and the replica's (None where a run is not there)."""
+    rep = reproduction(store) if rep is None else rep
+    return [(r, never_learned_regrets(store, r["run_id"]),
+             never_learned_regrets(store, r["replica_run_id"])) for _, r in rep.iterrows()]
+
+
+def wide_failures(store: RunStore) -> list[tuple[int, pd.Series, Failures]]:
+    """Per wider figure run (:func:`many_seed_runs`): (figure, the run's line of
+    ``store.runs``, its :class:`Failures`)."""
+    out = []
+    for fig in SEED_FIGURES:
+        for run_id, r in many_seed_runs(store, fig).iterrows():
+            f = never_learned_regrets(store, str(run_id))
+            if f is not None:
+                out.append((fig, r, f))
+    return out
+
+
 def failure_table(store: RunStore) -> pd.DataFrame:
     """Per table row (ours or the replica's) and per wider figure run with a seed that never
     learns (:func:`never_learned`): how many seeds, and the mean regret with / without them,
     for our run and the replica's, beside the published regret. [rows, 6]"""
-    rows = []
-    for _, r in reproduction(store).iterrows():
-        ours = never_learned_regrets(store, r["run_id"])
-        rep = never_learned_regrets(store, r["replica_run_id"])
-        if (ours and ours.dead) or (rep and rep.dead):
-            rows.append((r["name"], r["configuration"], ours, rep, fmt_regret(r["published"])))
-    for fig in SEED_FIGURES:
-        for run_id, r in many_seed_runs(store, fig).iterrows():
-            wide = never_learned_regrets(store, str(run_id))
-            if wide and wide.dead:
-                rows.append((f"Figure {fig} ({wide.seeds} seeds)", run_label(r), wide, None, "–"))
+    rows = [(r["name"], r["configuration"], ours, rep, fmt_regret(r["published"]))
+            for r, ours, rep in row_failures(store) if (ours and ours.dead) or (rep and rep.dead)]
+    rows += [(f"Figure {fig} ({f.seeds} seeds)", run_label(r), f, None, "–")
+             for fig, r, f in wide_failures(store) if f.dead]
     def text(f: Failures | None) -> tuple[str, str]:
         return f.text() if f else ("–", "– / –")
 
@@ -267,15 +282,14 @@ def all_learn_note(store: RunStore) -> str:
     """'Every other table row (21 of 27) learns on all its seeds, ours and the replica's; with
     no failure in 5 seeds the fail rate may still be up to 52% (exact 95% interval).'
     ('' without such rows)."""
-    rep = reproduction(store)
-    clean = [int(r["seeds"]) for _, r in rep.iterrows()
-             if all(f is None or not f.dead for f in (never_learned_regrets(store, r["run_id"]),
-                    never_learned_regrets(store, r["replica_run_id"])))]
+    rows = row_failures(store)
+    clean = [int(r["seeds"]) for r, ours, rep in rows
+             if all(f is None or not f.dead for f in (ours, rep))]
     if not clean:
         return ""
     fewest = min(clean)
-    return (f"{'Every other' if len(clean) < len(rep) else 'Every'} table row ({len(clean)} of "
-            f"{len(rep)}) learns on all its seeds, ours and the replica's; with no failure in "
+    return (f"{'Every other' if len(clean) < len(rows) else 'Every'} table row ({len(clean)} of "
+            f"{len(rows)}) learns on all its seeds, ours and the replica's; with no failure in "
             f"{fewest} seeds the fail rate may still be up to "
             f"{100 * exact_interval(0, fewest).high:.0f}% (exact 95% interval).")
 
