@@ -113,6 +113,29 @@ def test_interactive_defaults_stay_out_of_the_reports_runs(algo: str):
 
 
 @pytest.mark.parametrize("algo", sorted(RUN_NOTEBOOKS))
+def test_the_parameters_cell_declares_every_field_a_variant_or_profile_injects(algo: str):
+    """papermill warns of a parameter the cell does not declare: the config fields that
+    the variants and profiles set are declared there (None: the params file's), as the
+    registry lists them."""
+    from rlstudy import algorithms
+
+    cell = next(c for c in _cells(ROOT / "notebooks" / f"{algo}.ipynb")
+                if "parameters" in c.get("metadata", {}).get("tags", []))
+    body = ast.parse(_source(cell)).body
+    declared = {s.target.id: s.value for s in body if isinstance(s, ast.AnnAssign)}
+    fields = set(declared) - set(NOTEBOOK_PARAMETERS)
+    assert fields == set(algorithms.get(algo).notebook_fields)
+    assert all(isinstance(declared[f], ast.Constant) and declared[f].value is None
+               for f in fields)
+    injected = set()
+    for path in (ROOT / "params" / "variants").glob("*.yaml"):
+        injected |= set((yaml.safe_load(path.read_text()) or {}).get(algo, {}))
+    for path in (ROOT / "params" / "profiles").glob("*.yaml"):
+        injected |= set(yaml.safe_load(path.read_text()) or {}) - set(NOTEBOOK_PARAMETERS)
+    assert injected <= fields, injected - fields
+
+
+@pytest.mark.parametrize("algo", sorted(RUN_NOTEBOOKS))
 def test_imports_then_parameters_cell(algo: str):
     code = [c for c in _cells(ROOT / "notebooks" / f"{algo}.ipynb") if c["cell_type"] == "code"]
     assert all(isinstance(n, (ast.Import, ast.ImportFrom, ast.Assign))
@@ -122,7 +145,7 @@ def test_imports_then_parameters_cell(algo: str):
     tree = ast.parse(_source(params))
     assert all(isinstance(n, ast.AnnAssign) for n in tree.body), "annotated defaults only"
     names = tuple(n.target.id for n in tree.body)
-    assert names == NOTEBOOK_PARAMETERS
+    assert names[:len(NOTEBOOK_PARAMETERS)] == NOTEBOOK_PARAMETERS  # then declared fields
     default = ast.literal_eval(tree.body[0].value)
     assert (ROOT / default).is_file() and f"params/{algo}/" in default
     text = "".join(_source(c) for c in code)
@@ -176,6 +199,13 @@ def executed(tmp_path_factory, papermill_many) -> dict:
                                           out / "run.ipynb",
                                           "-y", yaml.safe_dump({"episodes": 2, "seeds": [1],
                                                                 "out_dir": str(out)}), cwd=cwd)
+    out = outs["replica"] = base / "replica"
+    fields = yaml.safe_load((ROOT / "params" / "variants" / "replica.yaml").read_text())
+    commands["replica"] = papermill_command(
+        ROOT / "notebooks" / "reinforce.ipynb", out / "run.ipynb", "-p", "params_file",
+        RUN_NOTEBOOKS["reinforce"], "-y", yaml.safe_dump(
+            {"episodes": 2, "seeds": [0], "out_dir": str(out), "eval_episodes": 1,
+             **fields["reinforce"]}))
     out = outs["whole"] = base / "whole"
     commands["whole"] = papermill_command(
         ROOT / "notebooks" / "reinforce.ipynb", out / "run.ipynb", "-f", WHOLE_FILE,
@@ -220,6 +250,19 @@ def test_notebook_runs_from_any_folder(where: str, executed):
                    if "parameters" in c.get("metadata", {}).get("tags", []))
     assert meta["params_file"] == ast.literal_eval(ast.parse(_source(default)).body[0].value)
     assert "Passed unknown parameter" not in proc.stderr
+
+
+@pytest.mark.slow
+def test_a_variants_fields_reach_the_config_without_a_warning(executed):
+    """What the sweep injects for a replica run: papermill knows every name, and the config
+    has the variant's values on top of the params file."""
+    proc, out = executed["replica"]
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert "Passed unknown parameter" not in proc.stderr
+    cfg = _check_run(out, [0], 2, "reinforce")["config"]
+    assert (cfg["critic_trained"], cfg["baseline_scale"], cfg["eval_episodes"]) == \
+        (False, "raw", 1)
+    assert cfg["reset_seed_every_episode"] and cfg["time_limit_as_termination"]
 
 
 @pytest.mark.slow

@@ -335,6 +335,11 @@ def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):
     (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
     assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
     params["source"] = params["source"][:-1]
+    # a config field declared for papermill's sake, or one declared no more: its value
+    # enters through the resolved config, not the notebook's digest
+    params["source"] = [line for line in params["source"] if "target_sync" not in line]
+    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
     nb["cells"][3]["source"] = "cfg = None"
     (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
     assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")

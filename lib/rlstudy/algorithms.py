@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from typing import Any, Literal
 
 __all__ = ["Algorithm", "register", "unregister", "get", "names", "entries", "resolve",
-           "label"]
+           "notebook_fields", "label"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,10 @@ class Algorithm:
     None for an algorithm the original did not study."""
     variant_labels: tuple[tuple[Any, str], ...] = field(default=())
     """(value of variant_field, the original's name for it), in the original's order."""
+    notebook_fields: tuple[str, ...] = ()
+    """Config fields its notebook's parameters cell declares (default None: the params
+    file's value), so that papermill knows them when a variant or a profile injects them;
+    they are not the notebook's own parameters and do not enter its digest."""
 
     @property
     def notebook(self) -> str:
@@ -110,6 +114,11 @@ def resolve(path: str) -> Any:
     return getattr(importlib.import_module(module), attr)
 
 
+def notebook_fields() -> frozenset[str]:
+    """Every config field some algorithm's notebook declares (:attr:`Algorithm.notebook_fields`)."""
+    return frozenset(f for entry in _REGISTRY.values() for f in entry.notebook_fields)
+
+
 def label(name: str) -> str:
     """The report's name of algorithm ``name`` (the name itself if it is not registered)."""
     return _REGISTRY[name].label if name in _REGISTRY else name
@@ -118,11 +127,15 @@ def label(name: str) -> str:
 register(Algorithm(
     name="dqn", label="Dueling DQN", config="rlstudy.config:DQNConfig",
     loop="rlstudy.loops.dqn:train", evaluation="greedy", variant_field="aggregation",
-    variant_labels=(("mean", "type 1 (mean)"), ("max", "type 2 (max)"))))
+    variant_labels=(("mean", "type 1 (mean)"), ("max", "type 2 (max)")),
+    notebook_fields=("aggregation_scope", "target_sync", "time_limit_as_termination",
+                     "reset_seed_every_episode", "eval_episodes")))
 register(Algorithm(
     name="reinforce", label="REINFORCE", config="rlstudy.config:ReinforceConfig",
     loop="rlstudy.loops.reinforce:train", evaluation="mode", variant_field="baseline",
-    variant_labels=((False, "without baseline"), (True, "with baseline"))))
+    variant_labels=((False, "without baseline"), (True, "with baseline")),
+    notebook_fields=("time_limit_as_termination", "reset_seed_every_episode", "critic_trained",
+                     "baseline_scale", "eval_episodes")))
 register(Algorithm(
     name="uniform", label="uniform random policy", config="rlstudy.config:UniformConfig",
     loop="rlstudy.loops.uniform:train", evaluation="none", variant_field=None))

@@ -30,7 +30,7 @@ import pandas as pd
 import yaml
 from matplotlib.figure import Figure
 
-from rlstudy import layout
+from rlstudy import algorithms, layout
 from rlstudy.config import (
     Config,
     ConfigError,
@@ -55,14 +55,17 @@ NOTEBOOK_PARAMETERS = ("params_file", "episodes", "seeds", "out_dir", "threads",
 
 
 def injected_fields(namespace: Mapping[str, Any], before: set[str]) -> dict[str, Any]:
-    """Names defined after ``before`` was taken that are not notebook parameters.
+    """Names defined after ``before`` was taken that are not notebook parameters, less a
+    field the parameters cell declares (``algorithms.notebook_fields``) left at None.
 
     ``before`` is ``set(globals())`` at the end of the notebook's imports cell, so what is
     left is what papermill injected beyond the parameters cell: config fields (or typos).
     """
+    declared = algorithms.notebook_fields()
     return {k: v for k, v in namespace.items()
             if k not in before and k not in NOTEBOOK_PARAMETERS and not k.startswith("_")
-            and not k.startswith("PAPERMILL_")}  # papermill --inject-paths
+            and not k.startswith("PAPERMILL_")  # papermill --inject-paths
+            and not (k in declared and v is None)}
 
 
 def _check_controls(p: Mapping[str, Any]) -> None:

@@ -41,7 +41,8 @@ from rlstudy import algorithms
 
 __all__ = ["NOT_HASHED", "sha", "canonical", "code_digest", "module_file", "imported_modules",
            "algorithm_modules", "module_digests", "library_digest", "third_party_imports",
-           "training_pins", "environment_digest", "notebook_digest", "params_digest",
+           "training_pins", "environment_digest", "notebook_digest",
+           "params_digest",
            "file_digest"]
 
 #: Modules that training imports but whose code cannot change a run's numbers, with why.
@@ -240,8 +241,10 @@ def _parameter_names(source: str) -> list[str]:
 
 def notebook_digest(path: str | Path) -> str:
     """SHA-256 over a notebook's code cells: their source, except the cell tagged
-    ``parameters``, of which only the parameters' names count (the sweep injects every
-    parameter, so the defaults never reach a sweep's run)."""
+    ``parameters``, of which only the names of the notebook's own parameters count (the
+    sweep injects every parameter, so the defaults never reach a sweep's run). A config
+    field declared there (so that papermill knows its type) does not count either: its
+    value enters the key through the resolved config."""
     nb = json.loads(Path(path).read_text())
     cells: list[Any] = []
     for cell in nb.get("cells", []):
@@ -250,7 +253,9 @@ def notebook_digest(path: str | Path) -> str:
         source = cell.get("source", "")
         source = "".join(source) if isinstance(source, list) else source
         if "parameters" in cell.get("metadata", {}).get("tags", []):
-            cells.append(["parameters", _parameter_names(source)])
+            fields = algorithms.notebook_fields()
+            cells.append(["parameters", [n for n in _parameter_names(source)
+                                         if n not in fields]])
         else:
             cells.append(source)
     return sha(canonical(cells))
