@@ -10,6 +10,7 @@ JOBS ?= 2
 ONLY ?=
 FORCE ?=
 EXECUTOR ?= local
+REV ?=
 RAY_ADDRESS ?=
 # extra arguments for jupyter lab (e.g. LAB_ARGS='--port=8899 --no-browser'); as root it
 # gets --allow-root (Jupyter refuses root otherwise)
@@ -17,7 +18,7 @@ LAB_ARGS ?=
 ALLOW_ROOT = $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .DEFAULT_GOAL := help
-.PHONY: help setup setup-ray lint test test-quick runs stale report lab bench clean
+.PHONY: help setup setup-ray lint test test-quick runs stale report timings lab bench clean
 
 help: ## show this list of targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
@@ -62,14 +63,17 @@ report: setup ## run what is stale, then build the report as HTML and PDF (PROFI
 	if [ $$status -ne 0 ]; then echo "report built, but some runs failed (listed above)"; fi; \
 	exit $$status
 
+timings: setup ## time the runs each wall-time claim compares, alone and alternating (reports/timings/isolated.csv; ~26 min, on a quiet machine)
+	$(PY) tools/time_isolated.py
+
 lab: setup ## start JupyterLab on 127.0.0.1 with the project's kernel and Jupyter's token (LAB_ARGS=...)
 	@echo "Open notebooks/explore.ipynb first: every committed run as one frame (curves, ours vs the replica"
 	@echo "vs published, comparisons, seeds that never learn). notebooks/dqn.ipynb and reinforce.ipynb train"
 	@echo "one params file on quick defaults into reports/scratch/ (git-ignored; outputs never reach a commit)."
 	$(VENV)/bin/jupyter lab --ip=127.0.0.1 --notebook-dir=. $(ALLOW_ROOT) $(LAB_ARGS)
 
-bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds), and the DQN gradient step by stack size
-	$(PY) -m rlstudy bench
+bench: setup ## print seed-steps/s for stacked DQN (1, 5, 10 seeds) and REINFORCE (5 seeds), and the DQN gradient step by stack size; REV=<git revision> times this tree against it side by side
+	$(PY) -m rlstudy bench $(if $(REV),--rev $(REV))
 
 clean: ## remove the venv and caches (never the committed reports)
 	rm -rf $(VENV) .pytest_cache lib/*.egg-info

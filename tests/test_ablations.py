@@ -42,6 +42,13 @@ class FakeStore:
     def matrix(self, run: str) -> np.ndarray:
         return self._m[run]
 
+    def derived(self, key: str, compute):  # no cache: the tests change the runs in place
+        return compute(self)
+
+    def config(self, run: str) -> dict:
+        return {"env": self._env[run], "optimal_return": OPTIMAL[self._env[run]],
+                "max_steps": 500}
+
     def seed_regrets(self, run: str, episodes: int | None = None) -> np.ndarray:
         if episodes is None:
             return np.asarray(self.runs.loc[run, "seed_regrets"], np.float64)
@@ -60,7 +67,7 @@ def ablation(key: str) -> A.Ablation:
 
 
 def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] | None = None,
-              drop: str | None = None) -> FakeStore:
+              drop: str | None = None, seeds: int = 6) -> FakeStore:
     """Every run of ``ab`` flat at levels[label] (by variant label), both envs alike."""
     mats, published = {}, {}
     for g in ab.groups:
@@ -68,7 +75,7 @@ def store_for(ab: A.Ablation, levels: dict[str, float], noise: dict[str, float] 
         for k, v in enumerate(g.variants):
             if v.run != drop:
                 mats[v.run] = (g.env, flat(levels[v.label] + shift,
-                                           (noise or {}).get(v.label, 1.0), seed=k))
+                                           (noise or {}).get(v.label, 1.0), seeds, seed=k))
         if g.published_row:  # the seed's row: 5 of the default's seeds, the seed's regret
             mats[g.published_row] = (g.env, mats[g.variants[0].run][1][:5])
             cfg = load_config(PARAMS / f"{g.published_row}.yaml")  # the original's episodes
@@ -126,7 +133,8 @@ def test_variance_sentence_follows_the_spread():
     levels = {"trained critic": 450, "frozen critic (half of defect 4)": 450, "no baseline": 450}
 
     def spread(frozen: float) -> list[str]:
-        mats = store_for(ab, levels)  # then give each seed its own level: a spread of regrets
+        # then give each seed its own level: a spread of regrets (Brown–Forsythe: 10+ seeds)
+        mats = store_for(ab, levels, seeds=12)
         for run, m in list(mats._m.items()):
             label = next(v.label for g in ab.groups for v in g.variants if v.run == run) \
                 if any(v.run == run for g in ab.groups for v in g.variants) else None
@@ -138,7 +146,7 @@ def test_variance_sentence_follows_the_spread():
         return A.ablation_sentences(mats, ab)
 
     quiet = spread(60.0)
-    assert all("trained critic / none" in s and "(lower)" in s for s in quiet)
+    assert all("trained critic / none" in s and ": lower)" in s for s in quiet)
     assert all("answers otherwise than the trained one" in s for s in quiet)
     same = spread(1.0)
     assert all("answers as the trained one does" in s for s in same)
@@ -189,7 +197,8 @@ def test_table_and_figure():
 
     plt.close(fig)
     effects = A.ablation_effects(store)
-    assert set(effects["direction"]) <= {"better", "worse", "undecided"} and len(effects) == 4
+    assert set(effects["direction"]) <= set(A.DIRECTIONS.values()) and len(effects) == 4
+    assert set(effects["holm_direction"]) <= set(A.DIRECTIONS.values())
 
 
 def test_one_seed_decides_nothing():
@@ -200,3 +209,39 @@ def test_one_seed_decides_nothing():
     store.runs["seed_regrets"] = [np.asarray(r)[:1] for r in store.runs["seed_regrets"]]
     s = A.ablation_sentences(store, ab)[0]
     assert "type 1 lower" not in s and s.count("(inconclusive)") == 2
+
+
+def test_a_change_within_ten_percent_is_negligible_and_a_stuck_seed_makes_a_mixture():
+    """The claims' rule decides the ablations too: TOST at ±10% shows a negligible change;
+    a seed that never learns (every episode at the worst return) makes the comparison a
+    permutation test's."""
+    ab = ablation("target-sync")
+    levels = {"every 20 gradient steps": 400, "every update of every 20th episode": 400}
+    store = store_for(ab, levels, seeds=12)
+    eff = A.ablation_effects(store)
+    assert set(eff["direction"]) == {"negligible"}
+    run = ab.groups[0].variants[1].run
+    store._m[run] = store._m[run].copy()
+    store._m[run][0] = 0.0  # seed 0 never learns (CartPole-v1's worst return)
+    eff = A.ablation_effects(store)
+    c = A._compare(store, ab.groups[0].variants[1], ab.groups[0].variants[0])
+    assert c.result.test.startswith("permutation")
+    assert eff.loc[eff["run"] == run, "direction"].iloc[0] != "negligible"
+
+
+def test_a_variant_an_earlier_table_compares_is_named_not_repeated():
+    """T3.3's batch-wide and by-episode runs are the aggregation and target-sync ablations'
+    Acrobot variants: the one-defect-at-a-time table names those tables instead."""
+    from rlstudy.report.numbering import REPORT
+
+    ab = ablation("dqn-defects")
+    labels = {v.label: 400.0 for g in ab.groups for v in g.variants}
+    t = A.ablation_table(store_for(ab, labels), ab)
+    t33 = t[t["Environment"] == "Acrobot-v1, T3.3"]
+    t33 = dict(zip(t33["Variant"].str.split("\n").str[0], t33["Regret [95% CI]"]))
+    assert t33["batch-wide aggregation"] == f"as in {REPORT.ref('ablation:aggregation-scope')}"
+    assert t33["target sync by episode"] == f"as in {REPORT.ref('ablation:target-sync')}"
+    assert not t33["corrected"].startswith("as in")  # a reference stays: it is compared with
+    assert not t33["time limit as termination"].startswith("as in")
+    t13 = t[t["Environment"] == "CartPole-v1, T1.3"]["Regret [95% CI]"]
+    assert not any(x.startswith("as in") for x in t13)

@@ -124,6 +124,39 @@ def overflowing_boxes(html: str) -> list[str]:
     return bad
 
 
+_INK = ("LineBox", "InlineReplacedBox", "BlockReplacedBox", "TableRowBox")
+
+
+def page_fill(html: str) -> list[tuple[int, float, str]]:
+    """Per page of the laid-out PDF: (page number, the share of its content height that
+    boxes fill, the tag of the first heading-or-box that the next page starts with)."""
+    import logging
+
+    for name in ("weasyprint", "weasyprint.progress", "fontTools"):
+        logging.getLogger(name).setLevel(logging.ERROR)
+    import weasyprint
+
+    pages = weasyprint.HTML(string=html).render().pages
+    out, firsts = [], []
+    for page in pages:
+        pb = page._page_box
+        top, height = pb.content_box_y(), pb.height
+        bottom, first = top, ""
+        content = [c for c in pb.all_children() if type(c).__name__ != "MarginBox"]
+        for box in (b for c in content for b in _boxes(c)):  # not the page number's box
+            tag = getattr(box, "element_tag", "") or ""
+            if not first and tag in ("h1", "h2", "h3", "h4", "p", "table", "img", "li", "pre"):
+                first = tag
+            # what ink lands on the page: lines of text, images, table rows (a wrapper
+            # split across pages reaches the page's foot whatever it holds)
+            if type(box).__name__ in _INK and box.margin_height() > 0:
+                bottom = max(bottom, box.position_y + box.margin_height())
+        out.append((min(1.0, (bottom - top) / height), first))
+        firsts.append(first)
+    return [(n + 1, fill, firsts[n + 1] if n + 1 < len(firsts) else "end")
+            for n, (fill, _) in enumerate(out)]
+
+
 _PROBE = """<script>
 window.addEventListener("load", function () {
   var de = document.documentElement, bad = [], all = document.querySelectorAll("body *");
@@ -197,6 +230,27 @@ def test_the_check_catches_a_table_that_does_not_fit():
 def test_the_committed_report_fits_a4_with_the_page_css():
     html = COMMITTED.read_text(encoding="utf-8")
     assert overflowing_boxes(restyled(html)) == []
+
+
+def test_the_page_fill_check_sees_a_page_left_mostly_empty():
+    html = nb_page("<p>A short paragraph.</p>",
+                   '<h2>Next section</h2><p style="break-before: page">Went over.</p>')
+    fills = page_fill(html)
+    assert len(fills) == 2 and fills[0][1] < 0.3 and fills[0][2] == "p"
+    assert fills[-1][2] == "end"
+
+
+@pytest.mark.slow
+@needs_committed
+def test_no_body_page_of_the_committed_report_is_more_than_a_third_empty():
+    """Before the appendix, a page may end more than a third empty only where a section
+    ends (the next page starts with a section's heading) or the body ends."""
+    html = restyled(COMMITTED.read_text(encoding="utf-8"))
+    appendix = html.find('id="Appendix') if 'id="Appendix' in html else html.find(">Appendix<")
+    body = html[:appendix] + "</body></html>" if appendix > 0 else html
+    fills = page_fill(body)
+    bad = [(n, round(fill, 2)) for n, fill, nxt in fills[:-1] if fill < 2 / 3 and nxt != "h2"]
+    assert not bad, f"pages more than a third empty mid-section: {bad}"
 
 
 # --- every table fits: 1280 px --------------------------------------------------------

@@ -108,3 +108,58 @@ def test_holm_sets_the_headline_and_the_table_shows_both():
     assert list(table.columns) == ["Claim", "The original", "Our estimate [95% CI]", "Test",
                                    "p / Holm", "Verdict", "Unadjusted"]
 
+
+
+def _timings(cid: str, runs: tuple[str, str], factor: float, hashes: tuple[str, str],
+             series: str = "study", repeats: int = 6):
+    import pandas as pd
+
+    rng = np.random.default_rng(3)
+    rows = []
+    for r in range(repeats):
+        base = 10.0 * rng.lognormal(0, 0.02)
+        for side, run, f, h in (("a", runs[0], 1.0, hashes[0]), ("b", runs[1], factor,
+                                                                   hashes[1])):
+            rows.append({"claim_id": cid, "series": series, "side": side, "run_id": run,
+                         "repeat": r, "episodes": 40, "n_seeds": 5, "seed_steps": 100,
+                         "wall_s": base * f * rng.lognormal(0, 0.01), "cpu_s": 1.0,
+                         "load_before": 0.2, "inputs_hash": h})
+    return pd.DataFrame(rows)
+
+
+def test_wall_time_claim_reads_isolated_timings():
+    runs = ("a-run", "b-run")
+    t = _timings("x/wall-time", runs, 1.3, ("h", "h"))
+    longer = C.wall_time_claim("x/wall-time", "s", "t", t, ("without", "with"), runs, "longer",
+                               (1000.0, 1500.0))
+    assert longer.verdict == "confirmed" and 1.2 < longer.result.estimate < 1.4
+    assert "6 alternating repeats of the first 40 episodes, all 5 seeds" in longer.sentence
+    assert "1.50× the seed-steps" in longer.sentence
+    same = C.wall_time_claim("x/wall-time", "s", "t", _timings("x/wall-time", runs, 1.0,
+                                                               ("h", "h")),
+                             ("type 1", "type 2"), runs, "same", (1000.0, 1000.0))
+    assert same.verdict == "equivalent" and C.timed_alone([same])
+    assert not C.timed_alone([C.untestable_claim("x/wall-time", "s", "t", "why", runs)])
+
+
+def test_the_checks_use_timings_of_the_runs_as_they_are_only(tmp_path):
+    """The wall-time checks read <runs root>/../timings/isolated.csv, and only rows whose
+    runs and inputs hashes are today's: a retrained run's old timings decide nothing."""
+    from report_fixtures import write_all_runs
+    from rlstudy import report as R
+    from rlstudy.report.checks import check_claims
+    from rlstudy.timing import write_timings
+
+    root = write_all_runs(tmp_path / "runs")
+    store = R.load_runs(root)
+    before = {c.id: c for c in check_claims(store)}
+    wall = [c for c in before.values() if c.id.endswith("/wall-time")]
+    assert wall and all(c.result.test == "none" for c in wall)
+    cid, runs = wall[0].id, wall[0].runs
+    hashes = tuple(store.meta[r].get("inputs_hash") for r in runs)
+    write_timings(_timings(cid, runs, 1.3, hashes), R.timings_path(root), {})
+    after = {c.id: c for c in check_claims(R.load_runs(root))}[cid]
+    assert after.result.test.startswith("paired t-test") and after.raw != "inconclusive"
+    write_timings(_timings(cid, runs, 1.3, ("old", "old")), R.timings_path(root), {})
+    stale = {c.id: c for c in check_claims(R.load_runs(root))}[cid]
+    assert stale.result.test == "none"

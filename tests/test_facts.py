@@ -94,3 +94,20 @@ def test_each_defect_is_named_with_its_costliest_effect_first(tmp_path, store):
     assert costliest, "the fixture has single-defect ablation runs"
     said = " ".join(R.summary_sentences(base, []))
     assert f"({costliest[0].number}) {costliest[0].name}" in said
+
+
+def test_the_per_build_facts_are_computed_once_per_store(store, monkeypatch):
+    """reproduction(), ablation_effects() and fail_rates() are derived once per store: a
+    second call reuses the first (a copy of the frame, so a caller's edit cannot leak)."""
+    from rlstudy.report import ablations, diagnosis, tables
+
+    calls = []
+    real = tables._reproduction
+    monkeypatch.setattr(tables, "_reproduction", lambda s: calls.append(1) or real(s))
+    fresh = R.load_runs(store.root)
+    first = tables.reproduction(fresh)
+    first["name"] = "edited"
+    second = tables.reproduction(fresh)
+    assert len(calls) == 1 and (second["name"] != "edited").all()
+    assert ablations.ablation_effects(fresh).equals(ablations.ablation_effects(fresh))
+    assert diagnosis.fail_rates(fresh) is diagnosis.fail_rates(fresh)

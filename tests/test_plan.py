@@ -137,3 +137,18 @@ def test_seeds_needed_grows_as_the_effect_fades():
     assert plan.seeds_needed(0.2, 5).startswith("about")
     assert int(plan.seeds_needed(0.5, 5).split()[1]) > int(plan.seeds_needed(0.2, 5).split()[1])
     assert plan.seeds_needed(math.nan, 5) == "more seeds"
+
+
+def test_wall_time_four_ways_on_paired_repeats():
+    a = np.array([10.0, 10.4, 9.8, 10.1, 10.2, 9.9])
+    noise = np.array([1.01, 0.99, 1.02, 0.98, 1.0, 1.01])
+    same = plan.wall_time(a, a * noise, "same")
+    assert same.outcome == "equivalent" and 0.95 < same.estimate < 1.05
+    assert same.low < same.estimate < same.high
+    slower = plan.wall_time(a, 1.3 * a * noise, "same")
+    assert slower.outcome == "refuted" and slower.estimate == pytest.approx(1.3, rel=0.02)
+    assert plan.wall_time(a, 1.3 * a * noise, "longer").outcome == "confirmed"
+    assert plan.wall_time(a, a / 1.3 * noise, "longer").outcome == "refuted"
+    assert plan.wall_time(a, a * noise, "longer").outcome == "equivalent"  # negligible
+    wild = plan.wall_time(a, a * np.array([0.7, 1.4, 0.9, 1.3, 0.8, 1.2]), "longer")
+    assert wild.outcome == "inconclusive" and wild.reason.endswith("repeats")

@@ -122,3 +122,28 @@ def test_the_cell_means_regression_holds_its_size_across_rows():
     ps = [st.cell_contrast(np.array([level[c] + spread[c] * rng.standard_normal()
                                      for c in cells]), cells, weights).p for _ in range(1000)]
     assert abs(np.mean(np.array(ps) < NOMINAL) - NOMINAL) <= TOL
+
+
+@pytest.mark.parametrize("stall", [0.0, 0.1])
+def test_the_wall_time_rule_holds_its_size_and_coverage_on_noisy_timings(stall):
+    """Isolated timings of two runs of the same cost: lognormal noise of 3% per measurement
+    and a drift of 5% shared by the pair's two measurements; with ``stall``, one measurement
+    in ten also takes 40% longer (the machine busy for a moment). Over 6-repeat samples a
+    difference either way is decided in 5% of them and the ratio's interval covers 1 in 95%
+    (within 2 points); stalls make the rule more cautious, never less."""
+    from rlstudy.report import plan
+
+    rng = np.random.default_rng(7)
+    decided, covered = [], []
+    for _ in range(3000):
+        drift = rng.lognormal(0, 0.05, 6)
+        a, b = (drift * rng.lognormal(0, 0.03, 6) * np.where(rng.random(6) < stall, 1.4, 1.0)
+                for _ in range(2))
+        r = plan.wall_time(10 * a, 10 * b, "longer")
+        decided.append(r.outcome in ("confirmed", "refuted"))
+        covered.append(r.low <= 1.0 <= r.high)
+    if stall == 0:
+        assert abs(np.mean(decided) - NOMINAL) <= TOL
+        assert abs(np.mean(covered) - (1 - NOMINAL)) <= TOL
+    else:
+        assert np.mean(decided) <= NOMINAL and np.mean(covered) >= 1 - NOMINAL

@@ -1,12 +1,43 @@
-"""``python -m rlstudy bench``: seed-steps/s of the stacked trainers, one torch thread each."""
+"""``python -m rlstudy bench``: seed-steps/s of the stacked trainers, one torch thread each.
+
+``--rev REV`` times this tree against git revision REV side by side: REV is checked out in a
+temporary git worktree, and each case trains in a fresh interpreter for each tree (its
+``lib/`` first on ``sys.path``), the trees alternating, repeated; the medians and their
+ratio are printed.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 from typing import Any
 
-__all__ = ["measure", "update_ms", "add_parser"]
+__all__ = ["measure", "update_ms", "compare_trees", "add_parser"]
+
+#: One timed run in a fresh interpreter: argv algorithm, seeds; prints seed-steps and wall
+#: seconds as JSON. Only make_config and train, which every revision of the project has.
+_ONE_RUN = """
+import json, sys, time, torch
+from rlstudy.config import make_config
+from rlstudy.train import train
+torch.set_num_threads(1)
+algo, n = sys.argv[1], int(sys.argv[2])
+raw = dict(algorithm="dqn", env="CartPole-v1", episodes=40, learning_rate=1.0e-4) \
+    if algo == "dqn" else dict(algorithm="reinforce", env="CartPole-v1", episodes=200,
+                               baseline=True, learning_rate=1.0e-2, critic_learning_rate=5.0e-3)
+train(make_config({**raw, "episodes": 2, "seeds": [0]}, "<warm-up>"))
+cfg = make_config({**raw, "seeds": list(range(n))}, "<bench>")
+t = time.perf_counter()
+r = train(cfg)
+print(json.dumps({"seed_steps": r.seed_steps, "wall_s": time.perf_counter() - t}))
+"""
 
 
 def measure(algorithm: str, n_seeds: int, env: str = "CartPole-v1", seconds: float = 20.0,
@@ -68,7 +99,55 @@ def update_ms(n_seeds: int, repeats: int = 5, steps: int = 100, device: str = "c
     return best
 
 
+def _timed(lib: Path, algorithm: str, n_seeds: int) -> float:
+    """Seed-steps/s of one run of the bench case in a fresh interpreter on ``lib``."""
+    env = {**os.environ, "PYTHONPATH": str(lib), "OMP_NUM_THREADS": "1"}
+    out = subprocess.run([sys.executable, "-c", _ONE_RUN, algorithm, str(n_seeds)], env=env,
+                         capture_output=True, text=True, check=True, cwd=lib.parent)
+    r = json.loads(out.stdout.strip().splitlines()[-1])
+    return float(r["seed_steps"]) / float(r["wall_s"])
+
+
+def compare_trees(rev: str, cases: list[tuple[str, int]], repeats: int = 3,
+                  root: Path | None = None) -> list[tuple[str, int, float, float]]:
+    """(algorithm, seeds, median seed-steps/s of this tree, of ``rev``) per case: each case
+    run ``repeats`` times per tree, the trees alternating (this tree first on even
+    repeats), in a temporary git worktree of ``rev``."""
+    here = (root or Path(__file__).resolve().parents[2]).resolve()
+    out = []
+    with tempfile.TemporaryDirectory(prefix="rlstudy-bench-") as tmp:
+        tree = Path(tmp) / "rev"
+        subprocess.run(["git", "worktree", "add", "--detach", str(tree), rev], cwd=here,
+                       check=True, capture_output=True)
+        try:
+            for algo, n in cases:
+                got: dict[str, list[float]] = {"here": [], "rev": []}
+                for k in range(repeats):
+                    order = [("here", here / "lib"), ("rev", tree / "lib")]
+                    for name, lib in (order if k % 2 == 0 else order[::-1]):
+                        got[name].append(_timed(lib, algo, n))
+                out.append((algo, n, statistics.median(got["here"]),
+                            statistics.median(got["rev"])))
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=here,
+                           capture_output=True)
+    return out
+
+
+def _cmd_rev(args: argparse.Namespace) -> int:
+    cases = [("dqn", 5), ("dqn", 10), ("reinforce", 5)]
+    print(f"this tree against {args.rev}: median seed-steps/s of {args.repeats} runs each, "
+          "alternating, one torch thread", flush=True)
+    print(f"{'case':<18}{'this tree':>12}{args.rev[:12]:>14}{'ratio':>8}")
+    for algo, n, here, rev in compare_trees(args.rev, cases, args.repeats):
+        print(f"{algo + ' x' + str(n) + ' seeds':<18}{here:>12,.0f}{rev:>14,.0f}"
+              f"{here / rev:>8.2f}", flush=True)
+    return 0
+
+
 def _cmd(args: argparse.Namespace) -> int:
+    if args.rev:
+        return _cmd_rev(args)
     cases = [("dqn", 1), ("dqn", 5), ("dqn", 10), ("reinforce", 5)]
     targets = {("dqn", 10): 1800.0, ("reinforce", 5): 30000.0}
     print(f"{'case':<18}{'seed-steps':>12}{'wall s':>9}{'seed-steps/s':>15}{'per CPU s':>12}"
@@ -96,4 +175,9 @@ def add_parser(sub: Any) -> None:
     p.add_argument("--device", default="cpu", choices=["cpu", "cuda", "auto"],
                    help="where the networks live (default cpu; auto: cuda when torch sees a "
                         "GPU)")
+    p.add_argument("--rev", default=None, metavar="REV",
+                   help="time this tree against git revision REV side by side (DQN at 5 and "
+                        "10 seeds, REINFORCE at 5; CPU) and print the ratio")
+    p.add_argument("--repeats", type=int, default=3,
+                   help="runs per tree and case with --rev (default 3)")
     p.set_defaults(func=_cmd)

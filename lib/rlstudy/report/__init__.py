@@ -5,7 +5,7 @@ ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
 Modules, each one concept, imports pointing up the list: ``original`` (the original
 report as data: citation, tables, figures, sections, defects, inferences), ``text`` (number
 formats), ``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes'
-reading), ``verdicts`` (the ablations' comparisons), ``store`` (finding and loading runs),
+reading, for the claims and the ablations alike), ``store`` (finding and loading runs),
 ``tables``, ``provenance``, ``claims`` (the checks), ``method``, ``checks`` (which runs each
 claim reads), ``figures``, ``ablation_plan`` (which runs each ablation compares),
 ``numbering`` (our tables' and figures' numbers, by reference), ``ablations``, ``explain``
@@ -109,6 +109,7 @@ from rlstudy.report.store import (
                                       other_runs,
                                       study_runs,
                                       table_runs,
+                                      timings_path,
                                       variant_label,
 )
 from rlstudy.report.summary import summary_sentences, summary_table
@@ -144,8 +145,8 @@ __all__ = ["baseline_in_light", "MATCHED_BASELINE", "ALGORITHMS", "inferences_ta
            "FigureSpec", "TableSpec", "seed_episodes", "PRINT_CSS", "elapsed_s", "busy_s",
            "provenance_table", "timing_table", "RunStore", "discover_runs", "figure_runs",
            "load_runs", "many_seed_runs", "other_runs", "study_runs", "table_runs",
-           "variant_label", "discussion", "limitations", "summary_sentences", "curves_plot",
-           "timing_summary",
+           "timings_path", "variant_label", "discussion", "limitations", "summary_sentences",
+           "curves_plot", "timing_summary",
            "defects_table", "summary_table", "REPLICA", "failure_table", "all_learn_note",
            "never_learned_rule",
            "format_table", "missing_runs", "other_runs_table", "reproduction", "solved_table",

@@ -7,17 +7,21 @@ forest plot, and per ablation a table of at most 7 columns (regret with its 95% 
 the effect against the run it changes with Welch's interval, P(lower) and p, the final
 and greedy-evaluation returns), a figure (95% interval bands) and a sentence per env,
 generated from the numbers, saying whether the defect changes the original's conclusion.
-Verdicts follow the report's one rule (:mod:`rlstudy.report.verdicts`). No torch here.
+Verdicts follow the report's one rule (:mod:`rlstudy.report.plan`: Welch's test, or a
+permutation test where a seed never learns, TOST at ±10% for a negligible change, Holm over
+every comparison; spreads by Brown–Forsythe; "solved" as the claims decide it). No torch here.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
 from rlstudy.metrics import evaluation_means
+from rlstudy.report import plan
 from rlstudy.report.ablation_plan import (
     ABLATIONS,
     Ablation,
@@ -27,9 +31,11 @@ from rlstudy.report.ablation_plan import (
     reference,
 )
 from rlstudy.report.figures import MAX_BANDS, SMOOTH, VERDICT_COLORS
+from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
+from rlstudy.report.plan import Outcome, Result
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import return_range
+from rlstudy.report.tables import never_learned, return_range
 from rlstudy.report.text import (
     fmt_count,
     fmt_p,
@@ -39,19 +45,17 @@ from rlstudy.report.text import (
     fmt_return,
     interval_text,
 )
-from rlstudy.report.verdicts import Comparison, Verdict, at_least, compare_means
 from rlstudy.stats import (
     Interval,
     final_returns,
-    holm,
     is_number,
+    probability_of_improvement,
     t_interval,
-    variance_ratio_interval,
 )
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
            "reference", "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
-           "direction", "ablation_sentences"]
+           "Effect", "DIRECTIONS", "CHANGED", "direction", "ablation_sentences"]
 
 
 FINAL_WINDOW = 100  # episodes of "final performance"
@@ -75,15 +79,49 @@ def _eval(store: RunStore, run: str) -> Interval | None:
     return t_interval(evaluation_means(ev).to_numpy())
 
 
-def _compare(store: RunStore, v: Variant, ref: Variant) -> Comparison:
-    """v's regret against ref's, over their common episodes."""
+@dataclass(frozen=True)
+class Effect:
+    """A variant's regret (a) against the run it changes (b), over their common episodes:
+    the analysis plan's :func:`~rlstudy.report.plan.lower` (confirmed: the variant's regret
+    is lower) and the chance that a random seed of the variant does better."""
+
+    result: Result
+    poi: float
+
+    @property
+    def diff(self) -> Interval:
+        """a − b with Welch's 95% interval."""
+        return Interval(self.result.estimate, self.result.low, self.result.high)
+
+    @property
+    def mean_b(self) -> float:
+        return float(self.result.numbers["mean b"])
+
+    @property
+    def p_value(self) -> float:
+        return self.result.p
+
+
+def _compare(store: RunStore, v: Variant, ref: Variant) -> Effect:
+    """v's regret against ref's, over their common episodes; a side with a seed that never
+    learns makes the comparison a mixture's (a permutation test)."""
     e = min(store.matrix(v.run).shape[1], store.matrix(ref.run).shape[1])
-    return compare_means(store.seed_regrets(v.run, e), store.seed_regrets(ref.run, e))
+    a, b = store.seed_regrets(v.run, e), store.seed_regrets(ref.run, e)
+    mixture = bool(never_learned(store, v.run).any() or never_learned(store, ref.run).any())
+    return Effect(plan.lower(a, b, mixture), probability_of_improvement(a, b))
 
 
-def direction(c: Comparison) -> str:
-    """'better' / 'worse' (a decided difference, lower regret better) or 'inconclusive'."""
-    return {"confirmed": "better", "refuted": "worse", "inconclusive": "inconclusive"}[c.verdict]
+#: An outcome of "the variant has lower regret" in the ablations' words.
+DIRECTIONS: dict[str, str] = {"confirmed": "better", "refuted": "worse",
+                              "equivalent": "negligible", "inconclusive": "inconclusive"}
+#: The directions that say a change moves regret (negligible: it does not, decidedly).
+CHANGED = ("better", "worse")
+
+
+def direction(c: Effect | Outcome) -> str:
+    """'better' / 'worse' (a decided difference, lower regret better), 'negligible' (within
+    ±10%, by TOST) or 'inconclusive'."""
+    return DIRECTIONS[c if isinstance(c, str) else c.result.outcome]
 
 
 def ablation_effects(store: RunStore) -> pd.DataFrame:
@@ -93,8 +131,12 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
     (variant − the run it changes, Welch's 95% interval) as a fraction of that run's mean
     regret, the direction (better / worse / inconclusive), the p-value, and the direction
     after Holm's adjustment over every comparison with a p-value (``holm_direction``); a pair
-    of runs two ablations share appears once."""
-    rows, seen = [], set()
+    of runs two ablations share appears once. Computed once per store; a copy."""
+    return store.derived("ablation_effects", _ablation_effects).copy()
+
+
+def _ablation_effects(store: RunStore) -> pd.DataFrame:
+    rows, seen, results = [], set(), []
     for ab in ABLATIONS:
         for g in ab.groups:
             for v in g.variants:
@@ -104,6 +146,7 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
                     continue
                 seen.add((v.run, ref.run))
                 c = _compare(store, v, ref)
+                results.append(c.result)
                 scale = abs(c.mean_b) or 1.0
                 rows.append({"ablation": ab.title, "env": g.env, "single": v.single,
                              "defect": v.defect, "variant": v.label, "run": v.run,
@@ -114,9 +157,8 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
                              "direction": direction(c), "p": c.p_value})
     out = pd.DataFrame(rows, columns=["ablation", "env", "single", "defect", "variant", "run",
                                       "reference", "label", "effect", "direction", "p"])
-    adjusted = holm(list(out["p"]))
-    out["holm_direction"] = [d if q < 0.05 else "inconclusive"
-                             for d, q in zip(out["direction"], adjusted)]
+    _, heads = plan.adjust(results)
+    out["holm_direction"] = [direction(h) for h in heads]
     return out
 
 
@@ -130,11 +172,12 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
     if eff.empty:
         return None, f"Figure {number}: no ablation has finished runs yet."
     colors = {"better": VERDICT_COLORS["confirmed"], "worse": VERDICT_COLORS["refuted"],
+              "negligible": VERDICT_COLORS["equivalent"],
               "inconclusive": VERDICT_COLORS["inconclusive"]}
     clip = 2.0
     n = len(eff)
     tested = int(eff["p"].map(is_number).sum())  # a comparison with a p-value
-    decided = int((eff["direction"] != "inconclusive").sum())
+    decided = int((eff["direction"] != "inconclusive").sum())  # negligible is decided too
     kept = int((eff["holm_direction"] != "inconclusive").sum())
     fig, ax = plt.subplots(figsize=(7.5, 0.14 * n + 0.9))
     plot_forest(list(eff["label"]), [e.estimate for e in eff["effect"]],
@@ -146,19 +189,42 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
                  f"replica's all defects at once): the change against the run it alters (dot) "
                  f"with Welch's 95% interval (bar), as a fraction of that run's mean regret, "
                  f"cut at −1 and +{clip:g} (a triangle marks a cut bar); red: decided worse, "
-                 f"green: decided better, grey: inconclusive. {fmt_count(tested, 'comparison')} "
-                 f"with a p-value, {decided} decided, each at the 5% level and not adjusted "
-                 f"for the others (about {round(0.05 * tested)} could look decided by chance "
-                 f"alone); {kept} stay decided after Holm's adjustment over the {tested}.")
+                 f"green: decided better, blue: negligible (within ±10%), grey: inconclusive, "
+                 f"each at the 5% level before adjustment. {fmt_count(tested, 'comparison')} "
+                 f"with a p-value, {decided} decided so (about {round(0.05 * tested)} could "
+                 f"look decided by chance alone); {kept} stay decided after Holm's adjustment "
+                 f"over the {tested}.")
 
 
-def ablation_table(store: RunStore, ablation: Ablation) -> pd.DataFrame:
+def _shown_before(ablation: Ablation) -> dict[str, str]:
+    """Run id -> key of the earlier ablation (in :data:`ABLATIONS`' order) whose table shows
+    it as a compared variant (not as a reference)."""
+    shown: dict[str, str] = {}
+    for ab in ABLATIONS:
+        if ab.key == ablation.key:
+            break
+        for g in ab.groups:
+            for v in g.variants:
+                if reference(g, v) is not None:
+                    shown.setdefault(v.run, ab.key)
+    return shown
+
+
+def ablation_table(store: RunStore, ablation: Ablation, refs: Numbering = REPORT
+                   ) -> pd.DataFrame:
     """One row per (env, variant), 7 columns: env, variant (and seeds), regret mean ± std
     with its 95% interval, the effect against the run it is compared with (Welch's
-    interval), P(lower) and p, and the last-100 training and greedy-evaluation returns."""
+    interval), P(lower) and p, and the last-100 training and greedy-evaluation returns. A
+    variant an earlier ablation's table already compares is not repeated: its row names
+    that table (``refs``: the report's numbering)."""
     rows = []
+    before = _shown_before(ablation)
     for g in ablation.groups:
         for v in g.variants:
+            if v.run in before and reference(g, v) is not None:
+                rows.append({"Environment": g.title, "Variant": v.label,
+                             "Regret [95% CI]": f"as in {refs.ref('ablation:' + before[v.run])}"})
+                continue
             if not _have(store, v.run):
                 rows.append({"Environment": g.title, "Variant": v.label,
                              "Regret [95% CI]": "not run yet"})
@@ -236,7 +302,8 @@ def _type_sentence(store: RunStore, g: Group) -> str:
     """Does 'type 1 has lower regret than type 2' come out the same with each head?"""
     t1, t2, b1, b2 = g.variants
     ours, seeds = _compare(store, t1, t2), _compare(store, b1, b2)
-    word = {"better": "type 1 lower", "worse": "type 2 lower", "inconclusive": "inconclusive"}
+    word = {"better": "type 1 lower", "worse": "type 2 lower",
+            "negligible": "no difference beyond ±10%", "inconclusive": "inconclusive"}
     a, b = direction(ours), direction(seeds)
     if a == b:
         effect = "the defect does not change the answer"
@@ -250,14 +317,18 @@ def _type_sentence(store: RunStore, g: Group) -> str:
             f"state ({word[a]}): {effect}.")
 
 
-def _solved(store: RunStore, run: str, env: str) -> Verdict:
-    return at_least(t_interval(_final(store, run).mean(axis=1)), SEED_SOLVED[env])
+def _solved(store: RunStore, run: str, env: str) -> Outcome:
+    """The claims' rule for "solved" (:func:`rlstudy.report.plan.above`) on a run's
+    last-100 mean returns per seed."""
+    return plan.above(_final(store, run).mean(axis=1), SEED_SOLVED[env],
+                      bool(never_learned(store, run).any()), return_range(env)).outcome
 
 
 def _solved_sentence(store: RunStore, g: Group) -> str:
     """Is the env still solved (the original's bar) with the defect?"""
     ref, var = g.variants[0], g.variants[1]
-    word = {"confirmed": "solved", "refuted": "not solved", "inconclusive": "inconclusive"}
+    word = {"confirmed": "solved", "refuted": "not solved", "equivalent": "inconclusive",
+            "inconclusive": "inconclusive"}
     a, b = word[_solved(store, var.run, g.env)], word[_solved(store, ref.run, g.env)]
     c = _compare(store, var, ref)
     return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
@@ -271,14 +342,15 @@ def _variance_sentence(store: RunStore, g: Group) -> str:
     trained, frozen, none = g.variants
     parts, states = [], []
     for v, name in ((trained, "trained"), (frozen, "frozen")):
-        ci = variance_ratio_interval(store.seed_regrets(v.run), store.seed_regrets(none.run))
-        st = ("lower" if ci.high < 1 else "higher" if ci.low > 1 else "inconclusive")
+        r = plan.spread(store.seed_regrets(v.run), store.seed_regrets(none.run), "lower")
+        st = {"confirmed": "lower", "refuted": "higher"}.get(r.outcome, "inconclusive")
         states.append(st)
-        parts.append(f"{name} critic / none {interval_text(ci, '{:.2f}'.format)} ({st})")
+        parts.append(f"{name} critic / none {r.estimate:.2f} (p {fmt_p(r.p)}: {st})")
     said = ("answers as the trained one does" if states[0] == states[1]
             else "answers otherwise than the trained one")
-    return ("spread of the per-seed regret, " + "; ".join(parts) + ": asked whether a "
-            f"baseline lowers the spread, the original's frozen critic {said}.")
+    return ("spread of the per-seed regret (mean absolute deviation from the median, "
+            "Brown–Forsythe), " + "; ".join(parts) + ": asked whether a baseline lowers the "
+            f"spread, the original's frozen critic {said}.")
 
 
 def _gap_sentence(store: RunStore, g: Group) -> str:

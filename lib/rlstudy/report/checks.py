@@ -33,6 +33,7 @@ from rlstudy.report.claims import (
     time_claim,
     untestable_claim,
     values_claim,
+    wall_time_claim,
     with_holm,
 )
 from rlstudy.report.original import SECTIONS, SEED_SOLVED, STATED, STATED_WALL_TIME
@@ -44,7 +45,7 @@ from rlstudy.stats import cell_contrast, is_number
 __all__ = ["check_claims", "fresh_params", "WALL_TIME_WHY"]
 
 WALL_TIME_WHY = ("each run was timed once, while two runs shared a 2-core machine, and no "
-                 "isolated timings are committed")
+                 "isolated timings of these runs are committed (tools/time_isolated.py)")
 
 #: (env, table) -> the rows whose fresh seeds the "best row" claim needs, as params files
 #: to train (the best row and its rival, picked on seeds 0-4 of our corrected runs).
@@ -271,7 +272,7 @@ def _dqn_claims(w: _Wiring) -> None:
 
 def _dqn_row_claims(w: _Wiring) -> None:
     """Type 1 against type 2 row for row, wall time and (Acrobot) smoothness."""
-    s, (t_a, t_b), (la, lb), rows = w.section, w.tables, w.labels, w.rows
+    (t_a, t_b), (la, lb), rows = w.tables, w.labels, w.rows
     ra = table_runs(w.store, t_a, w.series).set_index("row")
     rb = table_runs(w.store, t_b, w.series).set_index("row")
     common = sorted(set(ra.index) & set(rb.index))
@@ -284,15 +285,42 @@ def _dqn_row_claims(w: _Wiring) -> None:
         lambda r: int(r["row"]), (la, lb), lambda r: int(r["row"]), "row",
         f"type 1 lower in {won}/{len(common)} rows"), bool(common),
         f"rows shared by Tables {t_a} and {t_b}")
-    text = "Both types take about the same wall time."
-    w.add("wall-time", text, lambda cid: untestable_claim(
-        cid, s, text, WALL_TIME_WHY, w.wide or (),
-        STATED_WALL_TIME[w.prefix.rstrip("/")]), True, "")
+    _wall_time(w, "Both types take about the same wall time.", "same")
     if w.env == "Acrobot-v1":
         many = figure_pair(w.store, 4, w.series)
         _smoother(w, "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3).",
                   (many[0].name, many[1].name) if many is not None else None,
                   "the runs of Figures 3 and 4", "Figure 4 slightly smoother")
+
+
+def _timings(w: _Wiring, cid: str) -> pd.DataFrame | None:
+    """This claim's isolated timings of the widest runs as they are now (their inputs hash
+    when timed is today's), or None."""
+    t = w.store.timings
+    if t is None or w.wide is None:
+        return None
+    rows = t[(t["claim_id"] == cid) & (t["series"] == (w.series or "study"))]
+    side = {k: rows[rows["side"] == k] for k in ("a", "b")}
+    ok = [not side[k].empty and (side[k]["run_id"] == run).all() and
+          (side[k]["inputs_hash"].astype(object).fillna("").astype(str) ==
+           str(w.store.meta[run].get("inputs_hash") or "")).all()
+          for k, run in zip(side, w.wide)]
+    return rows if all(ok) and len(side["a"]) == len(side["b"]) else None
+
+
+def _wall_time(w: _Wiring, text: str, claim: str) -> None:
+    """The wall-time claim of a section, from isolated timings when they are committed."""
+    original = STATED_WALL_TIME[w.prefix.rstrip("/")]
+
+    def build(cid: str) -> Claim:
+        times = _timings(w, cid)
+        if times is None:
+            return untestable_claim(cid, w.section, text, WALL_TIME_WHY, w.wide or (), original)
+        steps = tuple(float(w.store.runs.loc[r, "seed_steps"] or math.nan) for r in w.ids())
+        return wall_time_claim(cid, w.section, text, times, w.labels, w.ids(), claim,
+                               (steps[0], steps[1]), original)
+
+    w.add("wall-time", text, build, True, "")
 
 
 def _smoother(w: _Wiring, text: str, many: tuple[str, str] | None, missing: str,
@@ -470,10 +498,8 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     _smoother(w, f"Averaging over more seeds gives a smoother learning curve (Figure {fig}b vs "
                  f"{fig}).", w.wide, f"the wider runs of Figure {fig}",
               "said of Figure " + str(fig))
-    text = "The baseline variant takes longer to train (it also trains a critic)."
-    w.add("wall-time", text, lambda cid: untestable_claim(
-        cid, s, text, WALL_TIME_WHY, w.wide or (),
-        STATED_WALL_TIME[w.prefix.rstrip("/")]), True, "")
+    _wall_time(w, "The baseline variant takes longer to train (it also trains a critic).",
+               "longer")
 
 
 def check_claims(store: RunStore, series: str | None = None,

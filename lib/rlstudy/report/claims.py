@@ -24,7 +24,8 @@ from rlstudy.stats import Interval, fisher_p, probability_of_improvement, wilson
 
 __all__ = ["Claim", "Fmt", "missing_claim", "values_claim", "spread_claim", "sooner_claim",
            "about_claim", "time_claim", "solved_claim", "both", "contrast_claim",
-           "untestable_claim", "first_reaching", "converged_at", "roughness",
+           "untestable_claim", "wall_time_claim", "timed_alone", "first_reaching",
+           "converged_at", "roughness",
            "smoother_with_more_seeds", "with_holm", "claims_table", "estimate_text",
            "MATRIX_DRAWS"]
 
@@ -50,6 +51,7 @@ class Claim:
     verdict: Outcome = "inconclusive"  # headline: after Holm
     p_holm: float = math.nan
     numbers: dict[str, Any] = field(default_factory=dict)
+    awaiting: str = ""  # the runs a claim without them awaits ('' when it has its runs)
 
     @property
     def raw(self) -> Outcome:
@@ -80,7 +82,7 @@ def missing_claim(cid: str, section: str, text: str, what: str, original: str = 
     """A claim whose runs are missing: inconclusive, awaiting its runs."""
     r = plan.no_test("–", "–", "inconclusive", f"awaiting its runs: {what}", (0, 0))
     return _claim(cid, section, text, r, f"Cannot be checked: {what}.", (), "–", original,
-                  numbers={"missing": what})
+                  awaiting=what)
 
 
 def untestable_claim(cid: str, section: str, text: str, why: str, runs: Sequence[str],
@@ -90,6 +92,36 @@ def untestable_claim(cid: str, section: str, text: str, why: str, runs: Sequence
                      (0, 0))
     return _claim(cid, section, text, r, f"Not testable from these runs: {why}.", runs, "–",
                   original)
+
+
+def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
+                    labels: tuple[str, str], runs: tuple[str, str], claim: str,
+                    steps: tuple[float, float], original: str = "–") -> Claim:
+    """Claim on the wall time of run b (``runs[1]``) against run a: "longer" or "same",
+    from their isolated timings (:mod:`rlstudy.timing`'s frame, this claim's rows: side,
+    repeat, wall_s, episodes, n_seeds, load_before); ``steps``: the whole runs' seed-steps,
+    for context."""
+    side = {k: g.sort_values("repeat") for k, g in times.groupby("side")}
+    a, b = side["a"]["wall_s"].to_numpy(float), side["b"]["wall_s"].to_numpy(float)
+    r = plan.wall_time(a, b, "longer" if claim == "longer" else "same")
+    first = side["a"].iloc[0]
+    load = float(times["load_before"].max())
+    ratio = estimate_text(r, lambda x: f"{x:.2f}")
+    sentence = (f"Timed alone, one run at a time ({a.size} alternating repeats of the first "
+                f"{int(first['episodes'])} episodes, all {int(first['n_seeds'])} seeds; load "
+                f"average before each at most {load:.1f}): {labels[0]} {np.median(a):.1f} s "
+                f"(median; {a.min():.1f}–{a.max():.1f}), {labels[1]} {np.median(b):.1f} s "
+                f"({b.min():.1f}–{b.max():.1f}); {labels[1]} / {labels[0]} {ratio} "
+                + ("('about the same': 0.91–1.10)" if claim != "longer" else
+                   "(0.91–1.10 counts as negligible)") + ". The whole runs took "
+                f"{steps[1] / steps[0]:.2f}× the seed-steps.")
+    return _claim(cid, section, text, r, sentence, runs, f"{labels[1]} / {labels[0]} {ratio}",
+                  original)
+
+
+def timed_alone(claims: Sequence[Claim]) -> bool:
+    """Whether some wall-time claim of ``claims`` is judged on isolated timings."""
+    return any(c.id.endswith("/wall-time") and c.result.test != "none" for c in claims)
 
 
 def estimate_text(r: Result, fmt: Fmt) -> str:

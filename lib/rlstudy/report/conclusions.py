@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from rlstudy.report.ablations import ablation_effects
-from rlstudy.report.claims import Claim
+from rlstudy.report.ablations import CHANGED, ablation_effects
+from rlstudy.report.claims import Claim, timed_alone
 from rlstudy.report.explain import changed_claims, checkable_claims
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
@@ -40,8 +40,8 @@ def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str,
 
     items = []
     for d, rows in eff.groupby(eff["defect"].astype(int)):
-        raw = rows[rows["direction"] != "inconclusive"]
-        kept = rows[rows["holm_direction"] != "inconclusive"]
+        raw = rows[rows["direction"].isin(CHANGED)]
+        kept = rows[rows["holm_direction"].isin(CHANGED)]
         name = f"defect {d} ({DEFECT_NAMES[int(d)]})"
         if len(kept):
             items.append(f"{name} in {len(kept)} of {len(rows)} comparisons after Holm's "
@@ -143,8 +143,12 @@ def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) 
            "rest of the line implies) or leave a choice open, it does what the listing does.",
            f"One machine and one precision: every run trained on "
            f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
-           f"in float32; the wall-time claims are not tested: each run was timed once, while "
-           f"two runs shared the machine.",
+           f"in float32; " + (
+               "the wall-time claims are judged on the first episodes of both runs, timed "
+               "alone, not on whole runs, and on one machine's speed."
+               if timed_alone(claims)
+               else "the wall-time claims are not tested: each run was timed once, while "
+                    "two runs shared the machine."),
            "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
            f"training return stays below its greedy evaluation ({refs.ref('solved')}). The "
            "reverse can "

@@ -188,7 +188,11 @@ def fail_rate(store: RunStore, change: str, run: str, reference: str | None) -> 
 
 def fail_rates(store: RunStore) -> tuple[FailRate, ...]:
     """Figure 6's two runs, then each variant present against its unchanged run, with Holm's
-    adjustment over the variants' tests."""
+    adjustment over the variants' tests. Computed once per store."""
+    return store.derived("fail_rates", _fail_rates)
+
+
+def _fail_rates(store: RunStore) -> tuple[FailRate, ...]:
     out = [fail_rate(store, f"{label} (unchanged)", run, None) for label, run in FIGURE_RUNS]
     out += [fail_rate(store, change, run, ref) for change, run, ref in VARIANTS]
     found = [r for r in out if r is not None]

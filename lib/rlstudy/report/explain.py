@@ -188,7 +188,7 @@ def inferences_table(claims: list[Claim]) -> pd.DataFrame:
 
 def checked_claims(claims: list[Claim]) -> dict[str, Claim]:
     """The claims that could be checked (their runs exist and they are testable), by id."""
-    return {c.id: c for c in claims if "missing" not in c.numbers and c.result.test != "none"}
+    return {c.id: c for c in claims if not c.awaiting and c.result.test != "none"}
 
 
 def checkable_claims(ours: list[Claim], replica: list[Claim]) -> list[Claim]:

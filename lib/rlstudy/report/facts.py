@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from rlstudy.report.ablations import ablation_effects, ablation_runs
+from rlstudy.report.ablations import CHANGED, ablation_effects, ablation_runs
 from rlstudy.report.claims import Claim
 from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
 from rlstudy.report.explain import checked_claims, replica_gap
@@ -192,7 +192,7 @@ def _defects(store: RunStore, rep: pd.DataFrame) -> tuple[DefectCost, ...]:
                           for name in _reaches(store, rep, str(r["run"]), str(r["reference"]))})
         algo = str(store.runs.loc[top["reference"], "algorithm"])
         out.append(DefectCost(d.number, d.name, algo, len(mine), tuple(est),
-                              int((mine["holm_direction"] != "inconclusive").sum()), est[k],
+                              int(mine["holm_direction"].isin(CHANGED).sum()), est[k],
                               str(top["env"]), _where(store, rep, str(top["reference"])),
                               tuple(reaches)))
     return tuple(out)

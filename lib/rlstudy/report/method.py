@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 import pandas as pd
 
-from rlstudy.report.claims import Claim
+from rlstudy.report.claims import Claim, timed_alone
 from rlstudy.report.original import EQUATIONS
 from rlstudy.report.plan import plan_text
 from rlstudy.report.store import RunStore, study_runs
@@ -128,4 +128,5 @@ def method_text(store: RunStore, algorithm: str) -> str:
 def verdict_rule(claims: Sequence[Claim]) -> str:
     """The report's analysis plan (:func:`rlstudy.report.plan.plan_text`), with the number
     of checks and of those decided by a test (a p-value)."""
-    return plan_text(len(claims), sum(is_number(c.p_value) for c in claims))
+    return plan_text(len(claims), sum(is_number(c.p_value) for c in claims),
+                     timed_alone(claims))

@@ -37,7 +37,8 @@ from rlstudy import stats as st
 
 __all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "NEGLIGIBLE", "ABOUT",
            "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "lower", "spread", "sooner",
-           "about_mean", "about_time", "above", "ratio_contrast", "no_test", "adjust",
+           "about_mean", "about_time", "above", "ratio_contrast", "wall_time", "no_test",
+           "adjust",
            "supports", "reading", "READINGS", "with_reason", "mark", "plan_text"]
 
 Outcome = Literal["confirmed", "refuted", "equivalent", "inconclusive"]
@@ -71,6 +72,7 @@ class Result:
     clipped: bool = False
     reason: str = ""
     numbers: Mapping[str, float] = field(default_factory=dict)
+    unit: str = "seeds a side"  # what more of would decide it (timings: "repeats")
 
 
 def decide(kind: Kind, on_claimed_side: bool, p_diff: float, p_equiv: float
@@ -90,24 +92,27 @@ def decide(kind: Kind, on_claimed_side: bool, p_diff: float, p_equiv: float
     return "inconclusive", min(ps) if ps else math.nan
 
 
-def seeds_needed(p: float, n: int) -> str:
-    """'about 40 seeds a side': the seeds at which the same effect would be decided with 80%
-    power (a test whose z grows with the square root of the seeds), from its p at n."""
+def seeds_needed(p: float, n: int, unit: str = "seeds a side") -> str:
+    """'about 40 seeds a side': the seeds (or another ``unit``: 'repeats') at which the same
+    effect would be decided with 80% power (a test whose z grows with the square root of
+    the seeds), from its p at n."""
+    what = unit.split()[0]
     if not (math.isfinite(p) and 0 < p < 1) or n < 2:
-        return "more seeds"
+        return f"more {what}"
     z = float(sp_stats.norm.isf(p / 2))
     if z <= 0.05:
-        return "far more seeds (no effect is visible)"
+        return f"far more {what} (no effect is visible)"
     need = int(math.ceil(n * (_POWER_Z / z) ** 2))
-    return f"about {need:,} seeds a side" if need <= 2000 else "more than 2,000 seeds a side"
+    return f"about {need:,} {unit}" if need <= 2000 else f"more than 2,000 {unit}"
 
 
 def _result(quantity: str, test: str, t: st.Test, kind: Kind, side: bool, p_diff: float,
             p_eq: float, n: tuple[int, int], **extra: object) -> Result:
     outcome, p = decide(kind, side, p_diff, p_eq)
     reason = str(extra.pop("reason", ""))
+    unit = str(extra.get("unit", "seeds a side"))
     if outcome == "inconclusive" and not reason:
-        reason = f"would need {seeds_needed(p, min(n[0], n[1]) if n[1] else n[0])}"
+        reason = f"would need {seeds_needed(p, min(n[0], n[1]) if n[1] else n[0], unit)}"
     return Result(quantity, test, t.estimate, t.low, t.high, p, outcome, n[0], n[1], kind,
                   reason=reason, **extra)  # type: ignore[arg-type]
 
@@ -256,6 +261,29 @@ def ratio_contrast(c: st.Contrast, n: tuple[int, int], test: str) -> Result:
                    c.tost(math.log1p(NEGLIGIBLE)), n)
 
 
+def wall_time(a: np.ndarray, b: np.ndarray, claim: Literal["longer", "same"]) -> Result:
+    """Claim: run b takes longer than run a ("longer") or about as long ("same"), from
+    isolated timings a[R], b[R] of the same R repeats (paired). Estimate: the geometric mean
+    of b/a over the repeats with Student's 95% interval of the mean log ratio. "longer":
+    the t-test of log(b/a) = 0, TOST at ±10% for a negligible difference; "same": TOST at
+    ±10% (equivalent), or the t-test against the nearer edge when the ratio lies outside
+    (refuted)."""
+    d = np.log(np.asarray(b, np.float64) / np.asarray(a, np.float64))
+    t = st.one_sample_test(d, 0.0)
+    ratio = st.Test(math.exp(t.estimate), math.exp(t.low), math.exp(t.high), t.p)
+    edge = math.log1p(NEGLIGIBLE)
+    p_eq = st.tost_mean(d, -edge, edge)
+    n = (d.size, d.size)
+    quantity = "ratio of wall times (b / a), isolated"
+    test = "paired t-test of log times, TOST ±10%"
+    if claim == "longer":
+        return _result(quantity, test, ratio, "directional", t.estimate > 0, t.p, p_eq, n,
+                       unit="repeats")
+    near = edge if d.mean() > edge else -edge if d.mean() < -edge else math.nan
+    p_out = st.one_sample_test(d, near).p if math.isfinite(near) else math.nan
+    return _result(quantity, test, ratio, "same", True, p_out, p_eq, n, unit="repeats")
+
+
 def no_test(quantity: str, test: str, outcome: Outcome, reason: str, n: tuple[int, int],
             estimate: float = math.nan, low: float = math.nan, high: float = math.nan,
             kind: Kind = "directional") -> Result:
@@ -280,7 +308,7 @@ def with_reason(r: Result, headline: Outcome, p_holm: float) -> str:
     if headline != "inconclusive" or r.outcome == "inconclusive":
         return r.reason
     return f"{r.outcome} before Holm (p {r.p:.2g}, adjusted {p_holm:.2g}); would need " \
-           f"{seeds_needed(p_holm, min(r.n_a, r.n_b) if r.n_b else r.n_a)}"
+           f"{seeds_needed(p_holm, min(r.n_a, r.n_b) if r.n_b else r.n_a, r.unit)}"
 
 
 def supports(kind: Kind, outcome: Outcome | None) -> bool | None:
@@ -310,8 +338,9 @@ def mark(r: Result, **changes: object) -> Result:
     return replace(r, **changes)  # type: ignore[arg-type]
 
 
-def plan_text(n_checks: int, n_tests: int) -> str:
-    """The analysis plan in words, for the Method: stated once, here."""
+def plan_text(n_checks: int, n_tests: int, timed: bool = True) -> str:
+    """The analysis plan in words, for the Method: stated once, here. ``timed``: the
+    wall-time claims have isolated timings (:mod:`rlstudy.timing`)."""
     return (
         f"One check per claim of the original, on every seed the study has for the "
         f"configuration it is about (Figure 4's 10 seeds for Figure 3's claims, the 20-seed "
@@ -335,9 +364,16 @@ def plan_text(n_checks: int, n_tests: int) -> str:
         f"undecided. A claim across rows (“in general”, “row for row”) is one regression of "
         f"log regret on one mean per row, the claim a contrast of rows within each table or "
         f"row number (the stratum); where the effect flips with another factor the check says "
-        f"so. A “best row” claim is checked on seeds that did not pick the row. A claim about "
-        f"wall time is not tested: each run was timed once, while two runs shared a 2-core "
-        f"machine. An interval cut at the values the quantity can take is marked † and decides "
+        f"so. A “best row” claim is checked on seeds that did not pick the row. " + (
+            "A claim about wall time is judged on isolated timings: the first episodes of "
+            "both runs (every seed), one run at a time, the two alternating, repeated "
+            "(tools/time_isolated.py); the ratio of times is the geometric mean over the "
+            "repeats with a paired t interval of the log times, and within 1.1× is "
+            "“about the same” (or negligible); the rest of a run is not timed, so each check "
+            "gives the whole runs' env steps beside. " if timed else
+            "A claim about wall time is not tested: each run was timed once, while two runs "
+            "shared a 2-core machine, and no isolated timings are committed. ") +
+        f"An interval cut at the values the quantity can take is marked † and decides "
         f"nothing. Each test's size or coverage was checked by simulation on data shaped like "
         f"these runs' (within 2 points of nominal). {n_checks} checks, {n_tests} with a "
         f"p-value; Holm's adjustment runs over all {n_tests} and the headline verdict is the "

@@ -5,10 +5,10 @@ which of its runs fill a table row, a figure or the study. No agent and no torch
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar, cast
 
 import numpy as np
 import pandas as pd
@@ -17,14 +17,15 @@ from rlstudy import algorithms
 from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.report.original import SEED_FIGURES
 from rlstudy.results import load_evaluation, load_run
+from rlstudy.timing import load_timings
 
 __all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
            "study_runs", "other_runs", "series_runs", "part_of", "trained_runs", "figure_runs",
-           "figure_pair",
-           "many_seed_runs"]
+           "figure_pair", "many_seed_runs", "timings_path"]
 
 
 log = logging.getLogger(__name__)
+_T = TypeVar("_T")
 
 
 def discover_runs(runs_root: str | Path) -> list[Path]:
@@ -65,6 +66,18 @@ class RunStore:
     meta: dict[str, dict[str, Any]]
     skipped: dict[str, str] = field(default_factory=dict)  # run folder -> why it was left out
     evaluation: dict[str, pd.DataFrame] = field(default_factory=dict)  # run_id -> evaluation.csv
+    #: isolated timings (:mod:`rlstudy.timing`) from ``<runs root>/../timings/isolated.csv``
+    timings: pd.DataFrame | None = None
+    #: what the report derives from these runs, computed once per store (:meth:`derived`)
+    cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+    def derived(self, key: str, compute: Callable[[RunStore], _T]) -> _T:
+        """``compute(self)`` the first time ``key`` is asked for, then the same object: the
+        report's per-build facts (the reproduction frame, ...) are computed once. The store's
+        runs are not changed after loading."""
+        if key not in self.cache:
+            self.cache[key] = compute(self)
+        return cast(_T, self.cache[key])
 
     def matrix(self, run_id: str) -> np.ndarray:
         """Returns of one run as [seeds, episodes]."""
@@ -184,7 +197,13 @@ def load_runs(runs_root: str | Path) -> RunStore:
                                        "device", "git_commit", "finished_at", "config_hash"])
     runs.index = pd.Index(runs["run_id"].to_numpy(), name=None)
     _time_steps_at_source(runs)
-    return RunStore(root, runs, returns, metas, skipped, evaluations)
+    timings = load_timings(timings_path(root))
+    return RunStore(root, runs, returns, metas, skipped, evaluations, timings)
+
+
+def timings_path(runs_root: str | Path) -> Path:
+    """Where a profile's isolated timings live: ``timings/isolated.csv`` beside its runs."""
+    return Path(runs_root).parent / "timings" / "isolated.csv"
 
 
 def _time_steps_at_source(runs: pd.DataFrame) -> None:

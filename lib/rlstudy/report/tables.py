@@ -20,6 +20,7 @@ import pandas as pd
 from rlstudy import algorithms, layout, metrics
 from rlstudy.envfacts import return_bounds, solved_threshold
 from rlstudy.metrics import NEVER_LEARNED_RISE, NEVER_LEARNED_WINDOW, evaluation_means
+from rlstudy.report import plan
 from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
 from rlstudy.report.store import (
     RunStore,
@@ -39,7 +40,6 @@ from rlstudy.report.text import (
     fmt_return,
     interval_text,
 )
-from rlstudy.report.verdicts import at_least
 from rlstudy.stats import Interval, exact_interval, is_number, t_interval, welch_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
@@ -113,7 +113,11 @@ def reproduction(store: RunStore) -> pd.DataFrame:
     """One line per table row with both our run and the published value: the row's name
     (T1.1), env, algorithm, configuration, published regret, ours and the replica's mean,
     std and t interval, ours and the replica's position against the published value, the
-    seeds that never learn, and regret per episode."""
+    seeds that never learn, and regret per episode. Computed once per store; a copy."""
+    return store.derived("reproduction", _reproduction).copy()
+
+
+def _reproduction(store: RunStore) -> pd.DataFrame:
     out = []
     for t in SEED_TABLES:
         ours, rep = table_rows(store, t), table_rows(store, t, REPLICA).set_index("row")
@@ -300,11 +304,15 @@ def return_range(env: str) -> tuple[float, float] | None:
     return return_bounds(env)
 
 
-def _bar(ci: Interval, threshold: float | None) -> str:
+def _bar(values: np.ndarray, threshold: float | None, mixture: bool,
+         limits: tuple[float, float] | None) -> str:
+    """Is the bar cleared? The analysis plan's rule (:func:`rlstudy.report.plan.above`) on
+    per-seed values [S]: yes, no or inconclusive."""
     if threshold is None:  # no bar known for the env
         return "–"
-    return {"confirmed": "yes", "refuted": "no", "inconclusive": "inconclusive"}[
-        at_least(ci, threshold)]
+    return {"confirmed": "yes", "refuted": "no", "equivalent": "inconclusive",
+            "inconclusive": "inconclusive"}[plan.above(values, threshold, mixture,
+                                                       limits).outcome]
 
 
 def solved_table(store: RunStore) -> pd.DataFrame:
@@ -317,10 +325,14 @@ def solved_table(store: RunStore) -> pd.DataFrame:
         for run_id, r in figure_runs(store, f).iterrows():
             env = r["env"]
             limits = return_range(env)
-            train = t_interval(store.matrix(run_id)[:, -100:].mean(axis=1)).clipped(limits)
+            last = store.matrix(run_id)[:, -100:].mean(axis=1)
+            train = t_interval(last).clipped(limits)
             ev = store.evaluation.get(run_id)
-            greedy = (t_interval(evaluation_means(ev).to_numpy()).clipped(limits)
-                      if ev is not None and not ev.empty else None)
+            greedy_seeds = (evaluation_means(ev).to_numpy() if ev is not None and not ev.empty
+                            else None)
+            greedy = (t_interval(greedy_seeds).clipped(limits) if greedy_seeds is not None
+                      else None)
+            mixture = bool(never_learned(store, run_id).any())
             bars = {"original": SEED_SOLVED[env], "gymnasium": solved_threshold(env)}
             row = {"Figure": f, "Run": run_label(r),
                    "Seeds": int(r["n_seeds"]),
@@ -328,8 +340,9 @@ def solved_table(store: RunStore) -> pd.DataFrame:
                    "Greedy evaluation": interval_text(greedy, fmt_return)}
             for who, bar in bars.items():
                 row[f"{who.capitalize()}'s bar"] = (
-                    f"{fmt_bar(bar)}: {_bar(train, bar)} / " +
-                    (_bar(greedy, bar) if greedy is not None else "–"))
+                    f"{fmt_bar(bar)}: {_bar(last, bar, mixture, limits)} / " +
+                    (_bar(greedy_seeds, bar, mixture, limits) if greedy_seeds is not None
+                     else "–"))
             rows.append(row)
     return pd.DataFrame(rows, columns=["Figure", "Run", "Seeds", "Training, last 100",
                                        "Greedy evaluation", "Original's bar", "Gymnasium's bar"])
