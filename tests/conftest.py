@@ -1,4 +1,7 @@
-"""Shared fixtures: the project root and a papermill runner for the notebook and sweep tests."""
+"""Shared fixtures: the project root and a papermill runner for the notebook and sweep tests.
+
+And for the report's tests: the synthetic runs (``runs_root``) and their store (``store``).
+"""
 
 from __future__ import annotations
 
@@ -44,3 +47,22 @@ def papermill_many():
         return out
 
     return run
+
+
+@pytest.fixture(scope="session")
+def runs_root(tmp_path_factory) -> Path:
+    """Synthetic runs of every table row and figure, the sections beyond them and the replica
+    (tests/report_fixtures.py), written once; tests copy it before changing anything."""
+    from report_fixtures import write_all_runs, write_extra_runs, write_replica_runs
+
+    root = tmp_path_factory.mktemp("runs") / "runs"
+    return write_replica_runs(write_extra_runs(write_all_runs(root)))
+
+
+@pytest.fixture(scope="module")
+def store(runs_root):
+    """:func:`rlstudy.report.load_runs` of ``runs_root``, loaded once per test module (its
+    derived facts are cached on it)."""
+    from rlstudy.report import load_runs
+
+    return load_runs(runs_root)

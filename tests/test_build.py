@@ -16,6 +16,7 @@ import pandas as pd
 import pytest
 
 from rlstudy.report.build import (
+    external_refs,
     image_alts,
     normalise_notebook,
     notebook_html,
@@ -269,6 +270,16 @@ def test_the_committed_report_needs_no_scroll_bar_at_1280_px(tmp_path):
 
 
 # --- same inputs, same bytes; alt text ---------------------------------------------------
+
+def test_self_contained_html_drops_scripts_and_cdn_links():
+    page = ('<html><head><script src="https://cdn.example/mathjax.js"></script>'
+            '<link rel="stylesheet" href="https://cdn.example/x.css"><script>var a=1;</script>'
+            '</head><body><a href="https://example.org">ok</a></body></html>')
+    assert external_refs(page) == ["https://cdn.example/mathjax.js", "https://cdn.example/x.css"]
+    clean = self_contained_html(page)
+    assert "<script" not in clean and external_refs(clean) == []
+    assert "@page" in clean
+
 
 def test_executed_notebook_is_normalised():
     nb = nbformat.v4.new_notebook()

@@ -122,3 +122,16 @@ def test_report_modules_import_only_those_above_them_in_the_package_docstring():
                     "rlstudy.report."):
                 dep = node.module.rsplit(".", 1)[1]
                 assert order.index(dep) < i, f"{m} imports {dep}, listed after it"
+
+
+def test_every_report_module_has_a_test_file_or_a_reason():
+    """Tests mirror modules on the report side: lib/rlstudy/report/<module>.py has its
+    tests/test_<module>.py, or REASONS says why it has none."""
+    #: module -> why it has no test file of its own (none lacks one today; name it here first)
+    REASONS: dict[str, str] = {}
+    tests = Path(__file__).resolve().parent
+    modules = sorted(p.stem for p in (LIB / "rlstudy/report").glob("*.py") if p.stem != "__init__")
+    assert set(REASONS) <= set(modules), set(REASONS) - set(modules)  # no stale reason
+    lacking = [m for m in modules if not (tests / f"test_{m}.py").is_file() and m not in REASONS]
+    assert not lacking, f"report modules with no tests/test_<module>.py and no reason: {lacking}"
+    assert all(REASONS.values())

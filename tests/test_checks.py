@@ -1,0 +1,84 @@
+"""rlstudy.report.checks: which runs each claim reads, and the verdicts they give.
+
+Verdicts follow the data, one check per claim, and a best-row claim waits for its fresh seeds.
+"""
+
+import shutil
+from pathlib import Path
+
+from report_fixtures import write_run
+from rlstudy import report as R
+from rlstudy.metrics import regret
+from rlstudy.report.checks import fresh_params
+
+
+def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float, noise: float = 0.02,
+                seeds: int = 5):
+    for name, agg, table, speed in [("t1", "mean", 1, type1_speed), ("t2", "max", 2, type2_speed)]:
+        write_run(tmp_path / "dqn/cartpole" / name,
+                  dict(algorithm="dqn", env="CartPole-v1", aggregation=agg, episodes=200,
+                       table=table, row=1, figure=2, seeds=list(range(seeds))),
+                  speed=speed, noise=noise, seed=1)
+    store = R.load_runs(tmp_path)
+    claims = [c for c in R.check_claims(store) if c.text.startswith("Type 1 has lower regret")
+              and "Figure 2" in c.text]
+    return store, claims[0]
+
+
+def test_claim_verdict_follows_the_data(tmp_path):
+    """Opposite data, opposite verdicts; equal data with few seeds: inconclusive."""
+    store, good = _fig2_claim(tmp_path / "a", 2.0, 1.0)
+    _, bad = _fig2_claim(tmp_path / "b", 1.0, 2.0)
+    _, same = _fig2_claim(tmp_path / "c", 1.0, 1.0, noise=0.3, seeds=2)
+    assert (good.verdict, bad.verdict, same.verdict) == ("confirmed", "refuted", "inconclusive")
+    t1 = regret(store.returns["dqn/cartpole/t1"], 500.0).mean()
+    assert f"{t1 / 1000:,.1f}k" in good.sentence and good.p_value < 0.05
+    assert good.effect.estimate > 0 > bad.effect.estimate
+
+
+def test_one_check_per_claim_never_the_same_runs_twice(store):
+    """Every claim is checked once: ids are unique, and no two checks of one claim text
+    read the same runs; a figure's claims read its widest runs (the 8-seed runs of
+    Figure 5 here), never its 5-seed rows beside them."""
+    claims = R.check_claims(store)
+    ids = [c.id for c in claims]
+    assert len(ids) == len(set(ids))
+    seen = {(c.text.split(" (")[0], c.runs) for c in claims if c.runs}
+    assert len(seen) == sum(1 for c in claims if c.runs)
+    texts = [c.text.split(" (")[0] for c in claims if c.section.startswith("REINFORCE on Cart")]
+    assert texts.count("The baseline lowers the variance across seeds") == 1
+    spread = next(c for c in claims if c.id == "reinforce-cartpole/baseline-spread")
+    assert all("fig5-" in r for r in spread.runs) and spread.result.n_a == 8
+
+
+def test_a_best_row_claim_awaits_its_fresh_seeds(store):
+    best = [c for c in R.check_claims(store) if c.id.endswith("/best-row")]
+    assert best and all(c.verdict == "inconclusive" for c in best)
+    assert any(c.reason.startswith("awaiting its runs: params/") and "-fresh.yaml" in c.reason
+               for c in best)
+
+
+def test_a_best_row_claim_is_decided_on_its_fresh_seeds_once_they_are_run(tmp_path, runs_root,
+                                                                          store):
+    """Run the awaited '-fresh' rows (seeds 5-9) and the claim reads them, not seeds 0-4."""
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    for c in R.check_claims(store):
+        if not c.id.endswith("/best-row") or not c.reason.startswith("awaiting"):
+            continue
+        for path in c.reason.split(": ", 1)[1].split(", "):
+            run_id = path[len("params/"):-len(".yaml")]
+            cfg = dict(store.config(run_id[:-len("-fresh")]), seeds=[5, 6, 7, 8, 9])
+            for k in ("table", "row", "figure", "published_regret"):
+                cfg.pop(k, None)
+            write_run(root / run_id, cfg, seed=5)
+    fresh = R.load_runs(root)
+    best = [c for c in R.check_claims(fresh) if c.id.endswith("/best-row")]
+    assert best and all(not c.reason.startswith("awaiting") for c in best)
+    assert all(c.sentence.startswith("On fresh seeds") for c in best)
+    assert all(any(r.endswith("-fresh") for r in c.runs) for c in best)
+
+
+def test_fresh_params_names_the_rows_fresh_seed_file():
+    assert fresh_params("reinforce/cartpole/baseline_row5") == \
+        "params/reinforce/cartpole/baseline_row5-fresh.yaml"
