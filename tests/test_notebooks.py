@@ -105,8 +105,11 @@ def test_interactive_defaults_stay_out_of_the_reports_runs(algo: str):
 
     params = next(c for c in _cells(ROOT / "notebooks" / f"{algo}.ipynb")
                   if "parameters" in c.get("metadata", {}).get("tags", []))
+    from rlstudy import algorithms
+
     found = {p.name: p for p in PythonTranslator.inspect({"source": _source(params)})}
-    assert tuple(found) == NOTEBOOK_PARAMETERS
+    # papermill knows the notebook's own parameters and the fields a variant injects
+    assert tuple(found) == NOTEBOOK_PARAMETERS + algorithms.get(algo).notebook_fields
     assert all(p.inferred_type_name != "None" for p in found.values()), found
     assert ast.literal_eval(found["out_dir"].default) == f"reports/scratch/{algo}"
     assert "reports/scratch/" in (ROOT / ".gitignore").read_text()

@@ -172,3 +172,13 @@ def test_an_interval_is_clipped_to_what_the_quantity_can_take():
     assert ci.clipped((0.0, 500.0)) == Interval(407.9, 284.7, 500.0)
     assert Interval(-190.2, -405.5, 25.1).clipped((-500.0, 0.0)).high == 0.0
     assert ci.clipped(None) is ci
+
+
+def test_contrast_weights_average_each_stratums_difference_of_means():
+    from rlstudy.stats import contrast_weights
+
+    w = contrast_weights({1: (["a1", "a2"], ["b1"]), 2: (["a3"], ["b2", "b3"]),
+                          3: (["a4"], [])})  # stratum 3 has one side only: left out
+    assert w == pytest.approx({"a1": 0.25, "a2": 0.25, "b1": -0.5, "a3": 0.5,
+                               "b2": -0.25, "b3": -0.25})
+    assert sum(w.values()) == pytest.approx(0.0)

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import numbers
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -34,7 +34,8 @@ __all__ = ["is_number", "Interval", "bootstrap", "iqm", "final_returns", "mean_c
            "welch_interval", "t_interval", "variance_ratio_interval", "f_test_p", "holm", "N_BOOT",
            "CONFIDENCE", "Test", "welch_test", "tost_ind", "one_sample_test", "tost_mean",
            "permutation_diff", "brown_forsythe", "Survival", "km_median", "logrank_test",
-           "wilson", "exact_interval", "score_p", "fisher_p", "Contrast", "cell_contrast"]
+           "wilson", "exact_interval", "score_p", "fisher_p", "Contrast", "cell_contrast",
+           "contrast_weights"]
 
 N_BOOT = 5000  # bootstrap resamples per interval
 CONFIDENCE = 0.95
@@ -466,3 +467,18 @@ def cell_contrast(y: np.ndarray, cells: Sequence[str], weights: dict[str, float]
     half = float(sp_stats.t.ppf(0.5 + CONFIDENCE / 2, dof)) * se
     p = float(2 * sp_stats.t.sf(abs(est / se), dof)) if se > 0 else math.nan
     return Contrast(est, est - half, est + half, p, se, dof)
+
+
+def contrast_weights(groups: Mapping[Any, tuple[Sequence[str], Sequence[str]]]
+                     ) -> dict[str, float]:
+    """Weights of a contrast of cell means (:func:`cell_contrast`): per stratum
+    {stratum: (side a's cells, side b's cells)}, +mean of side a's cells − mean of side b's,
+    averaged over the strata that have both sides."""
+    used = {s: g for s, g in groups.items() if g[0] and g[1]}
+    out: dict[str, float] = {}
+    for a, b in used.values():
+        for c in a:
+            out[c] = out.get(c, 0.0) + 1.0 / (len(a) * len(used))
+        for c in b:
+            out[c] = out.get(c, 0.0) - 1.0 / (len(b) * len(used))
+    return out

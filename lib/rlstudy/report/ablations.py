@@ -191,7 +191,7 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
                  f"cut at −1 and +{clip:g} (a triangle marks a cut bar); red: decided worse, "
                  f"green: decided better, blue: negligible (within ±10%), grey: inconclusive, "
                  f"each at the 5% level before adjustment. {fmt_count(tested, 'comparison')} "
-                 f"with a p-value, {decided} decided so (about {round(0.05 * tested)} could "
+                 f"with a p-value, {decided} decided so (about {round(plan.ALPHA * tested)} could "
                  f"look decided by chance alone); {kept} stay decided after Holm's adjustment "
                  f"over the {tested}.")
 

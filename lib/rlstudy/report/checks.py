@@ -13,7 +13,7 @@ wider run adds to its row).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
 import numpy as np
@@ -40,7 +40,7 @@ from rlstudy.report.original import SECTIONS, SEED_SOLVED, STATED, STATED_WALL_T
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import never_learned, return_range, table_rows
 from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
-from rlstudy.stats import cell_contrast, is_number
+from rlstudy.stats import cell_contrast, contrast_weights, is_number
 
 __all__ = ["check_claims", "fresh_params", "WALL_TIME_WHY"]
 
@@ -159,19 +159,6 @@ def _log_regrets(w: _Wiring, rows: pd.DataFrame) -> tuple[np.ndarray, list[str],
     return np.concatenate(ys), cells, list(rows["run_id"])
 
 
-def _weights(groups: Mapping[int, tuple[Sequence[str], Sequence[str]]]) -> dict[str, float]:
-    """Contrast weights: per stratum, +mean of side a's cells - mean of side b's, averaged
-    over the strata that have both sides."""
-    used = {s: g for s, g in groups.items() if g[0] and g[1]}
-    out: dict[str, float] = {}
-    for a, b in used.values():
-        for c in a:
-            out[c] = out.get(c, 0.0) + 1.0 / (len(a) * len(used))
-        for c in b:
-            out[c] = out.get(c, 0.0) - 1.0 / (len(b) * len(used))
-    return out
-
-
 def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
               side: Callable[[pd.Series], int | None], stratum: Callable[[pd.Series], Any],
               labels: tuple[str, str], split: Callable[[pd.Series], Any] | None,
@@ -191,7 +178,7 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
                                                                     int(r["row"])))
         return g
 
-    c = cell_contrast(y, cells, _weights(groups(lambda r: True)))
+    c = cell_contrast(y, cells, contrast_weights(groups(lambda r: True)))
     seeds = [sum(int(r["n_seeds"]) for _, r in rows.iterrows() if side(r) == k) for k in (0, 1)]
     res = plan.ratio_contrast(c, (seeds[0], seeds[1]), "regression of log regret (HC2), "
                                                        "TOST ±10%")
@@ -201,7 +188,7 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
         def at(level: Any) -> Callable[[pd.Series], bool]:
             return lambda r: split(r) == level
 
-        per = [(lv, cell_contrast(y, cells, _weights(groups(at(lv))))) for lv in levels]
+        per = [(lv, cell_contrast(y, cells, contrast_weights(groups(at(lv))))) for lv in levels]
         signs = {np.sign(k.estimate) for _, k in per if k.p < plan.ALPHA / len(per)}
         parts = ", ".join(f"{split_name} {lv}: {math.exp(k.estimate):.2f}× (p {fmt_p(k.p)})"
                           for lv, k in per)
@@ -293,27 +280,12 @@ def _dqn_row_claims(w: _Wiring) -> None:
                   "the runs of Figures 3 and 4", "Figure 4 slightly smoother")
 
 
-def _timings(w: _Wiring, cid: str) -> pd.DataFrame | None:
-    """This claim's isolated timings of the widest runs as they are now (their inputs hash
-    when timed is today's), or None."""
-    t = w.store.timings
-    if t is None or w.wide is None:
-        return None
-    rows = t[(t["claim_id"] == cid) & (t["series"] == (w.series or "study"))]
-    side = {k: rows[rows["side"] == k] for k in ("a", "b")}
-    ok = [not side[k].empty and (side[k]["run_id"] == run).all() and
-          (side[k]["inputs_hash"].astype(object).fillna("").astype(str) ==
-           str(w.store.meta[run].get("inputs_hash") or "")).all()
-          for k, run in zip(side, w.wide)]
-    return rows if all(ok) and len(side["a"]) == len(side["b"]) else None
-
-
 def _wall_time(w: _Wiring, text: str, claim: str) -> None:
     """The wall-time claim of a section, from isolated timings when they are committed."""
     original = STATED_WALL_TIME[w.prefix.rstrip("/")]
 
     def build(cid: str) -> Claim:
-        times = _timings(w, cid)
+        times = w.store.timings_for(cid, w.series, w.wide) if w.wide else None
         if times is None:
             return untestable_claim(cid, w.section, text, WALL_TIME_WHY, w.wide or (), original)
         steps = tuple(float(w.store.runs.loc[r, "seed_steps"] or math.nan) for r in w.ids())

@@ -20,6 +20,7 @@ import pandas as pd
 
 from rlstudy import envfacts, layout
 from rlstudy.metrics import first_solved_episode
+from rlstudy.report import plan
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import never_learned
 from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, interval_text
@@ -263,7 +264,7 @@ def diagnosis_sentences(diagnoses: list[Diagnosis], rates: tuple[FailRate, ...],
             f"learn from, the update drives the policy to a near-deterministic one that "
             f"never swings up.")
     tried = [r for r in rates if r.p_holm is not None]
-    helped = [r for r in tried if r.p_holm is not None and r.p_holm < 0.05]
+    helped = [r for r in tried if r.p_holm is not None and r.p_holm < plan.ALPHA]
     if tried:
         out.append(f"Of the {len(tried)} changes tried on 20 seeds, "
                    + (", ".join(f"{r.change} ({r.stuck} of {r.seeds} stuck; Fisher's p = "
@@ -297,7 +298,7 @@ def baseline_in_light(store: RunStore, threshold: float = -100.0) -> list[str]:
            f"converges faster\u201d (Figure 6, Acrobot-v1) asks two things; first, does the "
            f"baseline leave fewer seeds stuck: {int(sb.sum())} of {sb.size} with it, "
            f"{int(sa.sum())} of {sa.size} without (Fisher's p {fmt_p(p)}), "
-           + ("a difference beyond chance." if p < 0.05 else "no difference shown.")]
+           + ("a difference beyond chance." if p < plan.ALPHA else "no difference shown.")]
     ra, rb = store.seed_regrets(without)[~sa], store.seed_regrets(with_b)[~sb]
     if ra.size >= 2 and rb.size >= 2:
         diff = welch_interval(rb, ra)

@@ -83,6 +83,22 @@ class RunStore:
         """Returns of one run as [seeds, episodes]."""
         return returns_matrix(self.returns[run_id])[1]
 
+    def timings_for(self, claim_id: str, series: str | None, runs: tuple[str, str]
+                    ) -> pd.DataFrame | None:
+        """The isolated timings of one wall-time claim (:mod:`rlstudy.timing`'s rows of
+        ``claim_id`` in ``series``, None: the study) when they time ``runs`` (side a, side
+        b) as they are now (each run's inputs hash when timed is today's), else None."""
+        t = self.timings
+        if t is None:
+            return None
+        rows = t[(t["claim_id"] == claim_id) & (t["series"] == (series or "study"))]
+        side = {k: rows[rows["side"] == k] for k in ("a", "b")}
+        ok = [not side[k].empty and (side[k]["run_id"] == run).all() and
+              (side[k]["inputs_hash"].astype(object).fillna("").astype(str) ==
+               str(self.meta.get(run, {}).get("inputs_hash") or "")).all()
+              for k, run in zip(side, runs)]
+        return rows if all(ok) and len(side["a"]) == len(side["b"]) else None
+
     def config(self, run_id: str) -> dict[str, Any]:
         return self.meta[run_id]["config"]
 

@@ -21,7 +21,7 @@ from rlstudy.report.facts import (
 )
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import SECTIONS
-from rlstudy.report.plan import OUTCOMES
+from rlstudy.report.plan import ALPHA, OUTCOMES
 from rlstudy.report.store import RunStore, trained_runs
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import (
@@ -286,7 +286,7 @@ def _stuck_findings(s: StuckFacts, refs: Numbering) -> list[str]:
         change, k, n, learners, base, p_holm = s.best_change
         chance = ("" if not math.isfinite(p_holm) else
                   f"; Holm's p {p_holm:.2g}: "
-                  + ("beyond chance" if p_holm < 0.05 else "not beyond chance"))
+                  + ("beyond chance" if p_holm < ALPHA else "not beyond chance"))
         text += (f"{'; o' if text else 'O'}f the changes tried, {change} leaves fewest "
                  f"stuck ({k} of {n}{chance}), at {learners / base:.1f}× the learners' regret")
     return [first] + ([text + f" ({refs.ref('entropy')}, {refs.ref('fail-rates')})."]
