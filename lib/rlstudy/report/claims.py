@@ -108,8 +108,9 @@ def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
     load = float(times["load_before"].max())
     ratio = estimate_text(r, lambda x: f"{x:.2f}")
     sentence = (f"Timed alone, one run at a time ({a.size} alternating repeats of the first "
-                f"{int(first['episodes'])} episodes, all {int(first['n_seeds'])} seeds; load "
-                f"average before each at most {load:.1f}): {labels[0]} {np.median(a):.1f} s "
+                f"{int(first['episodes'])} episodes, all {int(first['n_seeds'])} seeds; the "
+                f"load average before each at most {load:.1f}, the timing itself about 1 of it"
+                f"): {labels[0]} {np.median(a):.1f} s "
                 f"(median; {a.min():.1f}–{a.max():.1f}), {labels[1]} {np.median(b):.1f} s "
                 f"({b.min():.1f}–{b.max():.1f}); {labels[1]} / {labels[0]} {ratio} "
                 + ("('about the same': 0.91–1.10)" if claim != "longer" else
