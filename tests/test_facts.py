@@ -111,3 +111,21 @@ def test_the_per_build_facts_are_computed_once_per_store(store, monkeypatch):
     assert len(calls) == 1 and (second["name"] != "edited").all()
     assert ablations.ablation_effects(fresh).equals(ablations.ablation_effects(fresh))
     assert diagnosis.fail_rates(fresh) is diagnosis.fail_rates(fresh)
+
+
+def test_defect_effects_split_each_defect_by_algorithm_and_feed_both_sections(store):
+    """One entry per (defect, algorithm), counted here from ablation_effects; the summary's
+    DefectCost adds them up across algorithms."""
+    from rlstudy.report.ablations import ablation_effects
+
+    eff = ablation_effects(store)
+    eff = eff[eff["single"].astype(bool) & eff["defect"].map(F.is_number)]
+    entries = F.defect_effects(store)
+    assert sum(len(e.effects) for e in entries) == len(eff)
+    assert len({(e.number, e.algorithm) for e in entries}) == len(entries)
+    for e in entries:
+        assert len(e.effects) == len(e.held) == len(e.raw) == len(e.runs)
+        assert {str(store.runs.loc[ref, "algorithm"]) for _, ref in e.runs} == {e.algorithm}
+    facts = F.report_facts(store, R.check_claims(store), R.check_claims(store, "replica"))
+    for d in facts.defects:
+        assert d.comparisons == sum(len(e.effects) for e in entries if e.number == d.number)

@@ -6,49 +6,42 @@ cannot say, every sentence generated from the data.
 
 from __future__ import annotations
 
-import pandas as pd
-
-from rlstudy.report.ablations import CHANGED, ablation_effects
 from rlstudy.report.claims import Claim, timed_alone
 from rlstudy.report.explain import changed_claims, checkable_claims
+from rlstudy.report.facts import defect_effects
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import and_list, fmt_count, fmt_pct
-from rlstudy.stats import is_number
 
 __all__ = ["discussion", "claims_changed_sentence", "limitations"]
 
 
-def _defects_alone(store: RunStore, eff: pd.DataFrame, algorithm: str,
-                   refs: Numbering = REPORT) -> str | None:
+def _defects_alone(store: RunStore, algorithm: str, refs: Numbering = REPORT) -> str | None:
     """"Figure 10's single defects that change regret decidedly alone: defect 2 (target sync
     by episode) in 2 of 4 comparisons after Holm's adjustment (+125% to +181%), 4 before it",
-    from one algorithm's single-defect ablations (``eff``: :func:`ablation_effects`); None
-    without any."""
-    eff = eff[eff["single"].astype(bool)]
-    mine = eff["reference"].map(lambda r: r in store.runs.index
-                                and store.runs.loc[r, "algorithm"] == algorithm)
-    eff = eff[mine.astype(bool) & eff["defect"].map(is_number)]
-    if eff.empty:
+    from one algorithm's single-defect comparisons (:func:`~rlstudy.report.facts.defect_effects`);
+    None without any."""
+    mine = [e for e in defect_effects(store) if e.algorithm == algorithm]
+    if not mine:
         return None
 
-    def span(rows: pd.DataFrame) -> str:
-        e = sorted(x.estimate for x in rows["effect"])
+    def span(effects: list[float]) -> str:
+        e = sorted(effects)
         return fmt_pct(e[0]) if len(e) == 1 else f"{fmt_pct(e[0])} to {fmt_pct(e[-1])}"
 
     items = []
-    for d, rows in eff.groupby(eff["defect"].astype(int)):
-        raw = rows[rows["direction"].isin(CHANGED)]
-        kept = rows[rows["holm_direction"].isin(CHANGED)]
-        name = f"defect {d} ({DEFECT_NAMES[int(d)]})"
-        if len(kept):
-            items.append(f"{name} in {len(kept)} of {len(rows)} comparisons after Holm's "
+    for d in mine:
+        raw = [x for x, r in zip(d.effects, d.raw) if r]
+        kept = [x for x, h in zip(d.effects, d.held) if h]
+        name = f"defect {d.number} ({DEFECT_NAMES[d.number]})"
+        if kept:
+            items.append(f"{name} in {len(kept)} of {len(d.effects)} comparisons after Holm's "
                          f"adjustment ({span(kept)})"
                          + (f", {len(raw)} before it" if len(raw) > len(kept) else ""))
-        elif len(raw):
-            items.append(f"{name} in {len(raw)} of {len(rows)}, only before Holm's "
+        elif raw:
+            items.append(f"{name} in {len(raw)} of {len(d.effects)}, only before Holm's "
                          f"adjustment ({span(raw)})")
     if not items:
         return f"in {refs.ref('effects')} no single defect changes regret decidedly on its own"
@@ -63,7 +56,6 @@ def discussion(store: RunStore, claims: list[Claim],
     rep = reproduction(store)
     if rep.empty:
         return []
-    eff = ablation_effects(store)
     out = []
     for algo, name in ALGORITHMS:
         part = rep[rep["algorithm"] == algo]
@@ -92,7 +84,7 @@ def discussion(store: RunStore, claims: list[Claim],
             else:
                 parts.append("its published numbers are those of its own code, defects "
                              "included, and correcting the code changes them")
-        alone = _defects_alone(store, eff, algo, refs)
+        alone = _defects_alone(store, algo, refs)
         text = f"{name}: {parts[0]}" + (f": {parts[1]}" if len(parts) > 1 else "")
         out.append(text + (f"; {alone}." if alone else "."))
     said = claims_changed_sentence(claims, replica_claims, refs)

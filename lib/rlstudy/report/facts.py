@@ -24,7 +24,8 @@ from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction, row_failures, run_label, wide_failures
 from rlstudy.stats import is_number, t_interval
 
-__all__ = ["PartFacts", "DefectCost", "ClaimFact", "Unexplained", "StuckFacts", "Facts",
+__all__ = ["PartFacts", "DefectCost", "DefectEffects", "defect_effects",
+           "ClaimFact", "Unexplained", "StuckFacts", "Facts",
            "report_facts", "claim_words", "covered_runs"]
 
 
@@ -64,6 +65,22 @@ class DefectCost:
     largest_env: str
     largest_where: str
     reaches: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class DefectEffects:
+    """One defect switched on alone in one algorithm's runs of ours: each comparison's
+    effect on regret (a fraction of the run it changes), in the ablations' order, whether
+    it is a decided change after Holm's adjustment and before it, its env and the run it
+    changes."""
+
+    number: int
+    algorithm: str
+    effects: tuple[float, ...]
+    held: tuple[bool, ...]  # a change (better or worse) after Holm's adjustment
+    raw: tuple[bool, ...]  # before it
+    envs: tuple[str, ...]
+    runs: tuple[tuple[str, str], ...]  # (the defect's run, the run it changes)
 
 
 @dataclass(frozen=True)
@@ -177,23 +194,44 @@ def _reaches(store: RunStore, rep: pd.DataFrame, variant_run: str, reference: st
     return [str(r["name"])] if closer and ci.low <= pub <= ci.high else []
 
 
+def defect_effects(store: RunStore) -> tuple[DefectEffects, ...]:
+    """Every defect's single-defect comparisons (:func:`ablation_effects`), one entry per
+    (defect, algorithm of the run it changes), by defect number."""
+    def derive(store: RunStore) -> tuple[DefectEffects, ...]:
+        eff = ablation_effects(store)
+        if eff.empty:
+            return ()
+        eff = eff[eff["single"].astype(bool) & eff["defect"].map(is_number)]
+        algo = eff["reference"].map(lambda r: str(store.runs.loc[r, "algorithm"])
+                                    if r in store.runs.index else "")
+        out = []
+        for (number, a), rows in eff.groupby([eff["defect"].astype(int), algo], sort=True):
+            out.append(DefectEffects(
+                int(number), str(a), tuple(float(e.estimate) for e in rows["effect"]),
+                tuple(bool(x) for x in rows["holm_direction"].isin(CHANGED)),
+                tuple(bool(x) for x in rows["direction"].isin(CHANGED)),
+                tuple(str(e) for e in rows["env"]),
+                tuple((str(v), str(r)) for v, r in zip(rows["run"], rows["reference"]))))
+        return tuple(out)
+
+    return store.derived("defect_effects", derive)
+
+
 def _defects(store: RunStore, rep: pd.DataFrame) -> tuple[DefectCost, ...]:
-    eff = ablation_effects(store)
-    eff = eff[eff["single"].astype(bool) & eff["defect"].map(is_number)] if not eff.empty else eff
+    """Per defect, across algorithms: what it costs alone (:func:`defect_effects`)."""
     out = []
     for d in DEFECTS:
-        mine = eff[eff["defect"].map(lambda x, n=d.number: is_number(x) and int(x) == n)]
-        if mine.empty:
+        mine = [e for e in defect_effects(store) if e.number == d.number]
+        if not mine:
             continue
-        est = [float(e.estimate) for e in mine["effect"]]
+        est = [x for e in mine for x in e.effects]
+        envs = [x for e in mine for x in e.envs]
+        runs = [x for e in mine for x in e.runs]
         k = int(np.argmax(np.abs(est)))
-        top = mine.iloc[k]
-        reaches = sorted({name for _, r in mine.iterrows()
-                          for name in _reaches(store, rep, str(r["run"]), str(r["reference"]))})
-        algo = str(store.runs.loc[top["reference"], "algorithm"])
-        out.append(DefectCost(d.number, d.name, algo, len(mine), tuple(est),
-                              int(mine["holm_direction"].isin(CHANGED).sum()), est[k],
-                              str(top["env"]), _where(store, rep, str(top["reference"])),
+        reaches = sorted({name for v, r in runs for name in _reaches(store, rep, v, r)})
+        out.append(DefectCost(d.number, d.name, str(store.runs.loc[runs[k][1], "algorithm"]),
+                              len(est), tuple(est), sum(x for e in mine for x in e.held),
+                              est[k], envs[k], _where(store, rep, runs[k][1]),
                               tuple(reaches)))
     return tuple(out)
 
