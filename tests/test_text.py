@@ -45,3 +45,11 @@ def test_intervals_and_mean_plus_minus_std():
         "\u22121.5k [\u22122.6k, 0.4k]"
     assert T.fmt_pm(1500.0, 260.0) == "1.5k ± 0.3k"
     assert T.fmt_pm(2.54, 0.31, T.fmt_return) == "2.5 ± 0.3"
+
+
+def test_a_share_with_its_interval_reads_one_way():
+    from rlstudy.report.text import fmt_share_of
+    from rlstudy.stats import Interval
+
+    assert fmt_share_of(5, 20, Interval(0.25, 0.0866, 0.4910)) == "5 of 20 (9–49%)"
+    assert fmt_share_of(0, 5, Interval(0.0, 0.0, 0.5218)) == "0 of 5 (0–52%)"

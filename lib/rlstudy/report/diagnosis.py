@@ -23,7 +23,7 @@ from rlstudy.metrics import first_solved_episode
 from rlstudy.report import plan
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import never_learned
-from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, interval_text
+from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, fmt_share_of, interval_text
 from rlstudy.stats import Interval, exact_interval, fisher_p, holm, t_interval, welch_interval
 
 __all__ = ["baseline_in_light", "COLLAPSE", "FIGURE_RUNS", "DIAGNOSED", "VARIANTS",
@@ -327,8 +327,7 @@ def fail_rate_rows(rates: tuple[FailRate, ...]) -> pd.DataFrame:
         iv = r.interval
         reg = r.learner_regret
         rows.append({"Change (Figure 6 configuration)": r.change,
-                     "Seeds that never learn": f"{r.stuck} of {r.seeds} ({iv.low:.0%}–"
-                                               f"{iv.high:.0%})",
+                     "Seeds that never learn": fmt_share_of(r.stuck, r.seeds, iv),
                      "p vs unchanged (Holm)": "–" if r.p is None else
                      f"{r.p:.2g} ({r.p_holm:.2g})",
                      "Regret of the seeds that learn": "–" if reg is None else

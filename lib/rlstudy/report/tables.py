@@ -38,6 +38,7 @@ from rlstudy.report.text import (
     fmt_pm,
     fmt_regret,
     fmt_return,
+    fmt_share_of,
     interval_text,
 )
 from rlstudy.stats import Interval, exact_interval, is_number, t_interval, welch_interval
@@ -224,7 +225,7 @@ class Failures:
         """('1 of 5 (1–72%)', '128.6k / 98.2k'): the seeds that never learn with the exact
         interval of their fraction, and the mean regret with all seeds / without them."""
         ci = self.rate
-        return (f"{self.dead} of {self.seeds} ({100 * ci.low:.0f}–{100 * ci.high:.0f}%)",
+        return (fmt_share_of(self.dead, self.seeds, ci),
                 f"{fmt_regret(self.regret_all)} / {fmt_regret(self.regret_alive)}")
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from rlstudy.stats import Interval
 
-__all__ = ["number_word",
+__all__ = ["number_word", "fmt_share_of",
            "fmt_pm", "fmt_number", "fmt_regret", "fmt_return", "fmt_lr", "fmt_minutes", "fmt_bar",
            "fmt_p", "fmt_prob", "fmt_pct", "fmt_episodes", "fmt_count", "interval_text",
            "bounds_text", "minus", "and_list"]
@@ -128,3 +128,8 @@ def interval_text(ci: Interval | None, fmt: Fmt = fmt_number) -> str:
 def bounds_text(ci: Interval, fmt: Fmt = fmt_number) -> str:
     """'[10.1, 14.2]': the interval alone."""
     return interval_text(ci, fmt).split(" ", 1)[1]
+
+
+def fmt_share_of(k: int, n: int, ci: Interval) -> str:
+    """'5 of 20 (9–49%)': a count of n with the 95% interval of its fraction, in percent."""
+    return f"{k} of {n} ({100 * ci.low:.0f}–{100 * ci.high:.0f}%)"
