@@ -234,7 +234,7 @@ def _dqn_claims(w: _Wiring) -> None:
         w.add("type1-sooner", text, lambda cid: sooner_claim(
             cid, s, text, w.m(0), w.m(1), w.labels, w.threshold, 100, w.wide or (),
             f"said of Figure {fig}"), w.wide is not None, miss)
-        about = STATED["dqn-cartpole return, about"]
+        about = STATED.dqn_cartpole_return
         text = f"Both types converge to an episodic return of about {about:g} (Figure 2)."
         w.add("about-250", text, lambda cid: about_claim(
             cid, s, text, {la: w.m(0)[:, -100:].mean(axis=1), lb: w.m(1)[:, -100:].mean(axis=1)},
@@ -243,7 +243,7 @@ def _dqn_claims(w: _Wiring) -> None:
         _solved(w, f"Both types solve CartPole-v1: a last-100 mean return above "
                    f"{w.threshold:g} (Figure {fig}).", "solved, from Figure 2")
     else:
-        around = STATED["dqn-acrobot episodes to converge, around"]
+        around = STATED.dqn_acrobot_converged_by
         text = f"Both types converge after about {around:g} episodes (Figure {fig}{wide})."
         w.add("converge-600", text, lambda cid: about_claim(
             cid, s, text, {la: converged_at(w.m(0), 500.0), lb: converged_at(w.m(1), 500.0)},
@@ -435,8 +435,8 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
         cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.ids()[1], w.ids()[0]),
         f"said of Figure {fig}"), w.wide is not None, miss)
     if w.env == "Acrobot-v1":
-        for k, label in ((1, lb), (0, la)):
-            target = STATED[f"reinforce-acrobot {label} reaches -100 by episode"]
+        for k, label, target in ((1, lb, STATED.with_baseline_reaches_100_by),
+                                 (0, la, STATED.without_baseline_reaches_100_by)):
             text = (f"{label.capitalize()} reaches a return of −100 by about episode "
                     f"{target:.0f} (Figure 6{n}).")
             w.add(f"reach-{target:.0f}", text, _reach(w, text, k, label, target),
@@ -458,7 +458,7 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     _solved(w, f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
                f"(Figure {fig}{n}).", f"solved, from Figure {fig}")
     if w.env == "CartPole-v1":
-        almost = STATED["reinforce-cartpole return, almost"]
+        almost = STATED.reinforce_cartpole_return
         text = (f"Both variants converge to an episodic return of almost {almost:g} "
                 f"(Figure {fig}{n}).")
         w.add("about-500", text, lambda cid: about_claim(

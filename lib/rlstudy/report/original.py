@@ -10,7 +10,7 @@ from dataclasses import dataclass
 __all__ = ["CITATION", "Defect", "DEFECTS", "DEFECT_NAMES", "TableSpec", "FigureSpec",
            "SEED_TABLES", "SEED_FIGURES", "seed_episodes", "SEED_SOLVED", "SECTIONS", "EQUATIONS",
            "ALGORITHMS", "Inference", "INFERENCES",
-           "STATED", "STATED_WALL_TIME"]
+           "Stated", "STATED", "STATED_WALL_TIME"]
 
 #: The study's two algorithms (config name, the report's words), in the report's order.
 ALGORITHMS = (("dqn", "Dueling DQN"), ("reinforce", "REINFORCE"))
@@ -172,14 +172,20 @@ EQUATIONS = {
 }
 
 
-#: The values the original's text states (its words in the key), which the checks test.
-STATED: dict[str, float] = {
-    "dqn-cartpole return, about": 250.0,  # "converge to ... approximately 250"
-    "dqn-acrobot episodes to converge, around": 600.0,  # "around 600 episodes"
-    "reinforce-cartpole return, almost": 500.0,  # "almost 500"
-    "reinforce-acrobot with baseline reaches -100 by episode": 200.0,  # "around 200 episodes"
-    "reinforce-acrobot without baseline reaches -100 by episode": 400.0,  # "around 400"
-}
+@dataclass(frozen=True)
+class Stated:
+    """The values the original states in words (read off its figures), by what they are
+    about; a check reads them by name, so a misspelt one fails at once."""
+
+    dqn_cartpole_return: float = 250.0  # "converge to ... approximately 250"
+    dqn_acrobot_converged_by: float = 600.0  # "around 600 episodes"
+    reinforce_cartpole_return: float = 500.0  # "almost 500"
+    with_baseline_reaches_100_by: float = 200.0  # Acrobot: "around 200 episodes"
+    without_baseline_reaches_100_by: float = 400.0  # Acrobot: "around 400"
+
+
+#: The values the original's text states, which the checks test.
+STATED = Stated()
 #: Its stated wall time per training run, per part ("about 20 minutes for both types").
 STATED_WALL_TIME: dict[str, str] = {
     "dqn-cartpole": "about 20 min each", "dqn-acrobot": "30–40 min each",
