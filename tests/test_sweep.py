@@ -337,9 +337,17 @@ def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):
     params["source"] = params["source"][:-1]
     # a config field declared for papermill's sake, or one declared no more: its value
     # enters through the resolved config, not the notebook's digest
-    params["source"] = [line for line in params["source"] if "target_sync" not in line]
+    kept = list(params["source"])
+    params["source"] = [line for line in kept if "target_sync" not in line]
     (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
     assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    # but a declared field given a default that a run not setting it would train with does
+    params["source"] = [line.replace('target_sync: "Optional[str]" = None',
+                                     'target_sync: "Optional[str]" = "seed_episodes"')
+                        for line in kept]
+    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    params["source"] = kept
     nb["cells"][3]["source"] = "cfg = None"
     (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
     assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")

@@ -13,7 +13,6 @@ of this project's 2-core machine (December 2026). The 12 were sized from a 6-rep
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import sys
 import time
@@ -35,26 +34,29 @@ def _cpu_model() -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs-root", default=str(ROOT / "reports" / "runs"))
-    ap.add_argument("--out", default=str(ROOT / "reports" / "timings" / "isolated.csv"))
+    ap.add_argument("--out", default=None,
+                    help="where to write (default: timings/isolated.csv beside the runs root, "
+                         "where the report reads it)")
     ap.add_argument("--repeats", type=int, default=12)
     args = ap.parse_args(argv)
 
     from rlstudy.report.checks import check_claims
-    from rlstudy.report.store import load_runs
+    from rlstudy.report.store import load_runs, timings_path
     from rlstudy.results import provenance
     from rlstudy.timing import PREFIX_EPISODES, TimedPair, time_pairs, write_timings
 
     store = load_runs(args.runs_root)
+    out = args.out or str(timings_path(args.runs_root))
     pairs = []
     for series in ("study", "replica"):
         claims = check_claims(store, None if series == "study" else series)
         for c in claims:
             if c.id.endswith("/wall-time") and len(c.runs) == 2:
                 a, b = c.runs
-                meta = [json.loads((Path(args.runs_root) / r / "meta.json").read_text())
-                        for r in (a, b)]
-                pairs.append(TimedPair(c.id, series, a, meta[0]["config"], b, meta[1]["config"],
-                                       meta[0]["inputs_hash"], meta[1]["inputs_hash"]))
+                ma, mb = store.meta[a], store.meta[b]
+                pairs.append(TimedPair(c.id, series, a, ma["config"], b, mb["config"],
+                                       str(ma.get("inputs_hash") or ""),
+                                       str(mb.get("inputs_hash") or "")))
     if not pairs:
         print(f"{args.runs_root}: no wall-time claim has both its runs", file=sys.stderr)
         return 2
@@ -64,8 +66,8 @@ def main(argv: list[str] | None = None) -> int:
             "prefix_episodes": {f"{a}/{e}": n for (a, e), n in PREFIX_EPISODES.items()},
             "elapsed_s": round(time.perf_counter() - start, 1),
             "how": "tools/time_isolated.py: one run at a time, sides alternating, repeated"}
-    write_timings(frame, args.out, info)
-    print(f"wrote {args.out} ({len(frame)} timings, {info['elapsed_s']} s)")
+    write_timings(frame, out, info)
+    print(f"wrote {out} ({len(frame)} timings, {info['elapsed_s']} s)")
     return 0
 
 

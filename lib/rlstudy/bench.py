@@ -103,7 +103,9 @@ def _timed(lib: Path, algorithm: str, n_seeds: int) -> float:
     """Seed-steps/s of one run of the bench case in a fresh interpreter on ``lib``."""
     env = {**os.environ, "PYTHONPATH": str(lib), "OMP_NUM_THREADS": "1"}
     out = subprocess.run([sys.executable, "-c", _ONE_RUN, algorithm, str(n_seeds)], env=env,
-                         capture_output=True, text=True, check=True, cwd=lib.parent)
+                         capture_output=True, text=True, cwd=lib.parent)
+    if out.returncode:
+        raise RuntimeError(f"{lib}: the bench run failed: {out.stderr.strip()[-2000:]}")
     r = json.loads(out.stdout.strip().splitlines()[-1])
     return float(r["seed_steps"]) / float(r["wall_s"])
 
@@ -131,6 +133,7 @@ def compare_trees(rev: str, cases: list[tuple[str, int]], repeats: int = 3,
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=here,
                            capture_output=True)
+            subprocess.run(["git", "worktree", "prune"], cwd=here, capture_output=True)
     return out
 
 
@@ -138,7 +141,8 @@ def _cmd_rev(args: argparse.Namespace) -> int:
     cases = [("dqn", 5), ("dqn", 10), ("reinforce", 5)]
     print(f"this tree against {args.rev}: median seed-steps/s of {args.repeats} runs each, "
           "alternating, one torch thread", flush=True)
-    print(f"{'case':<18}{'this tree':>12}{args.rev[:12]:>14}{'ratio':>8}")
+    print(f"{'case':<18}{'this tree':>12}{args.rev[:12]:>14}{'ratio':>8}"
+          "   (ratio: this tree / the revision; above 1: this tree is faster)")
     for algo, n, here, rev in compare_trees(args.rev, cases, args.repeats):
         print(f"{algo + ' x' + str(n) + ' seeds':<18}{here:>12,.0f}{rev:>14,.0f}"
               f"{here / rev:>8.2f}", flush=True)

@@ -1,9 +1,9 @@
 """Honest statistics over seeds, in the manner of rliable (Agarwal et al. 2021), in numpy.
 
 Every function takes per-seed values (``[S]``) or per-seed returns (``[S, E]``) and gives a
-point estimate with a confidence interval (:class:`Interval`). The ablations decide on the
-t-based intervals (:func:`welch_interval`, :func:`t_interval`) and the F interval
-(:func:`variance_ratio_interval`), whose coverage holds at 5 seeds; the percentile
+point estimate with a confidence interval (:class:`Interval`). The t-based intervals
+(:func:`welch_interval`, :func:`t_interval`) hold their coverage at 5 seeds, and so does
+the F interval (:func:`variance_ratio_interval`) on normal data; the percentile
 bootstrap (:func:`bootstrap` and the ``*_ci`` functions, rliable's interval estimates, stratified:
 each group resampled on its own, seeded) is too narrow to decide on at 5 seeds (tested) and
 stays for exploring many-seed runs.

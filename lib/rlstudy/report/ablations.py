@@ -129,7 +129,8 @@ def ablation_effects(store: RunStore) -> pd.DataFrame:
     whether it is one change (not the replica's all at once), the defect it switches on (or
     None), the variant's label and run, the run it changes, a plot label, the effect on regret
     (variant − the run it changes, Welch's 95% interval) as a fraction of that run's mean
-    regret, the direction (better / worse / inconclusive), the p-value, and the direction
+    regret, the direction (better / worse / negligible / inconclusive), the p-value that
+    decides it, and the direction
     after Holm's adjustment over every comparison with a p-value (``holm_direction``); a pair
     of runs two ablations share appears once. Computed once per store; a copy."""
     return store.derived("ablation_effects", _ablation_effects).copy()
@@ -196,17 +197,18 @@ def effects_forest(store: RunStore, number: int) -> tuple[Any, str]:
                  f"over the {tested}.")
 
 
-def _shown_before(ablation: Ablation) -> dict[str, str]:
-    """Run id -> key of the earlier ablation (in :data:`ABLATIONS`' order) whose table shows
-    it as a compared variant (not as a reference)."""
-    shown: dict[str, str] = {}
+def _shown_before(ablation: Ablation) -> dict[tuple[str, str], str]:
+    """(run id, the run it is compared with) -> key of the earlier ablation (in
+    :data:`ABLATIONS`' order) whose table shows that comparison."""
+    shown: dict[tuple[str, str], str] = {}
     for ab in ABLATIONS:
         if ab.key == ablation.key:
             break
         for g in ab.groups:
             for v in g.variants:
-                if reference(g, v) is not None:
-                    shown.setdefault(v.run, ab.key)
+                ref = reference(g, v)
+                if ref is not None:
+                    shown.setdefault((v.run, ref.run), ab.key)
     return shown
 
 
@@ -221,9 +223,11 @@ def ablation_table(store: RunStore, ablation: Ablation, refs: Numbering = REPORT
     before = _shown_before(ablation)
     for g in ablation.groups:
         for v in g.variants:
-            if v.run in before and reference(g, v) is not None:
+            ref = reference(g, v)
+            if ref is not None and (v.run, ref.run) in before:
+                shown = before[(v.run, ref.run)]
                 rows.append({"Environment": g.title, "Variant": v.label,
-                             "Regret [95% CI]": f"as in {refs.ref('ablation:' + before[v.run])}"})
+                             "Regret [95% CI]": f"as in {refs.ref('ablation:' + shown)}"})
                 continue
             if not _have(store, v.run):
                 rows.append({"Environment": g.title, "Variant": v.label,
@@ -232,7 +236,6 @@ def ablation_table(store: RunStore, ablation: Ablation, refs: Numbering = REPORT
             r = store.seed_regrets(v.run)
             row = {"Environment": g.title, "Variant": f"{v.label}\n{r.size} seeds",
                    "Regret [95% CI]": interval_text(t_interval(r), fmt_regret)}
-            ref = reference(g, v)
             if ref is None:
                 row["Effect [95% CI]"] = "reference"
             elif not _have(store, ref.run):

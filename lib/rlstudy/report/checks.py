@@ -44,8 +44,8 @@ from rlstudy.stats import cell_contrast, contrast_weights, is_number
 
 __all__ = ["check_claims", "fresh_params", "WALL_TIME_WHY"]
 
-WALL_TIME_WHY = ("each run was timed once, while two runs shared a 2-core machine, and no "
-                 "isolated timings of these runs are committed (tools/time_isolated.py)")
+WALL_TIME_WHY = (f"{plan.UNTIMED}, and no isolated timings of these runs are committed "
+                 "(tools/time_isolated.py)")
 
 #: (env, table) -> the rows whose fresh seeds the "best row" claim needs, as params files
 #: to train (the best row and its rival, picked on seeds 0-4 of our corrected runs).
@@ -280,7 +280,7 @@ def _dqn_row_claims(w: _Wiring) -> None:
                   "the runs of Figures 3 and 4", "Figure 4 slightly smoother")
 
 
-def _wall_time(w: _Wiring, text: str, claim: str) -> None:
+def _wall_time(w: _Wiring, text: str, claim: Literal["longer", "same"]) -> None:
     """The wall-time claim of a section, from isolated timings when they are committed."""
     original = STATED_WALL_TIME[w.prefix.rstrip("/")]
 

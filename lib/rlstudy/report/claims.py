@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pandas as pd
@@ -95,7 +95,8 @@ def untestable_claim(cid: str, section: str, text: str, why: str, runs: Sequence
 
 
 def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
-                    labels: tuple[str, str], runs: tuple[str, str], claim: str,
+                    labels: tuple[str, str], runs: tuple[str, str],
+                    claim: Literal["longer", "same"],
                     steps: tuple[float, float], original: str = "–") -> Claim:
     """Claim on the wall time of run b (``runs[1]``) against run a: "longer" or "same",
     from their isolated timings (:mod:`rlstudy.timing`'s frame, this claim's rows: side,
@@ -103,7 +104,8 @@ def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
     for context."""
     side = {k: g.sort_values("repeat") for k, g in times.groupby("side")}
     a, b = side["a"]["wall_s"].to_numpy(float), side["b"]["wall_s"].to_numpy(float)
-    r = plan.wall_time(a, b, "longer" if claim == "longer" else "same")
+    r = plan.wall_time(a, b, claim)
+    band = f"{1 / (1 + plan.NEGLIGIBLE):.2f}–{1 + plan.NEGLIGIBLE:.2f}"
     first = side["a"].iloc[0]
     load = float(times["load_before"].max())
     ratio = estimate_text(r, lambda x: f"{x:.2f}")
@@ -113,8 +115,8 @@ def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
                 f"): {labels[0]} {np.median(a):.1f} s "
                 f"(median; {a.min():.1f}–{a.max():.1f}), {labels[1]} {np.median(b):.1f} s "
                 f"({b.min():.1f}–{b.max():.1f}); {labels[1]} / {labels[0]} {ratio} "
-                + ("('about the same': 0.91–1.10)" if claim != "longer" else
-                   "(0.91–1.10 counts as negligible)") + ". The whole runs took "
+                + (f"('about the same': {band})" if claim == "same" else
+                   f"({band} counts as negligible)") + ". The whole runs took "
                 f"{steps[1] / steps[0]:.2f}× the seed-steps.")
     return _claim(cid, section, text, r, sentence, runs, f"{labels[1]} / {labels[0]} {ratio}",
                   original)
@@ -122,7 +124,7 @@ def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
 
 def timed_alone(claims: Sequence[Claim]) -> bool:
     """Whether some wall-time claim of ``claims`` is judged on isolated timings."""
-    return any(c.id.endswith("/wall-time") and c.result.test != "none" for c in claims)
+    return any(c.id.endswith("/wall-time") and c.result.unit == "repeats" for c in claims)
 
 
 def estimate_text(r: Result, fmt: Fmt) -> str:

@@ -6,6 +6,7 @@ cannot say, every sentence generated from the data.
 
 from __future__ import annotations
 
+from rlstudy.report import plan
 from rlstudy.report.claims import Claim, timed_alone
 from rlstudy.report.explain import changed_claims, checkable_claims
 from rlstudy.report.facts import defect_effects
@@ -139,8 +140,7 @@ def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) 
                "the wall-time claims are judged on the first episodes of both runs, timed "
                "alone, not on whole runs, and on one machine's speed."
                if timed_alone(claims)
-               else "the wall-time claims are not tested: each run was timed once, while "
-                    "two runs shared the machine."),
+               else f"the wall-time claims are not tested: {plan.UNTIMED}."),
            "Regret counts exploration: a softmax policy with τ = 1 keeps exploring, so its "
            f"training return stays below its greedy evaluation ({refs.ref('solved')}). The "
            "reverse can "

@@ -35,7 +35,7 @@ from scipy import stats as sp_stats
 
 from rlstudy import stats as st
 
-__all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "NEGLIGIBLE", "ABOUT",
+__all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "UNTIMED", "NEGLIGIBLE", "ABOUT",
            "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "lower", "spread", "sooner",
            "about_mean", "about_time", "above", "ratio_contrast", "wall_time", "no_test",
            "adjust",
@@ -46,6 +46,8 @@ OUTCOMES: tuple[Outcome, ...] = ("confirmed", "refuted", "equivalent", "inconclu
 Kind = Literal["directional", "same"]  # "a lower than b" / "about x", "about the same"
 
 ALPHA = 0.05  # every test's level; Holm's family-wise error over all checks
+#: Why a committed run's own wall time decides no claim (without isolated timings).
+UNTIMED = "each run was timed once, while two runs shared a 2-core machine"
 NEGLIGIBLE = 0.10  # a difference within ±10% of the other side's mean is negligible
 ABOUT = 0.25  # "about x": within ±25% of x (read off a figure)
 MIN_SPREAD_SEEDS = 10  # Brown–Forsythe holds its level from 10 seeds a side (simulated)
@@ -338,7 +340,7 @@ def mark(r: Result, **changes: object) -> Result:
     return replace(r, **changes)  # type: ignore[arg-type]
 
 
-def plan_text(n_checks: int, n_tests: int, timed: bool = True) -> str:
+def plan_text(n_checks: int, n_tests: int, timed: bool) -> str:
     """The analysis plan in words, for the Method: stated once, here. ``timed``: the
     wall-time claims have isolated timings (:mod:`rlstudy.timing`)."""
     return (
@@ -371,8 +373,7 @@ def plan_text(n_checks: int, n_tests: int, timed: bool = True) -> str:
             "repeats with a paired t interval of the log times, and within 1.1× is "
             "“about the same” (or negligible); the rest of a run is not timed, so each check "
             "gives the whole runs' env steps beside. " if timed else
-            "A claim about wall time is not tested: each run was timed once, while two runs "
-            "shared a 2-core machine, and no isolated timings are committed. ") +
+            f"A claim about wall time is not tested: {UNTIMED}. ") +
         f"An interval cut at the values the quantity can take is marked † and decides "
         f"nothing. Each test's size or coverage was checked by simulation on data shaped like "
         f"these runs' (within 2 points of nominal). {n_checks} checks, {n_tests} with a "

@@ -97,7 +97,8 @@ class RunStore:
               (side[k]["inputs_hash"].astype(object).fillna("").astype(str) ==
                str(self.meta.get(run, {}).get("inputs_hash") or "")).all()
               for k, run in zip(side, runs)]
-        return rows if all(ok) and len(side["a"]) == len(side["b"]) else None
+        same = set(side["a"]["repeat"]) == set(side["b"]["repeat"])  # paired by repeat
+        return rows if all(ok) and same and len(side["a"]) == len(side["b"]) else None
 
     def config(self, run_id: str) -> dict[str, Any]:
         return self.meta[run_id]["config"]

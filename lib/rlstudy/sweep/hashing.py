@@ -226,16 +226,27 @@ def environment_digest(path: Path, algorithm: str, package_dir: str | Path | Non
 
 
 def _parameter_names(source: str) -> list[str]:
-    """The names a parameters cell assigns (annotated or not), in order."""
+    """The names a parameters cell assigns (annotated or not), in order; a config field the
+    notebooks declare (``algorithms.notebook_fields``) left out while its default is None
+    (its value, when a run sets it, enters through the resolved config), kept with its
+    default otherwise (a default every run gets that does not inject it)."""
     try:
         body = ast.parse(source).body
     except SyntaxError:
         return [source]
+    fields = algorithms.notebook_fields()
     names: list[str] = []
     for stmt in body:
         targets = stmt.targets if isinstance(stmt, ast.Assign) else \
             [stmt.target] if isinstance(stmt, ast.AnnAssign) else []
-        names += [t.id for t in targets if isinstance(t, ast.Name)]
+        value = getattr(stmt, "value", None)
+        for t in targets:
+            if not isinstance(t, ast.Name):
+                continue
+            if t.id not in fields:
+                names.append(t.id)
+            elif not (isinstance(value, ast.Constant) and value.value is None):
+                names.append(f"{t.id} = {ast.unparse(value) if value else ''}")
     return names
 
 
@@ -243,8 +254,8 @@ def notebook_digest(path: str | Path) -> str:
     """SHA-256 over a notebook's code cells: their source, except the cell tagged
     ``parameters``, of which only the names of the notebook's own parameters count (the
     sweep injects every parameter, so the defaults never reach a sweep's run). A config
-    field declared there (so that papermill knows its type) does not count either: its
-    value enters the key through the resolved config."""
+    field declared there at None (so that papermill knows its type) does not count either:
+    its value enters the key through the resolved config (:func:`_parameter_names`)."""
     nb = json.loads(Path(path).read_text())
     cells: list[Any] = []
     for cell in nb.get("cells", []):
@@ -253,9 +264,7 @@ def notebook_digest(path: str | Path) -> str:
         source = cell.get("source", "")
         source = "".join(source) if isinstance(source, list) else source
         if "parameters" in cell.get("metadata", {}).get("tags", []):
-            fields = algorithms.notebook_fields()
-            cells.append(["parameters", [n for n in _parameter_names(source)
-                                         if n not in fields]])
+            cells.append(["parameters", _parameter_names(source)])
         else:
             cells.append(source)
     return sha(canonical(cells))
