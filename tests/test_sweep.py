@@ -324,33 +324,37 @@ def test_notebook_and_params_digests_ignore_noise(tmp_path: Path):
     nb = json.loads((NOTEBOOKS / "dqn.ipynb").read_text())
     nb["metadata"]["papermill"] = {"duration": 1.0}
     nb["cells"][1]["outputs"] = [{"output_type": "stream", "name": "stdout", "text": "x"}]
-    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
-    assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
     nb["cells"][0]["source"] = "# Another title"  # markdown: not the code
     params = next(c for c in nb["cells"] if "parameters" in c["metadata"].get("tags", []))
     params["source"] = [line.replace("= 30", "= 7") for line in params["source"]]  # defaults
-    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
-    assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
     params["source"] = list(params["source"]) + ["\nextra: int = 1  # a new parameter"]
-    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
-    assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
     params["source"] = params["source"][:-1]
     # a config field declared for papermill's sake, or one declared no more: its value
     # enters through the resolved config, not the notebook's digest
     kept = list(params["source"])
     params["source"] = [line for line in kept if "target_sync" not in line]
-    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
-    assert notebook_digest(tmp_path / "nb.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") == notebook_digest(NOTEBOOKS / "dqn.ipynb")
     # but a declared field given a default that a run not setting it would train with does
     params["source"] = [line.replace('target_sync: "Optional[str]" = None',
                                      'target_sync: "Optional[str]" = "seed_episodes"')
                         for line in kept]
-    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
-    assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    # a field only the other notebook declares is a parameter of this one like any other
+    params["source"] = kept + ['\ncritic_trained: "Optional[bool]" = None']
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
     params["source"] = kept
     nb["cells"][3]["source"] = "cfg = None"
-    (tmp_path / "nb.ipynb").write_text(json.dumps(nb))
-    assert notebook_digest(tmp_path / "nb.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
+    (tmp_path / "dqn.ipynb").write_text(json.dumps(nb))
+    assert notebook_digest(tmp_path / "dqn.ipynb") != notebook_digest(NOTEBOOKS / "dqn.ipynb")
     (tmp_path / "a.yaml").write_text(DQN)
     (tmp_path / "b.yaml").write_text("# another comment\n" + DQN.replace(": ", ":  "))
     assert params_digest(tmp_path / "a.yaml") == params_digest(tmp_path / "b.yaml")

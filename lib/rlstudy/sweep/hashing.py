@@ -225,16 +225,15 @@ def environment_digest(path: Path, algorithm: str, package_dir: str | Path | Non
     return sha(canonical(training_pins(path.read_text(), algorithm, package_dir)))
 
 
-def _parameter_names(source: str) -> list[str]:
+def _parameter_names(source: str, fields: frozenset[str] | tuple[str, ...] = ()) -> list[str]:
     """The names a parameters cell assigns (annotated or not), in order; a config field the
-    notebooks declare (``algorithms.notebook_fields``) left out while its default is None
-    (its value, when a run sets it, enters through the resolved config), kept with its
-    default otherwise (a default every run gets that does not inject it)."""
+    notebook declares (``fields``: its algorithm's ``notebook_fields``) left out while its
+    default is None (its value, when a run sets it, enters through the resolved config),
+    kept with its default otherwise (a default every run gets that does not inject it)."""
     try:
         body = ast.parse(source).body
     except SyntaxError:
         return [source]
-    fields = algorithms.notebook_fields()
     names: list[str] = []
     for stmt in body:
         targets = stmt.targets if isinstance(stmt, ast.Assign) else \
@@ -257,6 +256,8 @@ def notebook_digest(path: str | Path) -> str:
     field declared there at None (so that papermill knows its type) does not count either:
     its value enters the key through the resolved config (:func:`_parameter_names`)."""
     nb = json.loads(Path(path).read_text())
+    stem = Path(path).stem  # notebooks/<algorithm>.ipynb
+    fields = algorithms.get(stem).notebook_fields if stem in algorithms.names() else ()
     cells: list[Any] = []
     for cell in nb.get("cells", []):
         if cell.get("cell_type") != "code":
@@ -264,7 +265,7 @@ def notebook_digest(path: str | Path) -> str:
         source = cell.get("source", "")
         source = "".join(source) if isinstance(source, list) else source
         if "parameters" in cell.get("metadata", {}).get("tags", []):
-            cells.append(["parameters", _parameter_names(source)])
+            cells.append(["parameters", _parameter_names(source, fields)])
         else:
             cells.append(source)
     return sha(canonical(cells))
