@@ -245,3 +245,32 @@ def test_a_variant_an_earlier_table_compares_is_named_not_repeated():
     assert not t33["time limit as termination"].startswith("as in")
     t13 = t[t["Environment"] == "CartPole-v1, T1.3"]["Regret [95% CI]"]
     assert not any(x.startswith("as in") for x in t13)
+
+
+def test_each_pair_is_compared_once_and_the_table_sentences_and_forest_read_it(monkeypatch):
+    """comparisons() holds every pair an ablation compares (each variant against its
+    reference; type 1 against type 2 with each head): the table, the sentences and the
+    forest's frame all read it, so each pair's test runs once per store."""
+    ab = ablation("aggregation-scope")
+    store = store_for(ab, {"type 1, per state": 400, "type 2, per state": 300,
+                           "type 1, batch-wide": 300, "type 2, batch-wide": 400})
+    cache: dict = {}
+    store.derived = lambda key, compute: (cache[key] if key in cache  # type: ignore[method-assign]
+                                          else cache.setdefault(key, compute(store)))
+    calls, real = [], A._compare
+    monkeypatch.setattr(A, "_compare",
+                        lambda s, v, r: calls.append((v.run, r.run)) or real(s, v, r))
+    A.ablation_table(store, ab)
+    A.ablation_sentences(store, ab)
+    effects = A.ablation_effects(store)
+    wanted = {(v.run, ref.run) for g in ab.groups for v in g.variants
+              if (ref := A.reference(g, v)) is not None}
+    wanted |= {(g.variants[i].run, g.variants[i + 1].run) for g in ab.groups for i in (0, 2)}
+    assert len(calls) == len(set(calls)) and wanted <= set(calls) == set(A.comparisons(store))
+    for (run, ref), c in A.comparisons(store).items():  # the Welch difference of the seeds
+        diff = store.seed_regrets(run).mean() - store.seed_regrets(ref).mean()
+        assert c.diff.estimate == pytest.approx(diff) and c.mean_b == pytest.approx(
+            store.seed_regrets(ref).mean())
+    for _, e in effects.iterrows():
+        c = A.comparisons(store)[(e["run"], e["reference"])]
+        assert e["effect"].estimate == pytest.approx(c.diff.estimate / abs(c.mean_b))

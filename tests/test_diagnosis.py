@@ -146,3 +146,31 @@ def test_the_baseline_claims_are_read_in_the_fail_rates_light(store):
 def test_no_reading_without_figure_6s_runs(tmp_path):
     _run(tmp_path / "runs", D.FIGURE_RUNS[0][1], stuck=[1])
     assert D.baseline_in_light(load_runs(tmp_path / "runs")) == []
+
+
+def test_diagnoses_and_the_dqn_count_are_derived_once(store):
+    """The notebook and the summary's facts both read diagnoses() and dqn_stuck(): computed
+    once per store (a new list each time, the same Diagnosis objects)."""
+    fresh = load_runs(store.root)
+    first, second = D.diagnoses(fresh), D.diagnoses(fresh)
+    assert first is not second and all(a is b for a, b in zip(first, second)) and first
+    assert D.dqn_stuck(fresh) is D.dqn_stuck(fresh)
+
+
+def test_the_baseline_reading_is_a_fact_counted_from_the_runs(store):
+    """baseline_light(): Figure 6's stuck seeds on each side, the learners' regret difference
+    and first episodes, counted here from the runs; derived once per store and threshold."""
+    from rlstudy.metrics import first_solved_episode
+    from rlstudy.report.tables import never_learned
+
+    (_, without), (_, with_b) = D.FIGURE_RUNS
+    b = D.baseline_light(store, -200.0)
+    assert b is D.baseline_light(store, -200.0) and b is not D.baseline_light(store)
+    sa, sb = never_learned(store, without), never_learned(store, with_b)
+    assert (b.stuck_with, b.seeds_with, b.stuck_without, b.seeds_without) == (
+        int(sb.sum()), sb.size, int(sa.sum()), sa.size)
+    rb, ra = store.seed_regrets(with_b)[~sb], store.seed_regrets(without)[~sa]
+    assert b.diff is not None and b.diff.estimate == pytest.approx(rb.mean() - ra.mean())
+    first = first_solved_episode(store.matrix(with_b)[~sb], -200.0, b.window)
+    assert b.first_with == tuple(int(t) for t in first) and len(b.first_without) == ra.size
+    assert f"{b.stuck_with} of {b.seeds_with} with it" in D.baseline_in_light(store, -200.0)[0]

@@ -30,11 +30,12 @@ def test_each_row_the_replica_misses_gets_one_sentence_that_says_which_way(store
     pub = row["published_per_episode"]
     assert all(abs(per_episode - pub) <= abs(store.seed_regrets(r).mean()
                                               / store.matrix(r).shape[1] - pub) for r in others)
-    said = explain.unexplained_sentences(store)[list(missed["name"]).index(row["name"])]
+    fresh = R.load_runs(store.root)  # the missed rows are derived once per store
+    said = explain.unexplained_sentences(fresh)[list(missed["name"]).index(row["name"])]
     assert f"{label} comes closest" in said
-    table = explain.explain_table(store).set_index("Row")
+    table = explain.explain_table(fresh).set_index("Row")
     assert table.loc[row["name"], "Closest single defect (per episode)"].startswith(label)
-    short = explain.explain_table(store, missed_only=True)
+    short = explain.explain_table(fresh, missed_only=True)
     assert list(short["Row"]) == list(missed["name"])  # here the replica misses every row
 
 
@@ -59,3 +60,28 @@ def test_compared_sentence_counts_what_the_replica_cannot_check(store):
         f"ours ({n} cannot be checked on the replica's runs); Table 10 reads each pair.")
     same = R.compared_sentence(ours, ours)
     assert same.startswith(f"Under the original's own code, 0 of the {n} claims")
+
+
+def test_the_missed_rows_are_those_the_replica_misses_each_with_its_closest_single(store):
+    """missed_rows(): one fact per row outside the replica's interval, derived once per store,
+    which the explain table, its sentences and the summary's unexplained rows read."""
+    import pytest
+
+    from rlstudy.report import explain
+    from rlstudy.report import facts as F
+
+    rep = R.reproduction(store)
+    missed = rep[rep["replica_position"].isin(["below", "above"])]
+    rows = explain.missed_rows(store)
+    assert rows is explain.missed_rows(store)
+    assert [m.name for m in rows] == list(missed["name"]) and rows
+    singles = explain.single_defects(store)
+    for m, (_, r) in zip(rows, missed.iterrows()):
+        assert m.side == r["replica_position"]
+        assert m.ours_within == (r["ours_position"] == "within")
+        ci = r["replica_ci"]
+        edge = ci.high if m.side == "below" else ci.low
+        assert m.gap == pytest.approx(abs(edge - r["published"])) and m.gap >= 0
+        assert m.closest == explain.closest_single(store, r, singles)
+    assert [u.row for u in F.report_facts(store, []).unexplained] == [
+        m.name for m in rows if not m.ours_within]

@@ -129,3 +129,23 @@ def test_defect_effects_split_each_defect_by_algorithm_and_feed_both_sections(st
     facts = F.report_facts(store, R.check_claims(store), R.check_claims(store, "replica"))
     for d in facts.defects:
         assert d.comparisons == sum(len(e.effects) for e in entries if e.number == d.number)
+
+
+def test_the_discussion_reads_the_parts_the_summary_reads(store, monkeypatch):
+    """part_facts() is derived once per store: the summary's facts, the discussion and the
+    limitations read the same PartFacts, and the discussion's counts are theirs."""
+    calls = []
+    real = F._parts
+    monkeypatch.setattr(F, "_parts", lambda rep: calls.append(1) or real(rep))
+    fresh = R.load_runs(store.root)
+    claims, replica = R.check_claims(fresh), R.check_claims(fresh, series=R.REPLICA)
+    facts = F.report_facts(fresh, claims, replica)
+    said = R.discussion(fresh, claims, replica)
+    limits = R.limitations(fresh, claims)
+    assert len(calls) == 1 and facts.parts is F.part_facts(fresh)
+    for p, s in zip(facts.parts, said):
+        assert s.startswith(f"{p.name}: the replica holds the published value on "
+                            f"{p.replica_held} of {p.replica_rows} rows, our corrected code on "
+                            f"{p.within or 'none'} ({p.below} below, {p.above} above)")
+    seeds = sorted({s for p in facts.parts for s in p.seeds})
+    assert limits[0].startswith(f"Seeds: each table row has {' or '.join(map(str, seeds))} seeds")

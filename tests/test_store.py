@@ -100,3 +100,23 @@ def test_a_users_own_run_is_an_other_run_unless_read_elsewhere(tmp_path):
     assert R.other_runs(store) == ["dqn/cartpole/mine"]
     assert R.other_runs(store, read=["dqn/cartpole/mine"]) == []
     assert R.timings_path(tmp_path) == Path(tmp_path).parent / "timings" / "isolated.csv"
+
+
+def test_a_run_s_matrix_and_its_stuck_seeds_are_made_once_and_read_only(store):
+    """The store pivots a run's returns once and the never-learn rule runs once per run; both
+    arrays are read-only, so no reader can change what the next one gets."""
+    import numpy as np
+    import pytest
+
+    from rlstudy.report.tables import never_learned
+
+    run = "dqn/cartpole/type1_row1"
+    m = store.matrix(run)
+    assert m is store.matrix(run) and not m.flags.writeable
+    by_hand = store.returns[run].pivot(index="seed", columns="episode", values="return")
+    assert np.array_equal(m, by_hand.to_numpy())
+    with pytest.raises(ValueError):
+        m[0, 0] = 0.0
+    dead = never_learned(store, run)
+    assert dead is never_learned(store, run) and not dead.flags.writeable
+    assert never_learned(store, run, window=10) is not dead  # another window, another fact

@@ -238,3 +238,39 @@ def test_solved_table_has_one_line_per_figure_run(store):
         cartpole = solved[solved["Figure"].isin([2, 5])][col]
         assert cartpole.str.startswith(f"{bar}: ").all(), (col, cartpole.tolist())
     assert solved[solved["Figure"] == 3]["Original's bar"].str.startswith("−100: ").all()
+
+
+def test_row_failures_are_one_fact_per_row_read_by_the_table_the_note_and_rows_csv(tmp_path):
+    raw = dict(algorithm="reinforce", env="Acrobot-v1", episodes=60, table=7, row=1,
+               published_regret=150000.0, seeds=[0, 1, 2])
+    run = write_run(tmp_path / "reinforce/acrobot/a", raw, speed=2.0, seed=3)
+    import pandas as pd
+
+    from rlstudy.report import tables
+
+    returns = pd.read_csv(run / "returns.csv")
+    returns.loc[returns["seed"] == 1, "return"] = -500.0
+    returns.to_csv(run / "returns.csv", index=False)
+    store = R.load_runs(tmp_path)
+    rows = tables.row_failures(store)
+    assert rows is tables.row_failures(store)  # derived once per store
+    (r,) = rows
+    assert (r.name, r.seeds, r.published, r.replica) == ("T7.1", 3, 150000.0, None)
+    regrets = store.seed_regrets("reinforce/acrobot/a")
+    assert r.any_dead and r.ours is not None and (r.ours.dead, r.ours.seeds) == (1, 3)
+    assert r.ours.regret_all == pytest.approx(regrets.mean())
+    assert r.ours.regret_alive == pytest.approx(regrets[[0, 2]].mean())
+    assert R.all_learn_note(store) == ""  # no row learns on every seed
+    assert R.findings.rows_frame(store).iloc[0]["n_learned"] == 2
+
+
+def test_wide_failures_follow_the_wider_figure_runs(store):
+    from rlstudy.report import tables
+
+    wide = tables.wide_failures(store)
+    assert wide is tables.wide_failures(store)
+    expected = [(fig, R.run_label(r), int(r["n_seeds"])) for fig in R.SEED_FIGURES
+                for _, r in R.many_seed_runs(store, fig).iterrows()]
+    assert expected and [(w.figure, w.label, w.failures.seeds) for w in wide] == expected
+    for w in wide:
+        assert 0 <= w.failures.dead <= w.failures.seeds

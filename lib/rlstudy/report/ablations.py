@@ -14,6 +14,7 @@ every comparison; spreads by Brown–Forsythe; "solved" as the claims decide it)
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -55,7 +56,7 @@ from rlstudy.stats import (
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
            "reference", "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
-           "Effect", "DIRECTIONS", "CHANGED", "direction", "ablation_sentences"]
+           "Effect", "comparisons", "DIRECTIONS", "CHANGED", "direction", "ablation_sentences"]
 
 
 FINAL_WINDOW = 100  # episodes of "final performance"
@@ -111,6 +112,33 @@ def _compare(store: RunStore, v: Variant, ref: Variant) -> Effect:
     return Effect(plan.lower(a, b, mixture), probability_of_improvement(a, b))
 
 
+def _pairs(ablation: Ablation, g: Group) -> list[tuple[Variant, Variant]]:
+    """(variant, the run it is compared with) of one group: each variant against its
+    reference, and for the "type" question type 1 against type 2 with each head."""
+    out = [(v, ref) for v in g.variants if (ref := reference(g, v)) is not None]
+    if ablation.question == "type":
+        t1, t2, b1, b2 = g.variants
+        out += [(t1, t2), (b1, b2)]
+    return out
+
+
+def comparisons(store: RunStore) -> Mapping[tuple[str, str], Effect]:
+    """(variant's run, the run it is compared with) -> :class:`Effect`, for every pair an
+    ablation's table, figure or sentence compares whose runs are finished. Computed once
+    per store."""
+    def derive(store: RunStore) -> dict[tuple[str, str], Effect]:
+        out: dict[tuple[str, str], Effect] = {}
+        for ab in ABLATIONS:
+            for g in ab.groups:
+                for v, ref in _pairs(ab, g):
+                    if (v.run, ref.run) not in out and _have(store, v.run) and \
+                            _have(store, ref.run):
+                        out[(v.run, ref.run)] = _compare(store, v, ref)
+        return out
+
+    return store.derived("ablation_comparisons", derive)
+
+
 #: An outcome of "the variant has lower regret" in the ablations' words.
 DIRECTIONS: dict[str, str] = {"confirmed": "better", "refuted": "worse",
                               "equivalent": "negligible", "inconclusive": "inconclusive"}
@@ -146,7 +174,7 @@ def _ablation_effects(store: RunStore) -> pd.DataFrame:
                         or not (_have(store, v.run) and _have(store, ref.run))):
                     continue
                 seen.add((v.run, ref.run))
-                c = _compare(store, v, ref)
+                c = comparisons(store)[(v.run, ref.run)]
                 results.append(c.result)
                 scale = abs(c.mean_b) or 1.0
                 rows.append({"ablation": ab.title, "env": g.env, "single": v.single,
@@ -241,7 +269,7 @@ def ablation_table(store: RunStore, ablation: Ablation, refs: Numbering = REPORT
             elif not _have(store, ref.run):
                 row["Effect [95% CI]"] = "its reference is not run yet"
             else:
-                c = _compare(store, v, ref)
+                c = comparisons(store)[(v.run, ref.run)]
                 row["Effect [95% CI]"] = (f"{interval_text(c.diff, fmt_regret)}\n"
                                           f"vs {ref.label}: {direction(c)}")
                 row["Chance a seed does better / p"] = f"{fmt_prob(c.poi)} / {fmt_p(c.p_value)}"
@@ -304,7 +332,7 @@ def ablation_sentences(store: RunStore, ablation: Ablation) -> list[str]:
 def _type_sentence(store: RunStore, g: Group) -> str:
     """Does 'type 1 has lower regret than type 2' come out the same with each head?"""
     t1, t2, b1, b2 = g.variants
-    ours, seeds = _compare(store, t1, t2), _compare(store, b1, b2)
+    ours, seeds = (comparisons(store)[(v.run, r.run)] for v, r in ((t1, t2), (b1, b2)))
     word = {"better": "type 1 lower", "worse": "type 2 lower",
             "negligible": "no difference beyond ±10%", "inconclusive": "inconclusive"}
     a, b = direction(ours), direction(seeds)
@@ -333,7 +361,7 @@ def _solved_sentence(store: RunStore, g: Group) -> str:
     word = {"confirmed": "solved", "refuted": "not solved", "equivalent": "inconclusive",
             "inconclusive": "inconclusive"}
     a, b = word[_solved(store, var.run, g.env)], word[_solved(store, ref.run, g.env)]
-    c = _compare(store, var, ref)
+    c = comparisons(store)[(var.run, ref.run)]
     return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
             f"({direction(c)}); {a} with it, {b} without: the defect "
             f"{'does not change' if a == b else 'changes'} whether the environment counts as "

@@ -9,11 +9,10 @@ from __future__ import annotations
 from rlstudy.report import plan
 from rlstudy.report.claims import Claim, timed_alone
 from rlstudy.report.explain import changed_claims, checkable_claims
-from rlstudy.report.facts import defect_effects
+from rlstudy.report.facts import PartFacts, defect_effects, part_facts
 from rlstudy.report.numbering import REPORT, Numbering
-from rlstudy.report.original import ALGORITHMS, DEFECT_NAMES
+from rlstudy.report.original import DEFECT_NAMES
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import reproduction
 from rlstudy.report.text import and_list, fmt_count, fmt_pct
 
 __all__ = ["discussion", "claims_changed_sentence", "limitations"]
@@ -50,44 +49,42 @@ def _defects_alone(store: RunStore, algorithm: str, refs: Numbering = REPORT) ->
             + "; ".join(items))
 
 
+def _reproduced(p: PartFacts) -> str:
+    """"the replica holds the published value on 2 of 12 rows, our corrected code on none (10
+    below, 0 above): its code as listed does not account for ...", from one algorithm's
+    :class:`~rlstudy.report.facts.PartFacts`."""
+    counts = f"({p.below} below, {p.above} above)"
+    if not p.replica_rows:
+        return (f"our corrected code holds the published value on {p.within or 'none'} of "
+                f"{p.rows} rows {counts}")
+    head = (f"the replica holds the published value on {p.replica_held} of {p.replica_rows} "
+            f"rows, our corrected code on {p.within or 'none'} {counts}")
+    seeds = min(p.seeds)
+    if seeds < 2:
+        said = "with one seed a row has no interval, so neither code is tested"
+    elif 2 * p.replica_held <= p.replica_rows:
+        said = "its code as listed does not account for most of its published numbers"
+    elif 2 * p.within > p.rows:
+        said = (f"the published values lie in both codes' intervals, so at {seeds} seeds these "
+                f"rows do not tell the two codes apart")
+    else:
+        said = ("its published numbers are those of its own code, defects included, and "
+                "correcting the code changes them")
+    return f"{head}: {said}"
+
+
 def discussion(store: RunStore, claims: list[Claim],
                replica_claims: list[Claim] | None = None, refs: Numbering = REPORT) -> list[str]:
-    """One sentence per algorithm with table rows, and one on the claims when the replica's
-    runs can check any (:func:`claims_changed_sentence`)."""
-    rep = reproduction(store)
-    if rep.empty:
+    """One sentence per algorithm with table rows (:func:`~rlstudy.report.facts.part_facts`),
+    and one on the claims when the replica's runs can check any
+    (:func:`claims_changed_sentence`)."""
+    parts = part_facts(store)
+    if not parts:
         return []
     out = []
-    for algo, name in ALGORITHMS:
-        part = rep[rep["algorithm"] == algo]
-        if part.empty:
-            continue
-        ours = int((part["ours_position"] == "within").sum())
-        b, a = int((part["ours_position"] == "below").sum()), \
-            int((part["ours_position"] == "above").sum())
-        run = part[part["replica_ci"].map(lambda c: c is not None)]
-        held = int((run["replica_position"] == "within").sum())
-        seeds = int(part["seeds"].min())
-        counts = f"({b} below, {a} above)"
-        parts = [f"our corrected code holds the published value on {ours or 'none'} of "
-                 f"{len(part)} rows {counts}"]
-        if not run.empty:
-            parts[0] = (f"the replica holds the published value on {held} of {len(run)} rows, "
-                        f"our corrected code on {ours or 'none'} {counts}")
-            if seeds < 2:
-                parts.append("with one seed a row has no interval, so neither code is tested")
-            elif 2 * held <= len(run):
-                parts.append("its code as listed does not account for most of its published "
-                             "numbers")
-            elif 2 * ours > len(part):
-                parts.append(f"the published values lie in both codes' intervals, so at "
-                             f"{seeds} seeds these rows do not tell the two codes apart")
-            else:
-                parts.append("its published numbers are those of its own code, defects "
-                             "included, and correcting the code changes them")
-        alone = _defects_alone(store, algo, refs)
-        text = f"{name}: {parts[0]}" + (f": {parts[1]}" if len(parts) > 1 else "")
-        out.append(text + (f"; {alone}." if alone else "."))
+    for p in parts:
+        alone = _defects_alone(store, p.algorithm, refs)
+        out.append(f"{p.name}: {_reproduced(p)}" + (f"; {alone}." if alone else "."))
     said = claims_changed_sentence(claims, replica_claims, refs)
     return out + ([said] if said else [])
 
@@ -119,8 +116,7 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
 
 def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) -> list[str]:
     """What the numbers above cannot say, with the numbers that bound it."""
-    rep = reproduction(store)
-    seeds = sorted(set(int(s) for s in rep["seeds"])) if not rep.empty else []
+    seeds = sorted({s for p in part_facts(store) for s in p.seeds})
     undecided = sum(c.verdict == "inconclusive" for c in claims)
     out = [f"Seeds: each table row has {' or '.join(map(str, seeds)) or 'no'} seeds, as in the "
            f"original (the figures' claims read the wider runs where there are some); "

@@ -26,8 +26,8 @@ from rlstudy.report.tables import never_learned
 from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, fmt_share_of, interval_text
 from rlstudy.stats import Interval, exact_interval, fisher_p, holm, t_interval, welch_interval
 
-__all__ = ["baseline_in_light", "COLLAPSE", "FIGURE_RUNS", "DIAGNOSED", "VARIANTS",
-           "YARDSTICK_RUN", "LUCK_EPISODES",
+__all__ = ["BaselineLight", "baseline_light", "baseline_in_light", "COLLAPSE", "FIGURE_RUNS",
+           "DIAGNOSED", "VARIANTS", "YARDSTICK_RUN", "LUCK_EPISODES",
            "diagnoses", "diagnosis_runs", "study_extras", "SeedCourse", "Diagnosis", "FailRate",
            "Yardstick", "seed_courses", "diagnose", "fail_rate", "fail_rates", "yardstick",
            "dqn_stuck", "exact_interval", "entropy_plot", "entropy_caption",
@@ -127,6 +127,26 @@ class Yardstick:
     interval: Interval
 
 
+@dataclass(frozen=True)
+class BaselineLight:
+    """Figure 6's two runs read in the fail rate's light: the seeds that never learn with the
+    baseline and without it, and Fisher's two-sided p; among the seeds that learn (``diff``
+    None: fewer than two on a side) the regret with minus without (Welch's 95% interval),
+    and each learner's first episode whose trailing ``window``-episode mean reaches
+    ``threshold`` (-1: never)."""
+
+    stuck_with: int
+    seeds_with: int
+    stuck_without: int
+    seeds_without: int
+    p: float
+    diff: Interval | None = None
+    threshold: float = math.nan
+    window: int = 0
+    first_with: tuple[int, ...] = ()
+    first_without: tuple[int, ...] = ()
+
+
 def seed_courses(store: RunStore, run: str) -> tuple[SeedCourse, ...]:
     """Every seed of ``run`` (sorted): learned or not, first success, collapse, final entropy."""
     cfg = store.config(run)
@@ -168,8 +188,10 @@ def study_extras(store: RunStore) -> set[str]:
 
 
 def diagnoses(store: RunStore) -> list[Diagnosis]:
-    """:func:`diagnose` of every run in :data:`DIAGNOSED` that ``store`` holds with entropy."""
-    return [d for label, run in DIAGNOSED if (d := diagnose(store, label, run)) is not None]
+    """:func:`diagnose` of every run in :data:`DIAGNOSED` that ``store`` holds with entropy.
+    Computed once per store; a new list."""
+    return list(store.derived("diagnoses", lambda s: tuple(
+        d for label, run in DIAGNOSED if (d := diagnose(s, label, run)) is not None)))
 
 
 def fail_rate(store: RunStore, change: str, run: str, reference: str | None) -> FailRate | None:
@@ -213,10 +235,14 @@ def yardstick(store: RunStore, run: str = YARDSTICK_RUN) -> Yardstick | None:
 
 
 def dqn_stuck(store: RunStore) -> tuple[int, int, int]:
-    """(DQN runs, their seeds, seeds that never learn) over every DQN run in ``store``."""
-    runs = [r for r in store.returns if store.config(r).get("algorithm") == "dqn"]
-    stuck = [never_learned(store, r) for r in runs]
-    return len(runs), int(sum(s.size for s in stuck)), int(sum(s.sum() for s in stuck))
+    """(DQN runs, their seeds, seeds that never learn) over every DQN run in ``store``.
+    Computed once per store."""
+    def derive(store: RunStore) -> tuple[int, int, int]:
+        runs = [r for r in store.returns if store.config(r).get("algorithm") == "dqn"]
+        stuck = [never_learned(store, r) for r in runs]
+        return len(runs), int(sum(s.size for s in stuck)), int(sum(s.sum() for s in stuck))
+
+    return store.derived("dqn_stuck", derive)
 
 
 # --------------------------------------------------------------------------- words and figure
@@ -283,40 +309,59 @@ def diagnosis_sentences(diagnoses: list[Diagnosis], rates: tuple[FailRate, ...],
     return out
 
 
-def baseline_in_light(store: RunStore, threshold: float = -100.0) -> list[str]:
-    """The original's "the baseline has lower regret / converges faster" on Acrobot-v1 read in
-    the fail rate's light, on Figure 6's two runs: the share of seeds that never learn on each
-    side (Fisher's exact test), then, among the seeds that learn, the regret (Welch's interval
-    of the difference) and the first episode whose trailing 100-episode mean reaches
-    ``threshold`` (medians). One sentence each; none without both runs."""
-    (_, without), (_, with_b) = FIGURE_RUNS
-    if without not in store.returns or with_b not in store.returns:
-        return []
-    sa, sb = never_learned(store, without), never_learned(store, with_b)
-    p = fisher_p(int(sb.sum()), int(sb.size), int(sa.sum()), int(sa.size))
-    out = [f"Read in this light, the original's \u201cthe baseline has lower regret and "
-           f"converges faster\u201d (Figure 6, Acrobot-v1) asks two things; first, does the "
-           f"baseline leave fewer seeds stuck: {int(sb.sum())} of {sb.size} with it, "
-           f"{int(sa.sum())} of {sa.size} without (Fisher's p {fmt_p(p)}), "
-           + ("a difference beyond chance." if p < plan.ALPHA else "no difference shown.")]
-    ra, rb = store.seed_regrets(without)[~sa], store.seed_regrets(with_b)[~sb]
-    if ra.size >= 2 and rb.size >= 2:
-        diff = welch_interval(rb, ra)
-        side = ("lower" if diff.high < 0 else "higher" if diff.low > 0 else "neither lower nor "
-                "higher, as far as these seeds show")
+def baseline_light(store: RunStore, threshold: float = -100.0) -> BaselineLight | None:
+    """Figure 6's two runs (:data:`FIGURE_RUNS`) in the fail rate's light, for
+    :func:`baseline_in_light`; None without both runs. Computed once per store and
+    ``threshold``."""
+    def derive(store: RunStore) -> BaselineLight | None:
+        (_, without), (_, with_b) = FIGURE_RUNS
+        if without not in store.returns or with_b not in store.returns:
+            return None
+        sa, sb = never_learned(store, without), never_learned(store, with_b)
+        p = fisher_p(int(sb.sum()), int(sb.size), int(sa.sum()), int(sa.size))
+        ra, rb = store.seed_regrets(without)[~sa], store.seed_regrets(with_b)[~sb]
+        if ra.size < 2 or rb.size < 2:
+            return BaselineLight(int(sb.sum()), int(sb.size), int(sa.sum()), int(sa.size), p)
         ma, mb = store.matrix(without)[~sa], store.matrix(with_b)[~sb]
         w = min(100, ma.shape[1], mb.shape[1])
-        ta, tb = first_solved_episode(ma, threshold, w), first_solved_episode(mb, threshold, w)
+        return BaselineLight(int(sb.sum()), int(sb.size), int(sa.sum()), int(sa.size), p,
+                             welch_interval(rb, ra), threshold, w,
+                             tuple(int(t) for t in first_solved_episode(mb, threshold, w)),
+                             tuple(int(t) for t in first_solved_episode(ma, threshold, w)))
 
-        def med(t: np.ndarray) -> str:
-            hit = t[t >= 0]
-            return (f"episode {int(np.median(hit))} (median of the {hit.size} of {t.size} that "
-                    f"get there)" if hit.size else f"none of the {t.size} gets there")
+    return store.derived(f"baseline_light:{threshold!r}", derive)
 
+
+def _first_text(first: tuple[int, ...]) -> str:
+    """'episode 39 (median of the 17 of 17 that get there)' from first episodes (-1: never)."""
+    t = np.asarray(first)
+    hit = t[t >= 0]
+    return (f"episode {int(np.median(hit))} (median of the {hit.size} of {t.size} that get "
+            f"there)" if hit.size else f"none of the {t.size} gets there")
+
+
+def baseline_in_light(store: RunStore, threshold: float = -100.0) -> list[str]:
+    """The original's "the baseline has lower regret / converges faster" on Acrobot-v1 read in
+    the fail rate's light (:func:`baseline_light`): the share of seeds that never learn on
+    each side (Fisher's exact test), then, among the seeds that learn, the regret (Welch's
+    interval of the difference) and the first episode whose trailing 100-episode mean
+    reaches ``threshold`` (medians). One sentence each; none without both runs."""
+    b = baseline_light(store, threshold)
+    if b is None:
+        return []
+    out = [f"Read in this light, the original's \u201cthe baseline has lower regret and "
+           f"converges faster\u201d (Figure 6, Acrobot-v1) asks two things; first, does the "
+           f"baseline leave fewer seeds stuck: {b.stuck_with} of {b.seeds_with} with it, "
+           f"{b.stuck_without} of {b.seeds_without} without (Fisher's p {fmt_p(b.p)}), "
+           + ("a difference beyond chance." if b.p < plan.ALPHA else "no difference shown.")]
+    if b.diff is not None:
+        side = ("lower" if b.diff.high < 0 else "higher" if b.diff.low > 0 else "neither lower "
+                "nor higher, as far as these seeds show")
         out.append(f"Second, among the seeds that learn, the baseline's regret is {side} (with "
-                   f"minus without: {interval_text(diff, fmt_regret)}, Welch); their first "
-                   f"{w}-episode mean of {fmt_bar(threshold)} or better: {med(tb)} with the "
-                   f"baseline, {med(ta)} without.")
+                   f"minus without: {interval_text(b.diff, fmt_regret)}, Welch); their first "
+                   f"{b.window}-episode mean of {fmt_bar(b.threshold)} or better: "
+                   f"{_first_text(b.first_with)} with the baseline, "
+                   f"{_first_text(b.first_without)} without.")
     return out
 
 

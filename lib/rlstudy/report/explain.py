@@ -7,6 +7,7 @@ the original's claims re-checked on the replica, beside ours.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import pandas as pd
 
@@ -19,7 +20,8 @@ from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret, fmt_return
 
-__all__ = ["single_defects", "closest_single", "explain_table", "unexplained_sentences",
+__all__ = ["single_defects", "closest_single", "Missed", "missed_rows", "explain_table",
+           "unexplained_sentences",
            "claims_compared", "checked_claims", "checkable_claims", "changed_claims",
            "compared_sentence", "inferences_table", "replica_gap"]
 
@@ -61,41 +63,69 @@ def closest_single(store: RunStore, row: pd.Series,
     return label, _per_episode(store, run)
 
 
+@dataclass(frozen=True)
+class Missed:
+    """A table row whose published value the replica's 95% interval misses: its name, the
+    side the replica is on ('below' / 'above'), the gap from that interval to the published
+    value (:func:`replica_gap`), whether our corrected run's interval holds it, and the
+    single-defect run closest to it (:func:`closest_single`; None: none)."""
+
+    name: str
+    side: str
+    gap: float
+    ours_within: bool
+    closest: tuple[str, float] | None
+
+
+def missed_rows(store: RunStore) -> tuple[Missed, ...]:
+    """Every row of :func:`~rlstudy.report.tables.reproduction` the replica misses, in the
+    tables' order. Computed once per store."""
+    def derive(store: RunStore) -> tuple[Missed, ...]:
+        rep, singles = reproduction(store), single_defects(store)
+        return tuple(Missed(str(r["name"]), str(r["replica_position"]), replica_gap(r),
+                            r["ours_position"] == "within", closest_single(store, r, singles))
+                     for _, r in rep.iterrows() if r["replica_position"] in ("below", "above"))
+
+    return store.derived("missed_rows", derive)
+
+
+def _closest_text(m: Missed | None, published_per_episode: float) -> str:
+    """The explain table's last cell: what closes the gap of a row the replica misses."""
+    if m is None:
+        return "–"
+    if m.ours_within:
+        return "none needed: our corrected run's interval holds the published value"
+    if m.closest is None:
+        return "no single-defect run of this row (its defects only all at once, in the replica)"
+    label, value, pub = *m.closest, published_per_episode
+    return (f"{label}: {fmt_return(value)} per episode vs published {fmt_return(pub)} (gap "
+            f"{fmt_return(value - pub, signed=True)})")
+
+
 def explain_table(store: RunStore, missed_only: bool = False) -> pd.DataFrame:
     """One line per table row: published, replica and corrected regret (mean ± std over
     seeds), whether the published value lies in the replica's 95% interval, and for a row
-    it does not: the single-defect run closest to the published value (per episode) and the
-    gap that remains. ``missed_only``: just the rows the replica misses (the others say
-    nothing Tables 1-8 do not)."""
+    it does not (:func:`missed_rows`): the single-defect run closest to the published value
+    (per episode) and the gap that remains. ``missed_only``: just the rows the replica
+    misses (the others say nothing Tables 1-8 do not)."""
     rep = reproduction(store)
     if rep.empty:
         return pd.DataFrame()
-    singles = single_defects(store)
+    missed = {m.name: m for m in missed_rows(store)}
     rows = []
     for _, r in rep.iterrows():
-        if missed_only and r["replica_position"] not in ("below", "above"):
+        if missed_only and r["name"] not in missed:
             continue
-        line = {"Row": r["name"], "Configuration": r["configuration"],
-                "Published": fmt_regret(r["published"]),
-                "Replica": (f"{fmt_regret(r['replica_mean'])} ± {fmt_regret(r['replica_std'])}"
-                            if math.isfinite(r["replica_mean"]) else "not run yet"),
-                "Corrected": f"{fmt_regret(r['ours_mean'])} ± {fmt_regret(r['ours_std'])}",
-                "Replica holds it?": {"within": "yes", "below": "no (lower)",
-                                      "above": "no (higher)", "–": "–"}[r["replica_position"]]}
-        closest = "–"
-        if r["replica_position"] in ("below", "above"):
-            best = closest_single(store, r, singles)
-            pub = float(r["published_per_episode"])
-            if r["ours_position"] == "within":
-                closest = "none needed: our corrected run's interval holds the published value"
-            elif best is not None:
-                closest = (f"{best[0]}: {fmt_return(best[1])} per episode vs published "
-                           f"{fmt_return(pub)} (gap {fmt_return(best[1] - pub, signed=True)})")
-            else:
-                closest = ("no single-defect run of this row (its defects only all at once, "
-                           "in the replica)")
-        line["Closest single defect (per episode)"] = closest
-        rows.append(line)
+        rows.append({
+            "Row": r["name"], "Configuration": r["configuration"],
+            "Published": fmt_regret(r["published"]),
+            "Replica": (f"{fmt_regret(r['replica_mean'])} ± {fmt_regret(r['replica_std'])}"
+                        if math.isfinite(r["replica_mean"]) else "not run yet"),
+            "Corrected": f"{fmt_regret(r['ours_mean'])} ± {fmt_regret(r['ours_std'])}",
+            "Replica holds it?": {"within": "yes", "below": "no (lower)",
+                                  "above": "no (higher)", "–": "–"}[r["replica_position"]],
+            "Closest single defect (per episode)": _closest_text(
+                missed.get(r["name"]), float(r["published_per_episode"]))})
     return pd.DataFrame(rows)
 
 
@@ -108,33 +138,30 @@ def replica_gap(row: pd.Series) -> float:
 
 def unexplained_sentences(store: RunStore) -> list[str]:
     """One sentence per table row whose published value lies outside the replica's 95%
-    interval: how far the replica's interval stays from it, the single defect that comes
-    closest (the explain table's choice), and the gap no defect we know explains."""
+    interval (:func:`missed_rows`): how far the replica's interval stays from it, the single
+    defect that comes closest (the explain table's choice), and the gap no defect we know
+    explains."""
     rep = reproduction(store)
-    singles = single_defects(store)
+    by_name = {str(r["name"]): r for _, r in rep.iterrows()}
     out = []
-    for _, r in rep.iterrows() if not rep.empty else ():
-        side = r["replica_position"]
-        if side not in ("below", "above"):
-            continue
+    for m in missed_rows(store):
+        r = by_name[m.name]
         ci, pub = r["replica_ci"], float(r["published"])
-        gap = replica_gap(r)
-        head = (f"{r['name']}: the replica's {fmt_regret(r['replica_mean'])} "
-                f"[{fmt_regret(ci.low)}, {fmt_regret(ci.high)}] is {side} the published "
+        head = (f"{m.name}: the replica's {fmt_regret(r['replica_mean'])} "
+                f"[{fmt_regret(ci.low)}, {fmt_regret(ci.high)}] is {m.side} the published "
                 f"{fmt_regret(pub)}")
-        if r["ours_position"] == "within":
+        if m.ours_within:
             oc = r["ours_ci"]
             out.append(f"{head}, and our corrected run's interval [{fmt_regret(oc.low)}, "
                        f"{fmt_regret(oc.high)}] holds it: no defect is needed to explain it.")
             continue
-        best = closest_single(store, r, singles)
-        what = (f"; of the single defects, {best[0]} comes closest, to "
-                f"{fmt_regret(best[1] * r['episodes'])}" if best is not None else
+        what = (f"; of the single defects, {m.closest[0]} comes closest, to "
+                f"{fmt_regret(m.closest[1] * r['episodes'])}" if m.closest is not None else
                 "; no single-defect run of this row exists")
-        rest = (f"even all defects at once stay at least {fmt_regret(gap)} short of it "
+        rest = (f"even all defects at once stay at least {fmt_regret(m.gap)} short of it "
                 f"(the replica's interval to the published value): a gap no defect we know "
-                f"explains" if side == "below" else
-                f"all defects at once overshoot it by at least {fmt_regret(gap)} (the "
+                f"explains" if m.side == "below" else
+                f"all defects at once overshoot it by at least {fmt_regret(m.gap)} (the "
                 f"replica's interval to the published value): the original's run did better "
                 f"than its own code does here")
         out.append(f"{head}{what}; {rest}.")

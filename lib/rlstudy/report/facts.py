@@ -17,14 +17,14 @@ import pandas as pd
 from rlstudy.report.ablations import CHANGED, ablation_effects, ablation_runs
 from rlstudy.report.claims import Claim
 from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
-from rlstudy.report.explain import checked_claims, replica_gap
+from rlstudy.report.explain import checked_claims, missed_rows
 from rlstudy.report.original import ALGORITHMS, DEFECTS
 from rlstudy.report.plan import reading, supports
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction, row_failures, run_label, wide_failures
 from rlstudy.stats import is_number, t_interval
 
-__all__ = ["PartFacts", "DefectCost", "DefectEffects", "defect_effects",
+__all__ = ["PartFacts", "part_facts", "DefectCost", "DefectEffects", "defect_effects",
            "ClaimFact", "Unexplained", "StuckFacts", "Facts",
            "report_facts", "claim_words", "covered_runs"]
 
@@ -149,6 +149,12 @@ def claim_words(text: str) -> str:
     return re.sub(r"\s*\([^()]*\)\.?$", "", text.strip()).rstrip(".")
 
 
+def part_facts(store: RunStore) -> tuple[PartFacts, ...]:
+    """Per algorithm with table rows (:data:`ALGORITHMS`' order), its :class:`PartFacts`
+    from :func:`reproduction`. Computed once per store."""
+    return store.derived("part_facts", lambda s: _parts(reproduction(s)))
+
+
 def _parts(rep: pd.DataFrame) -> tuple[PartFacts, ...]:
     out = []
     for algo, name in ALGORITHMS:
@@ -248,21 +254,16 @@ def _claims(claims: list[Claim], replica: list[Claim] | None) -> tuple[ClaimFact
     return tuple(out)
 
 
-def _unexplained(rep: pd.DataFrame) -> tuple[Unexplained, ...]:
-    out = []
-    for _, r in rep.iterrows() if not rep.empty else ():
-        side = r["replica_position"]
-        if side not in ("below", "above") or r["ours_position"] == "within":
-            continue
-        out.append(Unexplained(str(r["name"]), side, replica_gap(r)))
-    return tuple(out)
+def _unexplained(store: RunStore) -> tuple[Unexplained, ...]:
+    return tuple(Unexplained(m.name, m.side, m.gap) for m in missed_rows(store)
+                 if not m.ours_within)
 
 
-def _stuck(store: RunStore, rep: pd.DataFrame) -> StuckFacts:
-    wide = [(f"Figure {fig}, {r['variant']}", f.dead, f.seeds)
-            for fig, r, f in wide_failures(store) if f.dead]
-    rows = [(str(r["name"]), f.dead, f.seeds)
-            for r, f, _ in row_failures(store, rep) if f is not None and f.dead]
+def _stuck(store: RunStore) -> StuckFacts:
+    wide = [(f"Figure {w.figure}, {w.variant}", w.failures.dead, w.failures.seeds)
+            for w in wide_failures(store) if w.failures.dead]
+    rows = [(r.name, r.ours.dead, r.ours.seeds)
+            for r in row_failures(store) if r.ours is not None and r.ours.dead]
     diag = diagnoses(store)
     firsts = [c.first_success for d in diag for c in d.courses
               if c.learned and c.first_success is not None]
@@ -289,6 +290,5 @@ def _stuck(store: RunStore, rep: pd.DataFrame) -> StuckFacts:
 def report_facts(store: RunStore, claims: list[Claim],
                  replica_claims: list[Claim] | None = None) -> Facts:
     """The headline facts of one build (reads every run once through ``store``)."""
-    rep = reproduction(store)
-    return Facts(_parts(rep), _defects(store, rep), _claims(claims, replica_claims),
-                 _unexplained(rep), _stuck(store, rep))
+    return Facts(part_facts(store), _defects(store, reproduction(store)),
+                 _claims(claims, replica_claims), _unexplained(store), _stuck(store))

@@ -15,7 +15,7 @@ import pandas as pd
 
 from rlstudy.report.claims import Claim
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import never_learned_regrets, reproduction
+from rlstudy.report.tables import Failures, reproduction, row_failures
 
 __all__ = ["CLAIM_COLUMNS", "ROW_COLUMNS", "claims_frame", "rows_frame", "write_findings"]
 
@@ -56,8 +56,10 @@ def rows_frame(store: RunStore) -> pd.DataFrame:
     :func:`metrics.never_learned`) and the exact 95% interval of that fraction (empty cells
     where the replica has no run)."""
     rep = reproduction(store)
+    failures = {f.name: f for f in row_failures(store)}
     out = []
     for _, r in rep.iterrows():
+        f = failures[str(r["name"])]
         ci, rci = r["ours_ci"], r["replica_ci"]
         out.append({"table": int(r["table"]), "row": int(r["row"]),
                     "published": _num(r["published"]), "ours_mean": _num(r["ours_mean"]),
@@ -66,15 +68,14 @@ def rows_frame(store: RunStore) -> pd.DataFrame:
                     "replica_sd": _num(r["replica_std"]),
                     "replica_low": _num(rci.low) if rci is not None else None,
                     "replica_high": _num(rci.high) if rci is not None else None,
-                    **_learned(store, r["run_id"], ""),
-                    **_learned(store, r["replica_run_id"], "replica_")})
+                    **_learned(f.ours, ""), **_learned(f.replica, "replica_")})
     return pd.DataFrame(out, columns=ROW_COLUMNS)
 
 
-def _learned(store: RunStore, run_id: str | None, prefix: str) -> dict[str, float | None]:
+def _learned(f: Failures | None, prefix: str) -> dict[str, float | None]:
     """``{prefix}n_seeds``, ``{prefix}n_learned`` and the exact interval of the fraction that
-    learns (``{prefix}learned_low/high``); all None for a run that is not there."""
-    f = never_learned_regrets(store, run_id)
+    learns (``{prefix}learned_low/high``) from a run's :class:`Failures`; all None for a run
+    that is not there."""
     keys = [f"{prefix}{k}" for k in ("n_seeds", "n_learned", "learned_low", "learned_high")]
     if f is None:
         return dict.fromkeys(keys)

@@ -19,13 +19,19 @@ from rlstudy.report.original import SEED_FIGURES
 from rlstudy.results import load_evaluation, load_run
 from rlstudy.timing import load_timings
 
-__all__ = ["discover_runs", "variant_label", "meta_series", "RunStore", "load_runs", "table_runs",
-           "study_runs", "other_runs", "series_runs", "part_of", "trained_runs", "figure_runs",
-           "figure_pair", "many_seed_runs", "timings_path"]
+__all__ = ["read_only", "discover_runs", "variant_label", "meta_series", "RunStore", "load_runs",
+           "table_runs", "study_runs", "other_runs", "series_runs", "part_of", "trained_runs",
+           "figure_runs", "figure_pair", "many_seed_runs", "timings_path"]
 
 
 log = logging.getLogger(__name__)
 _T = TypeVar("_T")
+
+
+def read_only(a: np.ndarray) -> np.ndarray:
+    """``a`` marked read-only: an array the store hands out more than once stays as made."""
+    a.setflags(write=False)
+    return a
 
 
 def discover_runs(runs_root: str | Path) -> list[Path]:
@@ -80,8 +86,9 @@ class RunStore:
         return cast(_T, self.cache[key])
 
     def matrix(self, run_id: str) -> np.ndarray:
-        """Returns of one run as [seeds, episodes]."""
-        return returns_matrix(self.returns[run_id])[1]
+        """Returns of one run as [seeds, episodes], read-only (made once per run)."""
+        return self.derived(f"matrix:{run_id}",
+                            lambda s: read_only(returns_matrix(s.returns[run_id])[1]))
 
     def timings_for(self, claim_id: str, series: str | None, runs: tuple[str, str]
                     ) -> pd.DataFrame | None:

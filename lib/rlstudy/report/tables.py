@@ -27,6 +27,7 @@ from rlstudy.report.store import (
     figure_runs,
     many_seed_runs,
     other_runs,
+    read_only,
     series_runs,
     table_runs,
 )
@@ -46,7 +47,8 @@ from rlstudy.stats import Interval, exact_interval, is_number, t_interval, welch
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
            "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
            "all_learn_note",
-           "Failures", "never_learned_regrets", "row_failures", "wide_failures", "failure_table",
+           "Failures", "never_learned_regrets", "RowFailures", "WideFailures", "row_failures",
+           "wide_failures", "failure_table",
            "solved_table",
            "other_runs_table", "missing_runs", "REPLICA"]
 
@@ -192,10 +194,13 @@ def _floor(config: dict[str, Any]) -> float:
 def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WINDOW
                   ) -> np.ndarray:
     """Per seed (sorted), the study's never-learn rule (:func:`rlstudy.metrics.never_learned`)
-    on one run of ``store``: [S] bool."""
-    cfg = store.config(run_id)
-    return metrics.never_learned(store.matrix(run_id), _floor(cfg), float(cfg["optimal_return"]),
-                                 window)
+    on one run of ``store``: [S] bool, read-only (computed once per run and window)."""
+    def derive(s: RunStore) -> np.ndarray:
+        cfg = s.config(run_id)
+        return read_only(metrics.never_learned(s.matrix(run_id), _floor(cfg),
+                                               float(cfg["optimal_return"]), window))
+
+    return store.derived(f"never_learned:{run_id}:{window}", derive)
 
 
 def never_learned_rule(envs: Iterable[str] = ("CartPole-v1", "Acrobot-v1")) -> str:
@@ -240,35 +245,68 @@ def never_learned_regrets(store: RunStore, run_id: str | None) -> Failures | Non
                     float(alive.mean()) if alive.size else math.nan)
 
 
-def row_failures(store: RunStore, rep: pd.DataFrame | None = None
-                 ) -> list[tuple[pd.Series, Failures | None, Failures | None]]:
-    """Per table row of :func:`reproduction` (``rep``, computed when not given): the row,
-    our run's :class:`Failures` and the replica's (None where a run is not there)."""
-    rep = reproduction(store) if rep is None else rep
-    return [(r, never_learned_regrets(store, r["run_id"]),
-             never_learned_regrets(store, r["replica_run_id"])) for _, r in rep.iterrows()]
+@dataclass(frozen=True)
+class RowFailures:
+    """One table row of :func:`reproduction` (name, configuration, seeds, published regret)
+    with our run's and the replica's :class:`Failures` (None: the run is not there)."""
+
+    name: str
+    configuration: str
+    seeds: int
+    published: float
+    ours: Failures | None
+    replica: Failures | None
+
+    @property
+    def any_dead(self) -> bool:
+        """Whether our run or the replica's has a seed that never learns."""
+        return any(f is not None and f.dead for f in (self.ours, self.replica))
 
 
-def wide_failures(store: RunStore) -> list[tuple[int, pd.Series, Failures]]:
-    """Per wider figure run (:func:`many_seed_runs`): (figure, the run's line of
-    ``store.runs``, its :class:`Failures`)."""
-    out = []
-    for fig in SEED_FIGURES:
-        for run_id, r in many_seed_runs(store, fig).iterrows():
-            f = never_learned_regrets(store, str(run_id))
-            if f is not None:
-                out.append((fig, r, f))
-    return out
+@dataclass(frozen=True)
+class WideFailures:
+    """One wider figure run (:func:`many_seed_runs`): its figure, variant, label in the
+    tables' words (:func:`run_label`) and :class:`Failures`."""
+
+    figure: int
+    variant: str
+    label: str
+    failures: Failures
+
+
+def row_failures(store: RunStore) -> tuple[RowFailures, ...]:
+    """Per table row of :func:`reproduction`, its :class:`RowFailures`. Computed once per
+    store."""
+    return store.derived("row_failures", lambda s: tuple(
+        RowFailures(str(r["name"]), str(r["configuration"]), int(r["seeds"]),
+                    float(r["published"]), never_learned_regrets(s, r["run_id"]),
+                    never_learned_regrets(s, r["replica_run_id"]))
+        for _, r in reproduction(s).iterrows()))
+
+
+def wide_failures(store: RunStore) -> tuple[WideFailures, ...]:
+    """Per wider figure run (:func:`many_seed_runs`) that ``store`` holds, its
+    :class:`WideFailures`, by figure. Computed once per store."""
+    def derive(store: RunStore) -> tuple[WideFailures, ...]:
+        out = []
+        for fig in SEED_FIGURES:
+            for run_id, r in many_seed_runs(store, fig).iterrows():
+                f = never_learned_regrets(store, str(run_id))
+                if f is not None:
+                    out.append(WideFailures(fig, str(r["variant"]), run_label(r), f))
+        return tuple(out)
+
+    return store.derived("wide_failures", derive)
 
 
 def failure_table(store: RunStore) -> pd.DataFrame:
     """Per table row (ours or the replica's) and per wider figure run with a seed that never
     learns (:func:`never_learned`): how many seeds, and the mean regret with / without them,
     for our run and the replica's, beside the published regret. [rows, 6]"""
-    rows = [(r["name"], r["configuration"], ours, rep, fmt_regret(r["published"]))
-            for r, ours, rep in row_failures(store) if (ours and ours.dead) or (rep and rep.dead)]
-    rows += [(f"Figure {fig} ({f.seeds} seeds)", run_label(r), f, None, "–")
-             for fig, r, f in wide_failures(store) if f.dead]
+    rows = [(r.name, r.configuration, r.ours, r.replica, fmt_regret(r.published))
+            for r in row_failures(store) if r.any_dead]
+    rows += [(f"Figure {w.figure} ({w.failures.seeds} seeds)", w.label, w.failures, None, "–")
+             for w in wide_failures(store) if w.failures.dead]
     def text(f: Failures | None) -> tuple[str, str]:
         return f.text() if f else ("–", "– / –")
 
@@ -288,8 +326,7 @@ def all_learn_note(store: RunStore) -> str:
     no failure in 5 seeds the fail rate may still be up to 52% (exact 95% interval).'
     ('' without such rows)."""
     rows = row_failures(store)
-    clean = [int(r["seeds"]) for r, ours, rep in rows
-             if all(f is None or not f.dead for f in (ours, rep))]
+    clean = [r.seeds for r in rows if not r.any_dead]
     if not clean:
         return ""
     fewest = min(clean)
