@@ -42,3 +42,22 @@ def test_claims_frame_without_the_replica_leaves_its_outcome_empty(store):
     both = R.claims_frame(ours, ours)  # the same claims as the "replica": every id matched
     assert list(both["outcome_replica"]) == [c.verdict for c in ours]
     assert list(R.claims_frame([]).columns) == R.findings.CLAIM_COLUMNS
+
+
+def test_a_last_digit_difference_writes_the_same_file(store, tmp_path):
+    """A regression's last digits follow the machine's BLAS: the files must not."""
+    import dataclasses
+    import math
+
+    ours = R.check_claims(store)
+    c = next(c for c in ours if math.isfinite(c.result.estimate) and c.result.estimate != 0)
+    nudged = dataclasses.replace(c, result=dataclasses.replace(
+        c.result, estimate=math.nextafter(c.result.estimate, math.inf)))
+    a = R.write_findings(tmp_path / "a", store, ours)
+    b = R.write_findings(tmp_path / "b", store, [nudged if x is c else x for x in ours])
+    assert a["claims"].read_bytes() == b["claims"].read_bytes()
+    # and it still tells numbers apart where they differ
+    moved = dataclasses.replace(c, result=dataclasses.replace(
+        c.result, estimate=c.result.estimate * (1 + 1e-9)))
+    m = R.write_findings(tmp_path / "m", store, [moved if x is c else x for x in ours])
+    assert a["claims"].read_bytes() != m["claims"].read_bytes()

@@ -83,13 +83,18 @@ def _learned(f: Failures | None, prefix: str) -> dict[str, float | None]:
     return dict(zip(keys, (f.seeds, f.seeds - f.dead, 1 - ci.high, 1 - ci.low)))
 
 
+#: significant digits of a float in claims.csv and rows.csv
+DIGITS = 12
+
+
 def _write(frame: pd.DataFrame, path: Path) -> None:
-    """Write ``frame`` as CSV to ``path`` atomically; numbers as Python writes them (the
-    shortest text that reads back to the same float)."""
+    """Write ``frame`` as CSV to ``path`` atomically; floats to :data:`DIGITS` significant
+    digits, so that the file is the same on every machine (a regression's last digits
+    follow the BLAS it ran on)."""
     fd, tmp = tempfile.mkstemp(prefix=f".tmp-{path.stem}-", suffix=".csv", dir=path.parent)
     os.close(fd)
     try:
-        frame.to_csv(tmp, index=False, lineterminator="\n")
+        frame.to_csv(tmp, index=False, lineterminator="\n", float_format=f"%.{DIGITS}g")
         Path(tmp).chmod(0o644)
         os.replace(tmp, path)
     finally:
