@@ -274,3 +274,78 @@ def test_each_pair_is_compared_once_and_the_table_sentences_and_forest_read_it(m
     for _, e in effects.iterrows():
         c = A.comparisons(store)[(e["run"], e["reference"])]
         assert e["effect"].estimate == pytest.approx(c.diff.estimate / abs(c.mean_b))
+
+
+def _cached(store: FakeStore) -> FakeStore:
+    """``store`` with a derived-facts cache, as a RunStore has."""
+    cache: dict = {}
+    store.derived = lambda key, compute: (cache[key] if key in cache  # type: ignore[method-assign]
+                                          else cache.setdefault(key, compute(store)))
+    return store
+
+
+def test_a_runs_numbers_are_its_intervals_its_final_return_and_its_solved_verdict():
+    """run_numbers(): the table's and the sentences' per-run numbers, counted here from the
+    returns: regret and regret per episode with t intervals, the last-100 mean and the
+    greedy mean; run_solved(): the claims' "solved" rule (CartPole-v1's bar 195); each once
+    per store and run."""
+    from rlstudy.report.solved import greedy_means
+    from rlstudy.stats import t_interval
+
+    ab = ablation("target-sync")
+    store = _cached(store_for(ab, {"every 20 gradient steps": 480,
+                                   "every update of every 20th episode": 100}))
+    good, bad = (v.run for v in ab.groups[0].variants)
+    store.evaluation[good] = pd.DataFrame({"seed": [0, 0, 1, 1, 2, 2],
+                                           "return": [490.0, 492.0, 470.0, 470.0, 500.0, 496.0]})
+    n = A.run_numbers(store, good)
+    assert n is A.run_numbers(store, good)
+    regrets = (500.0 - store.matrix(good)).sum(axis=1)
+    assert n.seeds == 6 and n.regret == t_interval(regrets)
+    assert n.per_episode == t_interval(regrets / 120)
+    assert n.final == pytest.approx(store.matrix(good)[:, -100:].mean())
+    assert n.greedy == t_interval(greedy_means(store, good))
+    assert n.greedy.estimate == pytest.approx((491 + 470 + 498) / 3)  # per-seed means first
+    assert (A.run_solved(store, good), A.run_solved(store, bad)) == ("confirmed", "refuted")
+    assert A.run_solved(store, good) is A.run_solved(store, good)
+    assert A.run_numbers(store, bad).greedy is None  # no evaluation
+
+
+def test_a_groups_spreads_follow_the_seeds_widths():
+    """spreads(): Brown–Forsythe of each critic's per-seed regret against no baseline's."""
+    ab = ablation("critic")
+    g = ab.groups[0]
+
+    def widths(frozen: float) -> A.Spreads:
+        store = _cached(store_for(ab, {v.label: 450 for v in g.variants}, seeds=12))
+        for v, w in zip(g.variants, (1.0, frozen, 60.0)):
+            m = store._m[v.run] + w * np.linspace(-1, 1, 12)[:, None]
+            store._m[v.run] = m
+            store.runs.at[v.run, "seed_regrets"] = (OPTIMAL[g.env] - m).sum(axis=1)
+        f = A.spreads(store, g)
+        assert f is A.spreads(store, g)
+        return f
+
+    quiet, wide = widths(1.0), widths(60.0)
+    assert quiet.trained.outcome == quiet.frozen.outcome == "confirmed"
+    assert wide.trained.outcome == "confirmed" and wide.frozen.outcome != "confirmed"
+
+
+def test_a_groups_gap_names_the_variants_at_the_published_regret_and_the_closest():
+    ab = ablation("reinforce-choices")
+    g = ab.groups[0]  # CartPole-v1: regret per episode 500 - level
+    levels = {"TD(0) critic, standardised": 300, "TD(0) critic, raw": 250,
+              "Monte-Carlo critic, standardised": 210, "Monte-Carlo critic, raw": 200,
+              "published": 290}
+    f = A.gap(_cached(store_for(ab, levels)), g)
+    assert f is not None and f.published == pytest.approx(290.0)
+    assert f.inside == ("Monte-Carlo critic, standardised",)
+    assert f.closest == "Monte-Carlo critic, standardised" and f.closest_ci.low <= 290.0
+    levels["Monte-Carlo critic, standardised"] = 350  # per episode 150: now 300 is closest
+    f = A.gap(_cached(store_for(ab, levels)), g)
+    assert f is not None and f.inside == () and f.closest == "Monte-Carlo critic, raw"
+    assert f.closest_ci.estimate == pytest.approx(300.0, abs=1.0)
+    store = store_for(ab, levels)
+    store.runs = store.runs.drop(index=g.published_row)
+    del store.returns[g.published_row]
+    assert A.gap(store, g) is None  # no published row to compare with

@@ -27,6 +27,26 @@ def test_plot_learning_curves_one_line_and_band_per_label():
     plt.close("all")
 
 
+def test_a_read_only_matrix_draws_the_curve_its_tidy_frame_does():
+    """The report hands the store's read-only [seeds, episodes] matrix: the same lines and
+    bands as the tidy frame it came from, and the matrix unchanged."""
+    tidy = _returns(0.0)
+    m = tidy.pivot(index="seed", columns="episode", values="return").to_numpy()
+    m.setflags(write=False)
+    kept = m.copy()
+    frame = plot_learning_curves({"a": tidy}, smooth=2, limits=(0.0, 6.0))
+    array = plot_learning_curves({"a": m}, smooth=2, limits=(0.0, 6.0))
+    for got, want in zip(array.get_lines(), frame.get_lines()):
+        assert np.array_equal(got.get_xdata(), want.get_xdata())
+        assert np.array_equal(got.get_ydata(), want.get_ydata())
+    band = [c.get_paths()[0].vertices for ax in (array, frame) for c in ax.collections
+            if c.get_paths()]
+    assert len(band) == 2 and np.array_equal(band[0], band[1])
+    assert array.get_legend().get_texts()[0].get_text() == "a (3 seeds)"
+    assert np.array_equal(m, kept)
+    plt.close("all")
+
+
 def test_render_math_is_png():
     png = render_math(r"Q(s,a) = V(s) + A(s,a) - \max_{a'} A(s,a')")
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 500

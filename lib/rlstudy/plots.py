@@ -29,8 +29,16 @@ def palette(n: int) -> list[str]:
     return [PALETTE[k % len(PALETTE)] for k in range(max(n, 1))]
 
 
-def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None = None,
-                         title: str | None = None, smooth: int = 1,
+def _curve(returns: pd.DataFrame | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(returns [S, E], episode numbers [E]) of a tidy returns frame or of an [S, E] array
+    (its episodes numbered from 0); the array is not written to."""
+    if isinstance(returns, np.ndarray):
+        return returns, np.arange(returns.shape[1])
+    return returns_matrix(returns)[1], np.sort(returns["episode"].unique())
+
+
+def plot_learning_curves(curves: Mapping[str, pd.DataFrame | np.ndarray],
+                         ax: plt.Axes | None = None, title: str | None = None, smooth: int = 1,
                          optimal: float | None = None,
                          band: Literal["ci", "std"] = "ci",
                          limits: tuple[float, float] | None = None,
@@ -39,7 +47,8 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
     the mean (two curves whose bands do not overlap differ), ``std`` ±1 std across seeds;
     ``banded``: the labels that get a band (None: all).
 
-    ``curves`` maps a label to a tidy returns frame (seed, episode, return). ``smooth`` > 1
+    ``curves`` maps a label to a tidy returns frame (seed, episode, return) or to its
+    returns as [seeds, episodes] (episodes numbered from 0). ``smooth`` > 1
     applies a trailing moving average of that many episodes to each seed first.
     ``optimal``: a horizontal dotted line (e.g. a solved bar). ``limits``: the returns an
     episode can have (lowest, highest); bands are cut there.
@@ -49,18 +58,17 @@ def plot_learning_curves(curves: Mapping[str, pd.DataFrame], ax: plt.Axes | None
     if ax is None:
         _, ax = plt.subplots(figsize=(7, 4))
     for color, (label, returns) in zip(palette(len(curves)), curves.items()):
-        seeds, m = returns_matrix(returns)
+        m, episodes = _curve(returns)
         if smooth > 1:
             kernel = np.ones(smooth) / smooth
             m = np.stack([np.convolve(row, kernel, mode="full")[: row.size] /
                           np.convolve(np.ones(row.size), kernel, mode="full")[: row.size]
                           for row in m])
-        episodes = np.sort(returns["episode"].unique())
         mean = m.mean(axis=0)
         half = m.std(axis=0, ddof=1) if m.shape[0] > 1 else np.zeros_like(mean)
         if band == "ci" and m.shape[0] > 1:
             half = half / np.sqrt(m.shape[0]) * sp_stats.t.ppf(0.975, m.shape[0] - 1)
-        sns.lineplot(x=episodes, y=mean, ax=ax, color=color, label=f"{label} ({len(seeds)} seeds)")
+        sns.lineplot(x=episodes, y=mean, ax=ax, color=color, label=f"{label} ({m.shape[0]} seeds)")
         low, high = mean - half, mean + half
         if limits is not None:
             low, high = np.clip(low, *limits), np.clip(high, *limits)

@@ -6,7 +6,8 @@ Modules, each one concept, imports pointing up the list: ``original`` (the origi
 report as data: citation, tables, figures, sections, defects, inferences), ``text`` (number
 formats), ``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes'
 reading, for the claims and the ablations alike), ``store`` (finding and loading runs),
-``tables``, ``provenance``, ``claims`` (the checks), ``method``, ``checks`` (which runs each
+``tables``, ``failures`` (the seeds that never learn), ``solved`` (is each figure's run
+solved), ``provenance``, ``claims`` (the checks), ``method``, ``checks`` (which runs each
 claim reads), ``figures``, ``ablation_plan`` (which runs each ablation compares),
 ``numbering`` (our tables' and figures' numbers, by reference), ``ablations``, ``explain``
 (what explains the original's numbers), ``findings`` (claims.csv and rows.csv),
@@ -54,6 +55,7 @@ from rlstudy.report.explain import (
                                       unexplained_sentences,
 )
 from rlstudy.report.facts import covered_runs, report_facts
+from rlstudy.report.failures import all_learn_note, failure_table, never_learned_rule
 from rlstudy.report.figures import (
                                       claims_forest,
                                       curves_plot,
@@ -100,6 +102,7 @@ from rlstudy.report.provenance import (
                                       timing_summary,
                                       timing_table,
 )
+from rlstudy.report.solved import solved_table
 from rlstudy.report.store import (
                                       RunStore,
                                       discover_runs,
@@ -115,16 +118,12 @@ from rlstudy.report.store import (
 from rlstudy.report.summary import summary_sentences, summary_table
 from rlstudy.report.tables import (
                                       REPLICA,
-                                      all_learn_note,
                                       defects_table,
-                                      failure_table,
                                       format_table,
                                       missing_runs,
-                                      never_learned_rule,
                                       other_runs_table,
                                       reproduction,
                                       run_label,
-                                      solved_table,
                                       table_rows,
 )
 

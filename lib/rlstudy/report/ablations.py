@@ -18,10 +18,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
-from rlstudy.metrics import evaluation_means
 from rlstudy.report import plan
 from rlstudy.report.ablation_plan import (
     ABLATIONS,
@@ -31,12 +29,14 @@ from rlstudy.report.ablation_plan import (
     ablation_runs,
     reference,
 )
+from rlstudy.report.failures import never_learned
 from rlstudy.report.figures import MAX_BANDS, SMOOTH, VERDICT_COLORS
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.plan import Outcome, Result
+from rlstudy.report.solved import greedy_means
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import never_learned, return_range
+from rlstudy.report.tables import return_range
 from rlstudy.report.text import (
     fmt_count,
     fmt_p,
@@ -56,7 +56,8 @@ from rlstudy.stats import (
 
 __all__ = ["FINAL_WINDOW", "Variant", "Group", "Ablation", "ABLATIONS", "ablation_runs",
            "reference", "ablation_effects", "ablation_table", "ablation_figure", "effects_forest",
-           "Effect", "comparisons", "DIRECTIONS", "CHANGED", "direction", "ablation_sentences"]
+           "Effect", "comparisons", "DIRECTIONS", "CHANGED", "direction", "RunNumbers",
+           "run_numbers", "run_solved", "Spreads", "spreads", "Gap", "gap", "ablation_sentences"]
 
 
 FINAL_WINDOW = 100  # episodes of "final performance"
@@ -67,17 +68,42 @@ def _have(store: RunStore, run: str) -> bool:
     return run in store.returns
 
 
-def _final(store: RunStore, run: str) -> np.ndarray:
-    """[S, W]: each seed's last FINAL_WINDOW returns."""
-    return final_returns(store.matrix(run), FINAL_WINDOW)
+@dataclass(frozen=True)
+class RunNumbers:
+    """One ablation run's numbers: its seeds, per-seed regret and regret per episode (t
+    intervals of the mean), the mean of its last :data:`FINAL_WINDOW` returns, and its
+    greedy-evaluation mean with its t interval (None without an evaluation)."""
+
+    seeds: int
+    regret: Interval
+    per_episode: Interval
+    final: float
+    greedy: Interval | None
 
 
-def _eval(store: RunStore, run: str) -> Interval | None:
-    """Mean greedy-evaluation return over seeds with its t interval, None without it."""
-    ev = store.evaluation.get(run)
-    if ev is None or ev.empty:
-        return None
-    return t_interval(evaluation_means(ev).to_numpy())
+def run_numbers(store: RunStore, run: str) -> RunNumbers:
+    """The :class:`RunNumbers` of a finished run. Computed once per store and run."""
+    def derive(s: RunStore) -> RunNumbers:
+        m, r, g = s.matrix(run), s.seed_regrets(run), greedy_means(s, run)
+        return RunNumbers(int(r.size), t_interval(r), t_interval(r / m.shape[1]),
+                          float(final_returns(m, FINAL_WINDOW).mean()),
+                          t_interval(g) if g is not None else None)
+
+    return store.derived(f"ablation_run:{run}", derive)
+
+
+def run_solved(store: RunStore, run: str) -> Outcome:
+    """Is a finished run solved? The claims' rule (:func:`~rlstudy.report.plan.above`) on
+    its per-seed means of the last :data:`FINAL_WINDOW` returns against the original's bar
+    for its env (a mixture's test where a seed never learns). Computed once per store and
+    run."""
+    def derive(s: RunStore) -> Outcome:
+        env = str(s.config(run)["env"])
+        return plan.above(final_returns(s.matrix(run), FINAL_WINDOW).mean(axis=1),
+                          SEED_SOLVED[env], bool(never_learned(s, run).any()),
+                          return_range(env)).outcome
+
+    return store.derived(f"ablation_solved:{run}", derive)
 
 
 @dataclass(frozen=True)
@@ -261,9 +287,9 @@ def ablation_table(store: RunStore, ablation: Ablation, refs: Numbering = REPORT
                 rows.append({"Environment": g.title, "Variant": v.label,
                              "Regret [95% CI]": "not run yet"})
                 continue
-            r = store.seed_regrets(v.run)
-            row = {"Environment": g.title, "Variant": f"{v.label}\n{r.size} seeds",
-                   "Regret [95% CI]": interval_text(t_interval(r), fmt_regret)}
+            n = run_numbers(store, v.run)
+            row = {"Environment": g.title, "Variant": f"{v.label}\n{n.seeds} seeds",
+                   "Regret [95% CI]": interval_text(n.regret, fmt_regret)}
             if ref is None:
                 row["Effect [95% CI]"] = "reference"
             elif not _have(store, ref.run):
@@ -273,10 +299,8 @@ def ablation_table(store: RunStore, ablation: Ablation, refs: Numbering = REPORT
                 row["Effect [95% CI]"] = (f"{interval_text(c.diff, fmt_regret)}\n"
                                           f"vs {ref.label}: {direction(c)}")
                 row["Chance a seed does better / p"] = f"{fmt_prob(c.poi)} / {fmt_p(c.p_value)}"
-            ev = _eval(store, v.run)
             row["Return: last 100 / greedy"] = (
-                f"{fmt_return(_final(store, v.run).mean())} / "
-                f"{fmt_return(ev.estimate) if ev else '–'}")
+                f"{fmt_return(n.final)} / {fmt_return(n.greedy.estimate) if n.greedy else '–'}")
             rows.append(row)
     columns = ["Environment", "Variant", "Regret [95% CI]", "Effect [95% CI]",
                "Chance a seed does better / p",
@@ -299,7 +323,7 @@ def ablation_figure(store: RunStore, ablation: Ablation, number: int) -> tuple[A
     fig, axes = plt.subplots(1, len(groups), figsize=(7.5, 2.6), squeeze=False)
     legend: dict[str, Any] = {}  # one legend for the panels: a variant has one colour in all
     for ax, g in zip(axes[0], groups):
-        curves = {v.label: store.returns[v.run] for v in g.variants if _have(store, v.run)}
+        curves = {v.label: store.matrix(v.run) for v in g.variants if _have(store, v.run)}
         labels = list(curves)
         banded = labels if len(labels) <= MAX_BANDS else [labels[0], labels[-1]]
         plot_learning_curves(curves, ax=ax, title=g.title, smooth=SMOOTH,
@@ -348,19 +372,12 @@ def _type_sentence(store: RunStore, g: Group) -> str:
             f"state ({word[a]}): {effect}.")
 
 
-def _solved(store: RunStore, run: str, env: str) -> Outcome:
-    """The claims' rule for "solved" (:func:`rlstudy.report.plan.above`) on a run's
-    last-100 mean returns per seed."""
-    return plan.above(_final(store, run).mean(axis=1), SEED_SOLVED[env],
-                      bool(never_learned(store, run).any()), return_range(env)).outcome
-
-
 def _solved_sentence(store: RunStore, g: Group) -> str:
     """Is the env still solved (the original's bar) with the defect?"""
     ref, var = g.variants[0], g.variants[1]
     word = {"confirmed": "solved", "refuted": "not solved", "equivalent": "inconclusive",
             "inconclusive": "inconclusive"}
-    a, b = word[_solved(store, var.run, g.env)], word[_solved(store, ref.run, g.env)]
+    a, b = (word[run_solved(store, v.run)] for v in (var, ref))
     c = comparisons(store)[(var.run, ref.run)]
     return (f"regret {fmt_pct(c.diff.estimate / (abs(c.mean_b) or 1))} with the defect "
             f"({direction(c)}); {a} with it, {b} without: the defect "
@@ -368,12 +385,35 @@ def _solved_sentence(store: RunStore, g: Group) -> str:
             f"solved.")
 
 
+def _group_key(kind: str, g: Group) -> str:
+    """The cache key of a group's fact: its kind and its runs."""
+    return f"ablation_{kind}:" + ":".join(v.run for v in g.variants)
+
+
+@dataclass(frozen=True)
+class Spreads:
+    """A "variance" group's spreads of per-seed regret (trained critic, frozen critic, no
+    baseline): the analysis plan's :func:`~rlstudy.report.plan.spread` (Brown–Forsythe,
+    claim: lower) of each critic against no baseline."""
+
+    trained: Result
+    frozen: Result
+
+
+def spreads(store: RunStore, g: Group) -> Spreads:
+    """The :class:`Spreads` of a "variance" group whose runs are finished. Computed once per
+    store and group."""
+    trained, frozen, none = g.variants
+    return store.derived(_group_key("spreads", g), lambda s: Spreads(*(
+        plan.spread(s.seed_regrets(v.run), s.seed_regrets(none.run), "lower")
+        for v in (trained, frozen))))
+
+
 def _variance_sentence(store: RunStore, g: Group) -> str:
     """Does the baseline lower the spread across seeds with each critic?"""
-    trained, frozen, none = g.variants
     parts, states = [], []
-    for v, name in ((trained, "trained"), (frozen, "frozen")):
-        r = plan.spread(store.seed_regrets(v.run), store.seed_regrets(none.run), "lower")
+    f = spreads(store, g)
+    for r, name in ((f.trained, "trained"), (f.frozen, "frozen")):
         st = {"confirmed": "lower", "refuted": "higher"}.get(r.outcome, "inconclusive")
         states.append(st)
         parts.append(f"{name} critic / none {r.estimate:.2f} (p {fmt_p(r.p)}: {st})")
@@ -384,25 +424,46 @@ def _variance_sentence(store: RunStore, g: Group) -> str:
             f"spread, the original's frozen critic {said}.")
 
 
+@dataclass(frozen=True)
+class Gap:
+    """A "gap" group against the original's table row: the published regret per episode
+    (the row's regret over the original's episodes), the variants (by label) whose t
+    interval of regret per episode holds it, and the closest variant by its mean with that
+    interval."""
+
+    published: float
+    inside: tuple[str, ...]
+    closest: str
+    closest_ci: Interval
+
+
+def gap(store: RunStore, g: Group) -> Gap | None:
+    """The :class:`Gap` of a "gap" group whose runs are finished; None without a published
+    row to compare with. Computed once per store and group."""
+    def derive(s: RunStore) -> Gap | None:
+        row = g.published_row
+        if row is None or not _have(s, row) or not is_number(s.runs.loc[row, "published_regret"]):
+            return None
+        pub = float(s.runs.loc[row, "published_regret"]) / seed_episodes(
+            int(s.runs.loc[row, "table"]), int(s.runs.loc[row, "row"]))
+        per_ep = {v.label: run_numbers(s, v.run).per_episode for v in g.variants}
+        closest = min(per_ep, key=lambda k: abs(per_ep[k].estimate - pub))
+        return Gap(pub, tuple(k for k, ci in per_ep.items() if ci.low <= pub <= ci.high),
+                   closest, per_ep[closest])
+
+    return store.derived(_group_key("gap", g), derive)
+
+
 def _gap_sentence(store: RunStore, g: Group) -> str:
     """Does any variant reach the published regret (per episode)?"""
-    row = g.published_row
-    if row is None or not _have(store, row):
+    f = gap(store, g)
+    if f is None:
         return "no published row to compare with."
-    published = store.runs.loc[row, "published_regret"]
-    if not is_number(published):
-        return "no published row to compare with."
-    pub = float(published) / seed_episodes(int(store.runs.loc[row, "table"]),
-                                           int(store.runs.loc[row, "row"]))
-    per_ep = {v.label: t_interval(store.seed_regrets(v.run) / store.matrix(v.run).shape[1])
-              for v in g.variants}
-    inside = [k for k, ci in per_ep.items() if ci.low <= pub <= ci.high]
-    closest = min(per_ep, key=lambda k: abs(per_ep[k].estimate - pub))
-    if inside:
-        return (f"the published {fmt_return(pub)} per episode lies inside the interval of "
-                f"{', '.join(inside)}.")
-    return (f"no variant's interval holds the published {fmt_return(pub)} per episode; the "
-            f"closest is {closest} ({interval_text(per_ep[closest], fmt_return)}).")
+    if f.inside:
+        return (f"the published {fmt_return(f.published)} per episode lies inside the interval "
+                f"of {', '.join(f.inside)}.")
+    return (f"no variant's interval holds the published {fmt_return(f.published)} per "
+            f"episode; the closest is {f.closest} ({interval_text(f.closest_ci, fmt_return)}).")
 
 
 _SENTENCE = {"type": _type_sentence, "solved": _solved_sentence, "variance": _variance_sentence,

@@ -18,10 +18,11 @@ from rlstudy.report.ablations import CHANGED, ablation_effects, ablation_runs
 from rlstudy.report.claims import Claim
 from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
 from rlstudy.report.explain import checked_claims, missed_rows
+from rlstudy.report.failures import row_failures, wide_failures
 from rlstudy.report.original import ALGORITHMS, DEFECTS
 from rlstudy.report.plan import reading, supports
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import reproduction, row_failures, run_label, wide_failures
+from rlstudy.report.tables import reproduction, run_label
 from rlstudy.stats import is_number, t_interval
 
 __all__ = ["PartFacts", "part_facts", "DefectCost", "DefectEffects", "defect_effects",

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import textwrap
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -31,15 +32,16 @@ VERDICT_COLORS = {"confirmed": "#1a7f37", "refuted": "#b42318", "equivalent": "#
 
 
 def figure_curves(store: RunStore, figure: int, series: str | None = None
-                  ) -> dict[str, pd.DataFrame]:
-    """label -> tidy returns of every run in one figure (for plots.plot_learning_curves);
-    ``series``: the replica's runs of it instead of ours."""
-    out: dict[str, pd.DataFrame] = {}
+                  ) -> dict[str, np.ndarray]:
+    """label -> returns [seeds, episodes] (the store's read-only matrix) of every run in one
+    figure (for plots.plot_learning_curves); ``series``: the replica's runs of it instead of
+    ours."""
+    out: dict[str, np.ndarray] = {}
     for run_id, row in figure_runs(store, figure, series).iterrows():
         label = run_label(row)
         if label in out:
             label = f"{label} [{row['name']}]"
-        out[label] = store.returns[run_id]
+        out[label] = store.matrix(str(run_id))
     return out
 
 
@@ -66,8 +68,8 @@ def figure_caption(store: RunStore, figure: int) -> str:
             f"{side}. {_band_text(SEED_FIGURES[figure].env)}")
 
 
-def curves_plot(curves: dict[str, pd.DataFrame], env: str, height: float = 3.0,
-                right: dict[str, pd.DataFrame] | None = None,
+def curves_plot(curves: Mapping[str, pd.DataFrame | np.ndarray], env: str, height: float = 3.0,
+                right: Mapping[str, pd.DataFrame | np.ndarray] | None = None,
                 titles: tuple[str, str] = ("", "")) -> Any:
     """A matplotlib Figure of learning curves (smoothed, 95% bands) with the original's
     solved bar dotted (none for an env the original did not run); with ``right``, a second
@@ -116,7 +118,7 @@ def many_seed_plot(store: RunStore, figure: int) -> tuple[Any, str]:
     if runs.empty:
         return None, f"Figure {figure} has no wider runs."
     seeds = " / ".join(str(int(n)) for n in sorted(set(runs["n_seeds"])))
-    curves = {run_label(row): store.returns[i] for i, row in runs.iterrows()}
+    curves = {run_label(row): store.matrix(str(i)) for i, row in runs.iterrows()}
     caption = (f"Figure {figure}b: Figure {figure}'s configurations with {seeds} seeds (Figure "
                f"{figure}'s 5 seeds are the first five of these). {_band_text(env)}")
     return curves_plot(curves, env), caption

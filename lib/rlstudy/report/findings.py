@@ -14,8 +14,9 @@ from pathlib import Path
 import pandas as pd
 
 from rlstudy.report.claims import Claim
+from rlstudy.report.failures import Failures, row_failures
 from rlstudy.report.store import RunStore
-from rlstudy.report.tables import Failures, reproduction, row_failures
+from rlstudy.report.tables import reproduction
 
 __all__ = ["CLAIM_COLUMNS", "ROW_COLUMNS", "claims_frame", "rows_frame", "write_findings"]
 

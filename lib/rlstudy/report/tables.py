@@ -1,6 +1,7 @@
 """The report's tables as data: each original table's rows beside ours and the replica's,
-the reproduction of every row (for the summary and the scatter), the seeds that never
-learn, the greedy evaluation against both solved bars, the other runs, and what is missing.
+the reproduction of every row (for the summary and the scatter), the other runs, and what
+is missing. The seeds that never learn are :mod:`rlstudy.report.failures`'; whether a
+figure's run is solved, :mod:`rlstudy.report.solved`'.
 
 Intervals of a mean over seeds are Student's t intervals (their coverage holds at 5
 seeds); a row is *within* the published value when our interval contains it.
@@ -10,47 +11,35 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
-from rlstudy import algorithms, layout, metrics
-from rlstudy.envfacts import return_bounds, solved_threshold
-from rlstudy.metrics import NEVER_LEARNED_RISE, NEVER_LEARNED_WINDOW, evaluation_means
-from rlstudy.report import plan
-from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_SOLVED, SEED_TABLES, seed_episodes
+from rlstudy import algorithms, layout
+from rlstudy.envfacts import return_bounds
+from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_TABLES, seed_episodes
 from rlstudy.report.store import (
     RunStore,
     figure_runs,
-    many_seed_runs,
     other_runs,
-    read_only,
     series_runs,
     table_runs,
 )
 from rlstudy.report.text import (
     bounds_text,
-    fmt_bar,
     fmt_count,
     fmt_lr,
     fmt_pm,
     fmt_regret,
     fmt_return,
-    fmt_share_of,
     interval_text,
 )
-from rlstudy.stats import Interval, exact_interval, is_number, t_interval, welch_interval
+from rlstudy.stats import Interval, is_number, t_interval, welch_interval
 
 __all__ = ["run_label", "return_range", "defects_table", "table_rows", "configuration_text",
-           "position", "reproduction", "format_table", "never_learned", "never_learned_rule",
-           "all_learn_note",
-           "Failures", "never_learned_regrets", "RowFailures", "WideFailures", "row_failures",
-           "wide_failures", "failure_table",
-           "solved_table",
-           "other_runs_table", "missing_runs", "REPLICA"]
+           "position", "reproduction", "format_table", "other_runs_table", "missing_runs",
+           "REPLICA"]
 
 REPLICA = "replica"  # the variant that runs the original's code, defects and all
 
@@ -115,8 +104,8 @@ def position(ci: Interval, value: float) -> str:
 def reproduction(store: RunStore) -> pd.DataFrame:
     """One line per table row with both our run and the published value: the row's name
     (T1.1), env, algorithm, configuration, published regret, ours and the replica's mean,
-    std and t interval, ours and the replica's position against the published value, the
-    seeds that never learn, and regret per episode. Computed once per store; a copy."""
+    std and t interval, ours and the replica's position against the published value, and
+    regret per episode. Computed once per store; a copy."""
     return store.derived("reproduction", _reproduction).copy()
 
 
@@ -136,7 +125,6 @@ def _reproduction(store: RunStore) -> pd.DataFrame:
                     "ours_mean": r["regret_mean"], "ours_std": r["regret_std"], "ours_ci": ci,
                     "ours_position": position(ci, pub),
                     "ours_per_episode": r["regret_per_episode_mean"],
-                    "never_learned": int(never_learned(store, r["run_id"]).sum()),
                     "replica_mean": math.nan, "replica_std": math.nan, "replica_ci": None,
                     "replica_position": "–", "replica_run_id": None}
             if int(r["row"]) in rep.index:
@@ -185,205 +173,10 @@ def format_table(store: RunStore, table: int) -> pd.DataFrame:
     }).reset_index(drop=True)
 
 
-def _floor(config: dict[str, Any]) -> float:
-    """The worst episodic return with unit rewards per step: optimal - max_steps
-    (CartPole-v1: 0, Acrobot-v1: -500)."""
-    return float(config["optimal_return"]) - float(config.get("max_steps") or 500)
-
-
-def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WINDOW
-                  ) -> np.ndarray:
-    """Per seed (sorted), the study's never-learn rule (:func:`rlstudy.metrics.never_learned`)
-    on one run of ``store``: [S] bool, read-only (computed once per run and window)."""
-    def derive(s: RunStore) -> np.ndarray:
-        cfg = s.config(run_id)
-        return read_only(metrics.never_learned(s.matrix(run_id), _floor(cfg),
-                                               float(cfg["optimal_return"]), window))
-
-    return store.derived(f"never_learned:{run_id}:{window}", derive)
-
-
-def never_learned_rule(envs: Iterable[str] = ("CartPole-v1", "Acrobot-v1")) -> str:
-    """The rule of :func:`never_learned` in words, with each env's worst return."""
-    worst = ", ".join(f"{fmt_bar(r[0])} on {e}" for e in envs if (r := return_range(e)))
-    return (f"the mean return over any {NEVER_LEARNED_WINDOW} episodes in a row never rises "
-            f"more than {NEVER_LEARNED_RISE:.0%} of the way from the worst return"
-            + (f" ({worst})" if worst else "") + " to the best")
-
-
-@dataclass(frozen=True)
-class Failures:
-    """One run's seeds that never learn (:func:`never_learned`) and its mean regret with
-    and without them (nan when every seed fails)."""
-
-    dead: int
-    seeds: int
-    regret_all: float
-    regret_alive: float
-
-    @property
-    def rate(self) -> Interval:
-        """The fraction of seeds that never learn, with its exact 95% interval."""
-        return exact_interval(self.dead, self.seeds)
-
-    def text(self) -> tuple[str, str]:
-        """('1 of 5 (1–72%)', '128.6k / 98.2k'): the seeds that never learn with the exact
-        interval of their fraction, and the mean regret with all seeds / without them."""
-        ci = self.rate
-        return (fmt_share_of(self.dead, self.seeds, ci),
-                f"{fmt_regret(self.regret_all)} / {fmt_regret(self.regret_alive)}")
-
-
-def never_learned_regrets(store: RunStore, run_id: str | None) -> Failures | None:
-    """The :class:`Failures` of one run, None for a run that is not there."""
-    if run_id is None or run_id not in store.returns:
-        return None
-    dead = never_learned(store, run_id)
-    regrets = store.seed_regrets(run_id)
-    alive = regrets[~dead]
-    return Failures(int(dead.sum()), int(dead.size), float(regrets.mean()),
-                    float(alive.mean()) if alive.size else math.nan)
-
-
-@dataclass(frozen=True)
-class RowFailures:
-    """One table row of :func:`reproduction` (name, configuration, seeds, published regret)
-    with our run's and the replica's :class:`Failures` (None: the run is not there)."""
-
-    name: str
-    configuration: str
-    seeds: int
-    published: float
-    ours: Failures | None
-    replica: Failures | None
-
-    @property
-    def any_dead(self) -> bool:
-        """Whether our run or the replica's has a seed that never learns."""
-        return any(f is not None and f.dead for f in (self.ours, self.replica))
-
-
-@dataclass(frozen=True)
-class WideFailures:
-    """One wider figure run (:func:`many_seed_runs`): its figure, variant, label in the
-    tables' words (:func:`run_label`) and :class:`Failures`."""
-
-    figure: int
-    variant: str
-    label: str
-    failures: Failures
-
-
-def row_failures(store: RunStore) -> tuple[RowFailures, ...]:
-    """Per table row of :func:`reproduction`, its :class:`RowFailures`. Computed once per
-    store."""
-    return store.derived("row_failures", lambda s: tuple(
-        RowFailures(str(r["name"]), str(r["configuration"]), int(r["seeds"]),
-                    float(r["published"]), never_learned_regrets(s, r["run_id"]),
-                    never_learned_regrets(s, r["replica_run_id"]))
-        for _, r in reproduction(s).iterrows()))
-
-
-def wide_failures(store: RunStore) -> tuple[WideFailures, ...]:
-    """Per wider figure run (:func:`many_seed_runs`) that ``store`` holds, its
-    :class:`WideFailures`, by figure. Computed once per store."""
-    def derive(store: RunStore) -> tuple[WideFailures, ...]:
-        out = []
-        for fig in SEED_FIGURES:
-            for run_id, r in many_seed_runs(store, fig).iterrows():
-                f = never_learned_regrets(store, str(run_id))
-                if f is not None:
-                    out.append(WideFailures(fig, str(r["variant"]), run_label(r), f))
-        return tuple(out)
-
-    return store.derived("wide_failures", derive)
-
-
-def failure_table(store: RunStore) -> pd.DataFrame:
-    """Per table row (ours or the replica's) and per wider figure run with a seed that never
-    learns (:func:`never_learned`): how many seeds, and the mean regret with / without them,
-    for our run and the replica's, beside the published regret. [rows, 6]"""
-    rows = [(r.name, r.configuration, r.ours, r.replica, fmt_regret(r.published))
-            for r in row_failures(store) if r.any_dead]
-    rows += [(f"Figure {w.figure} ({w.failures.seeds} seeds)", w.label, w.failures, None, "–")
-             for w in wide_failures(store) if w.failures.dead]
-    def text(f: Failures | None) -> tuple[str, str]:
-        return f.text() if f else ("–", "– / –")
-
-    return pd.DataFrame(
-        [{"Row": name, "Configuration": conf,
-          "Seeds that never learn: ours / replica": f"{text(o)[0]} / {text(q)[0]}",
-          "Ours: all seeds / without them": text(o)[1],
-          "Replica: all seeds / without them": text(q)[1],
-          "Published": pub} for name, conf, o, q, pub in rows],
-        columns=["Row", "Configuration", "Seeds that never learn: ours / replica",
-                 "Ours: all seeds / without them", "Replica: all seeds / without them",
-                 "Published"])
-
-
-def all_learn_note(store: RunStore) -> str:
-    """'Every other table row (21 of 27) learns on all its seeds, ours and the replica's; with
-    no failure in 5 seeds the fail rate may still be up to 52% (exact 95% interval).'
-    ('' without such rows)."""
-    rows = row_failures(store)
-    clean = [r.seeds for r in rows if not r.any_dead]
-    if not clean:
-        return ""
-    fewest = min(clean)
-    return (f"{'Every other' if len(clean) < len(rows) else 'Every'} table row ({len(clean)} of "
-            f"{len(rows)}) learns on all its seeds, ours and the replica's; with no failure in "
-            f"{fewest} seeds the fail rate may still be up to "
-            f"{100 * exact_interval(0, fewest).high:.0f}% (exact 95% interval).")
-
-
 def return_range(env: str) -> tuple[float, float] | None:
     """(worst, best) episodic return of a known env with one unit of reward per step
     (CartPole-v1: 0 to 500, Acrobot-v1: -500 to 0); None for another env."""
     return return_bounds(env)
-
-
-def _bar(values: np.ndarray, threshold: float | None, mixture: bool,
-         limits: tuple[float, float] | None) -> str:
-    """Is the bar cleared? The analysis plan's rule (:func:`rlstudy.report.plan.above`) on
-    per-seed values [S]: yes, no or inconclusive."""
-    if threshold is None:  # no bar known for the env
-        return "–"
-    return {"confirmed": "yes", "refuted": "no", "equivalent": "inconclusive",
-            "inconclusive": "inconclusive"}[plan.above(values, threshold, mixture,
-                                                       limits).outcome]
-
-
-def solved_table(store: RunStore) -> pd.DataFrame:
-    """Is each figure's run solved? The mean over seeds of the last 100 training returns and
-    of the greedy evaluation returns (95% t intervals), against the original's bar and
-    gymnasium's, side by side: yes (the interval is above the bar), no (below),
-    inconclusive (it straddles the bar). Intervals are clipped to the possible returns."""
-    rows = []
-    for f in SEED_FIGURES:
-        for run_id, r in figure_runs(store, f).iterrows():
-            env = r["env"]
-            limits = return_range(env)
-            last = store.matrix(run_id)[:, -100:].mean(axis=1)
-            train = t_interval(last).clipped(limits)
-            ev = store.evaluation.get(run_id)
-            greedy_seeds = (evaluation_means(ev).to_numpy() if ev is not None and not ev.empty
-                            else None)
-            greedy = (t_interval(greedy_seeds).clipped(limits) if greedy_seeds is not None
-                      else None)
-            mixture = bool(never_learned(store, run_id).any())
-            bars = {"original": SEED_SOLVED[env], "gymnasium": solved_threshold(env)}
-            row = {"Figure": f, "Run": run_label(r),
-                   "Seeds": int(r["n_seeds"]),
-                   "Training, last 100": interval_text(train, fmt_return),
-                   "Greedy evaluation": interval_text(greedy, fmt_return)}
-            for who, bar in bars.items():
-                row[f"{who.capitalize()}'s bar"] = (
-                    f"{fmt_bar(bar)}: {_bar(last, bar, mixture, limits)} / " +
-                    (_bar(greedy_seeds, bar, mixture, limits) if greedy_seeds is not None
-                     else "–"))
-            rows.append(row)
-    return pd.DataFrame(rows, columns=["Figure", "Run", "Seeds", "Training, last 100",
-                                       "Greedy evaluation", "Original's bar", "Gymnasium's bar"])
 
 
 #: Plain words for the config fields a user's run may change (others: the field's name).
