@@ -21,3 +21,21 @@ def test_the_summary_gives_findings_in_at_most_ten_sentences(store):
     from rlstudy.report.facts import claim_words
 
     assert said and all(f"“{claim_words(c.text)}”" in text for c in said)
+
+
+def test_a_directional_claim_shown_negligible_is_worded_as_equal_within_the_margin():
+    """'Type 1 has lower regret' decided equivalent contradicts the claim, and says why in
+    words a student can repeat."""
+    from rlstudy.report.facts import ClaimFact
+    from rlstudy.report.numbering import REPORT
+    from rlstudy.report.summary import _claims_findings
+
+    def fact(section: str, ours: str) -> ClaimFact:
+        return ClaimFact("x", "Type 1 has lower regret than type 2", section, ours, None,
+                         "undecided", False)
+
+    text = " ".join(_claims_findings((fact("Dueling DQN on CartPole-v1", "refuted"),
+                                      fact("Dueling DQN on Acrobot-v1", "equivalent")), REPORT))
+    assert ("“Type 1 has lower regret than type 2” (CartPole-v1; Acrobot-v1, the two sides "
+            "equal within the margin)") in text
+    assert text.startswith("They contradict")

@@ -72,6 +72,7 @@ PRINT_CSS = """
     h1, h2, h3, p.caption { break-after: avoid; }  /* a caption stays with its table */
     figure.rl-figure p.caption { break-after: auto; }  /* below its figure: may end a page */
     p.caption { break-inside: avoid; }
+    h2#Appendix { break-before: page; }  /* the appendix starts a page of its own */
   }
 </style>
 """
