@@ -26,8 +26,8 @@ _HEAD: tuple[tuple[str, str], ...] = (
     ("Table", "solved"), ("Table", "failures"), ("Figure", "entropy"), ("Table", "fail-rates"),
     ("Table", "explain"), ("Figure", "effects"))
 #: ... and after the ablations and the other runs (the claims' details in the appendix)
-_TAIL: tuple[tuple[str, str], ...] = (("Table", "timing"), ("Table", "provenance"),
-                                      ("Table", "claims-detail"), ("Table", "inferences"))
+_TAIL: tuple[tuple[str, str], ...] = (("Table", "timing"), ("Table", "claims-detail"),
+                                      ("Table", "inferences"))
 
 
 @dataclass(frozen=True)
@@ -73,12 +73,13 @@ def numbering(order: Sequence[tuple[str, str]]) -> Numbering:
 def report_numbering(others: int = 0) -> Numbering:
     """The report's numbering: the fixed tables and figures, one figure per ablation (key
     ``ablation-figure:<key>``), the other runs' table and ``others`` figures (``other:<k>``,
-    when there are other runs), timing and provenance, then the appendix's tables: the
-    claims' checks, the inferences and one table per ablation (``ablation:<key>``)."""
+    when there are other runs), timing, then the appendix's tables: the claims' checks, the
+    inferences, one table per ablation (``ablation:<key>``) and the provenance."""
     order = list(_HEAD) + [("Figure", f"ablation-figure:{ab.key}") for ab in ABLATIONS]
     if others:
         order += [("Table", "others")] + [("Figure", f"other:{k}") for k in range(others)]
-    return numbering(order + list(_TAIL) + [("Table", f"ablation:{ab.key}") for ab in ABLATIONS])
+    return numbering(order + list(_TAIL) + [("Table", f"ablation:{ab.key}") for ab in ABLATIONS]
+                     + [("Table", "provenance")])
 
 
 #: the numbering of everything up to the ablations, which depends on no run (library
