@@ -168,7 +168,8 @@ def _defects_finding(defects: tuple[DefectCost, ...]) -> str | None:
 
 
 _VERDICT_WORDS = {"confirmed": "confirmed", "refuted": "refuted",
-                  "equivalent": "the two sides equal within the margin", "inconclusive": "undecided"}
+                  "equivalent": "the two sides equal within the margin",
+                  "inconclusive": "undecided"}
 
 
 def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str]:
