@@ -149,3 +149,38 @@ def test_the_discussion_reads_the_parts_the_summary_reads(store, monkeypatch):
                             f"{p.within or 'none'} ({p.below} below, {p.above} above)")
     seeds = sorted({s for p in facts.parts for s in p.seeds})
     assert limits[0].startswith(f"Seeds: each table row has {' or '.join(map(str, seeds))} seeds")
+
+
+def test_section_facts_count_each_sections_rows_and_the_summary_table_words_them(store):
+    """One fact per section of the original, then the whole study; the summary table's
+    counts and its furthest row are those facts, and a section without rows is all zeros."""
+    rep = R.reproduction(store)
+    sections = F.section_facts(store)
+    assert [p.name for p in sections] == [s[0] for s in R.original.SECTIONS] + ["All"]
+    assert sections[-1].rows == len(rep) == sum(p.rows for p in sections[:-1])
+    tables = {s[0]: s[3] for s in R.original.SECTIONS}
+    table = R.summary_table(store, R.check_claims(store))
+    for p, (_, line) in zip(sections, table.iterrows()):
+        assert line["Rows"] == p.rows
+        assert line["Ours: below / within / above published"] == \
+            f"{p.below} / {p.within} / {p.above}"
+        part = rep if p.name == "All" else rep[rep["table"].isin(tables[p.name])]
+        if p.rows:
+            ratio = part["ours_mean"] / part["published"]
+            far = ratio.map(lambda r: abs(math.log(r))).idxmax()
+            assert p.furthest_row == part.loc[far, "name"]
+            assert p.furthest_ratio == pytest.approx(ratio[far])
+            assert line["Largest gap (ours / published)"] == \
+                f"{p.furthest_row}: {p.furthest_ratio:.2f}×"
+        else:
+            assert part.empty and (p.below, p.within, p.above, p.furthest_row) == (0, 0, 0, "")
+            assert line["Largest gap (ours / published)"] == "–"
+
+
+def test_a_store_without_table_rows_has_sections_of_zeros(tmp_path):
+    sections = F.section_facts(R.load_runs(tmp_path))
+    assert len(sections) == len(R.original.SECTIONS) + 1
+    for p in sections:
+        assert (p.rows, p.below, p.within, p.above, p.replica_rows, p.furthest_row) == \
+            (0, 0, 0, 0, 0, "")
+        assert math.isnan(p.ratio_low) and math.isnan(p.furthest_ratio)

@@ -19,24 +19,26 @@ from rlstudy.report.claims import Claim
 from rlstudy.report.diagnosis import diagnoses, diagnosis_runs, dqn_stuck, fail_rates, study_extras
 from rlstudy.report.explain import checked_claims, missed_rows
 from rlstudy.report.failures import row_failures, wide_failures
-from rlstudy.report.original import ALGORITHMS, DEFECTS
+from rlstudy.report.original import ALGORITHMS, DEFECTS, SECTIONS
 from rlstudy.report.plan import reading, supports
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction, run_label
 from rlstudy.stats import is_number, t_interval
 
-__all__ = ["PartFacts", "part_facts", "DefectCost", "DefectEffects", "defect_effects",
-           "ClaimFact", "Unexplained", "StuckFacts", "Facts",
+__all__ = ["PartFacts", "part_facts", "section_facts", "DefectCost", "DefectEffects",
+           "defect_effects", "ClaimFact", "Unexplained", "StuckFacts", "Facts",
            "report_facts", "claim_words", "covered_runs"]
 
 
 @dataclass(frozen=True)
 class PartFacts:
-    """One algorithm's table rows: how many, their seeds, ours below / within / above the
-    published value (95% t interval), the range of ours / published, and the rows the
-    replica ran and the rows whose published value its interval holds."""
+    """One part's table rows (an algorithm's, a section's or the whole study's): how many,
+    their seeds, ours below / within / above the published value (95% t interval), the range
+    of ours / published and the row furthest from it (by |log| of the ratio; '' and nan
+    without one), and the rows the replica ran and the rows whose published value its
+    interval holds."""
 
-    algorithm: str
+    algorithm: str  # '' for the whole study
     name: str
     rows: int
     seeds: tuple[int, ...]
@@ -47,6 +49,8 @@ class PartFacts:
     ratio_high: float
     replica_rows: int
     replica_held: int
+    furthest_row: str = ""
+    furthest_ratio: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -157,21 +161,42 @@ def part_facts(store: RunStore) -> tuple[PartFacts, ...]:
 
 
 def _parts(rep: pd.DataFrame) -> tuple[PartFacts, ...]:
-    out = []
-    for algo, name in ALGORITHMS:
-        part = rep[rep["algorithm"] == algo] if not rep.empty else rep
-        if part.empty:
-            continue
-        ratio = (part["ours_mean"] / part["published"]).astype(float)
-        ratio = ratio[ratio.map(math.isfinite)]
-        ran = part[part["replica_ci"].map(lambda c: c is not None)]
-        b, w, a = (int((part["ours_position"] == k).sum()) for k in ("below", "within", "above"))
-        out.append(PartFacts(
-            algo, name, len(part), tuple(sorted({int(s) for s in part["seeds"]})), b, w, a,
-            float(ratio.min()) if len(ratio) else math.nan,
-            float(ratio.max()) if len(ratio) else math.nan,
-            len(ran), int((ran["replica_position"] == "within").sum())))
-    return tuple(out)
+    """Per algorithm with table rows, its :class:`PartFacts`."""
+    parts = ((algo, name, rep[rep["algorithm"] == algo] if not rep.empty else rep)
+             for algo, name in ALGORITHMS)
+    return tuple(_part(algo, name, part) for algo, name, part in parts if not part.empty)
+
+
+def section_facts(store: RunStore) -> tuple[PartFacts, ...]:
+    """Per section of :data:`SECTIONS` (in its order), then the whole study (``algorithm``
+    ''), the :class:`PartFacts` of its table rows (zeros where it has none). Computed once
+    per store."""
+    def derive(s: RunStore) -> tuple[PartFacts, ...]:
+        rep = reproduction(s)
+        out = [_part(algo, title, rep[rep["table"].isin(tables)] if not rep.empty else rep)
+               for title, algo, _, tables, _ in SECTIONS]
+        return tuple(out + [_part("", "All", rep)])
+
+    return store.derived("section_facts", derive)
+
+
+def _part(algorithm: str, name: str, part: pd.DataFrame) -> PartFacts:
+    """The :class:`PartFacts` of one part's rows of :func:`reproduction` (possibly none)."""
+    if part.empty:
+        return PartFacts(algorithm, name, 0, (), 0, 0, 0, math.nan, math.nan, 0, 0)
+    ratio = (part["ours_mean"] / part["published"]).astype(float)
+    ratio = ratio[ratio.map(math.isfinite)]
+    positive = ratio[ratio > 0]
+    furthest = positive.map(lambda r: abs(math.log(r))).idxmax() if len(positive) else None
+    ran = part[part["replica_ci"].map(lambda c: c is not None)]
+    b, w, a = (int((part["ours_position"] == k).sum()) for k in ("below", "within", "above"))
+    return PartFacts(
+        algorithm, name, len(part), tuple(sorted({int(s) for s in part["seeds"]})), b, w, a,
+        float(ratio.min()) if len(ratio) else math.nan,
+        float(ratio.max()) if len(ratio) else math.nan,
+        len(ran), int((ran["replica_position"] == "within").sum()),
+        "" if furthest is None else str(part.loc[furthest, "name"]),
+        math.nan if furthest is None else float(ratio[furthest]))
 
 
 def _where(store: RunStore, rep: pd.DataFrame, run_id: str) -> str:

@@ -18,12 +18,12 @@ from rlstudy.report.facts import (
     StuckFacts,
     Unexplained,
     report_facts,
+    section_facts,
 )
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import SECTIONS
 from rlstudy.report.plan import ALPHA, OUTCOMES
 from rlstudy.report.store import RunStore, trained_runs
-from rlstudy.report.tables import reproduction
 from rlstudy.report.text import (
     and_list,
     fmt_minutes,
@@ -35,29 +35,25 @@ from rlstudy.report.text import (
 __all__ = ["summary_table", "summary_sentences", "part_times"]
 
 
-def _counts(rep: pd.DataFrame, column: str) -> tuple[int, int, int]:
-    return tuple(int((rep[column] == k).sum()) for k in ("below", "within", "above"))  # type: ignore[return-value]
-
-
 def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
-    """One line per part of the study (and a total): table rows with ours below / within /
-    above the published value, rows whose published value lies in the replica's interval,
-    the claims confirmed / refuted / inconclusive, the row furthest from the published value
-    and the minutes of training of the study's runs (the replica's and ablations' apart)."""
-    rep = reproduction(store)
+    """One line per part of the study (and a total), worded from :func:`section_facts`: table
+    rows with ours below / within / above the published value, rows whose published value
+    lies in the replica's interval, the claims confirmed / refuted / equivalent /
+    inconclusive, the row furthest from the published value and the minutes of training of
+    the study's runs (the replica's and ablations' apart)."""
     rows = []
-    for title, algo, env, tables, _ in SECTIONS + [("All", None, None, (), ())]:
-        part = rep if algo is None or rep.empty else rep[rep["table"].isin(tables)]
-        mine = [c for c in claims if algo is None or c.section == title]
-        b, w, a = _counts(part, "ours_position") if not part.empty else (0, 0, 0)
-        replicated = int((part["replica_position"] == "within").sum()) if not part.empty else 0
-        run = int(part["replica_ci"].map(lambda c: c is not None).sum()) if not part.empty else 0
-        rows.append({"Part": title, "Rows": len(part),
-                     "Ours: below / within / above published": f"{b} / {w} / {a}",
-                     "Replica holds the published value": f"{replicated} of {run}",
+    for p, (_, algo, env, _, _) in zip(section_facts(store),
+                                       SECTIONS + [("All", None, None, (), ())]):
+        mine = [c for c in claims if algo is None or c.section == p.name]
+        rows.append({"Part": p.name, "Rows": p.rows,
+                     "Ours: below / within / above published": f"{p.below} / {p.within} / "
+                                                               f"{p.above}",
+                     "Replica holds the published value": f"{p.replica_held} of "
+                                                          f"{p.replica_rows}",
                      "Claims: confirmed / refuted / equivalent / inconclusive":
                          " / ".join(str(sum(c.verdict == v for c in mine)) for v in OUTCOMES),
-                     "Largest gap (ours / published)": _largest_gap(part),
+                     "Largest gap (ours / published)":
+                         f"{p.furthest_row}: {p.furthest_ratio:.2f}×" if p.furthest_row else "–",
                      "Training (min)": _training_min(store, algo, env)})
     return pd.DataFrame(rows)
 
@@ -69,18 +65,6 @@ def _training_min(store: RunStore, algorithm: str | None, env: str | None) -> st
     if algorithm is not None:
         r = r[(r["algorithm"] == algorithm) & (r["env"] == env)]
     return fmt_minutes(r["wall_time_s"].fillna(0).astype(float).sum()) if len(r) else "–"
-
-
-def _largest_gap(part: pd.DataFrame) -> str:
-    """'T1.2: 0.33×': the row whose regret is furthest from the published value, by ratio."""
-    if part.empty:
-        return "–"
-    ratio = (part["ours_mean"] / part["published"]).astype(float)
-    ratio = ratio[ratio.map(lambda r: math.isfinite(r) and r > 0)]
-    if ratio.empty:
-        return "–"
-    k = ratio.map(lambda r: abs(math.log(r))).idxmax()
-    return f"{part.loc[k, 'name']}: {ratio[k]:.2f}×"
 
 
 def part_times(store: RunStore) -> list[tuple[str, int, float]]:
