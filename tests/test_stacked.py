@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import torch
 
-from rlstudy.nets import DuelingQNetwork, PolicyNetwork, ValueNetwork
+from rlstudy.nets import DuelingQNetwork, PolicyNetwork, ValueNetwork, aggregate
 from rlstudy.stacked import (
     DuelingStack,
     PolicyStack,
@@ -299,6 +299,24 @@ def test_numpy_acting_values_match_the_stack_forward(aggregation):
     with torch.no_grad():
         np.testing.assert_allclose(q, stack.forward(obs.unsqueeze(1))[:, 0].numpy(),
                                    rtol=1e-5, atol=1e-6)
+
+
+@pytest.mark.parametrize("n_actions", [2, 3, 5])
+@pytest.mark.parametrize("aggregation", ["mean", "max"])
+@pytest.mark.parametrize("scope", ["state", "batch"])
+def test_numpy_acting_values_aggregate_bit_for_bit_as_torch(n_actions, aggregation, scope):
+    """act_values' dueling aggregation (in numpy) rounds exactly as nets.aggregate does on
+    the same heads' output, for any action count (a mean of more than 3 terms goes to torch)."""
+    nets = [build_seeded(s, lambda: DuelingQNetwork(OBS_DIM, n_actions, aggregation, 8, 16, 12,
+                                                    scope)) for s in range(S)]
+    stack = DuelingStack.from_networks(nets, CPU)
+    w = {n: p.detach().numpy() for n, p in stack.params.items()}
+    for obs in torch.randn(20, S, OBS_DIM, generator=torch.Generator().manual_seed(1)).numpy():
+        h = np.maximum(np.matmul(w["shared.w"], obs[:, :, None]) + w["shared.b"], 0.0)
+        h = np.maximum(np.matmul(w["streams.w"], h) + w["streams.b"], 0.0)
+        out = torch.from_numpy(np.matmul(w["heads.w"], h) + w["heads.b"])  # [S, 1 + A, 1]
+        expected = aggregate(out[:, :1], out[:, 1:], aggregation, scope, action_dim=-2)
+        np.testing.assert_array_equal(stack.act_values(obs), expected[:, :, 0].numpy())
 
 
 @pytest.mark.parametrize("scope", ["state", "batch"])

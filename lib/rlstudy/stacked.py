@@ -160,6 +160,7 @@ class DuelingStack(Stack):
         mask[:, :1, :value_hidden] = 1.0
         mask[:, 1:, value_hidden:] = 1.0
         self.heads_mask = mask  # [1, 1 + n_actions, value_hidden + advantage_hidden]
+        self._numpy_views: dict[str, np.ndarray] | None = None  # act_values' (CPU only)
 
     @staticmethod
     def _layers(module: nn.Module) -> dict[str, Any]:
@@ -196,15 +197,24 @@ class DuelingStack(Stack):
         """obs[S, B, obs_dim] -> q[S, B, n_actions] (differentiable; a transposed view)."""
         return self._q_t(self._layers_t(obs)[2]).transpose(1, 2)
 
-    @torch.no_grad()
     def act_values(self, obs: np.ndarray) -> np.ndarray:
         """obs[S, obs_dim] -> q[S, n_actions] with numpy on views of the CPU weights (acting:
-        one state per seed, where torch's per-op cost is 4x the arithmetic)."""
-        w = {n: p.detach().numpy() for n, p in self.params.items()}
+        one state per seed, where torch's per-op cost is 4x the arithmetic), the dueling
+        aggregation included: it rounds exactly as :func:`rlstudy.nets.aggregate` does."""
+        if self._numpy_views is None:  # every update is in place, so the views stay current
+            self._numpy_views = {n: p.detach().numpy() for n, p in self.params.items()}
+        w = self._numpy_views
         h = np.maximum(np.matmul(w["shared.w"], obs[:, :, None]) + w["shared.b"], 0.0)
         h = np.maximum(np.matmul(w["streams.w"], h) + w["streams.b"], 0.0)
-        out = torch.from_numpy(np.matmul(w["heads.w"], h) + w["heads.b"])  # [S, 1 + A, 1]
-        return self._q_t(out)[:, :, 0].numpy()
+        out = np.matmul(w["heads.w"], h) + w["heads.b"]  # [S, 1 + A, 1]
+        value, adv = out[:, :1, 0], out[:, 1:, 0]  # [S, 1], [S, A]; one state: both scopes agree
+        if self.aggregation == "max":
+            offset = adv.max(axis=1, keepdims=True)
+        elif adv.shape[1] <= 3:  # numpy's mean of up to 3 terms rounds as torch's does
+            offset = adv.mean(axis=1, keepdims=True)
+        else:
+            offset = torch.from_numpy(adv).mean(dim=1, keepdim=True).numpy()
+        return value + adv - offset
 
     @torch.no_grad()
     def td_gradients(self, obs: torch.Tensor, action: torch.Tensor,

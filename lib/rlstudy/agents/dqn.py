@@ -48,7 +48,6 @@ class DQNAgent:
         """Seed k's (position k in the stack) online network as an ordinary module."""
         return self.online.load_into(k, self.new_network())  # type: ignore[return-value]
 
-    @torch.no_grad()
     def q_values(self, obs: np.ndarray) -> np.ndarray:
         """obs[S, obs_dim] -> q[S, n_actions] of the online networks.
 
@@ -57,8 +56,9 @@ class DQNAgent:
         """
         if self.device.type == "cpu":
             return self.online.act_values(obs)
-        x = torch.from_numpy(obs).to(self.device).unsqueeze(1)
-        return self.online.forward(x)[:, 0].cpu().numpy()
+        with torch.no_grad():
+            x = torch.from_numpy(obs).to(self.device).unsqueeze(1)
+            return self.online.forward(x)[:, 0].cpu().numpy()
 
     def update(self, obs: np.ndarray, action: np.ndarray, reward: np.ndarray,
                next_obs: np.ndarray, terminated: np.ndarray,

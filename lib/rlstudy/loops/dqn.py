@@ -14,91 +14,124 @@ import torch
 from rlstudy.agents.dqn import DQNAgent
 from rlstudy.buffers import ReplayBuffer
 from rlstudy.config import DQNConfig
-from rlstudy.envs import make_envs
+from rlstudy.envs import SeededEnv, make_envs
 from rlstudy.exploration import UniformStream, actions_from_uniforms, epsilon_schedule
 from rlstudy.loops import ACTION_STREAM, REPLAY_STREAM, EpisodeProgress, Trained
 
 __all__ = ["train"]
 
 
+class _Transitions:
+    """One lock-step env step of the active seeds: next_obs[S, obs_dim], reward[S],
+    terminated[S] (what the TD target sees: the env's termination, or the step cap too
+    with time_limit_as_termination), ended[S] (terminated by the env) and done[S]."""
+
+    def __init__(self, envs: list[SeededEnv], active: list[int], actions: np.ndarray,
+                 obs_dim: int, time_limit_as_termination: bool) -> None:
+        n = len(active)
+        self.next_obs = np.empty((n, obs_dim), np.float32)
+        self.reward = np.empty(n, np.float32)
+        self.ended = np.empty(n, bool)
+        self.done = np.zeros(n, bool)
+        for j, i in enumerate(active):
+            o, r, te, tr = envs[i].step(actions[j])
+            self.next_obs[j], self.reward[j], self.ended[j], self.done[j] = o, r, te, te or tr
+        self.terminated = (self.done if time_limit_as_termination else self.ended
+                           ).astype(np.float32)
+
+
+class _LockStep:
+    """The per-seed state of a lock-step run: envs, the agent's stack, the replay buffer, the
+    random streams and each seed's episode counters. ``active`` maps a stack position to an
+    index into ``seeds``; the other arrays are indexed by seed index."""
+
+    def __init__(self, cfg: DQNConfig, device: torch.device) -> None:
+        self.cfg = cfg
+        self.seeds = list(cfg.seeds)
+        # load_config fills max_steps with the env's time limit
+        self.envs = make_envs(cfg.env, self.seeds, cfg.max_steps,  # type: ignore[arg-type]
+                              cfg.reset_seed_every_episode)
+        self.obs_dim, n_actions = self.envs[0].obs_dim, self.envs[0].n_actions
+        self.agent = DQNAgent(cfg, self.obs_dim, n_actions, device)
+        self.buffer = ReplayBuffer(len(self.seeds), cfg.buffer_size, self.obs_dim)
+        self.act_u = UniformStream(self.seeds, ACTION_STREAM)
+        self.replay_u = UniformStream(self.seeds, REPLAY_STREAM)
+        self.eps = epsilon_schedule(cfg.epsilon, cfg.epsilon_min, cfg.epsilon_decay,
+                                    cfg.episodes)
+        self.active = list(range(len(self.seeds)))
+        self.obs = np.stack([env.reset() for env in self.envs])  # [S, obs_dim], stack order
+        self.episode = np.zeros(len(self.seeds), np.int64)
+        self.ep_return = np.zeros(len(self.seeds), np.float64)
+        self.ep_len = np.zeros(len(self.seeds), np.int64)
+        self.records: list[Any] = []
+        self.final: dict[int, Any] = {}
+
+    def step(self) -> _Transitions:
+        """Every active seed acts once, stores the transition and (once its buffer holds
+        more than batch_size transitions) takes one gradient step."""
+        cfg, a_idx = self.cfg, np.asarray(self.active)
+        q = self.agent.q_values(self.obs)
+        param = np.full(len(a_idx), cfg.temperature) if cfg.policy == "softmax" else \
+            self.eps[self.episode[a_idx]]
+        actions = actions_from_uniforms(q, cfg.policy, param, self.act_u.take(a_idx, 2))
+        t = _Transitions(self.envs, self.active, actions, self.obs_dim,
+                         cfg.time_limit_as_termination)
+        self.buffer.add(self.obs, actions, t.reward, t.next_obs, t.terminated)
+        if len(self.buffer) > cfg.batch_size:
+            u = self.replay_u.take(a_idx, cfg.batch_size)
+            batch = self.buffer.gather(self.buffer.indices_from_uniforms(u))
+            self.agent.update(*batch, episode=self.episode[a_idx])
+        self.ep_return[a_idx] += t.reward
+        self.ep_len[a_idx] += 1
+        self.obs = t.next_obs
+        return t
+
+    def end_episodes(self, t: _Transitions) -> list[int]:
+        """Record the episodes that step ``t`` ended and reset those envs; return the stack
+        positions of the seeds that have played all their episodes (their networks kept)."""
+        finished: list[int] = []
+        for j in np.nonzero(t.done)[0].tolist():
+            i = self.active[j]
+            self.records.append((self.seeds[i], int(self.episode[i]), float(self.ep_return[i]),
+                                 int(self.ep_len[i]), bool(t.ended[j])))
+            self.episode[i] += 1
+            self.ep_return[i] = 0.0
+            self.ep_len[i] = 0
+            if self.episode[i] == self.cfg.episodes:
+                finished.append(j)
+                self.final[self.seeds[i]] = self.agent.network(j)
+            else:
+                self.obs[j] = self.envs[i].reset()
+        return finished
+
+    def drop(self, finished: list[int]) -> None:
+        """Take the seeds at stack positions ``finished`` out of the stack."""
+        keep = np.array([j for j in range(len(self.active)) if j not in finished], np.int64)
+        self.active = [self.active[j] for j in keep]
+        if self.active:
+            self.obs = self.obs[keep]
+            self.buffer.select(keep)
+            self.agent.select(keep)
+
+
 def train(cfg: DQNConfig, device: torch.device, progress: Any = False) -> Trained:
     """Train every seed of ``cfg`` in lock-step: each global step, every unfinished seed takes
     one env step and (once its buffer holds more than batch_size transitions) one gradient
-    step; a seed that has played all its episodes leaves the stack.
-
-    Longer than 60 lines on purpose, for now: the loop's steps share a dozen per-seed arrays,
-    and splitting it changes the code the DQN runs' cache key hashes, which retrains all 46
-    of them (about 3 h here); it is split with the speed work, which retrains them anyway."""
-    seeds = list(cfg.seeds)
-    # load_config fills max_steps with the env's time limit
-    envs = make_envs(cfg.env, seeds, cfg.max_steps, cfg.reset_seed_every_episode)  # type: ignore[arg-type]
-    obs_dim, n_actions = envs[0].obs_dim, envs[0].n_actions
-    agent = DQNAgent(cfg, obs_dim, n_actions, device)
-    buffer = ReplayBuffer(len(seeds), cfg.buffer_size, obs_dim)
-    act_u = UniformStream(seeds, ACTION_STREAM)
-    replay_u = UniformStream(seeds, REPLAY_STREAM)
-    eps = epsilon_schedule(cfg.epsilon, cfg.epsilon_min, cfg.epsilon_decay, cfg.episodes)
-    active = list(range(len(seeds)))  # stack position -> index into seeds
-    obs = np.stack([env.reset() for env in envs])
-    episode = np.zeros(len(seeds), np.int64)
-    ep_return = np.zeros(len(seeds), np.float64)
-    ep_len = np.zeros(len(seeds), np.int64)
-    records: list[Any] = []
-    final: dict[int, Any] = {}
+    step; a seed that has played all its episodes leaves the stack."""
+    run = _LockStep(cfg, device)
     steps = 0
-    bar = EpisodeProgress(progress, cfg.episodes, len(seeds), cfg.algorithm, cfg.env)
+    bar = EpisodeProgress(progress, cfg.episodes, len(run.seeds), cfg.algorithm, cfg.env)
     try:
-        while active:
-            a_idx = np.asarray(active)
-            q = agent.q_values(obs)
-            if cfg.policy == "softmax":
-                param = np.full(len(active), cfg.temperature)
-            else:
-                param = eps[episode[a_idx]]
-            actions = actions_from_uniforms(q, cfg.policy, param, act_u.take(a_idx, 2))
-            next_obs = np.empty_like(obs)
-            reward = np.empty(len(active), np.float32)
-            term = np.empty(len(active), np.float32)
-            done = np.zeros(len(active), bool)
-            ended = np.empty(len(active), bool)  # terminated by the env (not the time limit)
-            for j, i in enumerate(active):
-                o, r, te, tr = envs[i].step(actions[j])
-                next_obs[j], reward[j], ended[j], done[j] = o, r, te, te or tr
-            term[:] = done if cfg.time_limit_as_termination else ended
-            steps += len(active)
-            buffer.add(obs, actions, reward, next_obs, term)
-            if len(buffer) > cfg.batch_size:
-                u = replay_u.take(a_idx, cfg.batch_size)
-                batch = buffer.gather(buffer.indices_from_uniforms(u))
-                agent.update(*batch, episode=episode[a_idx])
-            ep_return[a_idx] += reward
-            ep_len[a_idx] += 1
-            obs = next_obs
-            finished: list[int] = []
-            # j: an int above, a numpy integer here
-            for j in np.nonzero(done)[0]:  # type: ignore[assignment]
-                i = active[j]
-                records.append((seeds[i], int(episode[i]), float(ep_return[i]), int(ep_len[i]),
-                                bool(ended[j])))
-                episode[i] += 1
-                ep_return[i] = 0.0
-                ep_len[i] = 0
-                if episode[i] == cfg.episodes:
-                    finished.append(j)
-                    final[seeds[i]] = agent.network(j)
-                else:
-                    obs[j] = envs[i].reset()
-            if done.any():
-                bar.done(episode)
+        while run.active:
+            steps += len(run.active)
+            t = run.step()
+            finished = run.end_episodes(t)
+            if t.done.any():
+                bar.done(run.episode)
             if finished:
-                keep = np.array([j for j in range(len(active)) if j not in finished], np.int64)
-                active = [active[j] for j in keep]
-                if active:
-                    obs = obs[keep]
-                    buffer.select(keep)
-                    agent.select(keep)
+                run.drop(finished)
     finally:
         bar.close()
-        for env in envs:
+        for env in run.envs:
             env.close()
-    return Trained(records, steps, final)
+    return Trained(run.records, steps, run.final)
