@@ -8,12 +8,16 @@ the key, code moved between modules). For every run of the profile it requires:
    is the same run;
 3. its code and notebook digests to equal those the tree at ``--from REV`` computes (in a
    temporary git worktree, in a subprocess): it was made with REV's code;
-4. its environment digest to be that of an environment.txt of this repository's history
-   (or today's) whose pins of the packages the run's code imports equal today's;
+4. its environment digest to be today's (the pins of the packages the run's code imports,
+   unchanged), or that of an environment.txt of this repository's history (or today's)
+   whose pins of those packages equal today's;
 5. a derived run's source hash to be its source's, as stored or as REV computes it;
-6. for one run per (algorithm, environment, variant), seed 0's first ``--episodes``
-   episodes retrained with today's code to equal the committed returns.csv bit for bit
-   (``--verify``);
+6. for one run per (algorithm, environment, variant) (every run with ``--every``), seed 0's
+   first ``--episodes`` episodes retrained with today's code to equal the committed
+   returns.csv bit for bit (``--verify``). Where they do not, REV's code retrains the same
+   episodes: if it gives today's returns, the change moved no number (the committed file is
+   what another machine computed with the same code; the key never held the machine) and
+   the run moves, said as such; otherwise nothing is written;
 
 and only then rewrites ``inputs_hash`` and ``inputs`` in meta.json (atomically). A run that
 fails a check is listed and left alone (it stays stale and retrains).
@@ -24,10 +28,12 @@ fails a check is listed and left alone (it stays stale and retrains).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import subprocess
 import sys
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -43,27 +49,54 @@ runs = plan(root / "params", root / "reports", root / "notebooks", name, overrid
 print(json.dumps({r.name: [r.inputs_hash, r.inputs] for r in runs}))
 """
 
+_RETRAIN = """
+import json, sys
+import rlstudy
+from rlstudy.config import make_config
+r = rlstudy.train(make_config(json.loads(sys.argv[1]), "<rehash>")).returns
+print(json.dumps([r["return"].tolist(), r["length"].tolist()]))
+"""
+
 #: inputs that must not move: the run is the same run
 _SAME = ("params", "profile", "config", "variant")
 #: inputs that must be REV's: the run was made with REV's code and notebook
 _REVS = ("library", "notebook")
 
 
-def old_hashes(rev: str, profile: str) -> dict[str, Any]:
-    """{run name: [inputs_hash, inputs]} as the tree at ``rev`` computes them."""
+@contextlib.contextmanager
+def rev_tree(rev: str) -> Iterator[Path]:
+    """A temporary git worktree of ``rev``, removed afterwards."""
     with tempfile.TemporaryDirectory(prefix="rehash-") as tmp:
         tree = Path(tmp) / "tree"
         subprocess.run(["git", "worktree", "add", "--detach", "-q", str(tree), rev],
                        cwd=ROOT, check=True)
         try:
-            out = subprocess.run([sys.executable, "-c", _OLD_HASHES, str(tree), profile],
-                                 cwd=tree, env={"PYTHONPATH": str(tree / "lib"),
-                                                "PATH": "/usr/bin:/bin"},
-                                 check=True, capture_output=True, text=True).stdout
+            yield tree
         finally:
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT,
                            check=True)
-    return json.loads(out.strip().splitlines()[-1])
+
+
+def _in_tree(tree: Path, code: str, *args: str) -> str:
+    """The last line ``code`` prints, run with ``tree``'s library."""
+    out = subprocess.run([sys.executable, "-c", code, *args], cwd=tree,
+                         env={"PYTHONPATH": str(tree / "lib"), "PATH": "/usr/bin:/bin"},
+                         check=True, capture_output=True, text=True).stdout
+    return out.strip().splitlines()[-1]
+
+
+def old_hashes(rev: str, profile: str) -> dict[str, Any]:
+    """{run name: [inputs_hash, inputs]} as the tree at ``rev`` computes them."""
+    with rev_tree(rev) as tree:
+        return json.loads(_in_tree(tree, _OLD_HASHES, str(tree), profile))
+
+
+def _first_episodes(run: Any, episodes: int) -> Any:
+    """(seed, config) of seed 0's first ``episodes`` episodes of ``run``, no evaluation."""
+    from rlstudy.config import with_overrides
+
+    seed = run.cfg.seeds[0]
+    return seed, with_overrides(run.cfg, episodes=episodes, seeds=[seed], eval_episodes=0)
 
 
 def verify(run: Any, episodes: int) -> str | None:
@@ -71,10 +104,8 @@ def verify(run: Any, episodes: int) -> str | None:
     import pandas as pd
 
     import rlstudy
-    from rlstudy.config import with_overrides
 
-    seed = run.cfg.seeds[0]
-    cfg = with_overrides(run.cfg, episodes=episodes, seeds=[seed], eval_episodes=0)
+    seed, cfg = _first_episodes(run, episodes)
     new = rlstudy.train(cfg).returns
     old = pd.read_csv(run.out_dir / "returns.csv")
     old = old[(old["seed"] == seed) & (old["episode"] < episodes)].reset_index(drop=True)
@@ -82,6 +113,18 @@ def verify(run: Any, episodes: int) -> str | None:
         if not (new[col].to_numpy() == old[col].to_numpy()).all():
             return f"{run.name}: seed {seed}'s {col} differ from returns.csv"
     return None
+
+
+def same_as_rev(run: Any, episodes: int, tree: Path) -> bool:
+    """Whether the code at ``tree`` (REV's) retrains seed 0's first ``episodes`` episodes of
+    ``run`` to what today's code gives (return and length, bit for bit)."""
+    import rlstudy
+    from rlstudy.config import config_to_dict
+
+    _, cfg = _first_episodes(run, episodes)
+    ours = rlstudy.train(cfg).returns
+    theirs = json.loads(_in_tree(tree, _RETRAIN, json.dumps(config_to_dict(cfg))))
+    return [ours["return"].tolist(), ours["length"].tolist()] == theirs
 
 
 def _environments(root: Path) -> dict[str, str]:
@@ -119,6 +162,8 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
     other = [k for k in _REVS if stored.get(k) != rev_inputs.get(k)]
     if other:
         return f"its {', '.join(other)} is not {rev}'s"
+    if stored.get("environment") == run.inputs.get("environment"):
+        return None  # today's digest of the pins its code imports: they have not moved
     text = envs.get(stored.get("environment", ""))
     alg = run.cfg.algorithm
     if text is None:
@@ -128,11 +173,40 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
     return None
 
 
+def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace,
+              problems: list[str]) -> list[str]:
+    """Verify the runs of ``todo`` (one per kind, or every one with ``args.every``); append
+    to ``problems`` what today's code changed; return the runs whose returns.csv this
+    machine reproduces with neither REV's code nor today's, which agree."""
+    kinds: dict[Any, Any] = {}
+    for run, _ in todo:
+        if not run.derived:
+            key = run.name if args.every else (run.cfg.algorithm, run.cfg.env, run.variant or "")
+            kinds.setdefault(key, run)
+    failed = []
+    for run in kinds.values():
+        problem = verify(run, args.episodes)
+        print(f"verify {run.name}: {problem or 'bit-identical'}", flush=True)
+        if problem:
+            failed.append((run, problem))
+    if not failed:
+        return []
+    here = []
+    with rev_tree(args.rev) as tree:
+        for run, problem in failed:
+            if same_as_rev(run, args.episodes, tree):
+                here.append(run.name)
+            else:
+                problems.append(problem)
+    return here
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--from", dest="rev", required=True, help="the revision of the old key")
     ap.add_argument("--profile", default="full")
     ap.add_argument("--verify", action="store_true", help="retrain a few episodes per kind")
+    ap.add_argument("--every", action="store_true", help="with --verify: every run, not a kind's")
     ap.add_argument("--episodes", type=int, default=15)
     ap.add_argument("--dry-run", action="store_true", help="check, write nothing")
     args = ap.parse_args(argv)
@@ -159,17 +233,11 @@ def main(argv: list[str] | None = None) -> int:
             refused.append(f"{run.name}: {problem}")
         else:
             todo.append((run, meta))
-    problems = []
+    problems: list[str] = []
     if args.verify:
-        kinds: dict[tuple[str, str, str], Any] = {}
-        for run, _ in todo:
-            if not run.derived:
-                kinds.setdefault((run.cfg.algorithm, run.cfg.env, run.variant or ""), run)
-        for run in kinds.values():
-            problem = verify(run, args.episodes)
-            print(f"verify {run.name}: {problem or 'bit-identical'}", flush=True)
-            if problem:
-                problems.append(problem)
+        for name in _verified(todo, args, problems):
+            print(f"elsewhere {name}: this machine retrains it alike with {args.rev}'s code "
+                  "and today's, both unlike its returns.csv (made on another machine); it moves")
     for line in refused:
         print("left stale:", line)
     if problems:
