@@ -73,3 +73,14 @@ def test_timing_summary_keeps_the_replica_apart(timed, tmp_path):
     steps = sum(int(pd.read_csv(tmp_path / f"dqn/cartpole/{n}/returns.csv")["length"].sum())
                 for n in ("a", "b"))
     assert summary.loc["Dueling DQN, CartPole-v1 (study)", "Env steps/s"] == f"{steps / 180:,.0f}"
+
+
+def test_the_machine_line_names_the_cpu_where_the_record_has_it():
+    from rlstudy.report.provenance import _machine
+
+    base = {"cpus": 2, "processor": "x86_64", "platform": "Linux"}
+    assert _machine(base) == "2 CPUs, x86_64, Linux"  # records made before the CPU was kept
+    assert _machine({**base, "cpu": "AMD EPYC", "vector": ["avx2"]}) == \
+        "2 CPUs, x86_64, Linux, AMD EPYC (avx2)"
+    assert _machine({**base, "cpu": "Old", "vector": []}) == "2 CPUs, x86_64, Linux, Old (no AVX2)"
+    assert _machine(None) is None

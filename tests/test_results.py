@@ -152,3 +152,20 @@ def test_git_commit_ignores_the_run_folders_a_sweep_rewrites(tmp_path):
     (tmp_path / "code.py").write_text("x = 2\n")
     assert git_commit(tmp_path).endswith("-dirty")
     assert git_commit(tmp_path / "lib").endswith("-dirty")  # asked from a subfolder (the package's)
+
+
+def test_cpu_facts_name_the_cpu_and_its_vector_extensions(tmp_path):
+    """Returns are bit-identical on one kind of CPU, not always across kinds: the record says
+    which kind made a run."""
+    from rlstudy.results import cpu_facts, provenance
+
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nmodel name\t: Some CPU\nflags\t\t: fpu sse2 avx2 fma\n\n"
+                    "processor\t: 1\nmodel name\t: Some CPU\nflags\t\t: fpu sse2 avx2 fma\n")
+    assert cpu_facts(info) == {"cpu": "Some CPU", "vector": ["avx2"]}
+    info.write_text("model name\t: Other\nflags\t: avx2 avx512f amx_tile amx_bf16\n")
+    assert cpu_facts(info)["vector"] == ["avx2", "avx512f", "amx_bf16", "amx_tile"]
+    assert cpu_facts(tmp_path / "none") == {}
+    machine = provenance()["machine"]
+    assert {"platform", "processor", "cpus"} <= set(machine)
+    assert ("cpu" in machine) == (cpu_facts() != {})

@@ -16,7 +16,8 @@ from typing import Any
 import pandas as pd
 
 __all__ = ["RunResult", "RETURN_COLUMNS", "save_run", "load_run", "is_done", "provenance",
-           "git_commit", "package_versions", "atomic_write_text", "load_evaluation"]
+           "cpu_facts", "VECTOR_FLAGS", "git_commit", "package_versions", "atomic_write_text",
+           "load_evaluation"]
 
 RETURN_COLUMNS = ["seed", "episode", "return", "length"]
 PACKAGES = ["rlstudy", "torch", "gymnasium", "numpy", "pandas", "matplotlib", "seaborn",
@@ -64,13 +65,33 @@ def package_versions() -> dict[str, str]:
     return out
 
 
+#: the vector extensions that decide how a float reduction or a libm call rounds here
+VECTOR_FLAGS = ("avx2", "avx512f", "avx512_bf16", "amx_bf16", "amx_tile")
+
+
+def cpu_facts(cpuinfo: str | Path = "/proc/cpuinfo") -> dict[str, Any]:
+    """{'cpu': model name, 'vector': the :data:`VECTOR_FLAGS` it has} from a Linux cpuinfo
+    file ({} where there is none): the same code and seed give the same returns on one kind
+    of CPU, not always across kinds (numpy's and torch's kernels follow the vector width)."""
+    try:
+        text = Path(cpuinfo).read_text()
+    except OSError:
+        return {}
+    fields: dict[str, str] = {}
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        fields.setdefault(key.strip(), value.strip())
+    flags = set(fields.get("flags", "").split())
+    return {"cpu": fields.get("model name", ""), "vector": [f for f in VECTOR_FLAGS if f in flags]}
+
+
 def provenance() -> dict[str, Any]:
     """Commit, versions, machine and time of day, for meta.json."""
     return {
         "git_commit": git_commit(Path(__file__).resolve().parent),
         "versions": package_versions(),
         "machine": {"platform": platform.platform(), "processor": platform.machine(),
-                    "cpus": os.cpu_count()},
+                    "cpus": os.cpu_count(), **cpu_facts()},
         "finished_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
     }
 

@@ -143,8 +143,12 @@ def timing_summary(store: RunStore) -> pd.DataFrame:
 
 
 def _machine(machine: dict[str, Any] | None) -> str | None:
-    """'2 CPUs, x86_64, Linux-6.18...' from a run's machine record."""
+    """'2 CPUs, x86_64, Linux-6.18..., AMD EPYC (avx2)' from a run's machine record (the
+    CPU and its vector extensions where the record has them)."""
     if not machine:
         return None
+    cpu = machine.get("cpu")
+    if cpu and "vector" in machine:
+        cpu = f"{cpu} ({', '.join(machine['vector']) or 'no AVX2'})"
     return ", ".join(str(x) for x in (f"{machine.get('cpus')} CPUs", machine.get("processor"),
-                                      machine.get("platform")) if x)
+                                      machine.get("platform"), cpu) if x)
