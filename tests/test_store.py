@@ -120,3 +120,20 @@ def test_a_run_s_matrix_and_its_stuck_seeds_are_made_once_and_read_only(store):
     dead = never_learned(store, run)
     assert dead is never_learned(store, run) and not dead.flags.writeable
     assert never_learned(store, run, window=10) is not dead  # another window, another fact
+
+
+def test_trained_runs_are_derived_once_and_handed_out_as_copies(runs_root, monkeypatch):
+    """part_of runs once per run and build; a caller that adds a column changes only its
+    copy."""
+    from rlstudy.report import store as S
+
+    fresh = R.load_runs(runs_root)
+    calls: list[str] = []
+    real = S.part_of
+    monkeypatch.setattr(S, "part_of", lambda store, i: calls.append(i) or real(store, i))
+    first = S.trained_runs(fresh)
+    first["part"] = "changed by a caller"
+    again = S.trained_runs(fresh)
+    assert len(calls) == len(first) > 0
+    assert (again["part"] != "changed by a caller").all()
+    assert list(again.index) == list(fresh.runs.index[fresh.runs["results_from"].isna()])

@@ -256,10 +256,14 @@ def part_of(store: RunStore, run_id: str) -> str:
 
 def trained_runs(store: RunStore) -> pd.DataFrame:
     """The runs that trained their own seeds (one that takes its seeds from a wider run is
-    timed there), with the part of the study each belongs to (:func:`part_of`) as ``part``."""
-    r = store.runs[store.runs["results_from"].isna()].copy()
-    r["part"] = [part_of(store, i) for i in r.index]
-    return r
+    timed there), with the part of the study each belongs to (:func:`part_of`) as ``part``:
+    a copy of the frame derived once per store (the caller may change it)."""
+    def derive(s: RunStore) -> pd.DataFrame:
+        r = s.runs[s.runs["results_from"].isna()].copy()
+        r["part"] = [part_of(s, i) for i in r.index]
+        return r
+
+    return store.derived("trained_runs", derive).copy()
 
 
 def table_runs(store: RunStore, table: int, series: str | None = None) -> pd.DataFrame:
