@@ -14,13 +14,16 @@ the key, code moved between modules). For every run of the profile it requires:
 5. a derived run's source hash to be its source's, as stored or as REV computes it;
 6. for one run per (algorithm, environment, variant) (every run with ``--every``), seed 0's
    first ``--episodes`` episodes retrained with today's code to equal the committed
-   returns.csv bit for bit (``--verify``). Where they do not, REV's code retrains the same
-   episodes: if it gives today's returns, the change moved no number (the committed file is
-   what another machine computed with the same code; the key never held the machine) and
-   the run moves, said as such; otherwise nothing is written;
+   returns.csv bit for bit (``--verify``; on the CPU, where every committed run trained).
+   Where they do not, and only with ``--accept-elsewhere``: if the run's record names
+   another machine than this one, its package versions are today's, and REV's code retrains
+   the same episodes to today's returns, the change moved no number here (the committed
+   file is what the other machine computed; the key never held the machine): the run moves
+   and its meta.json says so (``rehash``). Any other mismatch writes nothing;
 
 and only then rewrites ``inputs_hash`` and ``inputs`` in meta.json (atomically). A run that
-fails a check is listed and left alone (it stays stale and retrains).
+fails a check is listed and left alone (it stays stale and retrains), and so is a run
+derived from it.
 
     .venv/bin/python tools/rehash.py --from 2c175e2 --profile full --verify --episodes 15
 """
@@ -72,15 +75,17 @@ def rev_tree(rev: str) -> Iterator[Path]:
                        cwd=ROOT, check=True)
         try:
             yield tree
-        finally:
+        finally:  # never hide the first error; prune what a failed remove leaves
             subprocess.run(["git", "worktree", "remove", "--force", str(tree)], cwd=ROOT,
-                           check=True)
+                           check=False, capture_output=True)
+            subprocess.run(["git", "worktree", "prune"], cwd=ROOT, check=False)
 
 
 def _in_tree(tree: Path, code: str, *args: str) -> str:
-    """The last line ``code`` prints, run with ``tree``'s library."""
+    """The last line ``code`` prints, run with ``tree``'s library (on the CPU)."""
     out = subprocess.run([sys.executable, "-c", code, *args], cwd=tree,
-                         env={"PYTHONPATH": str(tree / "lib"), "PATH": "/usr/bin:/bin"},
+                         env={"PYTHONPATH": str(tree / "lib"), "PATH": "/usr/bin:/bin",
+                              "CUDA_VISIBLE_DEVICES": ""},
                          check=True, capture_output=True, text=True).stdout
     return out.strip().splitlines()[-1]
 
@@ -92,11 +97,13 @@ def old_hashes(rev: str, profile: str) -> dict[str, Any]:
 
 
 def _first_episodes(run: Any, episodes: int) -> Any:
-    """(seed, config) of seed 0's first ``episodes`` episodes of ``run``, no evaluation."""
+    """(seed, config) of seed 0's first ``episodes`` episodes of ``run``, no evaluation, on the
+    CPU (a GPU would not run the CPU's acting path)."""
     from rlstudy.config import with_overrides
 
     seed = run.cfg.seeds[0]
-    return seed, with_overrides(run.cfg, episodes=episodes, seeds=[seed], eval_episodes=0)
+    return seed, with_overrides(run.cfg, episodes=episodes, seeds=[seed], eval_episodes=0,
+                                device="cpu")
 
 
 def verify(run: Any, episodes: int) -> str | None:
@@ -149,6 +156,8 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
     stored = meta.get("inputs") or {}
     if sha(canonical(stored)) != meta.get("inputs_hash"):
         return "meta.json's inputs do not give its inputs_hash"
+    if meta.get("device", "cpu") != "cpu":
+        return f"trained on {meta['device']}; --verify retrains on the CPU"
     moved = [k for k in _SAME if stored.get(k) != run.inputs.get(k)]
     if moved:
         return f"its {', '.join(moved)} changed; it must retrain"
@@ -176,8 +185,9 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
 def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace,
               problems: list[str]) -> list[str]:
     """Verify the runs of ``todo`` (one per kind, or every one with ``args.every``); append
-    to ``problems`` what today's code changed; return the runs whose returns.csv this
-    machine reproduces with neither REV's code nor today's, which agree."""
+    to ``problems`` every mismatch but those ``--accept-elsewhere`` explains: a run made on
+    another machine (:func:`_made_elsewhere`) that REV's code and today's retrain alike
+    here. Return those runs (they move)."""
     kinds: dict[Any, Any] = {}
     for run, _ in todo:
         if not run.derived:
@@ -191,14 +201,25 @@ def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace,
             failed.append((run, problem))
     if not failed:
         return []
-    here = []
+    elsewhere = [(r, p) for r, p in failed if args.accept_elsewhere and _made_elsewhere(r)]
+    problems += [p for r, p in failed if (r, p) not in elsewhere]
+    if problems or not elsewhere:
+        return []
     with rev_tree(args.rev) as tree:
-        for run, problem in failed:
-            if same_as_rev(run, args.episodes, tree):
-                here.append(run.name)
-            else:
-                problems.append(problem)
-    return here
+        moved = [r.name for r, _ in elsewhere if same_as_rev(r, args.episodes, tree)]
+    problems += [p for r, p in elsewhere if r.name not in moved]
+    return moved
+
+
+def _made_elsewhere(run: Any) -> bool:
+    """Whether ``run``'s meta.json names another machine than this one and today's package
+    versions (so that only the machine can explain its returns differing here)."""
+    from rlstudy.results import package_versions, provenance
+
+    meta = json.loads((run.out_dir / "meta.json").read_text())
+    here = provenance()["machine"]
+    return (meta.get("machine", {}).get("platform") != here["platform"]
+            and meta.get("versions") == package_versions())
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -206,7 +227,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--from", dest="rev", required=True, help="the revision of the old key")
     ap.add_argument("--profile", default="full")
     ap.add_argument("--verify", action="store_true", help="retrain a few episodes per kind")
-    ap.add_argument("--every", action="store_true", help="with --verify: every run, not a kind's")
+    ap.add_argument("--every", action="store_true",
+                    help="with --verify: every trained run, not one per kind (a derived run "
+                         "is its source's)")
+    ap.add_argument("--accept-elsewhere", action="store_true",
+                    help="with --verify: move a run made on another machine whose returns "
+                         "this one retrains alike with REV's code and today's")
     ap.add_argument("--episodes", type=int, default=15)
     ap.add_argument("--dry-run", action="store_true", help="check, write nothing")
     args = ap.parse_args(argv)
@@ -233,19 +259,31 @@ def main(argv: list[str] | None = None) -> int:
             refused.append(f"{run.name}: {problem}")
         else:
             todo.append((run, meta))
+    stale = {line.split(": ", 1)[0] for line in refused}
+    for run, meta in list(todo):  # a run derived from one that stays stale stays stale
+        if run.derived and run.source is not None and run.source.name in stale:
+            todo.remove((run, meta))
+            refused.append(f"{run.name}: its source run {run.source.name} stays stale")
     problems: list[str] = []
+    elsewhere: list[str] = []
     if args.verify:
-        for name in _verified(todo, args, problems):
-            print(f"elsewhere {name}: this machine retrains it alike with {args.rev}'s code "
-                  "and today's, both unlike its returns.csv (made on another machine); it moves")
+        elsewhere = _verified(todo, args, problems)
+        for name in elsewhere:
+            print(f"elsewhere {name}: made on another machine; this one retrains it alike with "
+                  f"{args.rev}'s code and today's, both unlike its returns.csv; it moves")
     for line in refused:
         print("left stale:", line)
     if problems:
         print(f"rehash: {len(problems)} runs retrain differently; nothing written")
         return 1
     if not args.dry_run:
+        from rlstudy.results import provenance
+
         for run, meta in todo:
             meta["inputs_hash"], meta["inputs"] = run.inputs_hash, run.inputs
+            if run.name in elsewhere:
+                meta["rehash"] = {"from": args.rev, "returns_made_elsewhere": True,
+                                  "reproduced_with_both_codes_on": provenance()["machine"]}
             atomic_write_text(run.out_dir / "meta.json",
                               json.dumps(meta, indent=2, sort_keys=True) + "\n")
     print(f"rehash: {len(todo)} runs {'would move' if args.dry_run else 'moved'} to the new key, "
