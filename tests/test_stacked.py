@@ -301,6 +301,26 @@ def test_numpy_acting_values_match_the_stack_forward(aggregation):
                                    rtol=1e-5, atol=1e-6)
 
 
+def test_numpy_acting_values_follow_the_weights_after_adam_steps():
+    """act_values keeps numpy views of the weights: after gradient steps (Adam, a padded
+    parameter included) they still give the stack's Q, not the first weights'."""
+    from rlstudy.stacked import make_adam
+
+    stack = DuelingStack.from_networks(duelings("mean"), CPU)
+    obs = obs_stack()[:, 0]
+    before = stack.act_values(obs.numpy()).copy()
+    adam = make_adam(stack.parameters(), 1e-2)
+    x, action, target = td_batch(1)
+    for _ in range(3):
+        stack.td_gradients(x, action, target)
+        adam.step()
+    q = stack.act_values(obs.numpy())
+    assert not np.array_equal(q, before)
+    with torch.no_grad():
+        np.testing.assert_allclose(q, stack.forward(obs.unsqueeze(1))[:, 0].numpy(),
+                                   rtol=1e-5, atol=1e-6)
+
+
 @pytest.mark.parametrize("n_actions", [2, 3, 5])
 @pytest.mark.parametrize("aggregation", ["mean", "max"])
 @pytest.mark.parametrize("scope", ["state", "batch"])

@@ -386,8 +386,9 @@ def _solved_sentence(store: RunStore, g: Group) -> str:
 
 
 def _group_key(kind: str, g: Group) -> str:
-    """The cache key of a group's fact: its kind and its runs."""
-    return f"ablation_{kind}:" + ":".join(v.run for v in g.variants)
+    """The cache key of a group's fact: its kind and the whole group (runs, labels, the
+    published row), so that two groups differing in anything never share a fact."""
+    return f"ablation_{kind}:{g!r}"
 
 
 @dataclass(frozen=True)
