@@ -26,6 +26,7 @@ fails a check is listed and left alone (it stays stale and retrains), and so is 
 derived from it.
 
     .venv/bin/python tools/rehash.py --from 2c175e2 --profile full --verify --episodes 15
+    .venv/bin/python tools/rehash.py --from 54a9018 --verify --every --accept-elsewhere
 """
 
 from __future__ import annotations
