@@ -2,12 +2,16 @@
 opposite verdict; thin data, inconclusive with what it would need; Holm over the list."""
 
 import math
+from dataclasses import replace as _replace
 
 import numpy as np
 import pytest
 
 from rlstudy.report import claims as C
+from rlstudy.report import claims_words as W
 from rlstudy.report import plan
+from rlstudy.report.plan import Result
+from rlstudy.report.text import fmt_regret
 
 RNG = np.random.default_rng(0)
 LOW, HIGH = np.array([100.0, 110, 90, 105, 95]), np.array([200.0, 210, 190, 205, 195])
@@ -163,3 +167,90 @@ def test_the_checks_use_timings_of_the_runs_as_they_are_only(tmp_path):
     write_timings(_timings(cid, runs, 1.3, ("old", "old")), R.timings_path(root), {})
     stale = {c.id: c for c in check_claims(R.load_runs(root))}[cid]
     assert stale.result.test == "none"
+
+
+# The words: each builder computes its facts, then a function of claims_words words them
+# from those facts alone (a hand-made Result here, no arrays): the same facts give the same
+# words, changed numbers change them.
+R = Result("difference of mean regret", "Welch t-test, TOST ±10%", -2000.0, -3000.0, -1000.0,
+           0.01, "confirmed", 5, 5, numbers={"mean a": 1000.0, "mean b": 3000.0})
+
+
+def _same_and_changed(words, r: Result, changed: Result):
+    """The words read twice from one Result agree; from a changed one they differ."""
+    assert words(r) == words(r) and isinstance(words(r), W.Words)
+    assert words(changed) != words(r)
+    return words(r)
+
+
+def test_values_words_read_only_the_result():
+    w = _same_and_changed(lambda r: W.values_words(r, ("a", "b"), "regret", str, None), R,
+                          _replace(R, numbers={"mean a": 1500.0, "mean b": 3000.0}))
+    assert w.sentence == ("a 1000.0 vs b 3000.0 mean regret (5 vs 5 seeds, Welch t-test, "
+                          "TOST ±10%): a lower.")
+    assert w.estimate.endswith("(a − b)")
+    learned = W.Learned(W.Share(5, 5, 0.57, 1.0), W.Share(4, 5, 0.38, 0.96), 1.0)
+    mixed = W.values_words(_replace(R, outcome="refuted"), ("a", "b"), "regret", str, learned)
+    assert "b lower; seeds that learn: a 5 of 5 [0.57, 1.00], b 4 of 5 [0.38, 0.96]" in \
+        mixed.sentence and "Fisher p" in mixed.sentence
+
+
+def test_spread_and_contrast_words_read_only_the_result():
+    r = _replace(R, estimate=0.5, p=0.2)
+    w = _same_and_changed(lambda x: W.spread_words(x, ("a", "b")), r, _replace(r, estimate=0.7))
+    assert "a / b = 0.50 (5 vs 5 seeds" in w.sentence and w.estimate == "0.50 (ratio)"
+    c = _replace(R, estimate=0.8, low=0.7, high=0.9)
+    w = _same_and_changed(lambda x: W.contrast_words(x, ("a", "b"), "it depends on lr"), c,
+                          _replace(c, high=0.95))
+    assert w.sentence.endswith("; it depends on lr.") and w.estimate.endswith("(ratio)")
+
+
+def test_sooner_and_time_words_read_only_the_result():
+    s = _replace(R, numbers={"median a": 40.0, "median b": math.nan})
+    reached = (W.Share(10, 10), W.Share(6, 10))
+    w = _same_and_changed(lambda x: W.sooner_words(x, ("a", "b"), 195.0, 20, reached), s,
+                          _replace(s, numbers={"median a": 41.0, "median b": math.nan}))
+    assert "a 40, b not reached by half" in w.sentence and "6 of 10" in w.sentence
+    assert w.estimate == "a 40 vs b not reached by half"
+    t = _replace(R, estimate=210.0, low=190.0, high=300.0, clipped=True,
+                 numbers={"low edge": 150.0, "high edge": 250.0})
+    w = _same_and_changed(lambda x: W.time_words(x, "a", -100.0, 20, 200.0, W.Share(4, 10)),
+                          t, _replace(t, clipped=False))
+    assert "4 of 10 seeds reach it" in w.sentence and "is 150–250; †" in w.sentence
+    assert "†" in w.estimate
+
+
+def test_about_and_solved_words_read_only_their_parts():
+    part = _replace(R, estimate=250.0, low=240.0, high=260.0)
+    w = _same_and_changed(lambda x: W.about_words({"a": x}, "return", str, 250.0,
+                                                  (187.5, 312.5)), part,
+                          _replace(part, estimate=255.0))
+    assert w.sentence.startswith("Mean return: a ") and w.estimate in w.sentence
+    cleared = _replace(part, estimate=0.8, low=0.5, high=0.9, numbers={"cleared": 8}, n_a=10)
+    w = _same_and_changed(lambda x: W.solved_words({"a": x, "b": part}, 195.0, str), cleared,
+                          _replace(cleared, numbers={"cleared": 7}))
+    assert "a 8 of 10 seeds clear it [0.50, 0.90]; b mean" in w.sentence
+
+
+def test_wall_time_smoother_missing_and_untestable_words():
+    r = _replace(R, estimate=1.3, low=1.2, high=1.4)
+    t = W.Timings(6, 40, 5, 0.2, (10.0, 9.8, 10.2), (13.0, 12.7, 13.3), (0.91, 1.1), 1.5)
+    w = _same_and_changed(lambda x: W.wall_time_words(x, t, ("without", "with"), "longer"), r,
+                          _replace(r, estimate=1.25))
+    assert "6 alternating repeats of the first 40 episodes, all 5 seeds" in w.sentence
+    assert "1.50× the seed-steps" in w.sentence and w.estimate.startswith("with / without")
+    assert W.wall_time_words(r, _replace(t, steps=2.0), ("a", "b"), "same") != \
+        W.wall_time_words(r, t, ("a", "b"), "same")
+    parts = (W.Smoothness("a", 1.5, 20, 5, 2.0, 3.0),)
+    assert W.smoother_words(parts) == W.smoother_words(parts)
+    assert W.smoother_words(parts).estimate == "a: 1.50 with 20 seeds, 5-seed means 2.00–3.00"
+    assert W.missing_words("x.yaml").sentence == "Cannot be checked: x.yaml."
+    assert W.untestable_words("why").sentence == "Not testable from these runs: why."
+
+
+def test_each_builder_says_what_its_words_say():
+    c = C.values_claim("x/y", "s", "t", LOW, HIGH, (ALL, ALL), ("a", "b"), ())
+    w = W.values_words(c.result, ("a", "b"), "regret", fmt_regret, None)
+    assert (c.sentence, c.estimate) == (w.sentence, w.estimate)
+    s = C.spread_claim("x/y", "s", "t", LOW, HIGH, ("a", "b"), "lower", ())
+    assert s.sentence == W.spread_words(s.result, ("a", "b")).sentence

@@ -7,14 +7,14 @@ report as data: citation, tables, figures, sections, defects, inferences), ``tex
 formats), ``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes'
 reading, for the claims and the ablations alike), ``store`` (finding and loading runs),
 ``tables``, ``failures`` (the seeds that never learn), ``solved`` (is each figure's run
-solved), ``provenance``, ``claims`` (the checks), ``method``, ``checks`` (which runs each
-claim reads), ``figures``, ``ablation_plan`` (which runs each ablation compares),
-``numbering`` (our tables' and figures' numbers, by reference), ``ablations``, ``explain``
-(what explains the original's numbers), ``findings`` (claims.csv and rows.csv),
-``diagnosis`` (why seeds never learn), ``facts`` (the headline facts, computed once),
-``summary`` (the first page: the facts in words), ``conclusions`` (discussion and
-limitations), ``html`` (fragments), ``page`` (the CSS), ``build`` (papermill -> nbconvert ->
-WeasyPrint). Which run belongs
+solved), ``provenance``, ``claims_words`` (the checks' sentences, read from their
+facts), ``claims`` (the checks), ``method``, ``checks`` (which runs each claim reads),
+``figures``, ``ablation_plan`` (which runs each ablation compares), ``numbering`` (our
+tables' and figures' numbers, by reference), ``ablations``, ``explain`` (what explains the
+original's numbers), ``findings`` (claims.csv and rows.csv), ``diagnosis`` (why seeds never
+learn), ``facts`` (the headline facts, computed once), ``summary`` (the first page: the
+facts in words), ``conclusions`` (discussion and limitations), ``html`` (fragments),
+``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs
 where comes from each run's meta.json config: ``table`` and ``row`` place it in one of
 Tables 1-8, ``figure`` in one of Figures 2-6. No agent and no torch here. This file
 only re-exports.

@@ -1,7 +1,9 @@
 """Claims: each check of :mod:`rlstudy.report.checks` takes plain numbers (per-seed values
 [S], censored first-reaching times [S], per-seed log values of table rows [N]) and returns a
 :class:`Claim`: the original's statement, what its own tables say, the analysis plan's
-:class:`~rlstudy.report.plan.Result` (computed once) and one sentence read from it. The
+:class:`~rlstudy.report.plan.Result` (computed once) and one sentence read from it. Each
+builder computes its facts (the Result and the counts its sentence names), words them with
+:mod:`rlstudy.report.claims_words` (which computes nothing) and builds the Claim. The
 verdict rule, the tests and Holm's adjustment are :mod:`rlstudy.report.plan`'s; which claim
 reads which runs is :mod:`rlstudy.report.checks`'s.
 """
@@ -18,8 +20,27 @@ import pandas as pd
 
 from rlstudy.metrics import first_solved_episode
 from rlstudy.report import plan
+from rlstudy.report.claims_words import (
+    Learned,
+    Share,
+    Smoothness,
+    Timings,
+    Words,
+    about_words,
+    contrast_words,
+    estimate_text,
+    missing_words,
+    smoother_words,
+    solved_words,
+    sooner_words,
+    spread_words,
+    time_words,
+    untestable_words,
+    values_words,
+    wall_time_words,
+)
 from rlstudy.report.plan import Kind, Outcome, Result
-from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, interval_text
+from rlstudy.report.text import fmt_p, fmt_regret
 from rlstudy.stats import Interval, fisher_p, probability_of_improvement, wilson
 
 __all__ = ["Claim", "Fmt", "missing_claim", "values_claim", "spread_claim", "sooner_claim",
@@ -72,17 +93,16 @@ class Claim:
         return plan.with_reason(self.result, self.verdict, self.p_holm)
 
 
-def _claim(cid: str, section: str, text: str, r: Result, sentence: str, runs: Sequence[str],
-           estimate: str, original: str, **extra: Any) -> Claim:
-    return Claim(cid, section, text, r, sentence, tuple(runs), estimate, original,
+def _claim(cid: str, section: str, text: str, r: Result, words: Words, runs: Sequence[str],
+           original: str, **extra: Any) -> Claim:
+    return Claim(cid, section, text, r, words.sentence, tuple(runs), words.estimate, original,
                  verdict=r.outcome, **extra)
 
 
 def missing_claim(cid: str, section: str, text: str, what: str, original: str = "–") -> Claim:
     """A claim whose runs are missing: inconclusive, awaiting its runs."""
     r = plan.no_test("–", "–", "inconclusive", f"awaiting its runs: {what}", (0, 0))
-    return _claim(cid, section, text, r, f"Cannot be checked: {what}.", (), "–", original,
-                  awaiting=what)
+    return _claim(cid, section, text, r, missing_words(what), (), original, awaiting=what)
 
 
 def untestable_claim(cid: str, section: str, text: str, why: str, runs: Sequence[str],
@@ -90,8 +110,23 @@ def untestable_claim(cid: str, section: str, text: str, why: str, runs: Sequence
     """A claim these runs cannot test (e.g. wall time taken on a shared machine)."""
     r = plan.no_test("–", "none", "inconclusive", f"not testable from these runs: {why}",
                      (0, 0))
-    return _claim(cid, section, text, r, f"Not testable from these runs: {why}.", runs, "–",
-                  original)
+    return _claim(cid, section, text, r, untestable_words(why), runs, original)
+
+
+def _wall_time_facts(times: pd.DataFrame, claim: Literal["longer", "same"],
+                     steps: tuple[float, float]) -> tuple[Result, Timings]:
+    """The wall-time test of b against a and the timings its sentence names."""
+    side = {k: g.sort_values("repeat") for k, g in times.groupby("side")}
+    a, b = side["a"]["wall_s"].to_numpy(float), side["b"]["wall_s"].to_numpy(float)
+    r = plan.wall_time(a, b, claim)
+    first = side["a"].iloc[0]
+
+    def spread(x: np.ndarray) -> tuple[float, float, float]:
+        return float(np.median(x)), float(x.min()), float(x.max())
+
+    return r, Timings(a.size, int(first["episodes"]), int(first["n_seeds"]),
+                      float(times["load_before"].max()), spread(a), spread(b),
+                      (1 / (1 + plan.NEGLIGIBLE), 1 + plan.NEGLIGIBLE), steps[1] / steps[0])
 
 
 def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
@@ -102,23 +137,8 @@ def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
     from their isolated timings (:mod:`rlstudy.timing`'s frame, this claim's rows: side,
     repeat, wall_s, episodes, n_seeds, load_before); ``steps``: the whole runs' seed-steps,
     for context."""
-    side = {k: g.sort_values("repeat") for k, g in times.groupby("side")}
-    a, b = side["a"]["wall_s"].to_numpy(float), side["b"]["wall_s"].to_numpy(float)
-    r = plan.wall_time(a, b, claim)
-    band = f"{1 / (1 + plan.NEGLIGIBLE):.2f}–{1 + plan.NEGLIGIBLE:.2f}"
-    first = side["a"].iloc[0]
-    load = float(times["load_before"].max())
-    ratio = estimate_text(r, lambda x: f"{x:.2f}")
-    sentence = (f"Timed alone, one run at a time ({a.size} alternating repeats of the first "
-                f"{int(first['episodes'])} episodes, all {int(first['n_seeds'])} seeds; the "
-                f"load average before each at most {load:.1f}, the timing itself about 1 of it"
-                f"): {labels[0]} {np.median(a):.1f} s "
-                f"(median; {a.min():.1f}–{a.max():.1f}), {labels[1]} {np.median(b):.1f} s "
-                f"({b.min():.1f}–{b.max():.1f}); {labels[1]} / {labels[0]} {ratio} "
-                + (f"('about the same': {band})" if claim == "same" else
-                   f"({band} counts as negligible)") + ". The whole runs took "
-                f"{steps[1] / steps[0]:.2f}× the seed-steps.")
-    return _claim(cid, section, text, r, sentence, runs, f"{labels[1]} / {labels[0]} {ratio}",
+    r, timings = _wall_time_facts(times, claim, steps)
+    return _claim(cid, section, text, r, wall_time_words(r, timings, labels, claim), runs,
                   original)
 
 
@@ -127,24 +147,21 @@ def timed_alone(claims: Sequence[Claim]) -> bool:
     return any(c.id.endswith("/wall-time") and c.result.unit == "repeats" for c in claims)
 
 
-def estimate_text(r: Result, fmt: Fmt) -> str:
-    """'12.3k [4.5k, 20.1k]', a point alone without an interval, '†' on a clipped one."""
-    if not math.isfinite(r.estimate) and not math.isfinite(r.low):
-        return "–"
-    if not (math.isfinite(r.low) and math.isfinite(r.high)):
-        return fmt(r.estimate) if math.isfinite(r.estimate) else "–"
-    return (f"{fmt(r.estimate)} [{fmt(r.low)}, {fmt(r.high)}]" if not math.isfinite(r.estimate)
-            else interval_text(Interval(r.estimate, r.low, r.high), fmt)) + \
-        (" †" if r.clipped else "")
-
-
-def _learned_text(label_a: str, la: np.ndarray, label_b: str, lb: np.ndarray) -> str:
-    """'seeds that learn: a 15 of 20 [0.53, 0.89], b 16 of 20 [...], Fisher p 1.0'."""
+def _learned(la: np.ndarray, lb: np.ndarray) -> Learned:
+    """The seeds that learn on each side, with Wilson's intervals and Fisher's p."""
     ka, kb = int(la.sum()), int(lb.sum())
     wa, wb = wilson(ka, la.size), wilson(kb, lb.size)
-    return (f"seeds that learn: {label_a} {ka} of {la.size} [{wa.low:.2f}, {wa.high:.2f}], "
-            f"{label_b} {kb} of {lb.size} [{wb.low:.2f}, {wb.high:.2f}], Fisher p "
-            f"{fmt_p(fisher_p(ka, la.size, kb, lb.size))}")
+    return Learned(Share(ka, la.size, wa.low, wa.high), Share(kb, lb.size, wb.low, wb.high),
+                   fisher_p(ka, la.size, kb, lb.size))
+
+
+def _values_facts(a: np.ndarray, b: np.ndarray, learned: tuple[np.ndarray, np.ndarray],
+                  what: str) -> tuple[Result, Learned | None]:
+    """The test of 'a lower than b' and, on a mixture, the seeds that learn."""
+    la, lb = (np.asarray(x, bool) for x in learned)
+    mixture = not (la.all() and lb.all())
+    r = plan.lower(a, b, mixture, what)
+    return r, _learned(la, lb) if mixture else None
 
 
 def values_claim(cid: str, section: str, text: str, a: np.ndarray, b: np.ndarray,
@@ -153,19 +170,11 @@ def values_claim(cid: str, section: str, text: str, a: np.ndarray, b: np.ndarray
                  original: str = "–") -> Claim:
     """Claim 'a has lower ``what`` than b': per-seed values a[S_a], b[S_b]; learned: which
     seeds learn, per side ([S] bool; a seed that never learns makes the side a mixture)."""
-    la, lb = (np.asarray(x, bool) for x in learned)
-    mixture = not (la.all() and lb.all())
-    r = plan.lower(a, b, mixture, what)
-    (na, nb), (ma, mb) = labels, (r.numbers["mean a"], r.numbers["mean b"])
-    said = {"confirmed": f"{na} lower", "refuted": f"{nb} lower",
-            "equivalent": "no difference beyond ±10%", "inconclusive": "undecided"}[r.outcome]
-    sentence = (f"{na} {fmt(ma)} vs {nb} {fmt(mb)} mean {what} ({r.n_a} vs {r.n_b} seeds, "
-                f"{r.test}): {said}")
-    sentence += f"; {_learned_text(na, la, nb, lb)}." if mixture else "."
-    scale = abs(mb) or 1.0
+    r, shares = _values_facts(a, b, learned, what)
+    words = values_words(r, labels, what, fmt, shares)
+    scale = abs(r.numbers["mean b"]) or 1.0
     effect = Interval(-r.estimate / scale, -r.high / scale, -r.low / scale)
-    return _claim(cid, section, text, r, sentence, runs,
-                  f"{estimate_text(r, fmt)} ({na} − {nb})", original,
+    return _claim(cid, section, text, r, words, runs, original,
                   poi=probability_of_improvement(a, b), effect=effect)
 
 
@@ -175,11 +184,8 @@ def spread_claim(cid: str, section: str, text: str, a: np.ndarray, b: np.ndarray
     """Claim 'a varies less than b' (``claim`` "lower") or 'about equally' ("same"),
     per-seed regrets a[S_a], b[S_b]; Brown–Forsythe."""
     r = plan.spread(a, b, "lower" if claim == "lower" else "same")
-    sentence = (f"Spread of the per-seed regret (mean absolute deviation from the median) "
-                f"{labels[0]} / {labels[1]} = {r.estimate:.2f} ({r.n_a} vs {r.n_b} seeds, "
-                f"Brown–Forsythe p {fmt_p(r.p)}).")
     effect = Interval(1 - r.estimate, math.nan, math.nan) if claim == "lower" else None
-    return _claim(cid, section, text, r, sentence, runs, f"{r.estimate:.2f} (ratio)", original,
+    return _claim(cid, section, text, r, spread_words(r, labels), runs, original,
                   effect=effect)
 
 
@@ -205,24 +211,24 @@ def converged_at(matrix: np.ndarray, span: float, window: int = 100) -> np.ndarr
                      for row in m])
 
 
+def _sooner_facts(mat_a: np.ndarray, mat_b: np.ndarray, threshold: float, window: int
+                  ) -> tuple[Result, tuple[Share, Share]]:
+    """The log-rank test of 'a reaches ``threshold`` sooner' and the seeds that reach it."""
+    (ta, ra), (tb, rb) = first_reaching(mat_a, threshold, window), \
+        first_reaching(mat_b, threshold, window)
+    horizon = float(min(np.shape(mat_a)[1], np.shape(mat_b)[1]))
+    r = plan.sooner(ta, ra, tb, rb, horizon)
+    return r, (Share(int(ra.sum()), ra.size), Share(int(rb.sum()), rb.size))
+
+
 def sooner_claim(cid: str, section: str, text: str, mat_a: np.ndarray, mat_b: np.ndarray,
                  labels: tuple[str, str], threshold: float, window: int, runs: Sequence[str],
                  original: str = "–") -> Claim:
     """Claim 'a converges sooner than b': first episode of a trailing ``window``-episode
     mean return at ``threshold``, censored at the run's length; log-rank. mat_*: [S, E]."""
-    (ta, ra), (tb, rb) = first_reaching(mat_a, threshold, window), \
-        first_reaching(mat_b, threshold, window)
-    horizon = float(min(np.shape(mat_a)[1], np.shape(mat_b)[1]))
-    r = plan.sooner(ta, ra, tb, rb, horizon)
-    med = [("not reached by half" if not math.isfinite(r.numbers[k]) else
-            f"{r.numbers[k]:,.0f}") for k in ("median a", "median b")]
-    sentence = (f"Median first episode with a {window}-episode mean ≥ {fmt_bar(threshold)} "
-                f"(Kaplan–Meier): {labels[0]} {med[0]}, {labels[1]} {med[1]}; seeds that "
-                f"reach it: {int(ra.sum())} of {ra.size} and {int(rb.sum())} of {rb.size} "
-                f"(log-rank p {fmt_p(r.p)}); episodes count from 0, so the earliest possible "
-                f"is {window - 1}, the first with {window} episodes behind it.")
-    return _claim(cid, section, text, r, sentence, runs,
-                  f"{labels[0]} {med[0]} vs {labels[1]} {med[1]}", original)
+    r, reached = _sooner_facts(mat_a, mat_b, threshold, window)
+    return _claim(cid, section, text, r, sooner_words(r, labels, threshold, window, reached),
+                  runs, original)
 
 
 def both(parts: Sequence[Result]) -> Result:
@@ -249,20 +255,30 @@ def both(parts: Sequence[Result]) -> Result:
     return replace(weakest, p=p, outcome=out, reason=reason or weakest.reason)
 
 
-def _parts_text(parts: Mapping[str, Result], fmt: Fmt) -> str:
-    return "; ".join(f"{k} {estimate_text(r, fmt)}" for k, r in parts.items())
+def _about_facts(values: Mapping[str, np.ndarray], target: float,
+                 limits: tuple[float, float] | None
+                 ) -> tuple[Result, dict[str, Result], tuple[float, float]]:
+    """Each group's TOST about ``target``, their intersection and the band of 'about'."""
+    parts = {k: plan.about_mean(v, target, limits) for k, v in values.items()}
+    lo, hi = sorted((target * (1 - plan.ABOUT), target * (1 + plan.ABOUT)))
+    return both(list(parts.values())), parts, (lo, hi)
 
 
 def about_claim(cid: str, section: str, text: str, values: Mapping[str, np.ndarray],
                 target: float, what: str, fmt: Fmt, runs: Sequence[str], original: str = "–",
                 limits: tuple[float, float] | None = None) -> Claim:
     """Claim 'each group's mean is about ``target``' (±25%; label -> values[S])."""
-    parts = {k: plan.about_mean(v, target, limits) for k, v in values.items()}
-    r = both(list(parts.values()))
-    lo, hi = sorted((target * (1 - plan.ABOUT), target * (1 + plan.ABOUT)))
-    sentence = (f"Mean {what}: {_parts_text(parts, fmt)}; 'about {fmt_bar(target)}' is "
-                f"{fmt_bar(lo)}–{fmt_bar(hi)} (TOST).")
-    return _claim(cid, section, text, r, sentence, runs, _parts_text(parts, fmt), original)
+    r, parts, band = _about_facts(values, target, limits)
+    return _claim(cid, section, text, r, about_words(parts, what, fmt, target, band), runs,
+                  original)
+
+
+def _time_facts(mat: np.ndarray, threshold: float, window: int, target: float
+                ) -> tuple[Result, Share]:
+    """The Kaplan–Meier median's check against ``target`` and the seeds that reach it."""
+    t, reached = first_reaching(mat, threshold, window)
+    r = plan.about_time(t, reached, target, float(np.shape(mat)[1]))
+    return r, Share(int(reached.sum()), reached.size)
 
 
 def time_claim(cid: str, section: str, text: str, mat: np.ndarray, label: str,
@@ -270,21 +286,18 @@ def time_claim(cid: str, section: str, text: str, mat: np.ndarray, label: str,
                original: str = "–") -> Claim:
     """Claim 'reaches ``threshold`` by about episode ``target``': the Kaplan–Meier median
     of the first episode of a trailing ``window``-episode mean there. mat: [S, E]."""
-    t, reached = first_reaching(mat, threshold, window)
-    r = plan.about_time(t, reached, target, float(np.shape(mat)[1]))
-    lo, hi = r.numbers["low edge"], r.numbers["high edge"]
-    sentence = (f"Median first episode with a {window}-episode mean ≥ {fmt_bar(threshold)} "
-                f"(Kaplan–Meier, {int(reached.sum())} of {reached.size} seeds reach it): "
-                f"{label} {estimate_text(r, _episodes)}; 'about {target:.0f}' is "
-                f"{lo:.0f}–{hi:.0f}" + ("; † the interval's upper end lies past the run"
-                                        if r.clipped else "")
-                + f"; the earliest possible is episode {window - 1} (counted from 0).")
-    return _claim(cid, section, text, r, sentence, runs,
-                  f"{label} {estimate_text(r, _episodes)}", original)
+    r, reached = _time_facts(mat, threshold, window, target)
+    return _claim(cid, section, text, r,
+                  time_words(r, label, threshold, window, target, reached), runs, original)
 
 
-def _episodes(x: float) -> str:
-    return f"{x:,.0f}" if math.isfinite(x) else "past the run"
+def _solved_facts(finals: Mapping[str, np.ndarray], learned: Mapping[str, np.ndarray],
+                  bar: float, limits: tuple[float, float] | None
+                  ) -> tuple[Result, dict[str, Result]]:
+    """Each group's check against ``bar`` and their intersection."""
+    parts = {k: plan.above(v, bar, not np.asarray(learned[k], bool).all(), limits)
+             for k, v in finals.items()}
+    return both(list(parts.values())), parts
 
 
 def solved_claim(cid: str, section: str, text: str, finals: Mapping[str, np.ndarray],
@@ -293,31 +306,17 @@ def solved_claim(cid: str, section: str, text: str, finals: Mapping[str, np.ndar
     """Claim 'every group solves the env': label -> per-seed last-100 mean returns [S]; a
     group with a seed that never learns is judged on the fraction of its seeds that clear
     the bar (Wilson), else on its mean (t)."""
-    parts = {k: plan.above(v, bar, not np.asarray(learned[k], bool).all(), limits)
-             for k, v in finals.items()}
-    r = both(list(parts.values()))
-    said = "; ".join(
-        f"{k} {int(p.numbers['cleared'])} of {p.n_a} seeds clear it "
-        f"[{p.low:.2f}, {p.high:.2f}]" if "cleared" in p.numbers
-        else f"{k} mean {estimate_text(p, fmt)}" for k, p in parts.items())
-    sentence = f"Last-100 training mean against the bar {fmt_bar(bar)}: {said}."
-    return _claim(cid, section, text, r, sentence, runs, said, original)
+    r, parts = _solved_facts(finals, learned, bar, limits)
+    return _claim(cid, section, text, r, solved_words(parts, bar, fmt), runs, original)
 
 
 def contrast_claim(cid: str, section: str, text: str, r: Result, labels: tuple[str, str],
                    runs: Sequence[str], detail: str, original: str = "–") -> Claim:
     """Claim 'a lower than b across rows', from :func:`plan.ratio_contrast`; ``detail``:
     what the per-row or per-factor contrasts add (e.g. that the effect depends on a factor)."""
-    sentence = (f"{labels[0]} / {labels[1]} regret, ratio of geometric means over the rows: "
-                f"{estimate_text(r, _ratio)} (one regression, row as stratum, p "
-                f"{fmt_p(r.p)})" + (f"; {detail}" if detail else "") + ".")
     effect = Interval(1 - r.estimate, 1 - r.high, 1 - r.low)
-    return _claim(cid, section, text, r, sentence, runs, f"{estimate_text(r, _ratio)} (ratio)",
-                  original, effect=effect)
-
-
-def _ratio(x: float) -> str:
-    return f"{x:.2f}"
+    return _claim(cid, section, text, r, contrast_words(r, labels, detail), runs, original,
+                  effect=effect)
 
 
 def roughness(matrix: np.ndarray) -> float:
@@ -335,13 +334,10 @@ def _subset_roughness(matrix: np.ndarray, k: int, draws: int = MATRIX_DRAWS,
     return np.abs(np.diff(means, axis=-1)).mean(axis=-1)
 
 
-def smoother_with_more_seeds(cid: str, section: str, text: str, few: Mapping[str, np.ndarray],
-                             many: Mapping[str, np.ndarray], runs: Sequence[str],
-                             original: str = "–") -> Claim:
-    """Claim 'averaging over more seeds gives a smoother mean curve' (label -> [S, E]): per
-    label, the many-seed mean curve's roughness against the central 95% of its own k-seed
-    subsets' (k: the few-seed run's seeds); below it confirmed, above refuted. No p-value:
-    a comparison with the spread of its own subsets, not a test."""
+def _smoothness_facts(few: Mapping[str, np.ndarray], many: Mapping[str, np.ndarray]
+                      ) -> tuple[Result, tuple[Smoothness, ...]] | None:
+    """Per label, the many-seed curve's roughness against its few-seed subsets' and the
+    outcome over the labels; None without a label that has both runs."""
     outs: list[Outcome] = []
     parts = []
     for k in [k for k in few if k in many]:
@@ -351,17 +347,28 @@ def smoother_with_more_seeds(cid: str, section: str, text: str, few: Mapping[str
         low, high = np.quantile(_subset_roughness(m, f.shape[0]), [0.025, 0.975])
         rm = roughness(m)
         outs.append("confirmed" if rm < low else "refuted" if rm > high else "inconclusive")
-        parts.append(f"{k}: {rm:.2f} with {m.shape[0]} seeds, {f.shape[0]}-seed means "
-                     f"{low:.2f}–{high:.2f}")
+        parts.append(Smoothness(k, rm, m.shape[0], f.shape[0], float(low), float(high)))
     if not parts:
-        return missing_claim(cid, section, text, "a few-seed and a many-seed run", original)
+        return None
     out: Outcome = ("confirmed" if all(o == "confirmed" for o in outs) else
                     "refuted" if "refuted" in outs else "inconclusive")
-    r = plan.no_test("roughness of the mean curve", "against random seed subsets", out,
-                     "" if out != "inconclusive" else "inside its subsets' range", (0, 0))
-    body = "; ".join(parts)
-    return _claim(cid, section, text, r, f"Mean episode-to-episode change of the mean curve: "
-                  f"{body}.", runs, body, original)
+    return plan.no_test("roughness of the mean curve", "against random seed subsets", out,
+                        "" if out != "inconclusive" else "inside its subsets' range",
+                        (0, 0)), tuple(parts)
+
+
+def smoother_with_more_seeds(cid: str, section: str, text: str, few: Mapping[str, np.ndarray],
+                             many: Mapping[str, np.ndarray], runs: Sequence[str],
+                             original: str = "–") -> Claim:
+    """Claim 'averaging over more seeds gives a smoother mean curve' (label -> [S, E]): per
+    label, the many-seed mean curve's roughness against the central 95% of its own k-seed
+    subsets' (k: the few-seed run's seeds); below it confirmed, above refuted. No p-value:
+    a comparison with the spread of its own subsets, not a test."""
+    facts = _smoothness_facts(few, many)
+    if facts is None:
+        return missing_claim(cid, section, text, "a few-seed and a many-seed run", original)
+    r, parts = facts
+    return _claim(cid, section, text, r, smoother_words(parts), runs, original)
 
 
 def with_holm(claims: list[Claim]) -> list[Claim]:
