@@ -27,12 +27,22 @@ def world(monkeypatch):
     """Runs a (reproduces here), b (does not; made elsewhere; REV's code agrees with
     today's), c (does not; made here), d (does not; made elsewhere; REV's code differs)."""
     runs = {n: _run(n) for n in "abcd"}
-    monkeypatch.setattr(rehash, "verify",
-                        lambda run, episodes: None if run.name == "a" else f"{run.name} differs")
-    monkeypatch.setattr(rehash, "_made_elsewhere", lambda run: run.name in "bd")
-    monkeypatch.setattr(rehash, "same_as_rev", lambda run, episodes, tree: run.name == "b")
+    monkeypatch.setattr(rehash, "retrain", lambda run, episodes: [[run.name], [episodes]])
+    monkeypatch.setattr(rehash, "verify", lambda run, episodes, ours:
+                        None if run.name == "a" else f"{ours[0][0]} differs")
+    monkeypatch.setattr(rehash, "_made_elsewhere", lambda meta, here: meta["made"] != here)
+    monkeypatch.setattr(rehash, "same_as_rev",
+                        lambda run, episodes, tree, ours: ours == [["b"], [15]])
     monkeypatch.setattr(rehash, "rev_tree", lambda rev: contextlib.nullcontext(Path(".")))
     return runs
+
+
+HERE = {"platform": "this machine"}
+
+
+def _todo(world: dict[str, SimpleNamespace], names: str) -> list[tuple[SimpleNamespace, dict]]:
+    """(run, its meta.json) pairs; b and d were made on another machine."""
+    return [(world[n], {"made": {"platform": "another"} if n in "bd" else HERE}) for n in names]
 
 
 def _args(accept: bool) -> argparse.Namespace:
@@ -49,7 +59,7 @@ def _args(accept: bool) -> argparse.Namespace:
 def test_only_a_run_made_elsewhere_that_both_codes_retrain_alike_moves(world, names, accept,
                                                                          moved, problems):
     found: list[str] = []
-    got = rehash._verified([(world[n], {}) for n in names], _args(accept), found)
+    got = rehash._verified(_todo(world, names), _args(accept), found, HERE)
     assert (got, found) == (moved, problems)
 
 
@@ -57,4 +67,14 @@ def test_one_run_per_kind_unless_every(world):
     found: list[str] = []
     args = _args(True)
     args.every = False  # a, b, c, d are one kind: only a (the first) is retrained
-    assert rehash._verified([(world[n], {}) for n in "abcd"], args, found) == [] and found == []
+    assert rehash._verified(_todo(world, "abcd"), args, found, HERE) == [] and found == []
+
+
+def test_made_elsewhere_needs_another_machine_and_todays_versions():
+    from rlstudy.results import machine, package_versions
+
+    here = machine()
+    other = {"platform": "Linux-another-kernel"}
+    assert rehash._made_elsewhere({"machine": other, "versions": package_versions()}, here)
+    assert not rehash._made_elsewhere({"machine": here, "versions": package_versions()}, here)
+    assert not rehash._made_elsewhere({"machine": other, "versions": {"torch": "0.1"}}, here)

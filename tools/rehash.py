@@ -107,32 +107,39 @@ def _first_episodes(run: Any, episodes: int) -> Any:
                                 device="cpu")
 
 
-def verify(run: Any, episodes: int) -> str | None:
-    """None if seed 0's first ``episodes`` episodes retrain to the committed returns."""
-    import pandas as pd
+#: seed 0's first episodes as retrained: [returns, lengths]
+Episodes = list[list[Any]]
 
+
+def retrain(run: Any, episodes: int) -> Episodes:
+    """Seed 0's first ``episodes`` episodes of ``run`` retrained with today's code."""
     import rlstudy
 
-    seed, cfg = _first_episodes(run, episodes)
-    new = rlstudy.train(cfg).returns
+    new = rlstudy.train(_first_episodes(run, episodes)[1]).returns
+    return [new["return"].tolist(), new["length"].tolist()]
+
+
+def verify(run: Any, episodes: int, ours: Episodes) -> str | None:
+    """None if ``ours`` (:func:`retrain`) equals the committed returns of seed 0's first
+    ``episodes`` episodes."""
+    import pandas as pd
+
+    seed = run.cfg.seeds[0]
     old = pd.read_csv(run.out_dir / "returns.csv")
-    old = old[(old["seed"] == seed) & (old["episode"] < episodes)].reset_index(drop=True)
-    for col in ("return", "length"):
-        if not (new[col].to_numpy() == old[col].to_numpy()).all():
+    old = old[(old["seed"] == seed) & (old["episode"] < episodes)]
+    for col, new in zip(("return", "length"), ours):
+        if new != old[col].tolist():
             return f"{run.name}: seed {seed}'s {col} differ from returns.csv"
     return None
 
 
-def same_as_rev(run: Any, episodes: int, tree: Path) -> bool:
+def same_as_rev(run: Any, episodes: int, tree: Path, ours: Episodes) -> bool:
     """Whether the code at ``tree`` (REV's) retrains seed 0's first ``episodes`` episodes of
-    ``run`` to what today's code gives (return and length, bit for bit)."""
-    import rlstudy
+    ``run`` to ``ours`` (today's, :func:`retrain`), return and length bit for bit."""
     from rlstudy.config import config_to_dict
 
-    _, cfg = _first_episodes(run, episodes)
-    ours = rlstudy.train(cfg).returns
-    theirs = json.loads(_in_tree(tree, _RETRAIN, json.dumps(config_to_dict(cfg))))
-    return [ours["return"].tolist(), ours["length"].tolist()] == theirs
+    cfg = _first_episodes(run, episodes)[1]
+    return bool(json.loads(_in_tree(tree, _RETRAIN, json.dumps(config_to_dict(cfg)))) == ours)
 
 
 def _environments(root: Path) -> dict[str, str]:
@@ -183,8 +190,8 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
     return None
 
 
-def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace,
-              problems: list[str]) -> list[str]:
+def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace, problems: list[str],
+              here: dict[str, Any]) -> list[str]:
     """Verify the runs of ``todo`` (one per kind, or every one with ``args.every``); append
     to ``problems`` every mismatch but those ``--accept-elsewhere`` explains: a run made on
     another machine (:func:`_made_elsewhere`) that REV's code and today's retrain alike
@@ -194,31 +201,31 @@ def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace,
         if not run.derived:
             key = run.name if args.every else (run.cfg.algorithm, run.cfg.env, run.variant or "")
             kinds.setdefault(key, run)
-    failed = []
+    metas = {run.name: meta for run, meta in todo}
+    failed, elsewhere = [], []
     for run in kinds.values():
-        problem = verify(run, args.episodes)
+        ours = retrain(run, args.episodes)
+        problem = verify(run, args.episodes, ours)
         print(f"verify {run.name}: {problem or 'bit-identical'}", flush=True)
-        if problem:
-            failed.append((run, problem))
-    if not failed:
-        return []
-    elsewhere = [(r, p) for r, p in failed if args.accept_elsewhere and _made_elsewhere(r)]
-    problems += [p for r, p in failed if (r, p) not in elsewhere]
-    if problems or not elsewhere:
+        if problem and args.accept_elsewhere and _made_elsewhere(metas[run.name], here):
+            elsewhere.append((run, problem, ours))
+        elif problem:
+            failed.append(problem)
+    problems += failed
+    if failed or not elsewhere:
         return []
     with rev_tree(args.rev) as tree:
-        moved = [r.name for r, _ in elsewhere if same_as_rev(r, args.episodes, tree)]
-    problems += [p for r, p in elsewhere if r.name not in moved]
+        moved = [r.name for r, _, ours in elsewhere if same_as_rev(r, args.episodes, tree, ours)]
+    problems += [p for r, p, _ in elsewhere if r.name not in moved]
     return moved
 
 
-def _made_elsewhere(run: Any) -> bool:
-    """Whether ``run``'s meta.json names another machine than this one and today's package
-    versions (so that only the machine can explain its returns differing here)."""
-    from rlstudy.results import package_versions, provenance
+def _made_elsewhere(meta: dict[str, Any], here: dict[str, Any]) -> bool:
+    """Whether a run's ``meta`` names another machine than ``here`` (:func:`machine`) and
+    today's package versions (so that only the machine can explain its returns differing
+    here)."""
+    from rlstudy.results import package_versions
 
-    meta = json.loads((run.out_dir / "meta.json").read_text())
-    here = provenance()["machine"]
     return (meta.get("machine", {}).get("platform") != here["platform"]
             and meta.get("versions") == package_versions())
 
@@ -238,7 +245,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dry-run", action="store_true", help="check, write nothing")
     args = ap.parse_args(argv)
 
-    from rlstudy.results import atomic_write_text
+    from rlstudy.results import atomic_write_text, machine
     from rlstudy.sweep.plan import load_profile, plan
 
     old = old_hashes(args.rev, args.profile)
@@ -248,7 +255,8 @@ def main(argv: list[str] | None = None) -> int:
     metas = {r.name: json.loads((r.out_dir / "meta.json").read_text()) for r in runs
              if (r.out_dir / "meta.json").is_file()}
     stored_hashes = {n: m.get("inputs_hash") for n, m in metas.items()}
-    todo, refused = [], []
+    todo: list[tuple[Any, Any]] = []
+    refused: dict[str, str] = {}  # run name -> why it stays stale
     for run in runs:
         meta = metas.get(run.name)
         if meta is None or meta.get("inputs_hash") == run.inputs_hash:
@@ -257,34 +265,32 @@ def main(argv: list[str] | None = None) -> int:
         problem = why_not(run, meta, rev_inputs, envs, stored_hashes,
                           {n: h for n, (h, _) in old.items()}, args.rev)
         if problem:
-            refused.append(f"{run.name}: {problem}")
+            refused[run.name] = problem
         else:
             todo.append((run, meta))
-    stale = {line.split(": ", 1)[0] for line in refused}
     for run, meta in list(todo):  # a run derived from one that stays stale stays stale
-        if run.derived and run.source is not None and run.source.name in stale:
+        if run.derived and run.source is not None and run.source.name in refused:
             todo.remove((run, meta))
-            refused.append(f"{run.name}: its source run {run.source.name} stays stale")
+            refused[run.name] = f"its source run {run.source.name} stays stale"
     problems: list[str] = []
     elsewhere: list[str] = []
+    here = machine()
     if args.verify:
-        elsewhere = _verified(todo, args, problems)
+        elsewhere = _verified(todo, args, problems, here)
         for name in elsewhere:
             print(f"elsewhere {name}: made on another machine; this one retrains it alike with "
                   f"{args.rev}'s code and today's, both unlike its returns.csv; it moves")
-    for line in refused:
-        print("left stale:", line)
+    for name, why in refused.items():
+        print(f"left stale: {name}: {why}")
     if problems:
         print(f"rehash: {len(problems)} runs retrain differently; nothing written")
         return 1
     if not args.dry_run:
-        from rlstudy.results import provenance
-
         for run, meta in todo:
             meta["inputs_hash"], meta["inputs"] = run.inputs_hash, run.inputs
             if run.name in elsewhere:
                 meta["rehash"] = {"from": args.rev, "returns_made_elsewhere": True,
-                                  "reproduced_with_both_codes_on": provenance()["machine"]}
+                                  "reproduced_with_both_codes_on": here}
             atomic_write_text(run.out_dir / "meta.json",
                               json.dumps(meta, indent=2, sort_keys=True) + "\n")
     print(f"rehash: {len(todo)} runs {'would move' if args.dry_run else 'moved'} to the new key, "

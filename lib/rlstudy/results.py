@@ -16,8 +16,8 @@ from typing import Any
 import pandas as pd
 
 __all__ = ["RunResult", "RETURN_COLUMNS", "save_run", "load_run", "is_done", "provenance",
-           "cpu_facts", "VECTOR_FLAGS", "git_commit", "package_versions", "atomic_write_text",
-           "load_evaluation"]
+           "machine", "cpu_facts", "VECTOR_FLAGS", "git_commit", "package_versions",
+           "atomic_write_text", "load_evaluation"]
 
 RETURN_COLUMNS = ["seed", "episode", "return", "length"]
 PACKAGES = ["rlstudy", "torch", "gymnasium", "numpy", "pandas", "matplotlib", "seaborn",
@@ -85,13 +85,18 @@ def cpu_facts(cpuinfo: str | Path = "/proc/cpuinfo") -> dict[str, Any]:
     return {"cpu": fields.get("model name", ""), "vector": [f for f in VECTOR_FLAGS if f in flags]}
 
 
+def machine() -> dict[str, Any]:
+    """This machine as meta.json records it: platform, processor, CPUs and :func:`cpu_facts`."""
+    return {"platform": platform.platform(), "processor": platform.machine(),
+            "cpus": os.cpu_count(), **cpu_facts()}
+
+
 def provenance() -> dict[str, Any]:
     """Commit, versions, machine and time of day, for meta.json."""
     return {
         "git_commit": git_commit(Path(__file__).resolve().parent),
         "versions": package_versions(),
-        "machine": {"platform": platform.platform(), "processor": platform.machine(),
-                    "cpus": os.cpu_count(), **cpu_facts()},
+        "machine": machine(),
         "finished_at": datetime.now(timezone.utc).isoformat(timespec="seconds"),
     }
 
