@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from rlstudy.config import ConfigError, config_hash, config_to_dict, load_config
-from rlstudy.layout import params_files
+from rlstudy.layout import params_files, run_id
 from rlstudy.sweep import BUDGET_FIELDS, load_profile, load_variants
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -186,16 +186,23 @@ def test_a_profile_only_overrides_budget_fields(tmp_path: Path):
         load_profile(str(bad), PARAMS)
 
 
-def test_the_replica_switches_on_every_defect_for_the_27_table_rows():
+def test_the_replica_switches_on_every_defect_for_the_study_s_runs():
     (replica,) = load_variants(PARAMS)
-    assert replica.name == "replica" and replica.of == "table_rows"
+    assert replica.name == "replica" and replica.of == "study"
     assert replica.fields["dqn"] == {"aggregation_scope": "batch", "target_sync": "seed_episodes",
                                      "time_limit_as_termination": True,
                                      "reset_seed_every_episode": True}
     assert replica.fields["reinforce"] == {"time_limit_as_termination": True,
                                            "reset_seed_every_episode": True,
                                            "critic_trained": False, "baseline_scale": "raw"}
-    assert sum(replica.covers(c) for c in _cfgs().values()) == 27
+    every = {run_id(p, PARAMS): load_config(p) for p in ALL}
+    covered = {n: c for n, c in every.items() if replica.covers(n, c)}
+    assert sum(c.table is not None for c in covered.values()) == 27
+    # the figures' runs (2 per figure 2-6) and the three fresh-seed runs: the same seeds as ours
+    assert sorted(n for n, c in covered.items() if c.figure is not None) == sorted(
+        n for n, c in every.items() if c.figure is not None and not n.startswith("ablations/"))
+    assert sum(n.endswith("-fresh") for n in covered) == len(FRESH) == 3
+    assert not any(n.startswith(("ablations/", "uniform/")) for n in covered)
 
 
 @pytest.mark.parametrize("path", FRESH, ids=_rel)

@@ -531,6 +531,24 @@ def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys)
     assert rc_ == 0 and "1 run: " in out and "would run dqn/cartpole/a ->" in out
 
 
+def test_a_study_variant_covers_the_figures_and_fresh_seeds_but_no_ablation(tmp_path: Path):
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": ROW, "dqn/cartpole/fig.yaml": DQN + "figure: 4\n",
+                           "dqn/cartpole/x-fresh.yaml": DQN,
+                           "dqn/cartpole/c.yaml": DERIVED + "table: 1\nrow: 2\n",
+                           "reinforce/cartpole/b.yaml": REINFORCE + "table: 5\nrow: 1\n",
+                           "ablations/t/a.yaml": ROW,
+                           "variants/replica.yaml": REPLICA.replace("table_rows", "study")
+                           .split("reinforce:")[0]})
+    runs = plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {"episodes": 2}, tmp)
+    # only the algorithm the variant sets fields for, never an ablation
+    assert sorted(r.name for r in runs if r.variant == "replica") == [
+        "replica/dqn/cartpole/a", "replica/dqn/cartpole/c", "replica/dqn/cartpole/fig",
+        "replica/dqn/cartpole/x-fresh"]
+    # a derived row takes its seeds from the study's run of its source, not the variant's
+    c = {r.name: r for r in runs}["dqn/cartpole/c"]
+    assert c.source is not None and c.source.name == "dqn/cartpole/a" and c.source_error is None
+
+
 @pytest.mark.parametrize(("text", "says"), [
     ("of: some\n", "field 'of'"), ("dqn: 3\n", "field 'dqn'"), ("ppo: {}\n", "field 'ppo'"),
     ("dqn:\n  seeds: [1]\n", "may not change"),

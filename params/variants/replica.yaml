@@ -1,7 +1,9 @@
-# The replica: every table row of the original report as the original's own code ran it, all of
-# its defects at once on top of the row's own configuration. Its runs are named replica/<run id>
-# (reports/runs/replica/... for the full profile) and train their own seeds: a row that takes
-# its seeds from a wider run in the study trains them itself here.
+# The replica: every params file of the study (the table rows, the figures' runs at 10 or 20
+# seeds, the fresh-seed runs of the best-row claims; not the ablations) as the original's own
+# code ran it, all of its defects at once on top of the file's own configuration, so that both
+# codes are judged on the same seeds. Its runs are named replica/<run id> (reports/runs/replica/...
+# for the full profile) and train their own seeds: a row that takes its seeds from a wider run in
+# the study trains them itself here.
 #
 # Where the listings are ambiguous, this follows what they do:
 # - defect 1: Listing 4's `self.advantage.mean()` / `torch.max(self.advantage)` reduce over the
@@ -18,7 +20,7 @@
 #   the per-episode standard deviation, as the rest of the line implies.
 # Not replicated: defect 6 (weights built before seeding) only changes which random initial
 # weights a seed gets, not how they learn.
-of: table_rows
+of: study
 dqn:
   aggregation_scope: batch          # defect 1
   target_sync: seed_episodes        # defect 2

@@ -154,16 +154,23 @@ class Run:
 class Variant:
     """A variant of the study (``params/variants/<name>.yaml``): config fields set on top of
     every covered params file, per algorithm. ``of: table_rows`` covers the files that
-    reproduce a table row; ``of: all`` every params file."""
+    reproduce a table row; ``of: study`` every file of the study (table rows, figures, fresh
+    seeds: not the ablations) of an algorithm the variant sets fields for; ``of: all`` every
+    params file."""
 
     name: str
     path: Path
-    of: Literal["table_rows", "all"]
+    of: Literal["table_rows", "study", "all"]
     fields: dict[str, dict[str, Any]]  # algorithm -> {field: value}
 
-    def covers(self, cfg: Config | None) -> bool:
-        """Whether a params file (its config; None: it does not load) is one of this variant's."""
-        return cfg is not None and (self.of == "all" or cfg.table is not None)
+    def covers(self, run_name: str, cfg: Config | None) -> bool:
+        """Whether a params file (its run id, its config; None: it does not load) is one of
+        this variant's."""
+        if cfg is None:
+            return False
+        if self.of == "study":
+            return not run_name.startswith("ablations/") and cfg.algorithm in self.fields
+        return self.of == "all" or cfg.table is not None
 
 
 def load_variants(params_root: str | Path) -> list[Variant]:
@@ -185,8 +192,9 @@ def _load_variant(path: Path) -> Variant:
     if not isinstance(raw, dict):
         raise ConfigError(f"{source}: expected a mapping, got {type(raw).__name__}")
     of = raw.get("of", "all")
-    if of not in ("table_rows", "all"):
-        raise ConfigError(f"{source}: field 'of': {of!r} is not allowed; use table_rows or all")
+    if of not in ("table_rows", "study", "all"):
+        raise ConfigError(f"{source}: field 'of': {of!r} is not allowed; use table_rows, study "
+                          "or all")
     fields: dict[str, dict[str, Any]] = {}
     for key, value in raw.items():
         if key == "of":
@@ -229,8 +237,9 @@ def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
             for path in params_files(params_root)]
     for variant in load_variants(params_root):
         runs += [_variant_run(variant, base, overrides, profile, reports_root)
-                 for base in runs if base.variant is None and variant.covers(base.cfg)]
-    by_path = {r.params.resolve(): r for r in runs}
+                 for base in runs if base.variant is None and variant.covers(base.name, base.cfg)]
+    # a derived run takes its seeds from the study's run of that file, never a variant's
+    by_path = {r.params.resolve(): r for r in runs if r.variant is None}
     for run in runs:
         if run.derived:
             assert run.cfg is not None and run.cfg.results_from is not None  # derived: both set
