@@ -1,6 +1,9 @@
 """rlstudy.report.summary: the first page's findings, in at most ten sentences."""
 
 import re
+from dataclasses import replace
+
+import pytest
 
 from rlstudy import report as R
 
@@ -38,4 +41,41 @@ def test_a_directional_claim_shown_negligible_is_worded_as_equal_within_the_marg
                                       fact("Dueling DQN on Acrobot-v1", "equivalent")), REPORT))
     assert ("“Type 1 has lower regret than type 2” (CartPole-v1; Acrobot-v1, the two sides "
             "equal within the margin)") in text
-    assert text.startswith("They contradict")
+    assert text.startswith("Of the original's conclusions, our corrected runs contradict")
+
+
+OUTCOME_MIXES = {  # ours' headline outcome per claim, cycled over the claims
+    "all confirmed": ["confirmed"], "none confirmed": ["refuted", "equivalent"],
+    "all undecided": ["inconclusive"], "refuted and undecided": ["refuted", "inconclusive"],
+    "confirmed and undecided": ["confirmed", "inconclusive"],
+    "every outcome": ["confirmed", "refuted", "equivalent", "inconclusive"],
+}
+REPLICA_MIXES = {"replica not checked": None, "replica undecided": ["inconclusive"],
+                 "replica the same": "same", "replica the other way": ["refuted", "confirmed"]}
+
+
+@pytest.mark.parametrize("replica", REPLICA_MIXES, ids=str)
+@pytest.mark.parametrize("ours", OUTCOME_MIXES, ids=str)
+def test_the_summary_words_every_mix_of_outcomes(store, ours: str, replica: str):
+    """Hand-made headline outcomes, on both codes: the summary builds, each finding one
+    sentence, and every claim decided on our code is named in its own words (a summary cut
+    out of another sentence broke when no claim was supported)."""
+    from rlstudy.report.facts import claim_words
+
+    real = R.check_claims(store)
+    cycle = OUTCOME_MIXES[ours]
+    mine = [replace(c, verdict=cycle[i % len(cycle)]) for i, c in enumerate(real)]
+    rep_mix = REPLICA_MIXES[replica]
+    theirs = (None if rep_mix is None else
+              [replace(c, verdict=c.verdict) for c in mine] if rep_mix == "same" else
+              [replace(c, verdict=rep_mix[i % len(rep_mix)]) for i, c in enumerate(real)])
+    sentences = R.summary_sentences(store, mine, theirs)
+    text = " ".join(sentences)
+    for s in sentences:
+        assert s.endswith(".") and not re.search(r"[a-z0-9)]\. [A-Z]", s), s
+    decided = [c for c in mine if c.verdict != "inconclusive"]
+    assert all(f"“{claim_words(c.text)}”" in text for c in decided)
+    if not decided:
+        assert f"All {len(mine)} checks of the original's conclusions stay undecided" in text
+    else:
+        assert "our corrected runs support" in text or "our corrected runs contradict" in text

@@ -159,12 +159,19 @@ _VERDICT_WORDS = {"confirmed": "confirmed", "refuted": "refuted",
 def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str]:
     """The original's conclusions that our runs support, then those they contradict, each in
     its own words with the env(s) it is checked on, and how the same checks come out on the
-    original's own code (the replica); the undecided counted."""
+    original's own code (the replica); the undecided counted. Each sentence is put together
+    from its parts (never cut out of another sentence), so every mix of outcomes words."""
     if not claims:
         return []
+    open_ = sum(c.holds is None for c in claims)
+    if open_ == len(claims):
+        return [f"All {len(claims)} checks of the original's conclusions stay undecided at "
+                f"these seeds ({refs.ref('claims-detail')} says what each would need)."]
+    lead = (f"Of {len(claims)} checks of the original's conclusions, {open_} stay undecided at "
+            f"these seeds ({refs.ref('claims-detail')} says what each would need); our "
+            "corrected runs" if open_ else "Of the original's conclusions, our corrected runs")
     out = []
-    for holds, head in ((True, "Of the original's conclusions, our corrected runs support"),
-                        (False, "They contradict")):
+    for holds, verb in ((True, "support"), (False, "contradict")):
         mine = [c for c in claims if c.holds is holds]
         if not mine:
             continue
@@ -177,15 +184,8 @@ def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str
                     + ("" if c.ours in ("confirmed", "refuted") else f", {_VERDICT_WORDS[c.ours]}")
                     for c in same]
             items.append(f"“{words}” ({'; '.join(envs)})")
-        out.append(f"{head} " + and_list(items) + _replica_clause(mine) + ".")
-    open_ = sum(c.holds is None for c in claims)
-    if open_ == len(claims):
-        return [f"All {len(claims)} checks of the original's conclusions stay undecided at "
-                f"these seeds ({refs.ref('claims-detail')} says what each would need)."]
-    if open_ and out:
-        out[0] = (f"Of {len(claims)} checks of the original's conclusions, {open_} stay "
-                  f"undecided at these seeds ({refs.ref('claims-detail')} says what each would "
-                  f"need); our corrected runs support" + out[0].split("support", 1)[1])
+        subject = "They" if out else lead
+        out.append(f"{subject} {verb} " + and_list(items) + _replica_clause(mine) + ".")
     return out
 
 
