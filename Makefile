@@ -11,6 +11,7 @@ ONLY ?=
 FORCE ?=
 EXECUTOR ?= local
 REV ?=
+EPISODES ?= 150
 RAY_ADDRESS ?=
 # extra arguments for jupyter lab (e.g. LAB_ARGS='--port=8899 --no-browser'); as root it
 # gets --allow-root (Jupyter refuses root otherwise)
@@ -18,7 +19,7 @@ LAB_ARGS ?=
 ALLOW_ROOT = $(if $(filter 0,$(shell id -u)),--allow-root)
 
 .DEFAULT_GOAL := help
-.PHONY: help setup setup-ray lint test test-quick runs stale report timings lab bench clean
+.PHONY: help setup setup-ray lint test test-quick runs stale report verify timings lab bench clean
 
 help: ## show this list of targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk 'BEGIN {FS = ":.*## "}; {printf "  make %-10s %s\n", $$1, $$2}'
@@ -62,6 +63,9 @@ report: setup ## run what is stale, then build the report as HTML and PDF (PROFI
 	$(PY) -m rlstudy report --profile $(PROFILE) || exit $$?; \
 	if [ $$status -ne 0 ]; then echo "report built, but some runs failed (listed above)"; fi; \
 	exit $$status
+
+verify: setup ## retrain every committed run's seeds (EPISODES=150|all, ONLY=glob, PROFILE) and say which give their returns bit for bit here; writes nothing
+	$(PY) -m rlstudy verify --profile $(PROFILE) --episodes $(EPISODES) $(if $(ONLY),--only '$(ONLY)')
 
 timings: setup ## time the runs each wall-time claim compares, alone and alternating (reports/timings/isolated.csv; ~26 min, on a quiet machine)
 	$(PY) tools/time_isolated.py

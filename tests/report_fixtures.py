@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.config import config_hash, config_to_dict, load_config, make_config
+from rlstudy.results import file_digests
 
 PARAMS = Path(__file__).resolve().parents[1] / "params"
 
@@ -108,11 +109,21 @@ def write_run(run_dir: Path, raw: dict[str, Any], speed: float = 1.0, noise: flo
             "seed_steps": int(ret["length"].sum()), "git_commit": "0" * 40,
             "versions": {"python": "3.11", "rlstudy": "0.1.0"},
             "machine": {"platform": "test", "processor": "x86_64", "cpus": 2},
-            "finished_at": "2024-01-01T00:00:00+00:00", "params_file": "synthetic"}
+            "finished_at": "2024-01-01T00:00:00+00:00", "params_file": "synthetic",
+            "files": file_digests(run_dir)}
     if variant is not None:
         meta["inputs"] = {"variant": variant}
     (run_dir / "meta.json").write_text(json.dumps(meta, indent=2))
     return run_dir
+
+
+def rewrite(run_dir: Path, name: str, frame: pd.DataFrame) -> None:
+    """Replace one data file of a synthetic run (a test's hand-made change) and record its
+    new hash in meta.json, so that the run reads as written that way, not damaged."""
+    frame.to_csv(run_dir / name, index=False)
+    meta = json.loads((run_dir / "meta.json").read_text())
+    meta["files"] = file_digests(run_dir)
+    (run_dir / "meta.json").write_text(json.dumps(meta, indent=2))
 
 
 def write_params_run(root: Path, run_id: str, episodes: int, seeds: list[int],

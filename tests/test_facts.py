@@ -7,7 +7,7 @@ import shutil
 import pandas as pd
 import pytest
 
-from report_fixtures import write_all_runs, write_extra_runs, write_replica_runs, write_run
+from report_fixtures import rewrite, write_all_runs, write_extra_runs, write_replica_runs, write_run
 from rlstudy import report as R
 from rlstudy.report import facts as F
 from rlstudy.report import plan
@@ -73,7 +73,7 @@ def test_a_stuck_seed_is_counted_where_it_is(tmp_path):
     assert F.report_facts(store, []).stuck.rows == ()
     returns = pd.read_csv(run / "returns.csv")
     returns.loc[returns["seed"] == 1, "return"] = -500.0
-    returns.to_csv(run / "returns.csv", index=False)
+    rewrite(run, "returns.csv", returns)
     stuck = F.report_facts(R.load_runs(tmp_path), []).stuck
     assert stuck.rows == (("T7.1", 1, 3),) and stuck.dqn == (0, 0, 0)
     said = R.summary_sentences(R.load_runs(tmp_path), [])

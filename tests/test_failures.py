@@ -5,7 +5,7 @@ them."""
 import pytest
 import scipy.stats
 
-from report_fixtures import write_run
+from report_fixtures import rewrite, write_run
 from rlstudy import report as R
 from rlstudy.report import failures as F
 
@@ -18,7 +18,7 @@ def test_failure_table_finds_a_seed_that_never_learns(tmp_path):
 
     returns = pd.read_csv(run / "returns.csv")
     returns.loc[returns["seed"] == 1, "return"] = -500.0  # seed 1 never reaches the goal
-    returns.to_csv(run / "returns.csv", index=False)
+    rewrite(run, "returns.csv", returns)
     store = R.load_runs(tmp_path)
     failures = R.failure_table(store)
     assert list(failures["Seeds that never learn: ours / replica"]) == [f"1 of 3 {_cp(1, 3)} / –"]
@@ -39,7 +39,7 @@ def test_failure_table_lists_a_row_whose_replica_alone_never_learns(tmp_path):
     assert R.failure_table(store).empty  # every seed of both runs learns
     returns = pd.read_csv(run / "returns.csv")
     returns.loc[returns["seed"] == 2, "return"] = -500.0
-    returns.to_csv(run / "returns.csv", index=False)
+    rewrite(run, "returns.csv", returns)
     failures = R.failure_table(R.load_runs(tmp_path))
     assert list(failures["Row"]) == ["T7.1"]
     assert list(failures["Seeds that never learn: ours / replica"]) == [
@@ -88,7 +88,7 @@ def test_row_failures_are_one_fact_per_row_read_by_the_table_the_note_and_rows_c
 
     returns = pd.read_csv(run / "returns.csv")
     returns.loc[returns["seed"] == 1, "return"] = -500.0
-    returns.to_csv(run / "returns.csv", index=False)
+    rewrite(run, "returns.csv", returns)
     store = R.load_runs(tmp_path)
     rows = F.row_failures(store)
     assert rows is F.row_failures(store)  # derived once per store

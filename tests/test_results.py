@@ -12,6 +12,8 @@ from rlstudy.config import config_hash, config_to_dict, make_config
 from rlstudy.results import (
     RunResult,
     atomic_write_text,
+    damaged,
+    file_digests,
     git_commit,
     is_done,
     load_run,
@@ -60,6 +62,23 @@ def test_save_run_writes_evaluation_when_there_is_one(tmp_path):
     out = save(tmp_path, result(evaluation=True))
     pd.testing.assert_frame_equal(pd.read_csv(out / "evaluation.csv"),
                                   result(evaluation=True).evaluation)
+
+
+def test_meta_records_the_sha256_of_the_data_files_and_damage_is_named(tmp_path):
+    out = save(tmp_path, result(evaluation=True))
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["files"] == file_digests(out) and sorted(meta["files"]) == ["evaluation.csv",
+                                                                           "returns.csv"]
+    assert damaged(out, meta) is None
+    text = (out / "returns.csv").read_text()
+    (out / "returns.csv").write_text(text.replace("30.0", "31.0"))  # one number changed
+    why = damaged(out, meta, "reports/runs/x")
+    assert why is not None and why.startswith("reports/runs/x/returns.csv differs")
+    assert "git checkout -- reports/runs/x/returns.csv" in why
+    (out / "returns.csv").write_text(text)
+    (out / "evaluation.csv").unlink()
+    assert "evaluation.csv is missing" in (damaged(out, meta) or "")
+    assert damaged(out, {k: v for k, v in meta.items() if k != "files"}) is None  # unrecorded
 
 
 def test_is_done_and_load_run(tmp_path):

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from report_fixtures import write_run
+from report_fixtures import rewrite, write_run
 from rlstudy import report as R
 from rlstudy.report import plan
 from rlstudy.report import solved as S
@@ -26,7 +26,7 @@ def _hand_made(root: Path, last: list[float], greedy: list[float]) -> R.RunStore
     for name, values in (("returns", last), ("evaluation", greedy)):
         frame = pd.read_csv(run / f"{name}.csv")
         frame["return"] = frame["seed"].map(dict(enumerate(values)))
-        frame.to_csv(run / f"{name}.csv", index=False)
+        rewrite(run, f"{name}.csv", frame)
     return R.load_runs(root)
 
 

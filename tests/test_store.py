@@ -6,6 +6,8 @@ from the ablations', the replica's and a figure's wider runs.
 
 from pathlib import Path
 
+import pytest
+
 from report_fixtures import ROWS, extra_run_ids, write_run
 from rlstudy import report as R
 from rlstudy.report import ablations as A
@@ -56,6 +58,46 @@ def test_stray_and_broken_run_folders_are_left_out(tmp_path, runs_root):
     assert R.table_rows(store, 1).iloc[0]["run_id"] == "dqn/cartpole/type1_row1"
     listed = R.missing_runs(store)["what"].tolist()
     assert "run folder scratch/dqn" in listed and "run folder dqn/cartpole/broken" in listed
+
+
+@pytest.mark.parametrize("damage", ["truncated", "one episode number", "evaluation gone",
+                                    "meta.json cut"])
+def test_a_damaged_run_is_left_out_and_named_with_how_to_restore_it(tmp_path, runs_root,
+                                                                     damage):
+    """A run whose data files are not those its meta.json records (a truncated returns.csv,
+    one number changed, a file gone) or whose meta.json does not parse goes to the missing
+    box, named, instead of failing the report or passing for intact."""
+    import shutil
+
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    run = root / "dqn/cartpole/type1_row1"
+    returns = run / "returns.csv"
+    if damage == "truncated":
+        returns.write_bytes(returns.read_bytes()[: len(returns.read_bytes()) // 3])
+    elif damage == "one episode number":
+        lines = returns.read_text().splitlines(keepends=True)
+        lines[5] = lines[5].replace(",4,", ",44,", 1)
+        returns.write_text("".join(lines))
+        assert returns.read_text().count(",44,") >= 1
+    elif damage == "evaluation gone":
+        (run / "evaluation.csv").unlink()
+    else:
+        (run / "meta.json").write_text((run / "meta.json").read_text()[:200])
+    store = R.load_runs(root)
+    why = store.skipped["dqn/cartpole/type1_row1"]
+    assert "dqn/cartpole/type1_row1" not in store.runs.index
+    assert R.left_out(root) .keys() == {"dqn/cartpole/type1_row1"}
+    if damage != "meta.json cut":
+        name = "evaluation.csv" if damage == "evaluation gone" else "returns.csv"
+        assert f"type1_row1/{name}" in why and "git checkout -- " in why and "\n" not in why
+    listed = R.missing_runs(store)["what"].tolist()
+    assert "run folder dqn/cartpole/type1_row1" in listed
+
+
+def test_an_intact_run_is_not_left_out(runs_root):
+    assert R.left_out(runs_root) == {}
+    assert not any("damaged" in why for why in R.load_runs(runs_root).skipped.values())
 
 
 def test_discover_runs_finds_the_folders_with_meta_and_returns(tmp_path):

@@ -369,12 +369,15 @@ def test_plan_of_the_real_tree_is_longest_first():
     assert len({r.inputs_hash for r in everything}) == len(everything)
     runs = [r for r in everything if not r.name.startswith(("ablations/", "replica/"))
             and not study_extra(r.name)]
-    extras = sorted(r.name for r in everything if study_extra(r.name))
+    extras = sorted(r.name for r in everything
+                    if study_extra(r.name) and not r.name.startswith("replica/"))
     assert extras[-1] == "uniform/acrobot/random" and len(extras) == 4  # and 3 fresh-seed runs
     replica = [r for r in everything if r.name.startswith("replica/")]
-    assert len(replica) == 27 and not any(r.derived for r in replica)
-    assert {r.name[len("replica/"):] for r in replica} == {r.name for r in runs
-                                                          if r.cfg.table is not None}
+    assert len(replica) == 36 and not any(r.derived for r in replica)
+    # every run of the study but the uniform policy's yardstick, trained on its own seeds
+    assert {r.name[len("replica/"):] for r in replica} == {
+        r.name for r in everything if not r.name.startswith(("ablations/", "replica/"))
+        and r.cfg.algorithm != "uniform"}
     # 27 table rows, Figure 4's two 10-seed and Figures 5-6's four 20-seed runs
     assert len(runs) == 33
     derived = {r.name: r.source.name for r in runs if r.derived}
@@ -464,8 +467,9 @@ def test_the_cost_model_starts_what_takes_longest_first():
     replica DQN CartPole row (its agents fail early: short episodes) after its corrected row."""
     runs = {r.name: r for r in plan(ROOT / "params", ROOT / "reports", NOTEBOOKS, FULL_PROFILE,
                                     {}, ROOT)}
-    fig4 = [r.cost for n, r in runs.items() if "/fig4-" in n]
-    replica_acrobot = [r.cost for n, r in runs.items() if n.startswith("replica/dqn/acrobot/")]
+    fig4 = [r.cost for n, r in runs.items() if n.startswith("dqn/acrobot/fig4-")]
+    replica_acrobot = [r.cost for n, r in runs.items() if n.startswith("replica/dqn/acrobot/")
+                       and r.cfg.table is not None]
     reinforce_rows = [r.cost for n, r in runs.items() if "reinforce/" in n and
                       r.cfg.table is not None and len(r.cfg.seeds) == 5]
     assert len(fig4) == 2 and len(replica_acrobot) == 6 and len(reinforce_rows) == 2 * 13
@@ -529,6 +533,27 @@ def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys)
     assert rc_ == 0 and "3 runs" in out and "would run dqn/" not in out
     rc_, out = _sweep(tmp, capsys, "--dry-run", "--only", "a")  # a params file's stem: not replica
     assert rc_ == 0 and "1 run: " in out and "would run dqn/cartpole/a ->" in out
+
+
+def test_a_damaged_run_is_stale_and_named_with_how_to_restore_it(tmp_path: Path):
+    """A finished, up-to-date run whose returns.csv no longer has the bytes its meta.json
+    records runs again, and the plan says which file and how to restore it."""
+    from rlstudy.results import file_digests
+
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN, "dqn/cartpole/b.yaml": DQN})
+    runs = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
+                                    {"episodes": 2}, tmp)}
+    for r in runs.values():
+        r.out_dir.mkdir(parents=True)
+        (r.out_dir / "returns.csv").write_text("seed,episode,return,length\n0,0,9.0,9\n")
+        (r.out_dir / "meta.json").write_text(json.dumps(
+            {"inputs_hash": r.inputs_hash, "files": file_digests(r.out_dir)}))
+    (runs["dqn/cartpole/b"].out_dir / "returns.csv").write_text("seed,episode,return,length\n0,")
+    rc, out, fake = _fake_sweep(tmp, dry_run=True)
+    assert "1 up to date, 1 to run" in out
+    (line,) = [x for x in out.splitlines() if "damaged" in x]
+    assert line.startswith("  damaged dqn/cartpole/b: reports/profiles/tiny/runs/dqn/cartpole/b/"
+                           "returns.csv differs") and "git checkout -- " in line
 
 
 def test_a_study_variant_covers_the_figures_and_fresh_seeds_but_no_ablation(tmp_path: Path):

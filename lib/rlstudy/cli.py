@@ -1,4 +1,4 @@
-"""Command line of rlstudy: python -m rlstudy COMMAND (run, sweep, report, bench).
+"""Command line of rlstudy: python -m rlstudy COMMAND (run, sweep, report, bench, verify).
 
 Each command has its own --help; every error a user can cause prints one line and exits 2."""
 
@@ -119,6 +119,8 @@ COMMANDS: dict[str, tuple[str | None, str]] = {
                "execute notebooks/report.ipynb on a profile's runs and write report.ipynb, "
                "report.html and report.pdf"),
     "bench": ("rlstudy.bench", "print seed-steps/s for stacked DQN and REINFORCE"),
+    "verify": ("rlstudy.verify", "retrain every committed run's seeds and say which give its "
+                                 "returns bit for bit here"),
 }
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import platform
@@ -17,7 +18,7 @@ import pandas as pd
 
 __all__ = ["RunResult", "RETURN_COLUMNS", "save_run", "load_run", "is_done", "provenance",
            "machine", "cpu_facts", "VECTOR_FLAGS", "git_commit", "package_versions",
-           "atomic_write_text", "load_evaluation"]
+           "atomic_write_text", "load_evaluation", "DATA_FILES", "file_digests", "damaged"]
 
 RETURN_COLUMNS = ["seed", "episode", "return", "length"]
 PACKAGES = ["rlstudy", "torch", "gymnasium", "numpy", "pandas", "matplotlib", "seaborn",
@@ -138,11 +139,44 @@ def save_run(result: RunResult, out_dir: str | Path, config: dict[str, Any],
         "wall_time_s": round(result.wall_time_s, 3),
         "device": result.device,
         "seed_steps": result.seed_steps,
+        "files": file_digests(out),
         **provenance(),
         **(extra_meta or {}),
     }
     atomic_write_text(out / "meta.json", json.dumps(meta, indent=2, sort_keys=True) + "\n")
     return out
+
+
+#: the files of a run that hold its data; meta.json records their sha256 (``files``)
+DATA_FILES = ("returns.csv", "evaluation.csv")
+
+
+def file_digests(run_dir: str | Path) -> dict[str, str]:
+    """{file name: sha256 hex} of the :data:`DATA_FILES` present in ``run_dir``."""
+    d = Path(run_dir)
+    return {name: hashlib.sha256((d / name).read_bytes()).hexdigest()
+            for name in DATA_FILES if (d / name).is_file()}
+
+
+def damaged(run_dir: str | Path, meta: dict[str, Any], shown_as: str | Path | None = None
+            ) -> str | None:
+    """Why a finished run's data files are not those it wrote (one line naming the file and
+    how to restore it), or None: each file meta.json's ``files`` records is there with the
+    bytes it had. A record without ``files`` (written before they were recorded) is not
+    checked. ``shown_as``: the folder as the line names it (default ``run_dir``)."""
+    recorded = meta.get("files")
+    if not isinstance(recorded, dict):
+        return None
+    d = Path(run_dir)
+    now = file_digests(d)
+    for name, digest in sorted(recorded.items()):
+        if now.get(name) != digest:
+            path = Path(shown_as if shown_as is not None else d) / name
+            what = ("is missing" if name not in now else
+                    "differs from the sha256 its meta.json records")
+            return (f"{path.as_posix()} {what} (damaged): restore it with `git checkout -- "
+                    f"{path.as_posix()}`, or retrain the run")
+    return None
 
 
 def is_done(run_dir: str | Path) -> bool:

@@ -30,7 +30,7 @@ from typing import Any
 from rlstudy import layout
 from rlstudy.layout import relative_path
 from rlstudy.report.page import PRINT_CSS
-from rlstudy.report.store import discover_runs
+from rlstudy.report.store import discover_runs, left_out
 
 log = logging.getLogger(__name__)
 
@@ -277,8 +277,12 @@ def _cmd(args: argparse.Namespace) -> int:
         return 2
     runs = args.runs_root or layout.runs_root(args.profile, args.reports)
     out_dir = args.out_dir or layout.profile_root(args.profile, args.reports)
-    n = len(discover_runs(runs))
-    print(f"report ({args.profile} profile): {n} finished runs under {runs}", flush=True)
+    n, bad = len(discover_runs(runs)), left_out(runs)
+    print(f"report ({args.profile} profile): {n - len(bad)} finished runs under {runs}"
+          + (f", {len(bad)} left out (listed in the report's missing box):" if bad else ""),
+          flush=True)
+    for run_id, why in sorted(bad.items()):
+        print(f"  left out {run_id}: {why}", flush=True)
     try:
         paths = build_report(args.profile, runs, out_dir, args.params_dir, args.notebook,
                              pdf=not args.no_pdf, timeout_s=args.timeout)

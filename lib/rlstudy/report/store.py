@@ -4,6 +4,7 @@ which of its runs fill a table row, a figure or the study. No agent and no torch
 
 from __future__ import annotations
 
+import json
 import logging
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -13,13 +14,14 @@ from typing import Any, TypeVar, cast
 import numpy as np
 import pandas as pd
 
-from rlstudy import algorithms
+from rlstudy import algorithms, layout
 from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
 from rlstudy.report.original import SEED_FIGURES
-from rlstudy.results import load_evaluation, load_run
+from rlstudy.results import damaged, load_evaluation, load_run
 from rlstudy.timing import load_timings
 
-__all__ = ["read_only", "discover_runs", "variant_label", "meta_series", "RunStore", "load_runs",
+__all__ = ["read_only", "discover_runs", "left_out",
+           "variant_label", "meta_series", "RunStore", "load_runs",
            "table_runs", "study_runs", "other_runs", "series_runs", "part_of", "trained_runs",
            "figure_runs", "figure_pair", "many_seed_runs", "timings_path"]
 
@@ -184,8 +186,9 @@ def _run_row(run_id: str, d: Path, ret: pd.DataFrame, meta: dict[str, Any], r: p
 def load_runs(runs_root: str | Path) -> RunStore:
     """Read every finished run under ``runs_root`` into a :class:`RunStore`.
 
-    A folder that is not the run of its params file, or that cannot be read, is left out
-    with a warning and listed in ``RunStore.skipped``.
+    A folder that is not the run of its params file, that cannot be read, or whose data
+    files are not those its meta.json records (damaged), is left out with a warning and
+    listed in ``RunStore.skipped``.
     """
     root = Path(runs_root)
     rows, returns, metas, skipped, evaluations = [], {}, {}, {}, {}
@@ -202,7 +205,7 @@ def load_runs(runs_root: str | Path) -> RunStore:
             skipped[run_id] = f"unreadable ({type(err).__name__}: {err})"
             log.warning("skipping run %s: %s", run_id, skipped[run_id])
             continue
-        why = _stray(run_id, meta)
+        why = _stray(run_id, meta) or damaged(d, meta, _shown(d))
         if why:
             skipped[run_id] = why
             log.warning("skipping run %s: %s", run_id, why)
@@ -223,6 +226,29 @@ def load_runs(runs_root: str | Path) -> RunStore:
     _time_steps_at_source(runs)
     timings = load_timings(timings_path(root))
     return RunStore(root, runs, returns, metas, skipped, evaluations, timings)
+
+
+def _shown(run_dir: Path) -> Path:
+    """A run folder as a line names it: relative to the project root where it lies inside."""
+    return Path(layout.relative_path(run_dir, layout.project_root()))
+
+
+def left_out(runs_root: str | Path) -> dict[str, str]:
+    """The finished run folders under ``runs_root`` that :func:`load_runs` would leave out
+    because they cannot be read or are damaged, with why (one line each); cheap (no returns
+    parsed), for the console before a build."""
+    root = Path(runs_root)
+    out = {}
+    for d in discover_runs(root):
+        try:
+            meta = json.loads((d / "meta.json").read_text())
+        except (OSError, ValueError) as err:
+            out[d.relative_to(root).as_posix()] = f"unreadable meta.json ({type(err).__name__})"
+            continue
+        why = damaged(d, meta, _shown(d)) if isinstance(meta, dict) else "meta.json is no mapping"
+        if why:
+            out[d.relative_to(root).as_posix()] = why
+    return out
 
 
 def timings_path(runs_root: str | Path) -> Path:

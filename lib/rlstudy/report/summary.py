@@ -170,7 +170,7 @@ def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str
     lead = (f"Of {len(claims)} checks of the original's conclusions, {open_} stay undecided at "
             f"these seeds ({refs.ref('claims-detail')} says what each would need); our "
             "corrected runs" if open_ else "Of the original's conclusions, our corrected runs")
-    out = []
+    out: list[str] = []
     for holds, verb in ((True, "support"), (False, "contradict")):
         mine = [c for c in claims if c.holds is holds]
         if not mine:

@@ -29,6 +29,7 @@ from rlstudy.sweep.jobs import Executor
 from rlstudy.sweep.local import LocalExecutor
 from rlstudy.sweep.plan import (
     Run,
+    damage,
     duplicate_rows,
     load_profile,
     plan,
@@ -74,7 +75,7 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
         if not runs:
             print(f"no params file under {params_root} matches {only!r}", file=out)
             return 1
-        chosen = _Chosen.of(runs, force)
+        chosen = _Chosen.of(runs, force, root)
         _print_plan(chosen, pname, overrides, executor, out)
         if dry_run:
             for r in sorted(chosen.todo, key=lambda r: (-r.cost, r.name)):
@@ -87,17 +88,20 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
 
 @dataclass
 class _Chosen:
-    """The selected runs: those to run, the invalid ones (and why), the rest up to date."""
+    """The selected runs: those to run, the invalid ones (and why), the damaged ones among
+    those to run (and why: they run again unless restored), the rest up to date."""
 
     runs: list[Run]
     todo: list[Run]
     invalid: dict[Run, str]
+    damaged: dict[Run, str]
 
     @classmethod
-    def of(cls, runs: list[Run], force: bool) -> _Chosen:
+    def of(cls, runs: list[Run], force: bool, root: Path) -> _Chosen:
         invalid = {r: why for r in runs if (why := why_invalid(r)) is not None}
         todo = [r for r in runs if r not in invalid and (force or not up_to_date(r))]
-        return cls(runs, todo, invalid)
+        damaged = {r: why for r in todo if (why := damage(r, root)) is not None}
+        return cls(runs, todo, invalid, damaged)
 
     @property
     def up_to_date(self) -> int:
@@ -119,6 +123,8 @@ def _print_plan(chosen: _Chosen, profile: str, overrides: dict[str, Any], execut
           f"{executor.describe()}", file=out, flush=True)
     for r in sorted(chosen.invalid, key=lambda r: r.name):
         print(f"  invalid {r.name}: {chosen.invalid[r]}", file=out, flush=True)
+    for r in sorted(chosen.damaged, key=lambda r: r.name):
+        print(f"  damaged {r.name}: {chosen.damaged[r]}", file=out, flush=True)
 
 
 def _report(outcomes: list[Outcome], chosen: _Chosen, wall_s: float, root: Path,

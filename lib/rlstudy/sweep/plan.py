@@ -46,6 +46,7 @@ from rlstudy.layout import (
     run_id,
     variant_run_id,
 )
+from rlstudy.results import damaged
 from rlstudy.sweep.cost import estimate_cost
 from rlstudy.sweep.hashing import (
     canonical,
@@ -58,7 +59,7 @@ from rlstudy.sweep.hashing import (
 )
 
 __all__ = ["BUDGET_FIELDS", "load_profile", "Run", "Variant", "load_variants", "plan",
-           "select", "up_to_date", "why_invalid", "duplicate_rows"]
+           "select", "up_to_date", "damage", "why_invalid", "duplicate_rows"]
 
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
@@ -361,12 +362,26 @@ def select(runs: list[Run], only: str | None, root: Path) -> list[Run]:
     return chosen
 
 
-def up_to_date(run: Run) -> bool:
-    """Whether the run folder's meta.json records this run's inputs hash."""
-    meta = run.out_dir / "meta.json"
-    if not meta.is_file():
-        return False
+def _meta(run: Run) -> dict[str, Any] | None:
+    """The run folder's meta.json as a mapping, or None (none, or unreadable)."""
     try:
-        return json.loads(meta.read_text()).get("inputs_hash") == run.inputs_hash
+        meta = json.loads((run.out_dir / "meta.json").read_text())
     except (OSError, ValueError):
-        return False
+        return None
+    return meta if isinstance(meta, dict) else None
+
+
+def damage(run: Run, root: Path) -> str | None:
+    """Why the run folder's data files are not those its meta.json records (one line naming
+    the file and how to restore it), or None (intact, or not finished)."""
+    meta = _meta(run)
+    return None if meta is None else damaged(run.out_dir, meta,
+                                               relative_path(run.out_dir, root))
+
+
+def up_to_date(run: Run) -> bool:
+    """Whether the run folder's meta.json records this run's inputs hash and its data files
+    are those it recorded (a damaged run is stale)."""
+    meta = _meta(run)
+    return (meta is not None and meta.get("inputs_hash") == run.inputs_hash
+            and damaged(run.out_dir, meta) is None)
