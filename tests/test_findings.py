@@ -18,7 +18,10 @@ def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(sto
     claims = pd.read_csv(first["claims"])
     assert list(claims.columns) == ["claim_id", "claim", "quantity", "runs", "n_a", "n_b",
                                     "estimate", "low", "high", "clipped", "test", "p", "p_holm",
-                                    "outcome_ours", "outcome_replica"]
+                                    "outcome_ours", "outcome_replica", "estimate_replica",
+                                    "low_replica", "high_replica", "p_replica",
+                                    "p_holm_replica", "n_a_replica", "n_b_replica",
+                                    "replica_not_checked"]
     assert len(claims) == len(ours) and claims["claim_id"].is_unique
     tested = claims["p"].notna()
     assert (claims.loc[tested, "p_holm"] >= claims.loc[tested, "p"] - 1e-12).all()
@@ -32,16 +35,43 @@ def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(sto
     assert (rows["n_learned"] <= rows["n_seeds"]).all()
 
 
-def test_claims_frame_without_the_replica_leaves_its_outcome_empty(store):
+def test_claims_frame_without_the_replica_says_not_checked_and_why(store):
     ours = R.check_claims(store)
     frame = R.claims_frame(ours)
     assert list(frame.columns) == R.findings.CLAIM_COLUMNS and len(frame) == len(ours)
-    assert (frame["outcome_replica"] == "").all()
+    assert (frame["outcome_replica"] == "not checked").all()
+    assert (frame["replica_not_checked"] == "the replica has no check of this claim").all()
+    assert frame["p_replica"].isna().all()
     assert list(frame["runs"]) == [";".join(c.runs) for c in ours]
     assert list(frame["outcome_ours"]) == [c.verdict for c in ours]
     both = R.claims_frame(ours, ours)  # the same claims as the "replica": every id matched
-    assert list(both["outcome_replica"]) == [c.verdict for c in ours]
+    checked = R.explain.checked_claims(ours)
+    assert list(both["outcome_replica"]) == [c.verdict if c.id in checked else "not checked"
+                                             for c in ours]
     assert list(R.claims_frame([]).columns) == R.findings.CLAIM_COLUMNS
+
+
+def test_the_replica_s_numbers_stand_beside_ours_so_its_verdicts_can_be_audited(store):
+    ours, replica = R.check_claims(store), R.check_claims(store, series=R.REPLICA)
+    frame = R.claims_frame(ours, replica).set_index("claim_id")
+    checked = R.explain.checked_claims(replica)
+    assert checked, "the fixture's replica checks some claims"
+    for cid, q in checked.items():
+        row = frame.loc[cid]
+        assert row["outcome_replica"] == q.verdict and row["replica_not_checked"] == ""
+        assert (row["n_a_replica"], row["n_b_replica"]) == (q.result.n_a, q.result.n_b)
+        for col, value in (("estimate_replica", q.result.estimate), ("p_replica", q.result.p),
+                           ("p_holm_replica", q.p_holm)):
+            assert (pd.isna(row[col]) and pd.isna(value)) or row[col] == value, (cid, col)
+    for cid in set(frame.index) - set(checked):
+        assert frame.loc[cid, "outcome_replica"] == "not checked"
+        assert frame.loc[cid, "replica_not_checked"] != ""
+
+
+def test_claims_csv_names_only_runs_that_exist(store):
+    ours, replica = R.check_claims(store), R.check_claims(store, series=R.REPLICA)
+    for runs in R.claims_frame(ours, replica)["runs"]:
+        assert all(r in store.runs.index for r in runs.split(";") if r), runs
 
 
 def test_a_last_digit_difference_writes_the_same_file(store, tmp_path):

@@ -198,10 +198,10 @@ def test_the_replica_switches_on_every_defect_for_the_study_s_runs():
     every = {run_id(p, PARAMS): load_config(p) for p in ALL}
     covered = {n: c for n, c in every.items() if replica.covers(n, c)}
     assert sum(c.table is not None for c in covered.values()) == 27
-    # the figures' runs (2 per figure 2-6) and the three fresh-seed runs: the same seeds as ours
+    # the figures' runs (2 per figure 2-6) and the fresh-seed runs: the same seeds as ours
     assert sorted(n for n, c in covered.items() if c.figure is not None) == sorted(
         n for n, c in every.items() if c.figure is not None and not n.startswith("ablations/"))
-    assert sum(n.endswith("-fresh") for n in covered) == len(FRESH) == 3
+    assert sum(n.endswith("-fresh") for n in covered) == len(FRESH) == 5
     assert not any(n.startswith(("ablations/", "uniform/")) for n in covered)
 
 

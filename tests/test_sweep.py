@@ -300,15 +300,25 @@ def test_a_new_module_that_training_imports_enters_the_key(tmp_path: Path):
     assert library_digest("reinforce", a) != with_helper
 
 
-def test_the_key_reaches_every_module_training_loads():
-    """What a run imports, less the modules named NOT_HASHED, is exactly the key's modules."""
-    code = ("import sys, json, rlstudy.train, rlstudy.loops.{alg}; "
+def test_the_key_reaches_every_module_training_loads(tmp_path: Path):
+    """What a run notebook's process imports (rlstudy, runfiles; it trains and writes the run's
+    files), less the modules named NOT_HASHED (each with why), is exactly the key's modules."""
+    code = ("import sys, json, rlstudy\n"
+            "from rlstudy.config import make_config\n"
+            "from rlstudy.runfiles import notebook_config, run_summary, write_run\n"
+            "cfg = make_config({{'algorithm': '{alg}', 'env': 'CartPole-v1', 'episodes': 2,"
+            " 'seeds': [0], 'eval_episodes': 1}})\n"
+            "result = rlstudy.train(cfg)\n"
+            "write_run(result, cfg, sys.argv[1], None, {{}})\n"
+            "run_summary(result, cfg)\n"
             "print(json.dumps(sorted(m for m in sys.modules if m.startswith('rlstudy'))))")
+    assert all(len(why) > 20 for why in NOT_HASHED.values())
     for alg in ("dqn", "reinforce"):
-        out = subprocess.run([sys.executable, "-c", code.format(alg=alg)], check=True,
-                             capture_output=True, text=True).stdout
-        loaded = set(json.loads(out)) - set(NOT_HASHED)
+        out = subprocess.run([sys.executable, "-c", code.format(alg=alg), str(tmp_path / alg)],
+                             check=True, capture_output=True, text=True).stdout
+        loaded = set(json.loads(out.splitlines()[-1])) - set(NOT_HASHED)
         assert loaded == set(algorithm_modules(alg)), (alg, loaded ^ set(algorithm_modules(alg)))
+        assert {"rlstudy.results", "rlstudy.runfiles"} <= loaded  # they write the run's files
 
 
 def test_code_digest_ignores_docstrings_of_every_kind():
@@ -371,9 +381,9 @@ def test_plan_of_the_real_tree_is_longest_first():
             and not study_extra(r.name)]
     extras = sorted(r.name for r in everything
                     if study_extra(r.name) and not r.name.startswith("replica/"))
-    assert extras[-1] == "uniform/acrobot/random" and len(extras) == 4  # and 3 fresh-seed runs
+    assert extras[-1] == "uniform/acrobot/random" and len(extras) == 6  # and 5 fresh-seed runs
     replica = [r for r in everything if r.name.startswith("replica/")]
-    assert len(replica) == 36 and not any(r.derived for r in replica)
+    assert len(replica) == 38 and not any(r.derived for r in replica)
     # every run of the study but the uniform policy's yardstick, trained on its own seeds
     assert {r.name[len("replica/"):] for r in replica} == {
         r.name for r in everything if not r.name.startswith(("ablations/", "replica/"))
@@ -403,6 +413,10 @@ def test_plan_of_the_real_tree_is_longest_first():
 #: Acrobot REINFORCE run: 144 s at 80cc526, 1,050 s here, same 3.1 M steps). Their wall
 #: times say nothing of the cost model; retrained on a machine like the others, they count.
 LOADED_FROM, LOADED_UNTIL = "2026-12-16T17:00", "2026-12-17T00:00"
+#: Runs made from 24 December on trained on an AMD EPYC with AVX-512, about 3x faster than the
+#: machines that timed the model (the replica's 10-seed Figure 4 runs: 16 min against the
+#: model's 52): a model of one machine's speed is held to that machine's timings only.
+OTHER_MACHINE_FROM = "2026-12-24T00:00"
 
 
 def _committed_timings() -> list[Timing]:
@@ -413,7 +427,8 @@ def _committed_timings() -> list[Timing]:
         known = r.cfg is not None and r.cfg.algorithm in COST_MODEL.seeds_exponent
         if not r.derived and known and (r.out_dir / "meta.json").is_file():
             meta = json.loads((r.out_dir / "meta.json").read_text())
-            if LOADED_FROM <= meta.get("finished_at", "") < LOADED_UNTIL:
+            finished = meta.get("finished_at", "")
+            if LOADED_FROM <= finished < LOADED_UNTIL or finished >= OTHER_MACHINE_FROM:
                 continue
             timings.append(Timing(make_config(meta["config"]), r.variant, meta["wall_time_s"]))
     return timings
@@ -885,21 +900,61 @@ def test_a_killed_sweep_leaves_no_papermill_or_kernel(tmp_path: Path):
         sweep.wait()
 
 
-def test_the_environment_enters_the_key_by_the_pins_training_imports(tmp_path: Path):
-    """Pinning a package no training code imports (statsmodels, a linter) stales nothing;
-    moving torch's pin stales every run."""
-    from rlstudy.sweep.hashing import environment_digest, training_pins
+def test_the_environment_enters_the_key_by_the_installed_versions_training_imports(
+        monkeypatch):
+    """The key holds what is installed (a CUDA wheel, ``pip -U``, another Python stale every
+    run), of the packages the run's code imports: a report-only package stales nothing."""
+    import importlib.metadata
 
-    env = tmp_path / "environment.txt"
-    env.write_text((ROOT / "environment.txt").read_text())
-    names = [name for name, _ in training_pins(env.read_text(), "dqn")]
-    assert {"torch", "numpy", "gymnasium"} <= set(names) and "statsmodels" not in names
-    assert "pyyaml" not in names  # config.py (not hashed) reads YAML, no loop does
-    before = {a: environment_digest(env, a) for a in ("dqn", "reinforce")}
-    env.write_text(env.read_text() + "ruff==0.1.0\n# a comment\n")
-    assert {a: environment_digest(env, a) for a in ("dqn", "reinforce")} == before
-    env.write_text(env.read_text().replace("torch==2.13.0", "torch==2.14.1"))
-    assert all(environment_digest(env, a) != before[a] for a in ("dqn", "reinforce"))
-    env.write_text(env.read_text().replace("torch==2.14.1\n", ""))
-    assert ("torch", "unpinned") in training_pins(env.read_text(), "dqn")
-    assert environment_digest(tmp_path / "none.txt", "dqn") == "missing"
+    from rlstudy.sweep import hashing
+
+    names = dict(hashing.installed_versions("dqn"))
+    assert {"torch", "numpy", "gymnasium", "python"} <= set(names)
+    assert "statsmodels" not in names and names["python"].count(".") == 1
+    assert names["torch"] == importlib.metadata.version("torch")
+    before = {a: hashing.environment_digest(a) for a in ("dqn", "reinforce")}
+    real = importlib.metadata.version
+
+    def fake(dist: str) -> str:
+        return {"torch": "2.13.0+cu126", "statsmodels": "0.1"}.get(dist, real(dist))
+
+    monkeypatch.setattr(importlib.metadata, "version", fake)
+    assert all(hashing.environment_digest(a) != before[a] for a in before)
+    monkeypatch.setattr(importlib.metadata, "version",
+                        lambda d: "0.1" if d == "statsmodels" else real(d))
+    assert {a: hashing.environment_digest(a) for a in before} == before
+    monkeypatch.setattr(hashing.sys, "version_info", (3, 12, 0))
+    assert all(hashing.environment_digest(a) != before[a] for a in before)
+
+
+def test_a_sweep_refuses_to_start_while_an_installed_version_is_not_its_pin(tmp_path: Path):
+    from rlstudy.sweep.hashing import pin_mismatch
+
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN})
+    env = tmp / "environment.txt"
+    assert pin_mismatch(env) is None  # today's pins, installed (a local label such as +cpu aside)
+    env.write_text(env.read_text().replace("pandas==", "pandas==1.0.0\n# was pandas==", 1))
+    why = pin_mismatch(env)
+    assert why is not None and "pandas is pinned at 1.0.0 but" in why and "\n" not in why
+    rc, out, fake = _fake_sweep(tmp, dry_run=True)
+    assert rc == 2 and out.startswith("error: ") and "pandas" in out and fake.started == []
+    assert "\n" not in out.strip()
+    env.write_text("no-such-package-here==1.0\n")
+    assert "not installed" in (pin_mismatch(env) or "")
+
+
+def test_the_device_enters_the_key_resolved(tmp_path: Path, monkeypatch):
+    """'auto' is hashed as what it resolves to here: the same run on a GPU machine is stale."""
+    from rlstudy.sweep import hashing
+
+    tmp = _tree(tmp_path, {"dqn/cartpole/a.yaml": DQN})
+    (run,) = plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {}, tmp)
+    assert run.cfg.device == "auto" and run.inputs["device"] == "cpu"
+    import torch
+
+    monkeypatch.setattr(torch.cuda, "is_available", lambda: True)
+    assert hashing.resolved_device("auto") == "cuda" and hashing.resolved_device("cpu") == "cpu"
+    (gpu,) = plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {}, tmp)
+    assert gpu.inputs["device"] == "cuda" and gpu.inputs_hash != run.inputs_hash
+
+

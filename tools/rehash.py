@@ -8,15 +8,20 @@ the key, code moved between modules). For every run of the profile it requires:
    is the same run;
 3. its code and notebook digests to equal those the tree at ``--from REV`` computes (in a
    temporary git worktree, in a subprocess): it was made with REV's code;
-4. its environment digest to be today's (the pins of the packages the run's code imports,
-   unchanged), or that of an environment.txt of this repository's history (or today's)
-   whose pins of those packages equal today's;
-5. a derived run's source hash to be its source's, as stored or as REV computes it;
-6. for one run per (algorithm, environment, variant) (every run with ``--every``), seed 0's
-   first ``--episodes`` episodes retrained with today's code to equal the committed
-   returns.csv bit for bit (``--verify``; on the CPU, where every committed run trained).
+4. its environment digest to be today's (the installed versions of the packages the run's
+   code imports, and Python's major.minor), or an older key's record of it whose packages
+   were those installed today: the digest of an environment.txt of this repository's
+   history (or today's) whose pins of those packages equal today's, while every installed
+   version equals its pin and the versions the run recorded are today's;
+5. its device, resolved, to be the one the run recorded it trained on;
+6. a derived run's source hash to be its source's, as stored or as REV computes it;
+7. for one run per (algorithm, environment, variant) (every run with ``--every``), every
+   seed's first ``--episodes`` episodes retrained (stacked, as the run trained) with today's
+   code to equal the committed returns.csv bit for bit (``--verify``; on the CPU, where
+   every committed run trained).
    Where they do not, and only with ``--accept-elsewhere``: if the run's record names
-   another machine than this one, its package versions are today's, and REV's code retrains
+   another kind of CPU than this one's (its CPU facts; its platform where it has none), its
+   package versions are today's, and REV's code retrains
    the same episodes to today's returns, the change moved no number here (the committed
    file is what the other machine computed; the key never held the machine): the run moves
    and its meta.json says so (``rehash``). Any other mismatch writes nothing;
@@ -58,7 +63,7 @@ import json, sys
 import rlstudy
 from rlstudy.config import make_config
 r = rlstudy.train(make_config(json.loads(sys.argv[1]), "<rehash>")).returns
-print(json.dumps([r["return"].tolist(), r["length"].tolist()]))
+print(json.dumps(r[["seed", "episode", "return", "length"]].values.tolist()))
 """
 
 #: inputs that must not move: the run is the same run
@@ -83,9 +88,13 @@ def rev_tree(rev: str) -> Iterator[Path]:
 
 
 def _in_tree(tree: Path, code: str, *args: str) -> str:
-    """The last line ``code`` prints, run with ``tree``'s library (on the CPU)."""
+    """The last line ``code`` prints, run with ``tree``'s library (on the CPU), in this
+    process's environment: the kernel settings it holds (OPENBLAS_CORETYPE, MKL_CBWR, ...:
+    :data:`rlstudy.results.KERNEL_ENV`) change the returns, so both codes run under the same."""
+    import os
+
     out = subprocess.run([sys.executable, "-c", code, *args], cwd=tree,
-                         env={"PYTHONPATH": str(tree / "lib"), "PATH": "/usr/bin:/bin",
+                         env={**os.environ, "PYTHONPATH": str(tree / "lib"),
                               "CUDA_VISIBLE_DEVICES": ""},
                          check=True, capture_output=True, text=True).stdout
     return out.strip().splitlines()[-1]
@@ -98,47 +107,49 @@ def old_hashes(rev: str, profile: str) -> dict[str, Any]:
 
 
 def _first_episodes(run: Any, episodes: int) -> Any:
-    """(seed, config) of seed 0's first ``episodes`` episodes of ``run``, no evaluation, on the
-    CPU (a GPU would not run the CPU's acting path)."""
+    """The config of every seed's first ``episodes`` episodes of ``run``, stacked as the run
+    trained, no evaluation, on the CPU (a GPU would not run the CPU's acting path)."""
     from rlstudy.config import with_overrides
 
-    seed = run.cfg.seeds[0]
-    return seed, with_overrides(run.cfg, episodes=episodes, seeds=[seed], eval_episodes=0,
-                                device="cpu")
+    return with_overrides(run.cfg, episodes=min(episodes, run.cfg.episodes), eval_episodes=0,
+                          device="cpu")
 
 
-#: seed 0's first episodes as retrained: [returns, lengths]
+#: every seed's first episodes as retrained: [seed, episode, return, length] rows
 Episodes = list[list[Any]]
 
 
 def retrain(run: Any, episodes: int) -> Episodes:
-    """Seed 0's first ``episodes`` episodes of ``run`` retrained with today's code."""
+    """Every seed's first ``episodes`` episodes of ``run`` retrained with today's code."""
     import rlstudy
 
-    new = rlstudy.train(_first_episodes(run, episodes)[1]).returns
-    return [new["return"].tolist(), new["length"].tolist()]
+    new = rlstudy.train(_first_episodes(run, episodes)).returns
+    return new[["seed", "episode", "return", "length"]].values.tolist()
 
 
 def verify(run: Any, episodes: int, ours: Episodes) -> str | None:
-    """None if ``ours`` (:func:`retrain`) equals the committed returns of seed 0's first
-    ``episodes`` episodes."""
+    """None if ``ours`` (:func:`retrain`) equals the committed returns of every seed's first
+    ``episodes`` episodes, else which seeds part from which episode."""
     import pandas as pd
 
-    seed = run.cfg.seeds[0]
+    from rlstudy.verify import first_differences
+
     old = pd.read_csv(run.out_dir / "returns.csv")
-    old = old[(old["seed"] == seed) & (old["episode"] < episodes)]
-    for col, new in zip(("return", "length"), ours):
-        if new != old[col].tolist():
-            return f"{run.name}: seed {seed}'s {col} differ from returns.csv"
-    return None
+    new = pd.DataFrame(ours, columns=["seed", "episode", "return", "length"])
+    n = min(episodes, run.cfg.episodes)
+    diff = first_differences(old[old["seed"].isin(run.cfg.seeds)], new, n)
+    if not diff:
+        return None
+    return (f"{run.name}: " + ", ".join(f"seed {s} from episode {e}" for s, e in diff.items())
+            + f" differ from returns.csv (of {len(run.cfg.seeds)} seeds, {n} episodes)")
 
 
 def same_as_rev(run: Any, episodes: int, tree: Path, ours: Episodes) -> bool:
-    """Whether the code at ``tree`` (REV's) retrains seed 0's first ``episodes`` episodes of
-    ``run`` to ``ours`` (today's, :func:`retrain`), return and length bit for bit."""
+    """Whether the code at ``tree`` (REV's) retrains every seed's first ``episodes`` episodes
+    of ``run`` to ``ours`` (today's, :func:`retrain`), return and length bit for bit."""
     from rlstudy.config import config_to_dict
 
-    cfg = _first_episodes(run, episodes)[1]
+    cfg = _first_episodes(run, episodes)
     return bool(json.loads(_in_tree(tree, _RETRAIN, json.dumps(config_to_dict(cfg)))) == ours)
 
 
@@ -159,7 +170,7 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
             envs: dict[str, str], stored_hashes: dict[str, str], rev_hashes: dict[str, str],
             rev: str) -> str | None:
     """Why ``run`` may not move to the new key (None: it may)."""
-    from rlstudy.sweep.hashing import canonical, sha, training_pins
+    from rlstudy.sweep.hashing import canonical, sha
 
     stored = meta.get("inputs") or {}
     if sha(canonical(stored)) != meta.get("inputs_hash"):
@@ -169,6 +180,9 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
     moved = [k for k in _SAME if stored.get(k) != run.inputs.get(k)]
     if moved:
         return f"its {', '.join(moved)} changed; it must retrain"
+    device = run.inputs.get("device")
+    if device is not None and device != meta.get("device", "cpu"):
+        return f"its device resolves to {device} here, but it trained on {meta.get('device')}"
     if run.derived:
         source = run.source.name if run.source else None
         known = {stored_hashes.get(source), rev_hashes.get(source)} if source else set()
@@ -180,13 +194,33 @@ def why_not(run: Any, meta: dict[str, Any], rev_inputs: dict[str, Any] | None,
     if other:
         return f"its {', '.join(other)} is not {rev}'s"
     if stored.get("environment") == run.inputs.get("environment"):
-        return None  # today's digest of the pins its code imports: they have not moved
-    text = envs.get(stored.get("environment", ""))
-    alg = run.cfg.algorithm
+        return None  # today's installed versions of the packages its code imports
+    return _environment_problem(run.cfg.algorithm, stored.get("environment", ""), meta, envs)
+
+
+def _environment_problem(alg: str, stored: str, meta: dict[str, Any], envs: dict[str, str]
+                         ) -> str | None:
+    """Why a run whose environment digest is an older key's may not move (None: it may): its
+    record must be the digest of pins equal to today's, today's installed versions must be
+    those pins, and the versions the run recorded today's installed ones."""
+    from rlstudy.sweep.hashing import installed_versions, pin_mismatch, training_pins
+
+    text = envs.get(stored)
     if text is None:
-        return "made with an environment.txt this repository never had"
-    if training_pins(text, alg) != training_pins((ROOT / "environment.txt").read_text(), alg):
+        return "made with an environment this repository never had"
+    today = (ROOT / "environment.txt").read_text()
+    if training_pins(text, alg) != training_pins(today, alg):
         return "the pins of the packages its code imports changed since"
+    mismatch = pin_mismatch(ROOT / "environment.txt")
+    if mismatch:
+        return f"today's installed versions are not the pins: {mismatch}"
+    recorded = meta.get("versions") or {}
+    for dist, version in installed_versions(alg):
+        was = recorded.get(dist)
+        if dist == "python" and was is not None:
+            was = ".".join(str(was).split(".")[:2])
+        if was is not None and was != version:
+            return f"it recorded {dist} {was}, {version} is installed today"
     return None
 
 
@@ -221,27 +255,36 @@ def _verified(todo: list[tuple[Any, Any]], args: argparse.Namespace, problems: l
 
 
 def _made_elsewhere(meta: dict[str, Any], here: dict[str, Any]) -> bool:
-    """Whether a run's ``meta`` names another machine than ``here`` (:func:`machine`) and
-    today's package versions (so that only the machine can explain its returns differing
-    here)."""
+    """Whether a run's ``meta`` names another kind of CPU than ``here`` (:func:`machine`):
+    its recorded CPU facts (model, vector extensions, kernel settings) differ from this
+    machine's, or, where
+    the record has none, its platform does; and today's package versions (so that only the
+    machine can explain its returns differing here)."""
     from rlstudy.results import package_versions
 
-    return (meta.get("machine", {}).get("platform") != here["platform"]
-            and meta.get("versions") == package_versions())
+    made = meta.get("machine", {})
+    if made.get("cpu") and here.get("cpu"):
+        other = (made["cpu"], sorted(made.get("vector") or []), made.get("kernel_env") or {}) \
+            != (here["cpu"], sorted(here.get("vector") or []), here.get("kernel_env") or {})
+    else:
+        other = made.get("platform") != here["platform"]
+    return other and meta.get("versions") == package_versions()
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--from", dest="rev", required=True, help="the revision of the old key")
     ap.add_argument("--profile", default="full")
-    ap.add_argument("--verify", action="store_true", help="retrain a few episodes per kind")
+    ap.add_argument("--verify", action="store_true",
+                    help="retrain every seed's first --episodes episodes, one run per kind")
     ap.add_argument("--every", action="store_true",
                     help="with --verify: every trained run, not one per kind (a derived run "
                          "is its source's)")
     ap.add_argument("--accept-elsewhere", action="store_true",
                     help="with --verify: move a run made on another machine whose returns "
                          "this one retrains alike with REV's code and today's")
-    ap.add_argument("--episodes", type=int, default=15)
+    ap.add_argument("--episodes", type=int, default=15,
+                    help="with --verify: episodes of every seed retrained (default 15)")
     ap.add_argument("--dry-run", action="store_true", help="check, write nothing")
     args = ap.parse_args(argv)
 
@@ -250,6 +293,11 @@ def main(argv: list[str] | None = None) -> int:
 
     old = old_hashes(args.rev, args.profile)
     envs = _environments(ROOT)
+    rev_env = subprocess.run(["git", "show", f"{args.rev}:environment.txt"], cwd=ROOT,
+                             check=True, capture_output=True, text=True).stdout
+    for _, inputs in old.values():  # REV's key of its environment: REV's environment.txt
+        if inputs.get("environment"):
+            envs.setdefault(inputs["environment"], rev_env)
     name, overrides = load_profile(args.profile, ROOT / "params")
     runs = plan(ROOT / "params", ROOT / "reports", ROOT / "notebooks", name, overrides, ROOT)
     metas = {r.name: json.loads((r.out_dir / "meta.json").read_text()) for r in runs

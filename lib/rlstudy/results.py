@@ -17,7 +17,8 @@ from typing import Any
 import pandas as pd
 
 __all__ = ["RunResult", "RETURN_COLUMNS", "save_run", "load_run", "is_done", "provenance",
-           "machine", "cpu_facts", "VECTOR_FLAGS", "git_commit", "package_versions",
+           "machine", "cpu_facts", "VECTOR_FLAGS", "KERNEL_ENV", "kernel_env",
+           "git_commit", "package_versions",
            "atomic_write_text", "load_evaluation", "DATA_FILES", "file_digests", "damaged"]
 
 RETURN_COLUMNS = ["seed", "episode", "return", "length"]
@@ -86,10 +87,24 @@ def cpu_facts(cpuinfo: str | Path = "/proc/cpuinfo") -> dict[str, Any]:
     return {"cpu": fields.get("model name", ""), "vector": [f for f in VECTOR_FLAGS if f in flags]}
 
 
+#: environment variables that choose the kernels numpy's and torch's BLAS run, and so how they
+#: round: the same code and seed under another value can part after a few episodes (measured:
+#: OPENBLAS_CORETYPE=Haswell against OpenBLAS's own choice on an AVX-512 CPU, DQN Acrobot)
+KERNEL_ENV = ("OPENBLAS_CORETYPE", "OPENBLAS_NUM_THREADS", "MKL_CBWR", "MKL_ENABLE_INSTRUCTIONS",
+              "ATEN_CPU_CAPABILITY", "NPY_DISABLE_CPU_FEATURES", "OMP_NUM_THREADS")
+
+
+def kernel_env() -> dict[str, str]:
+    """The :data:`KERNEL_ENV` variables set in this process's environment."""
+    return {k: os.environ[k] for k in KERNEL_ENV if k in os.environ}
+
+
 def machine() -> dict[str, Any]:
-    """This machine as meta.json records it: platform, processor, CPUs and :func:`cpu_facts`."""
+    """This machine as meta.json records it: platform, processor, CPUs, :func:`cpu_facts` and
+    the kernel settings of the environment (:func:`kernel_env`, where any is set)."""
+    env = kernel_env()
     return {"platform": platform.platform(), "processor": platform.machine(),
-            "cpus": os.cpu_count(), **cpu_facts()}
+            "cpus": os.cpu_count(), **cpu_facts(), **({"kernel_env": env} if env else {})}
 
 
 def provenance() -> dict[str, Any]:

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from rlstudy.layout import FULL_PROFILE, profile_names, relative_path, runs_root
-from rlstudy.results import cpu_facts, damaged
+from rlstudy.results import damaged, machine
 
 __all__ = ["Check", "committed_runs", "first_differences", "machine_kind", "check_run",
            "verify", "add_parser"]
@@ -73,18 +73,22 @@ class Check:
 
 def machine_kind(machine: dict[str, Any]) -> str:
     """A run record's machine in words: its CPU model and vector extensions where it has
-    them, else its platform string."""
+    them (and the kernel settings of its environment), else its platform string."""
     if machine.get("cpu"):
         vector = "+".join(machine.get("vector") or []) or "no AVX2"
-        return f"{machine['cpu']} ({vector})"
+        env = " ".join(f"{k}={v}" for k, v in sorted((machine.get("kernel_env") or {}).items()))
+        return f"{machine['cpu']} ({vector}{'; ' + env if env else ''})"
     return str(machine.get("platform", "?"))
 
 
 def _same_kind(machine: dict[str, Any], here: dict[str, Any]) -> bool | None:
+    """Whether a run's recorded machine is this one's kind: CPU model, vector extensions and
+    kernel settings (None: the record has no CPU facts)."""
     if not machine.get("cpu") or not here.get("cpu"):
         return None
     return (machine["cpu"] == here["cpu"]
-            and sorted(machine.get("vector") or []) == sorted(here.get("vector") or []))
+            and sorted(machine.get("vector") or []) == sorted(here.get("vector") or [])
+            and (machine.get("kernel_env") or {}) == (here.get("kernel_env") or {}))
 
 
 def committed_runs(root: Path) -> list[tuple[str, Path]]:
@@ -159,7 +163,7 @@ def verify(root: Path, episodes: int | None, only: str | None, out: TextIO,
     damaged run, or a difference on this machine's kind of CPU)."""
     import fnmatch
 
-    here = cpu_facts()
+    here = machine()
     runs = [(r, d) for r, d in committed_runs(root) if not only or fnmatch.fnmatch(r, only)]
     if not runs:
         print(f"verify: no finished run under {root}" + (f" matches {only!r}" if only else ""),

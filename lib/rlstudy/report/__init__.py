@@ -11,7 +11,8 @@ solved), ``provenance``, ``claims_words`` (the checks' sentences, read from thei
 facts), ``claims`` (the checks), ``method``, ``checks`` (which runs each claim reads),
 ``figures``, ``ablation_plan`` (which runs each ablation compares), ``numbering`` (our
 tables' and figures' numbers, by reference), ``ablations``, ``explain`` (what explains the
-original's numbers), ``findings`` (claims.csv and rows.csv), ``diagnosis`` (why seeds never
+original's numbers), ``findings`` (claims.csv and rows.csv), ``cross_cpu`` (the conclusions
+across kinds of CPU: the committed runs beside a retrain on another), ``diagnosis`` (why seeds never
 learn), ``facts`` (the headline facts, computed once), ``summary`` (the first page: the
 facts in words), ``conclusions`` (discussion and limitations), ``html`` (fragments),
 ``page`` (the CSS), ``build`` (papermill -> nbconvert -> WeasyPrint). Which run belongs
@@ -33,6 +34,7 @@ from rlstudy.report.build import add_parser, build_report, external_refs, self_c
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.conclusions import discussion, limitations
+from rlstudy.report.cross_cpu import cross_cpu_facts, cross_cpu_sentence, cross_cpu_table, load_cross
 from rlstudy.report.diagnosis import (
                                       baseline_in_light,
                                       diagnoses,
@@ -128,7 +130,8 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["baseline_in_light", "MATCHED_BASELINE", "ALGORITHMS", "inferences_table",
+__all__ = ["cross_cpu_facts", "cross_cpu_sentence", "cross_cpu_table", "load_cross",
+           "baseline_in_light", "MATCHED_BASELINE", "ALGORITHMS", "inferences_table",
            "claims_summary_html",
            "compared_sentence",
            "covered_runs", "report_facts", "Numbering", "report_numbering",

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -323,14 +324,20 @@ def _solved(w: _Wiring, text: str, original: str) -> None:
     w.add("solved", text, build, w.wide is not None, f"the runs of Figure {w.fig}")
 
 
-def _fresh(w: _Wiring, run_id: str, episodes: int) -> tuple[np.ndarray, np.ndarray] | None:
-    """(regret over the first ``episodes``, learned) of a row's fresh seeds: its -fresh run,
-    or the seeds its wider source run adds; None while neither is there."""
+def _fresh(w: _Wiring, run_id: str, episodes: int
+           ) -> tuple[np.ndarray, np.ndarray, str] | None:
+    """(regret over the first ``episodes``, learned, the run they come from) of a row's fresh
+    seeds: its -fresh run, or the seeds its wider source run adds (for a variant's row, which
+    trains its own seeds, the variant's run of the file its params file names); None while
+    neither is there."""
     runs = w.store.runs
     if run_id + FRESH_SUFFIX in runs.index:
         rid = run_id + FRESH_SUFFIX
-        return w.store.seed_regrets(rid, episodes), w.learned(rid)
+        return w.store.seed_regrets(rid, episodes), w.learned(rid), rid
     src = runs.loc[run_id, "results_from"]
+    named = w.store.config(run_id).get("results_from")  # a variant's row trains its own seeds
+    if not isinstance(src, str) and isinstance(named, str):
+        src = Path(named).stem
     wider = [i for i in runs.index if isinstance(src, str) and i.endswith("/" + src)
              and w.store.series(i) == w.store.series(run_id)]
     if not wider:
@@ -340,7 +347,8 @@ def _fresh(w: _Wiring, run_id: str, episodes: int) -> tuple[np.ndarray, np.ndarr
     keep = np.array([s not in mine for s in seeds])
     if not keep.any():
         return None
-    return (w.store.seed_regrets(wider[0], episodes)[keep], w.learned(wider[0])[keep])
+    return (w.store.seed_regrets(wider[0], episodes)[keep], w.learned(wider[0])[keep],
+            wider[0])
 
 
 def _best_row(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
@@ -373,7 +381,7 @@ def _best_row(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
         return c
     names = (f"row {int(best['row'])}", f"row {int(rival['row'])}")
     c = values_claim(cid, w.section, text, fb[0], fr[0], (fb[1], fr[1]), names,
-                     (best["run_id"] + FRESH_SUFFIX, rival["run_id"] + FRESH_SUFFIX),
+                     (fb[2], fr[2]),
                      original=original)
     flip = {"confirmed": "confirmed" if holds(best) else "refuted",
             "refuted": "refuted" if holds(best) else "confirmed"}

@@ -14,6 +14,7 @@ from pathlib import Path
 import pandas as pd
 
 from rlstudy.report.claims import Claim
+from rlstudy.report.explain import checked_claims
 from rlstudy.report.failures import Failures, row_failures
 from rlstudy.report.store import RunStore
 from rlstudy.report.tables import reproduction
@@ -21,7 +22,11 @@ from rlstudy.report.tables import reproduction
 __all__ = ["CLAIM_COLUMNS", "ROW_COLUMNS", "claims_frame", "rows_frame", "write_findings"]
 
 CLAIM_COLUMNS = ["claim_id", "claim", "quantity", "runs", "n_a", "n_b", "estimate", "low",
-                 "high", "clipped", "test", "p", "p_holm", "outcome_ours", "outcome_replica"]
+                 "high", "clipped", "test", "p", "p_holm", "outcome_ours", "outcome_replica",
+                 "estimate_replica", "low_replica", "high_replica", "p_replica",
+                 "p_holm_replica", "n_a_replica", "n_b_replica", "replica_not_checked"]
+#: outcome_replica where the replica's runs cannot check a claim (replica_not_checked: why)
+NOT_CHECKED = "not checked"
 ROW_COLUMNS = ["table", "row", "published", "ours_mean", "ours_sd", "ours_low", "ours_high",
                "replica_mean", "replica_sd", "replica_low", "replica_high", "n_seeds",
                "n_learned", "learned_low", "learned_high", "replica_n_seeds",
@@ -35,19 +40,39 @@ def _num(x: float) -> float | None:
 
 def claims_frame(ours: list[Claim], replica: list[Claim] | None = None) -> pd.DataFrame:
     """One line per check of ours (:data:`CLAIM_COLUMNS`): its result, Holm's p over the
-    list, and the headline outcomes on our runs and on the replica's (matched by id; empty
-    where the replica does not check it). ``runs``: ours then the replica's, ';'-separated."""
+    list, the headline outcomes on our runs and on the replica's (matched by id), and the
+    replica's own estimate, interval, p, Holm's p and seeds per side, so that both codes'
+    verdicts can be audited; where the replica's runs cannot check a claim, its outcome is
+    :data:`NOT_CHECKED` and ``replica_not_checked`` says why. ``runs``: the runs each code's
+    check read, ours then the replica's, ';'-separated."""
     by = {c.id: c for c in replica or []}
+    checked = checked_claims(replica or [])
     rows = []
     for c in ours:
-        r, q = c.result, by.get(c.id)
-        rows.append({"claim_id": c.id, "claim": c.text, "quantity": r.quantity,
-                     "runs": ";".join(c.runs + (q.runs if q else ())), "n_a": r.n_a,
-                     "n_b": r.n_b, "estimate": _num(r.estimate), "low": _num(r.low),
-                     "high": _num(r.high), "clipped": r.clipped, "test": r.test,
-                     "p": _num(r.p), "p_holm": _num(c.p_holm), "outcome_ours": c.verdict,
-                     "outcome_replica": q.verdict if q else ""})
+        r, q = c.result, checked.get(c.id)
+        row = {"claim_id": c.id, "claim": c.text, "quantity": r.quantity,
+               "runs": ";".join(c.runs + (q.runs if q else ())), "n_a": r.n_a,
+               "n_b": r.n_b, "estimate": _num(r.estimate), "low": _num(r.low),
+               "high": _num(r.high), "clipped": r.clipped, "test": r.test,
+               "p": _num(r.p), "p_holm": _num(c.p_holm), "outcome_ours": c.verdict,
+               "outcome_replica": q.verdict if q else NOT_CHECKED,
+               "replica_not_checked": "" if q else _why_unchecked(by.get(c.id))}
+        if q is not None:
+            qr = q.result
+            row.update(estimate_replica=_num(qr.estimate), low_replica=_num(qr.low),
+                       high_replica=_num(qr.high), p_replica=_num(qr.p),
+                       p_holm_replica=_num(q.p_holm), n_a_replica=qr.n_a, n_b_replica=qr.n_b)
+        rows.append(row)
     return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
+
+
+def _why_unchecked(q: Claim | None) -> str:
+    """Why the replica's runs do not check a claim (one line)."""
+    if q is None:
+        return "the replica has no check of this claim"
+    if q.awaiting:
+        return f"awaiting the replica's runs: {q.awaiting}"
+    return q.result.reason or "not testable from the replica's runs"
 
 
 def rows_frame(store: RunStore) -> pd.DataFrame:

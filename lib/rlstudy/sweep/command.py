@@ -25,6 +25,7 @@ from typing import Any, TextIO
 from rlstudy.config import ConfigError
 from rlstudy.layout import FULL_PROFILE, relative_path
 from rlstudy.sweep.execute import Outcome, execute
+from rlstudy.sweep.hashing import pin_mismatch
 from rlstudy.sweep.jobs import Executor
 from rlstudy.sweep.local import LocalExecutor
 from rlstudy.sweep.plan import (
@@ -65,6 +66,10 @@ def run_sweep(profile: str = FULL_PROFILE, jobs: int = 2, only: str | None = Non
         if not held:  # before the plan is printed: this sweep does nothing
             print(f"error: another sweep of profile {pname} is running on {reports_root}; "
                   "wait for it to finish", file=out)
+            return 2
+        mismatch = pin_mismatch(root / "environment.txt")
+        if mismatch:  # the key holds what is installed: runs would not be the study's
+            print(f"error: {mismatch}", file=out)
             return 2
         planned = plan(params_root, reports_root, notebooks, pname, overrides, root)
         twice = duplicate_rows([r.params for r in planned if r.variant is None], root)

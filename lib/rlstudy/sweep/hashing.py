@@ -7,16 +7,21 @@ absolute paths), so a fresh clone with committed results re-runs nothing:
 - a notebook by its code cells (:func:`notebook_digest`): not its markdown, outputs or
   metadata, and of the cell tagged ``parameters`` only the parameters' names — the sweep
   injects every parameter, so the defaults a user edits to explore never stale a run,
-- the library by the *code* of the modules its algorithm's training reaches
-  (:func:`algorithm_modules`: the registry entry's loop module and ``rlstudy.train``,
-  then every rlstudy module their imports reach, found from the source, less
-  :data:`NOT_HASHED`): each module's AST without docstrings, keyed by module name. So a
-  REINFORCE edit leaves DQN runs up to date (and the reverse), a new module that training
-  imports enters the key by itself, and editing the report, the plots, the sweep, any
-  docstring or comment, or moving a module that keeps its name, changes nothing,
-- environment.txt by the pins of the packages that code imports (:func:`environment_digest`:
-  torch, numpy, gymnasium, ...; pinning a report-only package such as statsmodels or a
-  linter retrains nothing),
+- the library by the *code* of the modules whose code can change a run's files
+  (:func:`algorithm_modules`: the registry entry's loop module, ``rlstudy.train``, and the
+  run notebook's writer ``rlstudy.runfiles`` with ``rlstudy.results``, then every rlstudy
+  module their imports reach, found from the source, less :data:`NOT_HASHED`): each
+  module's AST without docstrings, keyed by module name. So a REINFORCE edit leaves DQN
+  runs up to date (and the reverse), a new module that training imports enters the key by
+  itself, and editing the report, the plots, the sweep, any docstring or comment, or moving
+  a module that keeps its name, changes nothing,
+- the environment by the *installed* versions of the packages that code imports and
+  Python's major.minor (:func:`environment_digest`: torch 2.13.0+cpu, numpy, gymnasium,
+  ...; a CUDA wheel or ``pip -U`` stales every run, a report-only package such as
+  statsmodels or a linter retrains nothing); a sweep refuses to start while an installed
+  version differs from environment.txt's pin (:func:`pin_mismatch`),
+- the device a run trains on, resolved (``auto`` -> ``cpu`` or ``cuda``:
+  :func:`resolved_device`),
 - any other file by its bytes, line endings normalised.
 
 Every digest is a SHA-256 hex string; :func:`canonical` is the one serialisation of a
@@ -41,7 +46,8 @@ from rlstudy import algorithms
 
 __all__ = ["NOT_HASHED", "sha", "canonical", "code_digest", "module_file", "imported_modules",
            "algorithm_modules", "module_digests", "library_digest", "third_party_imports",
-           "training_pins", "environment_digest", "notebook_digest",
+           "training_pins", "installed_versions", "environment_digest", "pin_mismatch",
+           "resolved_device", "ROOTS", "notebook_digest",
            "params_digest",
            "file_digest"]
 
@@ -53,8 +59,11 @@ NOT_HASHED: dict[str, str] = {
                       "instead, so adding a field to one algorithm leaves the others' runs be",
     "rlstudy.algorithms": "the registry holds names and import paths; the loop it names is "
                           "the root of the key",
-    "rlstudy.results": "the container of a run's results and their files; it computes none "
-                       "of the numbers",
+    "rlstudy.plots": "draws curve.png, a picture of returns.csv: no data file depends on it",
+    "rlstudy.layout": "where params files and run folders lie; what a run's files hold does "
+                      "not depend on it",
+    "rlstudy.metrics": "the regret the run notebook shows; runfiles writes none of it into a "
+                       "file",
     "rlstudy.envfacts": "known facts of the envs (best return, time limit, action count); "
                         "those a run uses enter through the resolved config, no loop reads "
                         "them",
@@ -150,12 +159,17 @@ def imported_modules(name: str, package_dir: str | Path | None = None) -> set[st
     return {m for m in found if _is_module(m, package_dir)}
 
 
+#: The roots of every algorithm's key beside its loop: training, and what writes a run's
+#: files (the run notebooks call ``runfiles.write_run``, which calls ``results.save_run``).
+ROOTS = ("rlstudy.train", "rlstudy.runfiles", "rlstudy.results")
+
+
 def algorithm_modules(algorithm: str, package_dir: str | Path | None = None
                       ) -> tuple[str, ...]:
     """Sorted names of the modules whose code enters ``algorithm``'s runs' key: its registry
-    entry's loop module and ``rlstudy.train``, then every rlstudy module their imports reach,
+    entry's loop module and :data:`ROOTS`, then every rlstudy module their imports reach,
     less :data:`NOT_HASHED` (whose own imports are not followed either)."""
-    todo = ["rlstudy.train", algorithms.get(algorithm).loop_module]
+    todo = [*ROOTS, algorithms.get(algorithm).loop_module]
     seen: set[str] = set()
     while todo:
         name = todo.pop()
@@ -216,13 +230,60 @@ def training_pins(environment_txt: str, algorithm: str,
     return sorted(out)
 
 
-def environment_digest(path: Path, algorithm: str, package_dir: str | Path | None = None
-                       ) -> str:
-    """SHA-256 of :func:`training_pins` of the environment.txt at ``path`` (``"missing"``
-    when there is none)."""
-    if not path.is_file():
-        return "missing"
-    return sha(canonical(training_pins(path.read_text(), algorithm, package_dir)))
+def installed_versions(algorithm: str, package_dir: str | Path | None = None
+                       ) -> list[tuple[str, str]]:
+    """The (distribution, installed version) of every package ``algorithm``'s code imports
+    (import names mapped to distributions: yaml -> pyyaml), sorted, and ('python',
+    major.minor); a package that is not installed appears as (name, 'missing')."""
+    dists = importlib.metadata.packages_distributions()
+    out = {("python", ".".join(str(v) for v in sys.version_info[:2]))}
+    for name in third_party_imports(algorithm, package_dir):
+        for dist in dists.get(name, [name]):
+            try:
+                version = importlib.metadata.version(dist)
+            except importlib.metadata.PackageNotFoundError:
+                version = "missing"
+            out.add((_normalise(dist), version))
+    return sorted(out)
+
+
+def environment_digest(algorithm: str, package_dir: str | Path | None = None) -> str:
+    """SHA-256 of :func:`installed_versions`: what ``algorithm``'s runs are computed with."""
+    return sha(canonical(installed_versions(algorithm, package_dir)))
+
+
+def pin_mismatch(environment_txt: Path) -> str | None:
+    """One line naming the first package whose installed version is not its pin in
+    ``environment_txt`` (a local label such as ``+cpu`` aside), or None (all agree, or there
+    is no such file)."""
+    if not environment_txt.is_file():
+        return None
+    for line in environment_txt.read_text().splitlines():
+        line = line.split("#", 1)[0].strip()
+        name, sep, pin = line.partition("==")
+        if not sep:
+            continue
+        name, pin = name.strip(), pin.strip()
+        try:
+            installed = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            installed = None
+        if installed is None or installed.split("+", 1)[0] != pin.split("+", 1)[0]:
+            return (f"{environment_txt}: {name} is pinned at {pin} but "
+                    f"{'not installed' if installed is None else installed + ' is installed'}; "
+                    "run make setup (or pip install -r environment.txt) so that runs are "
+                    "computed with the pinned versions")
+    return None
+
+
+def resolved_device(device: str) -> str:
+    """The device a run of ``device`` trains on here: 'auto' -> 'cuda' when torch sees a
+    GPU, else 'cpu' (torch is imported only for 'auto'); any other value as it is."""
+    if device != "auto":
+        return device
+    import torch
+
+    return "cuda" if torch.cuda.is_available() else "cpu"
 
 
 def _parameter_names(source: str, fields: frozenset[str] | tuple[str, ...] = ()) -> list[str]:

@@ -55,6 +55,7 @@ from rlstudy.sweep.hashing import (
     library_digest,
     notebook_digest,
     params_digest,
+    resolved_device,
     sha,
 )
 
@@ -269,6 +270,7 @@ def _params_run(path: Path, params_root: Path, reports_root: Path, notebooks: Pa
 def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None:
     """Set each run's ``inputs`` and ``inputs_hash`` (a derived run's after its source's)."""
     libs: dict[str, tuple[str, str]] = {}  # algorithm -> its (library, environment) digests
+    devices: dict[str, str] = {}  # a config's device -> the one it resolves to here
     prof = sha(canonical(overrides))
     for run in runs:
         nb = file_digest(run.notebook) if not run.notebook.is_file() else \
@@ -280,8 +282,10 @@ def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None
         if not run.derived and run.cfg is not None:
             alg = run.cfg.algorithm
             if alg not in libs:
-                libs[alg] = (library_digest(alg), environment_digest(root / "environment.txt", alg))
-            run.inputs.update(notebook=nb, library=libs[alg][0], environment=libs[alg][1])
+                libs[alg] = (library_digest(alg), environment_digest(alg))
+            run.inputs.update(notebook=nb, library=libs[alg][0], environment=libs[alg][1],
+                              device=devices.setdefault(run.cfg.device,
+                                                        resolved_device(run.cfg.device)))
     for run in runs:  # sources first: a derived run's hash includes its source's
         if not run.derived:
             run.inputs_hash = sha(canonical(run.inputs))

@@ -1,0 +1,171 @@
+"""The conclusions across kinds of CPU: the committed runs beside the same runs retrained on
+another kind of CPU (a profile of its own, named ``cpu-<kind>``: same code, configs and seeds;
+what differs is how the CPU's kernels round, which the learning dynamics amplify). Per table
+row, whether the retrained mean regret lies inside the committed 95% interval; per claim, the
+verdict on both, for our code and the replica's. Facts, then words; no torch here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from rlstudy import layout
+from rlstudy.report.claims import Claim
+from rlstudy.report.explain import checked_claims
+from rlstudy.report.store import RunStore, load_runs
+from rlstudy.report.tables import reproduction
+from rlstudy.report.text import fmt_regret
+
+__all__ = ["CROSS_PREFIX", "cross_profiles", "CrossCpu", "cross_cpu_facts", "cross_cpu_table",
+           "cross_cpu_sentence", "machines", "load_cross"]
+
+#: profiles whose runs retrain the study and the replica on another kind of CPU
+CROSS_PREFIX = "cpu-"
+
+
+def cross_profiles(params_root: str | Path = "params") -> list[str]:
+    """The profiles (``params/profiles/cpu-*.yaml``) that retrain the study on another CPU."""
+    return [p for p in layout.profile_names(params_root) if p.startswith(CROSS_PREFIX)]
+
+
+def machines(store: RunStore) -> str:
+    """The kinds of machine a store's trained runs were made on, in words: CPU model and
+    vector extensions where the records have them, else the platforms' kernel builds."""
+    kinds: dict[str, int] = {}
+    for run_id, meta in store.meta.items():
+        if meta.get("results_from"):
+            continue
+        m: dict[str, Any] = meta.get("machine") or {}
+        if m.get("cpu"):
+            env = m.get("kernel_env") or {}
+            kind = (f"{m['cpu']} ({', '.join(m.get('vector') or []) or 'no AVX2'}"
+                    + "".join(f"; {k}={v}" for k, v in sorted(env.items())) + ")")
+        else:
+            platform = str(m.get("platform", "?"))
+            kind = f"{platform} (no CPU facts recorded)"
+        kinds[kind] = kinds.get(kind, 0) + 1
+    return "; ".join(f"{k}: {n} runs" for k, n in sorted(kinds.items(), key=lambda x: -x[1]))
+
+
+@dataclass(frozen=True)
+class CrossCpu:
+    """The comparison: the two stores' machines, one line per table row (``rows``) and per
+    claim (``claims``), and the counts the sentence names."""
+
+    committed: str
+    retrained: str
+    rows: pd.DataFrame  # name, ours/replica committed interval, retrained mean, inside
+    claims: pd.DataFrame  # id, claim, ours committed/retrained, replica committed/retrained
+    ours_held: tuple[int, int]  # rows whose retrained mean lies inside the committed interval
+    replica_held: tuple[int, int]
+    ours_same: tuple[int, int]  # claims with the same verdict on both
+    replica_same: tuple[int, int]
+
+
+def _held(ci: Any, mean: float) -> bool | None:
+    if ci is None or not math.isfinite(mean):
+        return None
+    return not ci.excludes(mean)
+
+
+def cross_cpu_facts(committed: RunStore, retrained: RunStore,
+              claims: tuple[list[Claim], list[Claim]],
+              retrained_claims: tuple[list[Claim], list[Claim]]) -> CrossCpu:
+    """Compare ``committed`` with ``retrained`` (the same runs on another kind of CPU): the
+    claims of each are (ours, the replica's) as :func:`check_claims` makes them."""
+    a, b = reproduction(committed).set_index("name"), reproduction(retrained).set_index("name")
+    rows = []
+    for name in a.index:
+        r = a.loc[name]
+        q = b.loc[name] if name in b.index else None
+        line: dict[str, Any] = {"Row": name}
+        for side in ("ours", "replica"):
+            mean = float(q[f"{side}_mean"]) if q is not None else math.nan
+            line[side] = (r[f"{side}_ci"], mean, _held(r[f"{side}_ci"], mean))
+        rows.append(line)
+    frame = pd.DataFrame(rows)
+
+    def held(side: str) -> tuple[int, int]:
+        known = [h for _, _, h in frame[side]] if not frame.empty else []
+        return sum(h is True for h in known), sum(h is not None for h in known)
+
+    def verdicts(pair: tuple[list[Claim], list[Claim]]) -> tuple[dict[str, str], dict[str, str]]:
+        ours, rep = pair
+        return ({c.id: c.verdict for c in ours},
+                {c.id: q.verdict for c in ours if (q := checked_claims(rep).get(c.id))})
+
+    (oa, ra), (ob, rb) = verdicts(claims), verdicts(retrained_claims)
+    words = {c.id: c.text for c in claims[0]}
+    lines = [{"id": cid, "claim": words[cid], "ours": oa[cid], "ours_retrained": ob.get(cid),
+              "replica": ra.get(cid), "replica_retrained": rb.get(cid)} for cid in oa]
+    cl = pd.DataFrame(lines, columns=["id", "claim", "ours", "ours_retrained", "replica",
+                                      "replica_retrained"])
+
+    def same(x: str, y: str) -> tuple[int, int]:
+        both = cl[cl[x].notna() & cl[y].notna()]
+        return int((both[x] == both[y]).sum()), len(both)
+
+    return CrossCpu(machines(committed), machines(retrained), frame, cl, held("ours"),
+                    held("replica"), same("ours", "ours_retrained"),
+                    same("replica", "replica_retrained"))
+
+
+def _cell(ci: Any, mean: float, held: bool | None) -> str:
+    if ci is None:
+        return "–"
+    mark = {True: "inside", False: "outside", None: "not retrained"}[held]
+    got = fmt_regret(mean) if math.isfinite(mean) else "–"
+    return f"{fmt_regret(ci.low)}–{fmt_regret(ci.high)}: {got}, {mark}"
+
+
+def cross_cpu_table(x: CrossCpu) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(per table row: the committed 95% interval, the retrained mean and whether it lies
+    inside, for ours and the replica; the claims whose verdict differs between the two, on
+    either code)."""
+    rows = pd.DataFrame({"Row": x.rows["Row"],
+                         "Ours: committed 95% interval: retrained mean": [
+                             _cell(*v) for v in x.rows["ours"]],
+                         "Replica: committed 95% interval: retrained mean": [
+                             _cell(*v) for v in x.rows["replica"]]}) if not x.rows.empty \
+        else pd.DataFrame()
+    c = x.claims
+    moved = c[(c["ours"] != c["ours_retrained"]) |
+              (c["replica"].fillna("") != c["replica_retrained"].fillna(""))]
+    claims = pd.DataFrame({"Claim": moved["claim"],
+                           "Ours: committed → retrained": [
+                               f"{a} → {b or 'not checked'}" for a, b in
+                               zip(moved["ours"], moved["ours_retrained"])],
+                           "Replica: committed → retrained": [
+                               f"{a or 'not checked'} → {b or 'not checked'}" for a, b in
+                               zip(moved["replica"], moved["replica_retrained"])]})
+    return rows, claims
+
+
+def cross_cpu_sentence(x: CrossCpu) -> str:
+    """What holds across the two kinds of CPU, in one paragraph."""
+    (ok, on), (rk, rn) = x.ours_held, x.replica_held
+    (om, omn), (rm, rmn) = x.ours_same, x.replica_same
+    return (f"Retrained on another kind of CPU ({x.retrained}) with the same code, configs and "
+            f"seeds as the committed runs ({x.committed}), the returns part after some "
+            f"episodes (the kernels round differently), but the conclusions mostly hold: the "
+            f"retrained mean regret lies inside the committed 95% interval on {ok} of {on} "
+            f"table rows of ours and {rk} of {rn} of the replica's, and {om} of {omn} verdicts "
+            f"on our code and {rm} of {rmn} on the replica's are the same.")
+
+
+def load_cross(params_root: str | Path, reports: str | Path = "reports"
+               ) -> dict[str, RunStore]:
+    """{profile: its store} of every cross-CPU profile with finished runs."""
+    out = {}
+    for p in cross_profiles(params_root):
+        root = layout.resolve(layout.runs_root(p, reports))
+        if root.is_dir():
+            store = load_runs(root)
+            if not store.runs.empty:
+                out[p] = store
+    return out
