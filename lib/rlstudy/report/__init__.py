@@ -34,7 +34,12 @@ from rlstudy.report.build import add_parser, build_report, external_refs, self_c
 from rlstudy.report.checks import check_claims
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.conclusions import discussion, limitations
-from rlstudy.report.cross_cpu import cross_cpu_facts, cross_cpu_sentence, cross_cpu_table, load_cross
+from rlstudy.report.cross_cpu import (
+                                      cross_cpu_facts,
+                                      cross_cpu_sentence,
+                                      cross_cpu_table,
+                                      load_cross,
+)
 from rlstudy.report.diagnosis import (
                                       baseline_in_light,
                                       diagnoses,

@@ -37,7 +37,7 @@ def machines(store: RunStore) -> str:
     """The kinds of machine a store's trained runs were made on, in words: CPU model and
     vector extensions where the records have them, else the platforms' kernel builds."""
     kinds: dict[str, int] = {}
-    for run_id, meta in store.meta.items():
+    for meta in store.meta.values():
         if meta.get("results_from"):
             continue
         m: dict[str, Any] = meta.get("machine") or {}
