@@ -20,8 +20,7 @@ def _fig2_claim(tmp_path: Path, type1_speed: float, type2_speed: float, noise: f
                        table=table, row=1, figure=2, seeds=list(range(seeds))),
                   speed=speed, noise=noise, seed=1)
     store = R.load_runs(tmp_path)
-    claims = [c for c in R.check_claims(store) if c.text.startswith("Type 1 has lower regret")
-              and "Figure 2" in c.text]
+    claims = [c for c in R.check_claims(store) if c.id == "dqn-cartpole/type1-lower"]
     return store, claims[0]
 
 
@@ -45,8 +44,7 @@ def test_one_check_per_claim_never_the_same_runs_twice(store):
     assert len(ids) == len(set(ids))
     seen = {(c.text.split(" (")[0], c.runs) for c in claims if c.runs}
     assert len(seen) == sum(1 for c in claims if c.runs)
-    texts = [c.text.split(" (")[0] for c in claims if c.section.startswith("REINFORCE on Cart")]
-    assert texts.count("The baseline lowers the variance across seeds") == 1
+    assert sum(c.id == "reinforce-cartpole/baseline-spread" for c in claims) == 1
     spread = next(c for c in claims if c.id == "reinforce-cartpole/baseline-spread")
     assert all("fig5-" in r for r in spread.runs) and spread.result.n_a == 8
 
@@ -82,3 +80,47 @@ def test_a_best_row_claim_is_decided_on_its_fresh_seeds_once_they_are_run(tmp_pa
 def test_fresh_params_names_the_rows_fresh_seed_file():
     assert fresh_params("reinforce/cartpole/baseline_row5") == \
         "params/reinforce/cartpole/baseline_row5-fresh.yaml"
+
+
+def test_softmax_against_epsilon_greedy_is_compared_at_matched_learning_rates():
+    """A row whose learning rate has no row of the other policy in its table is left out
+    (the original's Tables 1-2: softmax at lr 1e-4 has no epsilon-greedy row), not pooled."""
+    import pandas as pd
+
+    from rlstudy.report.checks import _matched_rows
+
+    rows = pd.DataFrame({"table": [1, 1, 1, 2, 2],
+                         "policy": ["softmax", "softmax", "epsilon_greedy", "softmax",
+                                    "epsilon_greedy"],
+                         "learning_rate": [1e-4, 1e-3, 1e-3, 1e-4, 1e-3]})
+    matched, unmatched = _matched_rows(rows, "policy", ("softmax", "epsilon_greedy"),
+                                       "learning_rate")
+    assert list(matched.index) == [1, 2] and list(unmatched.index) == [0, 3, 4]
+
+
+def test_the_softmax_claim_names_the_rows_it_leaves_out(store):
+    c = next(c for c in R.check_claims(store) if c.id == "dqn-cartpole/softmax-general")
+    assert "compared at matched learning rates" in c.sentence
+
+
+def test_more_seeds_smoother_is_a_note_never_a_verdict(store):
+    """True by construction: not among the checked claims (nor Holm's family), but a note
+    with the roughness the runs measure."""
+    claims = R.check_claims(store)
+    assert not any(c.id.endswith("/smoother") for c in claims)
+    notes = R.construction_notes(store)
+    assert notes and all(c.id.endswith("/smoother") for c in notes)
+    said = R.construction_sentence(notes)
+    assert "true by construction" in said and all(c.section in said for c in notes)
+    assert R.construction_sentence([]) == ""
+
+
+def test_almost_500_is_one_sided_against_gymnasiums_bar(store):
+    c = next(c for c in R.check_claims(store) if c.id == "reinforce-cartpole/about-500")
+    assert c.sentence.startswith("“Almost 500” read as at least gymnasium's solved bar, 475")
+    assert c.result.test in ("t-test", "Wilson score test")
+
+
+def test_a_slightly_lower_claim_is_marked_so(store):
+    kinds = {c.id: c.kind for c in R.check_claims(store)}
+    assert kinds["dqn-cartpole/type1-lower"] == kinds["dqn-acrobot/type1-rows"] == "slightly"

@@ -21,7 +21,7 @@ def test_a_retrain_that_gives_the_same_returns_holds_everything(store):
     x = X.cross_cpu_facts(store, store, _claims(store), _claims(store))
     n_rows = len(R.reproduction(store))
     assert x.ours_held == (n_rows, n_rows)
-    assert x.ours_same[0] == x.ours_same[1] == len(R.check_claims(store))
+    assert x.ours_same[0] == x.ours_same[1] == len(R.explain.checked_claims(R.check_claims(store)))
     assert x.replica_same[0] == x.replica_same[1] > 0
     rows, moved = X.cross_cpu_table(x)
     assert len(rows) == n_rows and moved.empty
@@ -57,6 +57,7 @@ def test_a_claim_whose_verdict_moves_is_listed_with_both_verdicts(store):
     import dataclasses
 
     ours, rep = _claims(store)
+    ours = list(R.explain.checked_claims(ours).values())
     moved = [dataclasses.replace(c, verdict="refuted" if c.verdict != "refuted" else "confirmed")
              if i == 0 else c for i, c in enumerate(ours)]
     x = X.cross_cpu_facts(store, store, (ours, rep), (moved, rep))

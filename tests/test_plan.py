@@ -152,3 +152,40 @@ def test_wall_time_four_ways_on_paired_repeats():
     assert plan.wall_time(a, a * noise, "longer").outcome == "equivalent"  # negligible
     wild = plan.wall_time(a, a * np.array([0.7, 1.4, 0.9, 1.3, 0.8, 1.2]), "longer")
     assert wild.outcome == "inconclusive" and wild.reason.endswith("repeats")
+
+
+def test_band_width_is_what_the_original_drew_and_its_ratio_is_bootstrapped():
+    """The ±1 std band's width (mean over episodes of the across-seed std): a much narrower
+    band is confirmed, a wider one refuted; two alike are equivalent within ±25% once there
+    are enough seeds; the same runs give the same interval."""
+    g = np.random.default_rng(7)
+    wide = g.normal(0.0, 10.0, (20, 200))
+    narrow = g.normal(0.0, 3.0, (20, 200))
+    same = g.normal(0.0, 10.0, (20, 200))
+    assert plan.band_width(wide) == pytest.approx(wide.std(axis=0, ddof=1).mean())
+    r = plan.band(narrow, wide, "much lower")
+    assert r.outcome == "confirmed" and r.high < 0.75 and r.n_a == 20
+    assert plan.band(wide, narrow, "much lower").outcome == "refuted"
+    eq = plan.band(same, wide, "same")
+    assert eq.outcome == "equivalent" and 0.75 < eq.low < eq.high < 1.25
+    assert plan.band(narrow, wide, "same").outcome == "refuted"
+    assert plan.band(same, wide, "same") == eq  # a fixed bootstrap stream
+
+
+def test_wall_time_is_compared_per_environment_step_with_the_about_margin():
+    """b takes twice as long over twice the steps: the same per step, so 'about the same'
+    is equivalent (±25%) and 'longer' is not confirmed."""
+    g = np.random.default_rng(3)
+    per_step = 1e-3 * (1 + 0.02 * g.standard_normal(12))
+    a, b = per_step, per_step * (1 + 0.02 * g.standard_normal(12))
+    same = plan.wall_time(a, b, "same")
+    assert same.outcome == "equivalent" and "±25%" in same.test and "per step" in same.test
+    assert plan.wall_time(a, b, "longer").outcome != "confirmed"
+    assert plan.wall_time(a, 1.5 * b, "same").outcome == "refuted"
+
+
+def test_a_slightly_claim_is_not_contradicted_by_a_negligible_difference():
+    assert plan.supports("slightly", "equivalent") is True
+    assert plan.supports("directional", "equivalent") is False
+    assert plan.supports("slightly", "refuted") is False
+    assert plan.reading("slightly", "equivalent", "confirmed") == "true of both codes"

@@ -271,6 +271,25 @@ def _made_elsewhere(meta: dict[str, Any], here: dict[str, Any]) -> bool:
     return other and meta.get("versions") == package_versions()
 
 
+def move_timings(path: Path, moved: dict[str, str]) -> int:
+    """Rewrite the isolated timings' ``inputs_hash`` of runs that moved to a new key without
+    retraining (``moved``: old hash -> new), so that they still time those runs; the number
+    of rows moved (the file is left alone when none does)."""
+    import pandas as pd
+
+    from rlstudy.results import atomic_write_text
+
+    if not path.is_file() or not moved:
+        return 0
+    t = pd.read_csv(path, dtype={"inputs_hash": str})
+    hit = t["inputs_hash"].isin(list(moved))
+    if not hit.any():
+        return 0
+    t.loc[hit, "inputs_hash"] = t.loc[hit, "inputs_hash"].map(moved)
+    atomic_write_text(path, t.to_csv(index=False))
+    return int(hit.sum())
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--from", dest="rev", required=True, help="the revision of the old key")
@@ -334,6 +353,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"rehash: {len(problems)} runs retrain differently; nothing written")
         return 1
     if not args.dry_run:
+        moved_hashes = {str(meta["inputs_hash"]): run.inputs_hash for run, meta in todo}
         for run, meta in todo:
             meta["inputs_hash"], meta["inputs"] = run.inputs_hash, run.inputs
             if run.name in elsewhere:
@@ -341,6 +361,12 @@ def main(argv: list[str] | None = None) -> int:
                                   "reproduced_with_both_codes_on": here}
             atomic_write_text(run.out_dir / "meta.json",
                               json.dumps(meta, indent=2, sort_keys=True) + "\n")
+        from rlstudy.layout import runs_root
+        from rlstudy.report.store import timings_path
+
+        timed = move_timings(timings_path(ROOT / runs_root(name)), moved_hashes)
+        if timed:
+            print(f"rehash: {timed} isolated timings follow their runs to the new key")
     print(f"rehash: {len(todo)} runs {'would move' if args.dry_run else 'moved'} to the new key, "
           f"{len(refused)} left stale")
     return 0

@@ -210,7 +210,22 @@ def _episodes_arg(text: str) -> int | None:
     return n
 
 
+def _as_the_sweep_trains() -> None:
+    """Re-run this command in the environment the sweep gives a run (one BLAS and OpenMP
+    thread: :func:`rlstudy.sweep.jobs.papermill_env`), which the runs record and which can
+    change how a kernel rounds; those variables only act when set before numpy loads."""
+    import os
+
+    from rlstudy.sweep.jobs import papermill_env
+
+    env = papermill_env()
+    keys = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+    if any(os.environ.get(k) != env[k] for k in keys):
+        os.execve(sys.executable, [sys.executable, "-m", "rlstudy", *sys.argv[1:]], env)
+
+
 def _cmd(args: argparse.Namespace) -> int:
+    _as_the_sweep_trains()
     known = profile_names(Path(args.params_dir))
     if args.profile not in known:
         print(f"error: --profile {args.profile!r}: no such profile; profiles: "

@@ -31,7 +31,7 @@ from rlstudy.report.ablations import (
                                       effects_forest,
 )
 from rlstudy.report.build import add_parser, build_report, external_refs, self_contained_html
-from rlstudy.report.checks import check_claims
+from rlstudy.report.checks import check_claims, construction_notes
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.conclusions import discussion, limitations
 from rlstudy.report.cross_cpu import (
@@ -57,6 +57,7 @@ from rlstudy.report.explain import (
                                       changed_claims,
                                       claims_compared,
                                       compared_sentence,
+                                      construction_sentence,
                                       explain_table,
                                       inferences_table,
                                       unexplained_sentences,
@@ -135,7 +136,8 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["cross_cpu_facts", "cross_cpu_sentence", "cross_cpu_table", "load_cross",
+__all__ = ["construction_notes", "construction_sentence", "cross_cpu_facts",
+           "cross_cpu_sentence", "cross_cpu_table", "load_cross",
            "baseline_in_light", "MATCHED_BASELINE", "ALGORITHMS", "inferences_table",
            "claims_summary_html",
            "compared_sentence",

@@ -20,17 +20,18 @@ from typing import Any, Literal
 import numpy as np
 import pandas as pd
 
+from rlstudy.envfacts import SOLVED_THRESHOLD as GYM_SOLVED
 from rlstudy.report import plan
 from rlstudy.report.claims import (
     Claim,
     about_claim,
+    band_claim,
     contrast_claim,
     converged_at,
     missing_claim,
     smoother_with_more_seeds,
     solved_claim,
     sooner_claim,
-    spread_claim,
     time_claim,
     untestable_claim,
     values_claim,
@@ -41,10 +42,10 @@ from rlstudy.report.failures import never_learned
 from rlstudy.report.original import SECTIONS, SEED_SOLVED, STATED, STATED_WALL_TIME
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import return_range, table_rows
-from rlstudy.report.text import fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
+from rlstudy.report.text import fmt_bar, fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
 from rlstudy.stats import cell_contrast, contrast_weights, is_number
 
-__all__ = ["check_claims", "fresh_params", "WALL_TIME_WHY"]
+__all__ = ["check_claims", "construction_notes", "fresh_params", "WALL_TIME_WHY"]
 
 WALL_TIME_WHY = (f"{plan.UNTIMED}, and no isolated timings of these runs are committed "
                  "(tools/time_isolated.py)")
@@ -81,6 +82,7 @@ class _Wiring:
         self.wide = self._widest()
         self.rows = pd.concat([table_rows(store, t, series) for t in tables])
         self.threshold = SEED_SOLVED[env]
+        self.notes: list[Claim] = []  # true by construction: shown as notes, not verdicts
         self.labels = ("type 1", "type 2") if algo == "dqn" else ("without baseline",
                                                                   "with baseline")
         self.out: list[Claim] = []
@@ -161,13 +163,26 @@ def _log_regrets(w: _Wiring, rows: pd.DataFrame) -> tuple[np.ndarray, list[str],
     return np.concatenate(ys), cells, list(rows["run_id"])
 
 
+def _matched_rows(rows: pd.DataFrame, factor: str, sides: tuple[str, str], matched_on: str
+                  ) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(rows at a level of ``matched_on`` where both ``sides`` of ``factor`` have a row in the
+    same table, the others): a claim "in general" over rows that also differ in another
+    factor is compared at matched levels of it, not across them."""
+    if rows.empty:
+        return rows, rows
+    keep = rows.groupby(["table", matched_on])[factor].transform(
+        lambda col: set(sides) <= set(col)).astype(bool)
+    return rows[keep], rows[~keep]
+
+
 def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
               side: Callable[[pd.Series], int | None], stratum: Callable[[pd.Series], Any],
               labels: tuple[str, str], split: Callable[[pd.Series], Any] | None,
-              split_name: str, original: str) -> Claim:
+              split_name: str, original: str, matched_note: str = "") -> Claim:
     """Claim 'side 0 rows lower than side 1 rows' as one cell-means regression of log
     regret over ``rows``; ``split``: a factor whose levels get a contrast of their own
-    (side-0 rows at each level against all side-1 rows), to say if the effect flips."""
+    (the sides' rows at each level), to say if the effect flips; ``matched_note``: how the
+    rows were matched (said in the claim's detail)."""
     y, cells, runs = _log_regrets(w, rows)
 
     def groups(keep: Callable[[pd.Series], bool]) -> dict[Any, tuple[list[str], list[str]]]:
@@ -203,6 +218,7 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
             detail = (f"the effect depends on the {split_name} ({parts}): {labels[0]} is "
                       f"higher at {split_name} {lv}, so not lower in general (p "
                       f"{fmt_p(res.p)}, Bonferroni over the {len(per)} levels)")
+    detail = "; ".join(x for x in (matched_note, detail) if x)
     return contrast_claim(cid, w.section, text, res, labels, runs, detail, original)
 
 
@@ -211,25 +227,32 @@ def _dqn_claims(w: _Wiring) -> None:
     la, lb = w.labels
     miss = f"the runs of Figure {fig}"
     rows = w.rows
-    pub = rows.assign(p=rows["published_regret"].map(_num)) if not rows.empty else rows
-    won = sum(int(sr.p < er.p) for _, g in pub.groupby("table")
-              for _, sr in g[g["policy"] == "softmax"].iterrows()
-              for _, er in g[g["policy"] == "epsilon_greedy"].iterrows())
-    n_pairs = sum(int((g["policy"] == "softmax").sum() * (g["policy"] == "epsilon_greedy").sum())
-                  for _, g in rows.groupby("table")) if not rows.empty else 0
+    matched, unmatched = _matched_rows(rows, "policy", ("softmax", "epsilon_greedy"),
+                                       "learning_rate")
+    pub = matched.assign(p=matched["published_regret"].map(_num)) if not matched.empty \
+        else matched
+    pairs = [(int(sr.p < er.p)) for _, g in pub.groupby(["table", "learning_rate"])
+             for _, sr in g[g["policy"] == "softmax"].iterrows()
+             for _, er in g[g["policy"] == "epsilon_greedy"].iterrows()] if not pub.empty \
+        else []
     text = f"In general softmax has lower regret than epsilon-greedy (Tables {t_a}, {t_b})."
+    left_out = ("" if unmatched.empty else
+                "; left out, no epsilon-greedy row at its learning rate: " + ", ".join(
+                    f"{_row_name(int(r['table']), int(r['row']))} (lr "
+                    f"{fmt_lr(r['learning_rate'])})" for _, r in unmatched.iterrows()))
     w.add("softmax-general", text, lambda cid: _contrast(
-        w, cid, text, rows, lambda r: {"softmax": 0, "epsilon_greedy": 1}.get(r["policy"]),
-        lambda r: int(r["table"]), ("softmax", "epsilon-greedy"),
+        w, cid, text, matched, lambda r: {"softmax": 0, "epsilon_greedy": 1}.get(r["policy"]),
+        lambda r: (int(r["table"]), float(r["learning_rate"])), ("softmax", "epsilon-greedy"),
         lambda r: fmt_lr(r["learning_rate"]), "learning rate",
-        f"softmax lower in {won}/{n_pairs} pairs"), n_pairs > 0,
-        f"softmax and epsilon-greedy rows of Tables {t_a} and {t_b}")
+        f"softmax lower in {sum(pairs)}/{len(pairs)} pairs at matched learning rates",
+        matched_note="compared at matched learning rates" + left_out), bool(pairs),
+        f"softmax and epsilon-greedy rows at a common learning rate in Tables {t_a} and {t_b}")
     wide = "" if w.wide is None or w.pair is None or w.wide[0] == w.pair[0].name else \
         f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
     text = f"Both types vary about equally across seeds (Figure {fig}{wide})."
-    w.add("spread-same", text, lambda cid: spread_claim(
-        cid, s, text, w.r(0), w.r(1), w.labels, "same", w.wide or (),
-        f"said of Figure {fig}"), w.wide is not None, miss)
+    w.add("spread-same", text, lambda cid: band_claim(
+        cid, s, text, w.m(0)[:, :w.common()], w.m(1)[:, :w.common()], w.labels, "same",
+        w.wide or (), f"said of Figure {fig}"), w.wide is not None, miss)
     limits = return_range(w.env)
     if w.env == "CartPole-v1":
         text = f"Type 1 converges sooner than type 2 (Figure {fig})."
@@ -253,10 +276,17 @@ def _dqn_claims(w: _Wiring) -> None:
             "the earliest possible is episode 99, counted from 0)",
             fmt_episodes, w.wide or (), f"about {around:g} episodes, read from Figure 3"),
             w.wide is not None, miss)
-    text = f"Type 1 has lower regret than type 2 (Figure {fig}'s configuration{wide})."
-    w.add("type1-lower", text, lambda cid: w.regret_claim(cid, text, 0, 1, w.published_pair()),
-          w.wide is not None, miss)
+    text = f"Type 1 has slightly lower regret than type 2 (Figure {fig}'s configuration{wide})."
+    w.add("type1-lower", text, lambda cid: _slightly(
+        w.regret_claim(cid, text, 0, 1, w.published_pair())), w.wide is not None, miss)
     _dqn_row_claims(w)
+
+
+def _slightly(c: Claim) -> Claim:
+    """A "slightly lower" claim (the original's words): decided as a directional one, but a
+    difference shown negligible (equivalent, inside ±10%) does not contradict it."""
+    c.result = plan.mark(c.result, kind="slightly")
+    return c
 
 
 def _dqn_row_claims(w: _Wiring) -> None:
@@ -268,11 +298,11 @@ def _dqn_row_claims(w: _Wiring) -> None:
     won = sum(int(_num(ra.loc[r, "published_regret"]) < _num(rb.loc[r, "published_regret"]))
               for r in common)
     both_rows = rows[rows["row"].isin(common)] if not rows.empty else rows
-    text = f"Type 1 has lower regret than type 2 row for row (Tables {t_a}, {t_b})."
-    w.add("type1-rows", text, lambda cid: _contrast(
+    text = f"Type 1 has slightly lower regret than type 2 row for row (Tables {t_a}, {t_b})."
+    w.add("type1-rows", text, lambda cid: _slightly(_contrast(
         w, cid, text, both_rows, lambda r: 0 if int(r["table"]) == t_a else 1,
         lambda r: int(r["row"]), (la, lb), lambda r: int(r["row"]), "row",
-        f"type 1 lower in {won}/{len(common)} rows"), bool(common),
+        f"type 1 lower in {won}/{len(common)} rows")), bool(common),
         f"rows shared by Tables {t_a} and {t_b}")
     _wall_time(w, "Both types take about the same wall time.", "same")
     if w.env == "Acrobot-v1":
@@ -300,16 +330,16 @@ def _wall_time(w: _Wiring, text: str, claim: Literal["longer", "same"]) -> None:
 def _smoother(w: _Wiring, text: str, many: tuple[str, str] | None, missing: str,
               original: str) -> None:
     """'More seeds give a smoother curve': the figure's own 5-seed runs against ``many``
-    (the same configurations with more seeds)."""
+    (the same configurations with more seeds). True by construction (the mean of n seeds
+    varies as 1/√n of one seed's): a note with its numbers, never a verdict."""
     la, lb = w.labels
     few = w.pair
     if many is None or few is None or many == (few[0].name, few[1].name):
-        w.out.append(missing_claim(w.prefix + "smoother", w.section, text, missing))
         return
-    w.add("smoother", text, lambda cid: smoother_with_more_seeds(
-        cid, w.section, text,
+    w.notes.append(smoother_with_more_seeds(
+        w.prefix + "smoother", w.section, text,
         {la: w.store.matrix(few[0].name), lb: w.store.matrix(few[1].name)},
-        {la: w.store.matrix(many[0]), lb: w.store.matrix(many[1])}, many, original), True, "")
+        {la: w.store.matrix(many[0]), lb: w.store.matrix(many[1])}, many, original))
 
 
 def _solved(w: _Wiring, text: str, original: str) -> None:
@@ -391,6 +421,12 @@ def _best_row(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
     c.sentence = (f"On fresh seeds, over the first {e:,} episodes: " + c.sentence +
                   f" Row {int(best['row'])}: critic {fmt_lr(best['critic_learning_rate'])}, "
                   f"policy {fmt_lr(best['learning_rate'])}.")
+    lr_b, lr_r = float(best["learning_rate"]), float(rival["learning_rate"])
+    if not math.isclose(lr_b, lr_r):  # a confound the design cannot remove: say so
+        c.sentence += (f" Confounded: the two rows also differ in the policy's learning rate "
+                       f"({fmt_lr(lr_b)} against {fmt_lr(lr_r)}), which Table "
+                       f"{int(best['table'])} never varies apart from the critic's, so the "
+                       f"verdict cannot be laid on the critic rate alone.")
     return c
 
 
@@ -429,16 +465,34 @@ def _reach(w: _Wiring, text: str, k: int, label: str, target: float
     return build
 
 
+def _almost(w: _Wiring, cid: str, text: str, almost: float) -> Claim:
+    """'Both variants converge to almost ``almost``': one-sided, each variant's last-100
+    mean return against the bar a reader would accept for "almost" the best return,
+    gymnasium's solved bar (475 on CartPole-v1), not a band around it (half of a ±25% band
+    about 500 lies above the best possible return)."""
+    bar = GYM_SOLVED[w.env]
+    c = solved_claim(cid, w.section, text, {lab: w.store.matrix(r)[:, -100:].mean(axis=1)
+                                            for lab, r in zip(w.labels, w.ids())},
+                     {lab: w.learned(r) for lab, r in zip(w.labels, w.ids())}, bar,
+                     fmt_return, w.ids(), f"almost {almost:g}, read from Figure 5",
+                     return_range(w.env))
+    c.sentence = (f"“Almost {almost:g}” read as at least gymnasium's solved bar, "
+                  f"{fmt_bar(bar)}, one-sided: " + c.sentence)
+    return c
+
+
 def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     s, fig = w.section, w.fig
     la, lb = w.labels
     miss = f"the runs of Figure {fig}"
     n = "" if w.wide is None else f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
     _reinforce_table_claims(w)
-    text = f"The baseline lowers the variance across seeds (Figure {fig}{n})."
-    w.add("baseline-spread", text, lambda cid: spread_claim(
-        cid, s, text, w.r(1), w.r(0), (lb, la), "lower", (w.ids()[1], w.ids()[0]),
-        f"said of Figure {fig}"), w.wide is not None, miss)
+    text = (f"The baseline variant's learning curves vary much less across seeds (Figure "
+            f"{fig}{n}).")
+    w.add("baseline-spread", text, lambda cid: band_claim(
+        cid, s, text, w.m(1)[:, :w.common()], w.m(0)[:, :w.common()], (lb, la), "much lower",
+        (w.ids()[1], w.ids()[0]), f"said of Figure {fig}: much lower"), w.wide is not None,
+        miss)
     text = f"The baseline variant converges faster (Figure {fig}{n})."
     w.add("baseline-sooner", text, lambda cid: sooner_claim(
         cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.ids()[1], w.ids()[0]),
@@ -470,12 +524,8 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
         almost = STATED.reinforce_cartpole_return
         text = (f"Both variants converge to an episodic return of almost {almost:g} "
                 f"(Figure {fig}{n}).")
-        w.add("about-500", text, lambda cid: about_claim(
-            cid, s, text, {lab: w.store.matrix(r)[:, -100:].mean(axis=1)
-                           for lab, r in zip(w.labels, w.ids())}, almost,
-            "return over the last 100 episodes", fmt_return, w.ids(),
-            f"almost {almost:g}, read from Figure 5", return_range(w.env)), w.wide is not None,
-            miss)
+        w.add("about-500", text, lambda cid: _almost(w, cid, text, almost), w.wide is not None,
+              miss)
     _smoother(w, f"Averaging over more seeds gives a smoother learning curve (Figure {fig}b vs "
                  f"{fig}).", w.wide, f"the wider runs of Figure {fig}",
               "said of Figure " + str(fig))
@@ -488,8 +538,22 @@ def check_claims(store: RunStore, series: str | None = None,
     """Every inference of the original report, one check each, on the study's runs
     (``series`` None) or on a variant's (e.g. 'replica'), with Holm's adjustment over the
     list. ``matched``: env -> (with-baseline run, without-baseline run) at the same policy
-    step size (the ablation), for the baseline claim at a matched step size."""
+    step size (the ablation), for the baseline claim at a matched step size. Statements true
+    by construction are not among them (:func:`construction_notes`)."""
+    return with_holm(_wired(store, series, matched)[0])
+
+
+def construction_notes(store: RunStore, series: str | None = None) -> list[Claim]:
+    """The original's statements that are true by construction ("averaging more seeds gives
+    a smoother curve": the mean of n seeds varies as 1/√n of one seed's), with what the
+    runs measure, as notes: no verdict, no p-value, not counted."""
+    return _wired(store, series, None)[1]
+
+
+def _wired(store: RunStore, series: str | None,
+           matched: Mapping[str, tuple[str, str]] | None) -> tuple[list[Claim], list[Claim]]:
     out: list[Claim] = []
+    notes: list[Claim] = []
     for title, algo, env, tables, figures in SECTIONS:
         w = _Wiring(store, series, title, algo, env, tables, figures)
         if algo == "dqn":
@@ -499,4 +563,5 @@ def check_claims(store: RunStore, series: str | None = None,
             ok = pair is not None and all(r in store.runs.index for r in pair)
             _reinforce_claims(w, pair if ok else None)
         out += w.out
-    return with_holm(out)
+        notes += w.notes
+    return out, notes

@@ -27,6 +27,7 @@ from rlstudy.report.claims_words import (
     Timings,
     Words,
     about_words,
+    band_words,
     contrast_words,
     estimate_text,
     missing_words,
@@ -43,7 +44,8 @@ from rlstudy.report.plan import Kind, Outcome, Result
 from rlstudy.report.text import fmt_p, fmt_regret
 from rlstudy.stats import Interval, fisher_p, probability_of_improvement, wilson
 
-__all__ = ["Claim", "Fmt", "missing_claim", "values_claim", "spread_claim", "sooner_claim",
+__all__ = ["Claim", "Fmt", "missing_claim", "values_claim", "spread_claim", "band_claim",
+           "sooner_claim",
            "about_claim", "time_claim", "solved_claim", "both", "contrast_claim",
            "untestable_claim", "wall_time_claim", "timed_alone", "first_reaching",
            "converged_at", "roughness",
@@ -118,15 +120,19 @@ def _wall_time_facts(times: pd.DataFrame, claim: Literal["longer", "same"],
     """The wall-time test of b against a and the timings its sentence names."""
     side = {k: g.sort_values("repeat") for k, g in times.groupby("side")}
     a, b = side["a"]["wall_s"].to_numpy(float), side["b"]["wall_s"].to_numpy(float)
-    r = plan.wall_time(a, b, claim)
+    sa, sb = (side[k]["seed_steps"].to_numpy(float) for k in ("a", "b"))
+    r = plan.wall_time(a / sa, b / sb, claim)
     first = side["a"].iloc[0]
 
     def spread(x: np.ndarray) -> tuple[float, float, float]:
         return float(np.median(x)), float(x.min()), float(x.max())
 
+    band = ((1 - plan.ABOUT, 1 + plan.ABOUT) if claim == "same" else
+            (1 / (1 + plan.NEGLIGIBLE), 1 + plan.NEGLIGIBLE))
     return r, Timings(a.size, int(first["episodes"]), int(first["n_seeds"]),
-                      float(times["load_before"].max()), spread(a), spread(b),
-                      (1 / (1 + plan.NEGLIGIBLE), 1 + plan.NEGLIGIBLE), steps[1] / steps[0])
+                      float(times["load_before"].max()), spread(a), spread(b), band,
+                      steps[1] / steps[0], float(np.median(sb / sa)),
+                      float(np.median(b / a)))
 
 
 def wall_time_claim(cid: str, section: str, text: str, times: pd.DataFrame,
@@ -187,6 +193,17 @@ def spread_claim(cid: str, section: str, text: str, a: np.ndarray, b: np.ndarray
     effect = Interval(1 - r.estimate, math.nan, math.nan) if claim == "lower" else None
     return _claim(cid, section, text, r, spread_words(r, labels), runs, original,
                   effect=effect)
+
+
+def band_claim(cid: str, section: str, text: str, a: np.ndarray, b: np.ndarray,
+               labels: tuple[str, str], claim: Literal["much lower", "same"],
+               runs: Sequence[str], original: str = "–") -> Claim:
+    """Claim on the width of the ±1 std curve band the original drew: run a's much narrower
+    than run b's ("much lower") or about as wide ("same"); a[S_a, E], b[S_b, E] returns
+    over the same episodes; :func:`plan.band`."""
+    r = plan.band(a, b, claim)
+    effect = Interval(1 - r.estimate, 1 - r.high, 1 - r.low) if claim == "much lower" else None
+    return _claim(cid, section, text, r, band_words(r, labels), runs, original, effect=effect)
 
 
 def first_reaching(matrix: np.ndarray, threshold: float, window: int

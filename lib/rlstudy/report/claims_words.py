@@ -16,7 +16,7 @@ from rlstudy.report.plan import Result
 from rlstudy.report.text import fmt_bar, fmt_p, interval_text
 from rlstudy.stats import Interval
 
-__all__ = ["Words", "Share", "Learned", "Timings", "Smoothness", "estimate_text",
+__all__ = ["band_words", "Words", "Share", "Learned", "Timings", "Smoothness", "estimate_text",
            "missing_words", "untestable_words", "wall_time_words", "values_words",
            "spread_words", "sooner_words", "about_words", "time_words", "solved_words",
            "contrast_words", "smoother_words"]
@@ -55,7 +55,8 @@ class Learned:
 class Timings:
     """A wall-time claim's isolated timings: the repeats, the episodes and seeds each timed,
     the largest load average before one, each side's (median, min, max) seconds, the
-    negligible band of the ratio and the whole runs' seed-steps ratio b / a."""
+    band of the ratio the claim's words allow, the whole runs' seed-steps ratio b / a, and
+    the timed prefixes' own steps and total wall time ratios b / a (medians over repeats)."""
 
     repeats: int
     episodes: int
@@ -65,6 +66,8 @@ class Timings:
     b: tuple[float, float, float]
     band: tuple[float, float]
     steps: float
+    prefix_steps: float = math.nan
+    prefix_time: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -112,7 +115,9 @@ def wall_time_words(r: Result, t: Timings, labels: tuple[str, str],
                 f"load average before each at most {t.load:.1f}, the timing itself about 1 of "
                 f"it): {labels[0]} {ma:.1f} s "
                 f"(median; {loa:.1f}–{hia:.1f}), {labels[1]} {mb:.1f} s "
-                f"({lob:.1f}–{hib:.1f}); {labels[1]} / {labels[0]} {ratio} "
+                f"({lob:.1f}–{hib:.1f}), in total {t.prefix_time:.2f}× over "
+                f"{t.prefix_steps:.2f}× the environment steps; per step, {labels[1]} / "
+                f"{labels[0]} {ratio} "
                 + (f"('about the same': {band})" if claim == "same" else
                    f"({band} counts as negligible)") + ". The whole runs took "
                 f"{t.steps:.2f}× the seed-steps.")
@@ -145,6 +150,15 @@ def spread_words(r: Result, labels: tuple[str, str]) -> Words:
     return Words(f"Spread of the per-seed regret (mean absolute deviation from the median) "
                  f"{labels[0]} / {labels[1]} = {r.estimate:.2f} ({r.n_a} vs {r.n_b} seeds, "
                  f"Brown–Forsythe p {fmt_p(r.p)}).", f"{r.estimate:.2f} (ratio)")
+
+
+def band_words(r: Result, labels: tuple[str, str]) -> Words:
+    """The ratio of band widths a / b, from :func:`plan.band`'s result."""
+    est = estimate_text(r, _ratio)
+    return Words(f"Width of the ±1 std band across seeds (the original's figures; the mean "
+                 f"over episodes of the across-seed standard deviation of the return) "
+                 f"{labels[0]} / {labels[1]}: {est} ({r.n_a} vs {r.n_b} seeds, seed "
+                 f"bootstrap p {fmt_p(r.p)}).", f"{est} (ratio)")
 
 
 def sooner_words(r: Result, labels: tuple[str, str], threshold: float, window: int,

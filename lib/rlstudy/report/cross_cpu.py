@@ -78,7 +78,8 @@ def cross_cpu_facts(committed: RunStore, retrained: RunStore,
               retrained_claims: tuple[list[Claim], list[Claim]]) -> CrossCpu:
     """Compare ``committed`` with ``retrained`` (the same runs on another kind of CPU): the
     claims of each are (ours, the replica's) as :func:`check_claims` makes them."""
-    a, b = reproduction(committed).set_index("name"), reproduction(retrained).set_index("name")
+    a, b = (f.set_index("name") if "name" in f else f
+            for f in (reproduction(committed), reproduction(retrained)))
     rows = []
     for name in a.index:
         r = a.loc[name]
@@ -95,14 +96,15 @@ def cross_cpu_facts(committed: RunStore, retrained: RunStore,
         return sum(h is True for h in known), sum(h is not None for h in known)
 
     def verdicts(pair: tuple[list[Claim], list[Claim]]) -> tuple[dict[str, str], dict[str, str]]:
+        """Each code's headline verdicts of the claims its runs check (by id)."""
         ours, rep = pair
-        return ({c.id: c.verdict for c in ours},
-                {c.id: q.verdict for c in ours if (q := checked_claims(rep).get(c.id))})
+        return ({c.id: c.verdict for c in checked_claims(ours).values()},
+                {c.id: c.verdict for c in checked_claims(rep).values()})
 
     (oa, ra), (ob, rb) = verdicts(claims), verdicts(retrained_claims)
     words = {c.id: c.text for c in claims[0]}
-    lines = [{"id": cid, "claim": words[cid], "ours": oa[cid], "ours_retrained": ob.get(cid),
-              "replica": ra.get(cid), "replica_retrained": rb.get(cid)} for cid in oa]
+    lines = [{"id": cid, "claim": words[cid], "ours": oa.get(cid), "ours_retrained": ob.get(cid),
+              "replica": ra.get(cid), "replica_retrained": rb.get(cid)} for cid in words]
     cl = pd.DataFrame(lines, columns=["id", "claim", "ours", "ours_retrained", "replica",
                                       "replica_retrained"])
 
@@ -133,16 +135,18 @@ def cross_cpu_table(x: CrossCpu) -> tuple[pd.DataFrame, pd.DataFrame]:
                          "Replica: committed 95% interval: retrained mean": [
                              _cell(*v) for v in x.rows["replica"]]}) if not x.rows.empty \
         else pd.DataFrame()
-    c = x.claims
-    moved = c[(c["ours"] != c["ours_retrained"]) |
-              (c["replica"].fillna("") != c["replica_retrained"].fillna(""))]
+    c = x.claims.fillna("")
+    moved = c[(c["ours"] != c["ours_retrained"]) | (c["replica"] != c["replica_retrained"])]
+
+    def pair(a: str, b: str) -> str:
+        return f"{a or 'not checked'} → {b or 'not checked'}"
+
     claims = pd.DataFrame({"Claim": moved["claim"],
                            "Ours: committed → retrained": [
-                               f"{a} → {b or 'not checked'}" for a, b in
-                               zip(moved["ours"], moved["ours_retrained"])],
+                               pair(a, b) for a, b in zip(moved["ours"], moved["ours_retrained"])],
                            "Replica: committed → retrained": [
-                               f"{a or 'not checked'} → {b or 'not checked'}" for a, b in
-                               zip(moved["replica"], moved["replica_retrained"])]})
+                               pair(a, b) for a, b in zip(moved["replica"],
+                                                          moved["replica_retrained"])]})
     return rows, claims
 
 
@@ -151,11 +155,12 @@ def cross_cpu_sentence(x: CrossCpu) -> str:
     (ok, on), (rk, rn) = x.ours_held, x.replica_held
     (om, omn), (rm, rmn) = x.ours_same, x.replica_same
     return (f"Retrained on another kind of CPU ({x.retrained}) with the same code, configs and "
-            f"seeds as the committed runs ({x.committed}), the returns part after some "
-            f"episodes (the kernels round differently), but the conclusions mostly hold: the "
-            f"retrained mean regret lies inside the committed 95% interval on {ok} of {on} "
-            f"table rows of ours and {rk} of {rn} of the replica's, and {om} of {omn} verdicts "
-            f"on our code and {rm} of {rmn} on the replica's are the same.")
+            f"seeds as the committed runs ({x.committed}), a seed's returns part from the "
+            f"committed ones after some episodes (the kernels round differently and learning "
+            f"amplifies it). What holds: the retrained mean regret lies inside the committed "
+            f"95% interval on {ok} of {on} table rows of ours and {rk} of {rn} of the "
+            f"replica's; {om} of {omn} verdicts on our code and {rm} of {rmn} on the "
+            f"replica's are the same (of the claims both runs check).")
 
 
 def load_cross(params_root: str | Path, reports: str | Path = "reports"

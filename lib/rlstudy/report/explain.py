@@ -230,3 +230,14 @@ def changed_claims(ours: list[Claim], replica: list[Claim]) -> list[tuple[Claim,
     by = checked_claims(replica)
     return [(c, by[c.id]) for c in ours if c.id in by and by[c.id].verdict != c.verdict]
 
+
+def construction_sentence(notes: list[Claim]) -> str:
+    """The statements true by construction, as one note with what the runs measure ('' when
+    there are none): not verdicts, not counted."""
+    if not notes:
+        return ""
+    where = "; ".join(f"{c.section}: {c.sentence.rstrip('.')}" for c in notes)
+    return (f"Not counted among the verdicts: the original's “averaging over more seeds gives "
+            f"a smoother learning curve” (said {len(notes)} times) is true by construction: "
+            f"the mean curve of n seeds varies as 1/√n of one seed's, whatever the algorithm. "
+            f"What the runs measure: {where}.")

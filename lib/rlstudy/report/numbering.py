@@ -70,16 +70,19 @@ def numbering(order: Sequence[tuple[str, str]]) -> Numbering:
     return Numbering(tuple(out))
 
 
-def report_numbering(others: int = 0) -> Numbering:
+def report_numbering(others: int = 0, cross: bool = False) -> Numbering:
     """The report's numbering: the fixed tables and figures, one figure per ablation (key
     ``ablation-figure:<key>``), the other runs' table and ``others`` figures (``other:<k>``,
     when there are other runs), timing, then the appendix's tables: the claims' checks, the
-    inferences, one table per ablation (``ablation:<key>``) and the provenance."""
+    inferences, one table per ablation (``ablation:<key>``), the two tables of a retrain on
+    another kind of CPU (``cross-cpu-rows``, ``cross-cpu-claims``; when ``cross``) and the
+    provenance."""
     order = list(_HEAD) + [("Figure", f"ablation-figure:{ab.key}") for ab in ABLATIONS]
     if others:
         order += [("Table", "others")] + [("Figure", f"other:{k}") for k in range(others)]
+    cpu = [("Table", "cross-cpu-rows"), ("Table", "cross-cpu-claims")] if cross else []
     return numbering(order + list(_TAIL) + [("Table", f"ablation:{ab.key}") for ab in ABLATIONS]
-                     + [("Table", "provenance")])
+                     + cpu + [("Table", "provenance")])
 
 
 #: the numbering of everything up to the ablations, which depends on no run (library

@@ -207,6 +207,10 @@ class Inference:
 _DC, _DA = "Dueling DQN on CartPole-v1", "Dueling DQN on Acrobot-v1"
 _RC, _RA = "REINFORCE on CartPole-v1", "REINFORCE on Acrobot-v1"
 _MECHANISM = "a stated mechanism: no run isolates it (its consequence is checked above)"
+#: why "more seeds give smoother curves" gets a note, not a verdict
+BY_CONSTRUCTION = ("true by construction (the mean of n seeds varies as 1/√n of one seed's, "
+                   "whatever the algorithm): a note with its numbers beside the claims, not "
+                   "a verdict")
 
 #: Every inference of the original and what covers it, in the original's order.
 INFERENCES: tuple[Inference, ...] = (
@@ -228,7 +232,7 @@ INFERENCES: tuple[Inference, ...] = (
     Inference(_DC, "A training run takes about 20 minutes for either type.",
               ("dqn-cartpole/wall-time",)),
     Inference(_DC, "More seeds give smoother learning curves.",
-              untested="Figure 2 has no wider run; checked on Acrobot-v1 and for REINFORCE"),
+              untested=BY_CONSTRUCTION),
     Inference(_DA, "In general softmax does better than ε-greedy, with some exceptions.",
               ("dqn-acrobot/softmax-general",)),
     Inference(_DA, "The variances of the learning curves are similar.",
@@ -242,7 +246,7 @@ INFERENCES: tuple[Inference, ...] = (
     Inference(_DA, "A training run takes 30–40 minutes for either type.",
               ("dqn-acrobot/wall-time",)),
     Inference(_DA, "Averaging 10 seeds instead of 5 slightly smooths the curve (Figure 4).",
-              ("dqn-acrobot/smoother",)),
+              untested=BY_CONSTRUCTION),
     Inference(_RC, "The 32-neuron rows converge so fast that 500 episodes suffice.",
               ("reinforce-cartpole/short-rows",)),
     Inference(_RC, "The lowest-regret row's critic rate is below its policy rate.",
@@ -260,8 +264,7 @@ INFERENCES: tuple[Inference, ...] = (
               ("reinforce-cartpole/wall-time",)),
     Inference(_RC, "Because the baseline variant has more parameters (a critic).",
               untested=_MECHANISM),
-    Inference(_RC, "More seeds give smoother learning curves.",
-              ("reinforce-cartpole/smoother",)),
+    Inference(_RC, "More seeds give smoother learning curves.", untested=BY_CONSTRUCTION),
     Inference(_RA, "The 32-neuron rows converge so fast that 500 episodes suffice.",
               ("reinforce-acrobot/short-rows",)),
     Inference(_RA, "The lowest-regret row's critic rate equals its policy rate.",
@@ -277,6 +280,5 @@ INFERENCES: tuple[Inference, ...] = (
               ("reinforce-acrobot/solved",)),
     Inference(_RA, "A run takes 1 min without baseline, 1.2 min with it; more parameters.",
               ("reinforce-acrobot/wall-time",)),
-    Inference(_RA, "More seeds give smoother learning curves.",
-              ("reinforce-acrobot/smoother",)),
+    Inference(_RA, "More seeds give smoother learning curves.", untested=BY_CONSTRUCTION),
 )

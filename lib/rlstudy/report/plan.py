@@ -37,13 +37,16 @@ from rlstudy import stats as st
 
 __all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "UNTIMED", "NEGLIGIBLE", "ABOUT",
            "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "lower", "spread", "sooner",
+           "band", "band_width", "BAND_DRAWS",
            "about_mean", "about_time", "above", "ratio_contrast", "wall_time", "no_test",
            "adjust",
            "supports", "reading", "READINGS", "with_reason", "mark", "plan_text"]
 
 Outcome = Literal["confirmed", "refuted", "equivalent", "inconclusive"]
 OUTCOMES: tuple[Outcome, ...] = ("confirmed", "refuted", "equivalent", "inconclusive")
-Kind = Literal["directional", "same"]  # "a lower than b" / "about x", "about the same"
+#: "a lower than b" / "about x", "about the same" / "a slightly lower than b" (a negligible
+#: difference of either sign does not contradict "slightly": equivalent supports it)
+Kind = Literal["directional", "same", "slightly"]
 
 ALPHA = 0.05  # every test's level; Holm's family-wise error over all checks
 #: Why a committed run's own wall time decides no claim (without isolated timings).
@@ -152,6 +155,56 @@ def spread(a: np.ndarray, b: np.ndarray, claim: Literal["lower", "same"]) -> Res
         "reason": f"Brown–Forsythe can show a difference, not sameness; a difference this "
                   f"large would be shown at {seeds_needed(t.p, min(n))}"}
     return _result(q, "Brown–Forsythe", t, kind, t.estimate < 1, t.p, math.nan, n, **extra)
+
+
+#: seed-bootstrap draws of a band-width ratio (fixed stream: the same runs, the same interval)
+BAND_DRAWS = 4000
+
+
+def band_width(matrix: np.ndarray) -> float:
+    """The width of a ±1 std learning-curve band: the mean over episodes of the across-seed
+    standard deviation of the return. [S, E] -> float."""
+    return float(np.asarray(matrix, np.float64).std(axis=0, ddof=1).mean())
+
+
+def band(a: np.ndarray, b: np.ndarray, claim: Literal["much lower", "same"],
+         seed: int = 0) -> Result:
+    """Claim on what the original drew, its ±1 std band across seeds: run a's band is much
+    narrower than run b's ("much lower": a / b below 1 − 25%) or about as wide ("same":
+    a / b within ±25%). a[S_a, E], b[S_b, E] returns over the same episodes. Estimate: the
+    ratio of :func:`band_width`; its 95% interval and p from a seed bootstrap (seeds drawn
+    with replacement within each run, :data:`BAND_DRAWS` draws): "much lower" the one-sided
+    test of the ratio against 0.75 (two-sided p), "same" TOST at ±25% (equivalent), or the
+    test against the nearer edge when the ratio lies outside (refuted)."""
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    rng = np.random.default_rng(seed)
+    ia = rng.integers(0, a.shape[0], (BAND_DRAWS, a.shape[0]))
+    ib = rng.integers(0, b.shape[0], (BAND_DRAWS, b.shape[0]))
+
+    def widths(m: np.ndarray, idx: np.ndarray) -> np.ndarray:  # [draws], in chunks
+        return np.concatenate([m[i].std(axis=1, ddof=1).mean(axis=-1)
+                               for i in np.array_split(idx, max(1, idx.size // 20_000))])
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        draws = widths(a, ia) / widths(b, ib)  # a draw of one seed repeated has width 0
+    draws = np.where(np.isnan(draws), 1.0, draws)
+    est = band_width(a) / band_width(b)
+    lo, hi = (float(q) for q in np.quantile(draws, [0.025, 0.975]))
+    t = st.Test(est, lo, hi, math.nan)
+
+    def p_below(x: float) -> float:  # two-sided bootstrap p of "ratio = x"
+        return float(min(1.0, 2 * min((draws >= x).mean(), (draws <= x).mean()) + 1 / BAND_DRAWS))
+
+    n = (a.shape[0], b.shape[0])
+    q = "ratio of band widths (mean across-seed std of the return), a / b"
+    low_edge, high_edge = 1 - ABOUT, 1 + ABOUT
+    if claim == "much lower":
+        return _result(q, "seed bootstrap, against 0.75", t, "directional", est < low_edge,
+                       p_below(low_edge), math.nan, n)
+    near = high_edge if est > high_edge else low_edge if est < low_edge else math.nan
+    p_out = p_below(near) if math.isfinite(near) else math.nan
+    p_eq = float(max((draws <= low_edge).mean(), (draws >= high_edge).mean()) + 1 / BAND_DRAWS)
+    return _result(q, "seed bootstrap, TOST ±25%", t, "same", True, p_out, min(1.0, p_eq), n)
 
 
 def sooner(ta: np.ndarray, ra: np.ndarray, tb: np.ndarray, rb: np.ndarray, horizon: float
@@ -264,26 +317,29 @@ def ratio_contrast(c: st.Contrast, n: tuple[int, int], test: str) -> Result:
 
 
 def wall_time(a: np.ndarray, b: np.ndarray, claim: Literal["longer", "same"]) -> Result:
-    """Claim: run b takes longer than run a ("longer") or about as long ("same"), from
-    isolated timings a[R], b[R] of the same R repeats (paired). Estimate: the geometric mean
-    of b/a over the repeats with Student's 95% interval of the mean log ratio. "longer":
-    the t-test of log(b/a) = 0, TOST at ±10% for a negligible difference; "same": TOST at
-    ±10% (equivalent), or the t-test against the nearer edge when the ratio lies outside
-    (refuted)."""
+    """Claim: run b takes longer than run a per unit of work ("longer") or about as long
+    ("same"), from isolated timings a[R], b[R] of the same R repeats (paired), each the
+    seconds per environment step of its repeat (a run that takes more steps is not slower
+    for it). Estimate: the geometric mean of b/a over the repeats with Student's 95%
+    interval of the mean log ratio. "longer": the t-test of log(b/a) = 0, TOST at ±10% for
+    a negligible difference; "same" ("about the same", the words of every "about" claim):
+    TOST at ±25% (equivalent), or the t-test against the nearer edge when the ratio lies
+    outside (refuted)."""
     d = np.log(np.asarray(b, np.float64) / np.asarray(a, np.float64))
     t = st.one_sample_test(d, 0.0)
     ratio = st.Test(math.exp(t.estimate), math.exp(t.low), math.exp(t.high), t.p)
-    edge = math.log1p(NEGLIGIBLE)
-    p_eq = st.tost_mean(d, -edge, edge)
     n = (d.size, d.size)
-    quantity = "ratio of wall times (b / a), isolated"
-    test = "paired t-test of log times, TOST ±10%"
+    quantity = "ratio of wall time per environment step (b / a), isolated"
     if claim == "longer":
-        return _result(quantity, test, ratio, "directional", t.estimate > 0, t.p, p_eq, n,
+        edge = math.log1p(NEGLIGIBLE)
+        return _result(quantity, "paired t-test of log times per step, TOST ±10%", ratio,
+                       "directional", t.estimate > 0, t.p, st.tost_mean(d, -edge, edge), n,
                        unit="repeats")
-    near = edge if d.mean() > edge else -edge if d.mean() < -edge else math.nan
+    lo, hi = math.log(1 - ABOUT), math.log1p(ABOUT)
+    near = hi if d.mean() > hi else lo if d.mean() < lo else math.nan
     p_out = st.one_sample_test(d, near).p if math.isfinite(near) else math.nan
-    return _result(quantity, test, ratio, "same", True, p_out, p_eq, n, unit="repeats")
+    return _result(quantity, "paired t-test of log times per step, TOST ±25%", ratio, "same",
+                   True, p_out, st.tost_mean(d, lo, hi), n, unit="repeats")
 
 
 def no_test(quantity: str, test: str, outcome: Outcome, reason: str, n: tuple[int, int],
@@ -318,7 +374,7 @@ def supports(kind: Kind, outcome: Outcome | None) -> bool | None:
     if outcome in (None, "inconclusive"):
         return None
     if outcome == "equivalent":
-        return kind == "same"
+        return kind in ("same", "slightly")
     return outcome == "confirmed"
 
 
