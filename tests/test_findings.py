@@ -21,7 +21,9 @@ def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(sto
                                     "outcome_ours", "outcome_replica", "estimate_replica",
                                     "low_replica", "high_replica", "p_replica",
                                     "p_holm_replica", "n_a_replica", "n_b_replica",
-                                    "replica_not_checked"]
+                                    "replica_not_checked", "seeds_needed", "runs_needed",
+                                    "minutes_needed", "seeds_needed_replica",
+                                    "runs_needed_replica", "minutes_needed_replica"]
     assert len(claims) == len(ours) and claims["claim_id"].is_unique
     tested = claims["p"].notna()
     assert (claims.loc[tested, "p_holm"] >= claims.loc[tested, "p"] - 1e-12).all()
@@ -91,3 +93,21 @@ def test_a_last_digit_difference_writes_the_same_file(store, tmp_path):
         c.result, estimate=c.result.estimate * (1 + 1e-9)))
     m = R.write_findings(tmp_path / "m", store, [moved if x is c else x for x in ours])
     assert a["claims"].read_bytes() != m["claims"].read_bytes()
+
+
+def test_every_undecided_claim_names_the_seeds_it_would_need_or_why_none_would(store):
+    ours = R.check_claims(store)
+    frame = R.claims_frame(ours, None, store).set_index("claim_id")
+    for c in ours:
+        row = frame.loc[c.id]
+        if c.verdict != "inconclusive":
+            assert pd.isna(row["seeds_needed"]), c.id
+        elif pd.isna(row["seeds_needed"]):
+            assert c.reason and "would need about" not in c.reason, c.id  # says why not
+        else:
+            assert row["seeds_needed"] > max(c.result.n_a, c.result.n_b)
+            n = int(row["seeds_needed"])
+            assert (f"about {n:,} " if n <= 2000 else "more than 2,000 ") in c.reason
+            if c.result.unit == "seeds a side":
+                assert row["runs_needed"] == len(c.runs) and row["minutes_needed"] > 0
+

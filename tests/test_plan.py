@@ -189,3 +189,35 @@ def test_a_slightly_claim_is_not_contradicted_by_a_negligible_difference():
     assert plan.supports("directional", "equivalent") is False
     assert plan.supports("slightly", "refuted") is False
     assert plan.reading("slightly", "equivalent", "confirmed") == "true of both codes"
+
+
+def test_the_seeds_a_claim_would_need_decide_it_at_holms_worst_case_level():
+    """Data shaped like a 5-seed row pair whose difference Welch's test leaves undecided:
+    at the seeds :func:`plan.seeds_for` names (from the observed p, at α / m), the real
+    check function (:func:`plan.lower`) decides at least 80% of simulated studies whose
+    true effect and spread are the observed ones."""
+    g = np.random.default_rng(11)
+    mean_a, mean_b, sd = 100_000.0, 130_000.0, 25_000.0  # a 1.2-sd effect, like T1.1 / T2.1
+    a, b = g.normal(mean_a, sd, 5), g.normal(mean_b, sd, 5)
+    r = plan.lower(a, b, mixture=False)
+    level = plan.ALPHA / 30  # Holm's worst case over 30 checks with a p-value
+    n = plan.seeds_for(r.p, 5, level, r.one_sided)
+    assert n is not None and 5 < n < 200
+    # the effect the check saw, taken as true (its own estimate and pooled spread)
+    d, s = float(a.mean() - b.mean()), float(np.sqrt((a.var(ddof=1) + b.var(ddof=1)) / 2))
+    decided = [plan.lower(g.normal(mean_b + d, s, n), g.normal(mean_b, s, n), False).p < level
+               for _ in range(300)]
+    assert np.mean(decided) >= 0.8, (n, np.mean(decided))
+    # and fewer seeds than that would not do
+    fewer = max(3, n // 2)
+    short = [plan.lower(g.normal(mean_b + d, s, fewer), g.normal(mean_b, s, fewer), False).p
+             < level for _ in range(300)]
+    assert np.mean(short) < 0.8
+
+
+def test_seeds_for_reads_a_one_sided_p_as_one_sided():
+    two = plan.seeds_for(0.10, 10, 0.01, one_sided=False)
+    one = plan.seeds_for(0.10, 10, 0.01, one_sided=True)
+    assert two is not None and one is not None and one > two  # weaker evidence: more seeds
+    assert plan.seeds_for(float("nan"), 10) is None and plan.seeds_for(0.5, 1) is None
+    assert plan.seeds_for(0.04, 10, 0.05) > 10  # never fewer seeds than it has

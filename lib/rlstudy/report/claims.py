@@ -75,6 +75,7 @@ class Claim:
     p_holm: float = math.nan
     numbers: dict[str, Any] = field(default_factory=dict)
     awaiting: str = ""  # the runs a claim without them awaits ('' when it has its runs)
+    level: float = plan.ALPHA  # the level Holm demands of it in the worst case: α / checks
 
     @property
     def raw(self) -> Outcome:
@@ -92,7 +93,13 @@ class Claim:
     @property
     def reason(self) -> str:
         """Why the headline is inconclusive (what it would need), else ''."""
-        return plan.with_reason(self.result, self.verdict, self.p_holm)
+        return plan.with_reason(self.result, self.verdict, self.p_holm, self.level)
+
+    @property
+    def seeds_needed(self) -> int | None:
+        """Seeds per side (repeats) that would decide an undecided headline at the worst-case
+        Holm level (None: decided, or no number can be given)."""
+        return None if self.verdict != "inconclusive" else plan.needed(self.result, self.level)
 
 
 def _claim(cid: str, section: str, text: str, r: Result, words: Words, runs: Sequence[str],
@@ -392,7 +399,9 @@ def with_holm(claims: list[Claim]) -> list[Claim]:
     """The claims with Holm's adjustment over every one with a p-value: ``p_holm`` and the
     headline ``verdict`` (:func:`plan.adjust`)."""
     p_holm, heads = plan.adjust([c.result for c in claims])
-    return [replace(c, verdict=h, p_holm=float(q)) for c, h, q in zip(claims, heads, p_holm)]
+    m = max(1, sum(math.isfinite(c.result.p) for c in claims))
+    return [replace(c, verdict=h, p_holm=float(q), level=plan.ALPHA / m)
+            for c, h, q in zip(claims, heads, p_holm)]
 
 
 def claims_table(claims: list[Claim]) -> pd.DataFrame:

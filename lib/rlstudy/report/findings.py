@@ -10,6 +10,7 @@ import math
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
 
@@ -24,7 +25,9 @@ __all__ = ["CLAIM_COLUMNS", "ROW_COLUMNS", "claims_frame", "rows_frame", "write_
 CLAIM_COLUMNS = ["claim_id", "claim", "quantity", "runs", "n_a", "n_b", "estimate", "low",
                  "high", "clipped", "test", "p", "p_holm", "outcome_ours", "outcome_replica",
                  "estimate_replica", "low_replica", "high_replica", "p_replica",
-                 "p_holm_replica", "n_a_replica", "n_b_replica", "replica_not_checked"]
+                 "p_holm_replica", "n_a_replica", "n_b_replica", "replica_not_checked",
+                 "seeds_needed", "runs_needed", "minutes_needed", "seeds_needed_replica",
+                 "runs_needed_replica", "minutes_needed_replica"]
 #: outcome_replica where the replica's runs cannot check a claim (replica_not_checked: why)
 NOT_CHECKED = "not checked"
 ROW_COLUMNS = ["table", "row", "published", "ours_mean", "ours_sd", "ours_low", "ours_high",
@@ -38,7 +41,32 @@ def _num(x: float) -> float | None:
     return float(x) if x is not None and math.isfinite(float(x)) else None
 
 
-def claims_frame(ours: list[Claim], replica: list[Claim] | None = None) -> pd.DataFrame:
+def need(c: Claim, store: RunStore | None) -> dict[str, Any]:
+    """What deciding an undecided claim would take: ``seeds_needed`` per side (its unit:
+    seeds, or repeats for a timing) at the worst-case Holm level, ``runs_needed`` (the runs
+    it reads, each retrained with that many seeds; none for more timing repeats) and
+    ``minutes_needed`` (their training time per seed, from their own wall time, times the
+    seeds they lack; unknown without a store). Empty where it is decided or no number fits."""
+    n = c.seeds_needed
+    if n is None:
+        return {"seeds_needed": None, "runs_needed": None, "minutes_needed": None}
+    if c.result.unit != "seeds a side" or not c.runs:
+        return {"seeds_needed": n, "runs_needed": None, "minutes_needed": None}
+    minutes = 0.0
+    for r in c.runs:
+        if store is None or r not in store.runs.index:
+            minutes = math.nan
+            break
+        row = store.runs.loc[r]
+        per_seed = (float(row["time_per_step_s"] or math.nan) * float(row["seed_steps"] or 0)
+                    / max(1, int(row["n_seeds"]))) if row["results_from"] else \
+            float(row["wall_time_s"] or math.nan) / max(1, int(row["n_seeds"]))
+        minutes += per_seed * max(0, n - int(row["n_seeds"])) / 60
+    return {"seeds_needed": n, "runs_needed": len(c.runs), "minutes_needed": _num(minutes)}
+
+
+def claims_frame(ours: list[Claim], replica: list[Claim] | None = None,
+                 store: RunStore | None = None) -> pd.DataFrame:
     """One line per check of ours (:data:`CLAIM_COLUMNS`): its result, Holm's p over the
     list, the headline outcomes on our runs and on the replica's (matched by id), and the
     replica's own estimate, interval, p, Holm's p and seeds per side, so that both codes'
@@ -56,12 +84,14 @@ def claims_frame(ours: list[Claim], replica: list[Claim] | None = None) -> pd.Da
                "high": _num(r.high), "clipped": r.clipped, "test": r.test,
                "p": _num(r.p), "p_holm": _num(c.p_holm), "outcome_ours": c.verdict,
                "outcome_replica": q.verdict if q else NOT_CHECKED,
-               "replica_not_checked": "" if q else _why_unchecked(by.get(c.id))}
+               "replica_not_checked": "" if q else _why_unchecked(by.get(c.id)),
+               **need(c, store)}
         if q is not None:
             qr = q.result
             row.update(estimate_replica=_num(qr.estimate), low_replica=_num(qr.low),
                        high_replica=_num(qr.high), p_replica=_num(qr.p),
-                       p_holm_replica=_num(q.p_holm), n_a_replica=qr.n_a, n_b_replica=qr.n_b)
+                       p_holm_replica=_num(q.p_holm), n_a_replica=qr.n_a, n_b_replica=qr.n_b,
+                       **{f"{k}_replica": v for k, v in need(q, store).items()})
         rows.append(row)
     return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
 
@@ -133,6 +163,6 @@ def write_findings(out_dir: str | Path, store: RunStore, ours: list[Claim],
     d = Path(out_dir)
     d.mkdir(parents=True, exist_ok=True)
     paths = {"claims": d / "claims.csv", "rows": d / "rows.csv"}
-    _write(claims_frame(ours, replica), paths["claims"])
+    _write(claims_frame(ours, replica, store), paths["claims"])
     _write(rows_frame(store), paths["rows"])
     return paths

@@ -36,7 +36,8 @@ from scipy import stats as sp_stats
 from rlstudy import stats as st
 
 __all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "UNTIMED", "NEGLIGIBLE", "ABOUT",
-           "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "lower", "spread", "sooner",
+           "MIN_SPREAD_SEEDS", "Result", "decide", "seeds_needed", "seeds_for", "needed",
+           "POWER", "lower", "spread", "sooner",
            "band", "band_width", "BAND_DRAWS",
            "about_mean", "about_time", "above", "ratio_contrast", "wall_time", "no_test",
            "adjust",
@@ -78,6 +79,7 @@ class Result:
     reason: str = ""
     numbers: Mapping[str, float] = field(default_factory=dict)
     unit: str = "seeds a side"  # what more of would decide it (timings: "repeats")
+    one_sided: bool = False  # ``p`` is a one-sided test's (TOST's), not a two-sided one
 
 
 def decide(kind: Kind, on_claimed_side: bool, p_diff: float, p_equiv: float
@@ -97,17 +99,34 @@ def decide(kind: Kind, on_claimed_side: bool, p_diff: float, p_equiv: float
     return "inconclusive", min(ps) if ps else math.nan
 
 
-def seeds_needed(p: float, n: int, unit: str = "seeds a side") -> str:
-    """'about 40 seeds a side': the seeds (or another ``unit``: 'repeats') at which the same
-    effect would be decided with 80% power (a test whose z grows with the square root of
-    the seeds), from its p at n."""
-    what = unit.split()[0]
+#: the power a "would need" aims at
+POWER = 0.8
+
+
+def seeds_for(p: float, n: int, level: float = ALPHA, one_sided: bool = False
+              ) -> int | None:
+    """The seeds per side (or repeats) at which the effect a test saw at ``n`` with p-value
+    ``p`` would be decided at ``level`` with :data:`POWER` (a test whose z grows with the
+    square root of the seeds: the observed effect and spread taken as true): n ·
+    ((z_{level/2} + z_power) / z_observed)², z_observed from the two-sided ``p`` (or the
+    one-sided, TOST's). None where ``p`` shows no effect to scale."""
     if not (math.isfinite(p) and 0 < p < 1) or n < 2:
-        return f"more {what}"
-    z = float(sp_stats.norm.isf(p / 2))
+        return None
+    z = float(sp_stats.norm.isf(p if one_sided else p / 2))
     if z <= 0.05:
-        return f"far more {what} (no effect is visible)"
-    need = int(math.ceil(n * (_POWER_Z / z) ** 2))
+        return None
+    target = float(sp_stats.norm.isf(level / 2) + sp_stats.norm.ppf(POWER))
+    return max(n + 1, int(math.ceil(n * (target / z) ** 2)))
+
+
+def seeds_needed(p: float, n: int, unit: str = "seeds a side", level: float = ALPHA,
+                 one_sided: bool = False) -> str:
+    """'about 40 seeds a side' (:func:`seeds_for`; another ``unit``: 'repeats')."""
+    what = unit.split()[0]
+    need = seeds_for(p, n, level, one_sided)
+    if need is None:
+        return f"more {what}" if not (math.isfinite(p) and 0 < p < 1) or n < 2 else \
+            f"far more {what} (no effect is visible)"
     return f"about {need:,} {unit}" if need <= 2000 else f"more than 2,000 {unit}"
 
 
@@ -116,10 +135,12 @@ def _result(quantity: str, test: str, t: st.Test, kind: Kind, side: bool, p_diff
     outcome, p = decide(kind, side, p_diff, p_eq)
     reason = str(extra.pop("reason", ""))
     unit = str(extra.get("unit", "seeds a side"))
+    one_sided = math.isfinite(p_eq) and p == p_eq and outcome != "refuted"
     if outcome == "inconclusive" and not reason:
-        reason = f"would need {seeds_needed(p, min(n[0], n[1]) if n[1] else n[0], unit)}"
+        reason = (f"would need "
+                  f"{seeds_needed(p, min(n[0], n[1]) if n[1] else n[0], unit, ALPHA, one_sided)}")
     return Result(quantity, test, t.estimate, t.low, t.high, p, outcome, n[0], n[1], kind,
-                  reason=reason, **extra)  # type: ignore[arg-type]
+                  reason=reason, one_sided=one_sided, **extra)  # type: ignore[arg-type]
 
 
 def lower(a: np.ndarray, b: np.ndarray, mixture: bool, quantity: str = "regret") -> Result:
@@ -361,12 +382,23 @@ def adjust(results: Sequence[Result]) -> tuple[np.ndarray, list[Outcome]]:
     return p_holm, heads
 
 
-def with_reason(r: Result, headline: Outcome, p_holm: float) -> str:
-    """Why a headline is inconclusive: the result's own reason, or that Holm undid it."""
-    if headline != "inconclusive" or r.outcome == "inconclusive":
+def needed(r: Result, level: float) -> int | None:
+    """The seeds per side (repeats) that would decide ``r`` at ``level`` (:func:`seeds_for`
+    from its own, unadjusted p), None where no number can be given."""
+    return seeds_for(r.p, min(r.n_a, r.n_b) if r.n_b else r.n_a, level, r.one_sided)
+
+
+def with_reason(r: Result, headline: Outcome, p_holm: float, level: float = ALPHA) -> str:
+    """Why a headline is inconclusive: the result's own reason (what it would need, at the
+    level Holm demands in the worst case, ``level``: α over the checks with a p-value), or
+    that Holm undid it."""
+    n = min(r.n_a, r.n_b) if r.n_b else r.n_a
+    need = f"would need {seeds_needed(r.p, n, r.unit, level, r.one_sided)}"
+    if headline != "inconclusive":
         return r.reason
-    return f"{r.outcome} before Holm (p {r.p:.2g}, adjusted {p_holm:.2g}); would need " \
-           f"{seeds_needed(p_holm, min(r.n_a, r.n_b) if r.n_b else r.n_a, r.unit)}"
+    if r.outcome == "inconclusive":
+        return need if r.reason.startswith("would need") or not r.reason else r.reason
+    return f"{r.outcome} before Holm (p {r.p:.2g}, adjusted {p_holm:.2g}); {need}"
 
 
 def supports(kind: Kind, outcome: Outcome | None) -> bool | None:
