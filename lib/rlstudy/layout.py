@@ -28,8 +28,9 @@ FULL_PROFILE = "full"
 SCRATCH = "reports/scratch"
 #: An environment variable naming the project root, which then wins over every other guess.
 ROOT_ENV = "RLSTUDY_ROOT"
-#: Folders of params/ that hold settings (profiles, variants), not params files of runs.
-SETTINGS_FOLDERS = ("profiles", "variants")
+#: Folders of params/ that hold settings (profiles, variants, the confirmatory plan), not params
+#: files of runs.
+SETTINGS_FOLDERS = ("profiles", "variants", "confirm")
 
 
 def profile_names(params_root: str | Path = "params") -> list[str]:

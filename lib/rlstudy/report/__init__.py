@@ -5,7 +5,8 @@ ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
 Modules, each one concept, imports pointing up the list: ``original`` (the original
 report as data: citation, tables, figures, sections, defects, inferences), ``text`` (number
 formats), ``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes'
-reading, for the claims and the ablations alike), ``store`` (finding and loading runs),
+reading, for the claims and the ablations alike), ``confirm`` (the pre-registered
+confirmatory round's plan as data), ``store`` (finding and loading runs),
 ``tables``, ``failures`` (the seeds that never learn), ``solved`` (is each figure's run
 solved), ``provenance``, ``claims_words`` (the checks' sentences, read from their
 facts), ``claims`` (the checks), ``method``, ``checks`` (which runs each claim reads),

@@ -1,0 +1,87 @@
+"""The pre-registered confirmatory round: ``params/confirm/plan.yaml`` as data (its runs:
+id, the params file whose configuration it trains, the code, fresh seeds; its claims: id,
+code, the runs and seeds each reads, the first round's verdict), loaded and checked for
+shape. The plan is fixed before its seeds train; what holds it fixed is tested
+(tests/test_confirm.py). No torch here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+__all__ = ["PLAN", "PlannedRun", "PlannedClaim", "Plan", "load_plan"]
+
+#: where the plan lives, relative to the project root
+PLAN = Path("params/confirm/plan.yaml")
+CODES = ("study", "replica")
+
+
+@dataclass(frozen=True)
+class PlannedRun:
+    """One configuration on fresh seeds first..last (inclusive), for one code."""
+
+    id: str
+    source: str  # the params file whose training fields it takes
+    code: str  # "study" or "replica"
+    seeds: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class PlannedClaim:
+    """One claim's confirmatory check: the runs and seeds it reads, on one code."""
+
+    claim: str
+    code: str
+    runs: tuple[str, ...]
+    seeds: tuple[int, ...]
+    first_round: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Plan:
+    runs: tuple[PlannedRun, ...]
+    claims: tuple[PlannedClaim, ...]
+
+    def run(self, run_id: str) -> PlannedRun:
+        return next(r for r in self.runs if r.id == run_id)
+
+
+def _span(source: str, what: str, value: Any) -> tuple[int, ...]:
+    if (not isinstance(value, list) or len(value) != 2
+            or not all(isinstance(v, int) for v in value) or value[0] > value[1]):
+        raise ValueError(f"{source}: {what}: give [first, last] seeds, first <= last")
+    return tuple(range(value[0], value[1] + 1))
+
+
+def load_plan(path: str | Path = PLAN) -> Plan:
+    """The plan at ``path``; ValueError (one line: the file, the entry, what is wrong) when
+    an entry is malformed or a claim reads a run the plan does not train or seeds it lacks."""
+    source = str(path)
+    raw = yaml.safe_load(Path(path).read_text())
+    if not isinstance(raw, dict) or not isinstance(raw.get("runs"), list) \
+            or not isinstance(raw.get("claims"), list):
+        raise ValueError(f"{source}: expected a mapping with lists 'runs' and 'claims'")
+    runs = []
+    for r in raw["runs"]:
+        if r.get("code") not in CODES:
+            raise ValueError(f"{source}: run {r.get('id')!r}: code must be study or replica")
+        runs.append(PlannedRun(str(r["id"]), str(r["from"]), r["code"],
+                               _span(source, f"run {r['id']!r}", r.get("seeds"))))
+    ids = {r.id: r for r in runs}
+    if len(ids) != len(runs):
+        raise ValueError(f"{source}: a run id is planned twice")
+    claims = []
+    for c in raw["claims"]:
+        seeds = _span(source, f"claim {c.get('claim')!r}", c.get("seeds_read"))
+        for rid in c.get("runs", []):
+            run = ids.get(rid)
+            if run is None or run.code != c.get("code") or not set(seeds) <= set(run.seeds):
+                raise ValueError(f"{source}: claim {c.get('claim')!r} ({c.get('code')}): run "
+                                 f"{rid!r} is not a planned run of that code with its seeds")
+        claims.append(PlannedClaim(str(c["claim"]), str(c["code"]), tuple(c["runs"]), seeds,
+                                   dict(c.get("first_round") or {})))
+    return Plan(tuple(runs), tuple(claims))

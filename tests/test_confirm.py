@@ -1,0 +1,98 @@
+"""The pre-registered confirmatory round (params/confirm/plan.yaml): fixed before its seeds
+trained, on seeds no earlier run of each configuration has used, and of claims that exist."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from rlstudy.config import config_hash, load_config, with_overrides
+from rlstudy.report.confirm import PLAN, load_plan
+from rlstudy.sweep import load_variants
+
+ROOT = Path(__file__).resolve().parents[1]
+PLAN_FILE = ROOT / PLAN
+
+
+def _git(*args: str) -> str:
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True,
+                          check=True).stdout.strip()
+
+
+def _in_git() -> bool:
+    try:
+        return bool(_git("rev-parse", "--git-dir"))
+    except (OSError, subprocess.CalledProcessError):
+        return False
+
+
+def test_the_plan_names_claims_of_the_first_round_and_runs_it_trains():
+    plan = load_plan(PLAN_FILE)
+    claims = pd.read_csv(ROOT / "reports/claims.csv").set_index("claim_id")
+    assert plan.claims and plan.runs
+    for c in plan.claims:
+        assert c.claim in claims.index, c.claim
+        outcome = claims.loc[c.claim, "outcome_ours" if c.code == "study" else "outcome_replica"]
+        assert c.first_round["outcome"] == outcome  # the verdict it is judged beside
+    for r in plan.runs:
+        assert (ROOT / r.source).is_file(), r.source
+        assert r.id.endswith("-confirm") and r.id.startswith("replica/") == (r.code == "replica")
+    assert {rid for c in plan.claims for rid in c.runs} == {r.id for r in plan.runs}
+
+
+def _config(run_source: str, code: str) -> str:
+    cfg = load_config(ROOT / run_source)
+    if code == "replica":
+        (replica,) = load_variants(ROOT / "params")
+        cfg = with_overrides(cfg, **replica.fields.get(cfg.algorithm, {}))
+    return config_hash(cfg)
+
+
+def test_its_seeds_are_disjoint_from_every_earlier_run_of_each_configuration():
+    plan = load_plan(PLAN_FILE)
+    earlier: dict[str, set[int]] = {}
+    for meta in (ROOT / "reports/runs").rglob("meta.json"):
+        m = json.loads(meta.read_text())
+        rid = meta.parent.relative_to(ROOT / "reports/runs").as_posix()
+        if any(r.id == rid for r in plan.runs):
+            continue  # a planned run's own seeds
+        earlier.setdefault(m["config_hash"], set()).update(m["seeds"])
+    assert earlier
+    for r in plan.runs:
+        used = earlier.get(_config(r.source, r.code), set())
+        assert used, f"{r.id}: no earlier run of its configuration (is its config right?)"
+        assert not used & set(r.seeds), (r.id, sorted(used & set(r.seeds)))
+
+
+@pytest.mark.skipif(not _in_git(), reason="needs the repository's history")
+def test_the_plan_is_unchanged_since_its_commit_and_its_runs_came_after_it():
+    added = _git("log", "--diff-filter=A", "--format=%H", "--", str(PLAN)).splitlines()
+    if not added:
+        pytest.skip("the plan is not committed yet")
+    first = added[-1]
+    assert _git("show", f"{first}:{PLAN}") == PLAN_FILE.read_text().rstrip("\n"), \
+        "params/confirm/plan.yaml changed after it was committed"
+    for r in load_plan(PLAN_FILE).runs:
+        meta = ROOT / "reports/runs" / r.id / "meta.json"
+        if not meta.is_file():
+            continue  # not trained yet
+        commit = json.loads(meta.read_text())["git_commit"].removesuffix("-dirty")
+        done = subprocess.run(["git", "merge-base", "--is-ancestor", first, commit], cwd=ROOT)
+        assert done.returncode == 0, f"{r.id} trained at {commit}, not after the plan ({first})"
+
+
+def test_a_malformed_plan_is_one_line(tmp_path: Path):
+    bad = tmp_path / "plan.yaml"
+    bad.write_text("runs:\n- {id: a-confirm, from: x.yaml, code: study, seeds: [5, 1]}\n"
+                   "claims: []\n")
+    with pytest.raises(ValueError, match=r"plan.yaml: run 'a-confirm': give \[first, last\]"):
+        load_plan(bad)
+    bad.write_text("runs:\n- {id: a-confirm, from: x.yaml, code: study, seeds: [100, 104]}\n"
+                   "claims:\n- {claim: c, code: replica, runs: [a-confirm], "
+                   "seeds_read: [100, 104]}\n")
+    with pytest.raises(ValueError, match="is not a planned run of that code"):
+        load_plan(bad)
