@@ -30,9 +30,20 @@ def _in_git() -> bool:
         return False
 
 
+def _first_round() -> pd.DataFrame:
+    """claims.csv as it was when the plan was committed (today's, before that)."""
+    import io
+
+    added = _git("log", "--diff-filter=A", "--format=%H", "--", str(PLAN)).splitlines() \
+        if _in_git() else []
+    text = (_git("show", f"{added[-1]}:reports/claims.csv") if added
+            else (ROOT / "reports/claims.csv").read_text())
+    return pd.read_csv(io.StringIO(text)).set_index("claim_id")
+
+
 def test_the_plan_names_claims_of_the_first_round_and_runs_it_trains():
     plan = load_plan(PLAN_FILE)
-    claims = pd.read_csv(ROOT / "reports/claims.csv").set_index("claim_id")
+    claims = _first_round()
     assert plan.claims and plan.runs
     for c in plan.claims:
         assert c.claim in claims.index, c.claim
