@@ -124,3 +124,28 @@ def test_almost_500_is_one_sided_against_gymnasiums_bar(store):
 def test_a_slightly_lower_claim_is_marked_so(store):
     kinds = {c.id: c.kind for c in R.check_claims(store)}
     assert kinds["dqn-cartpole/type1-lower"] == kinds["dqn-acrobot/type1-rows"] == "slightly"
+
+
+def test_a_regression_across_rows_leaves_out_the_seeds_that_never_learn(tmp_path, runs_root):
+    """The mixture rule in the regressions over rows: a stuck seed's regret does not stand
+    among the learners'; the claim names the rows it affects and tests the fractions."""
+    import shutil
+
+    import pandas as pd
+
+    from report_fixtures import rewrite
+
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    before = next(c for c in R.check_claims(R.load_runs(root))
+                  if c.id == "reinforce-acrobot/short-rows")
+    run = root / before.runs[0]
+    returns = pd.read_csv(run / "returns.csv")
+    seed = sorted(returns["seed"].unique())[0]
+    returns.loc[returns["seed"] == seed, "return"] = -500.0  # never reaches the goal
+    rewrite(run, "returns.csv", returns)
+    after = next(c for c in R.check_claims(R.load_runs(root))
+                 if c.id == "reinforce-acrobot/short-rows")
+    assert after.result.n_a + after.result.n_b == before.result.n_a + before.result.n_b - 1
+    assert "left out of the regression (the mixture rule): 1 of" in after.sentence
+    assert "Fisher p" in after.sentence

@@ -43,7 +43,7 @@ from rlstudy.report.original import SECTIONS, SEED_SOLVED, STATED, STATED_WALL_T
 from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
 from rlstudy.report.tables import return_range, table_rows
 from rlstudy.report.text import fmt_bar, fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
-from rlstudy.stats import cell_contrast, contrast_weights, is_number
+from rlstudy.stats import cell_contrast, contrast_weights, fisher_p, is_number
 
 __all__ = ["check_claims", "construction_notes", "fresh_params", "WALL_TIME_WHY"]
 
@@ -151,16 +151,23 @@ class _Wiring:
                             (self.wide[a], self.wide[b]), original=original)
 
 
-def _log_regrets(w: _Wiring, rows: pd.DataFrame) -> tuple[np.ndarray, list[str], list[str]]:
-    """(log per-seed regret [N] over each table's common episodes, cell name [N], run ids)
-    of table rows (table, row, run_id, episodes_run)."""
-    ys, cells = [], []
+def _log_regrets(w: _Wiring, rows: pd.DataFrame
+                 ) -> tuple[np.ndarray, list[str], list[str], dict[str, tuple[int, int]]]:
+    """(log per-seed regret [N] over each table's common episodes of the seeds that learn,
+    cell name [N], run ids, {row: (stuck, seeds)} of the rows with a seed that never learns)
+    of table rows (table, row, run_id, episodes_run): the mixture rule, so that a stuck
+    seed's regret does not stand in a regression of learners."""
+    ys, cells, stuck = [], [], {}
     shortest = rows.groupby("table")["episodes_run"].transform("min").astype(int)
     for (_, r), e in zip(rows.iterrows(), shortest):
         v = w.store.seed_regrets(r["run_id"], int(e))
-        ys.append(np.log(np.maximum(v, 1e-9)))
-        cells += [_row_name(int(r["table"]), int(r["row"]))] * v.size
-    return np.concatenate(ys), cells, list(rows["run_id"])
+        learned = w.learned(r["run_id"])
+        name = _row_name(int(r["table"]), int(r["row"]))
+        if not learned.all():
+            stuck[name] = (int((~learned).sum()), int(learned.size))
+        ys.append(np.log(np.maximum(v[learned], 1e-9)))
+        cells += [name] * int(learned.sum())
+    return np.concatenate(ys), cells, list(rows["run_id"]), stuck
 
 
 def _matched_rows(rows: pd.DataFrame, factor: str, sides: tuple[str, str], matched_on: str
@@ -183,7 +190,7 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
     regret over ``rows``; ``split``: a factor whose levels get a contrast of their own
     (the sides' rows at each level), to say if the effect flips; ``matched_note``: how the
     rows were matched (said in the claim's detail)."""
-    y, cells, runs = _log_regrets(w, rows)
+    y, cells, runs, stuck = _log_regrets(w, rows)
 
     def groups(keep: Callable[[pd.Series], bool]) -> dict[Any, tuple[list[str], list[str]]]:
         g: dict[Any, tuple[list[str], list[str]]] = {}
@@ -196,7 +203,9 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
         return g
 
     c = cell_contrast(y, cells, contrast_weights(groups(lambda r: True)))
-    seeds = [sum(int(r["n_seeds"]) for _, r in rows.iterrows() if side(r) == k) for k in (0, 1)]
+    seeds = [sum(int(r["n_seeds"]) - stuck.get(_row_name(int(r["table"]), int(r["row"])),
+                                               (0, 0))[0]
+                 for _, r in rows.iterrows() if side(r) == k) for k in (0, 1)]
     res = plan.ratio_contrast(c, (seeds[0], seeds[1]), "regression of log regret (HC2), "
                                                        "TOST ±10%")
     detail = ""
@@ -218,7 +227,14 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
             detail = (f"the effect depends on the {split_name} ({parts}): {labels[0]} is "
                       f"higher at {split_name} {lv}, so not lower in general (p "
                       f"{fmt_p(res.p)}, Bonferroni over the {len(per)} levels)")
-    detail = "; ".join(x for x in (matched_note, detail) if x)
+    every = [sum(int(r["n_seeds"]) for _, r in rows.iterrows() if side(r) == k) for k in (0, 1)]
+    mixture = ("" if not stuck else
+               "the seeds that never learn left out of the regression (the mixture rule): "
+               + ", ".join(f"{k} of {n} in {row}" for row, (k, n) in stuck.items())
+               + f"; seeds that learn: {labels[0]} {seeds[0]} of {every[0]}, {labels[1]} "
+               f"{seeds[1]} of {every[1]}, Fisher p "
+               f"{fmt_p(fisher_p(seeds[0], every[0], seeds[1], every[1]))}")
+    detail = "; ".join(x for x in (matched_note, mixture, detail) if x)
     return contrast_claim(cid, w.section, text, res, labels, runs, detail, original)
 
 
