@@ -171,9 +171,10 @@ def unexplained_sentences(store: RunStore) -> list[str]:
 def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool = False
                     ) -> pd.DataFrame:
     """The report's claims table, one row per claim: the original's words, where it is
-    checked, our estimate with its 95% interval, the headline verdicts on our corrected runs
-    and on the replica's (matched by claim id; "not checked" where the replica has no runs
-    for it) and the plain reading of the pair (:func:`rlstudy.report.plan.reading`);
+    checked, our estimate and the replica's with their 95% intervals, the headline verdicts on
+    our corrected runs and on the replica's (matched by claim id; "not checked" where the
+    replica has no runs for it) and the plain reading of the pair
+    (:func:`rlstudy.report.plan.reading`);
     ``changed_only``: just those whose verdicts differ (:func:`changed_claims`)."""
     by = checked_claims(replica)
     rows = []
@@ -183,7 +184,8 @@ def claims_compared(ours: list[Claim], replica: list[Claim], changed_only: bool 
             continue
         rows.append({"Claim (the original's words)": c.text,
                      "Checked on": c.section.replace(" on ", ", "),
-                     "Our estimate [95% CI]": c.estimate, "Our code": c.verdict,
+                     "Our estimate [95% CI]": c.estimate,
+                     "The replica's estimate": q.estimate if q else "–", "Our code": c.verdict,
                      "The original's code": q.verdict if q else "not checked",
                      "Reading": reading(c.kind, c.verdict, q.verdict if q else None)})
     return pd.DataFrame(rows)

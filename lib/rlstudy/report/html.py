@@ -155,7 +155,7 @@ def claims_summary_html(ours: list[Claim], replica: list[Claim]) -> str:
         return "<p>No claim is checked yet.</p>"
     classes = {c: [f"verdict-{v}" if v != "not checked" else "" for v in df[c]]
                for c in ("Our code", "The original's code")}
-    return html_table(df, classes="rl-claims", widths=[36, 13, 19, 10, 10, 12],
+    return html_table(df, classes="rl-claims", widths=[29, 10, 16, 16, 9, 9, 11],
                       cell_classes=classes)
 
 
