@@ -121,3 +121,24 @@ def test_a_derived_run_is_checked_at_its_source(made_here: Path, tmp_path: Path)
     (derived / "meta.json").write_text(json.dumps({"results_from": {"run_dir": "x"}}))
     rc, out = _verify(root)
     assert rc == 0 and "1 run under" in out and "row" not in out
+
+
+def test_against_another_tree_compares_without_retraining(made_here: Path, tmp_path: Path):
+    """The same runs retrained elsewhere (another profile's runs folder): compared file to
+    file, only the runs that tree has, named by the machine its records name."""
+    import shutil
+
+    other = tmp_path / "other"
+    shutil.copytree(made_here, other)
+    _alter(other, rehash=True, machine={"platform": "x", "cpu": "Other CPU", "vector": []})
+    out = io.StringIO()
+    calls: list[int] = []
+    rc = verify(made_here, None, None, out, made_here.parent,
+                retrain=lambda cfg, n: calls.append(n) or pd.DataFrame(), against=other)
+    text = out.getvalue()
+    assert calls == [] and "made on Other CPU (no AVX2)" in text.splitlines()[0]
+    assert "seed 1 from episode 3" in text and rc == 0  # another kind than the one compared
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    rc = verify(made_here, None, None, io.StringIO(), made_here.parent, against=empty)
+    assert rc == 1  # no run to compare

@@ -133,6 +133,18 @@ def _retrain(config: dict[str, Any], episodes: int) -> pd.DataFrame:
     return rlstudy.train(make_config(raw, "<verify>"), threads=1).returns
 
 
+def from_tree(other: Path) -> Callable[[str], Callable[[dict[str, Any], int], pd.DataFrame]]:
+    """A stand-in for retraining: run ``run``'s returns as another runs tree holds them (the
+    same runs already retrained elsewhere, e.g. a profile retrained on another kind of CPU),
+    its first ``episodes`` episodes."""
+    def for_run(run: str) -> Callable[[dict[str, Any], int], pd.DataFrame]:
+        def read(config: dict[str, Any], episodes: int) -> pd.DataFrame:
+            ret = pd.read_csv(other / run / "returns.csv")
+            return ret[ret["episode"] < episodes]
+        return read
+    return for_run
+
+
 def check_run(run: str, folder: Path, episodes: int | None, here: dict[str, Any],
               shown_as: str, retrain: Callable[[dict[str, Any], int], pd.DataFrame] = _retrain
               ) -> Check:
@@ -156,27 +168,37 @@ def check_run(run: str, folder: Path, episodes: int | None, here: dict[str, Any]
 
 
 def verify(root: Path, episodes: int | None, only: str | None, out: TextIO,
-           project: Path, retrain: Callable[[dict[str, Any], int], pd.DataFrame] = _retrain
-           ) -> int:
+           project: Path, retrain: Callable[[dict[str, Any], int], pd.DataFrame] = _retrain,
+           against: Path | None = None) -> int:
     """Check every committed run under ``root`` (those matching the glob ``only``), one line
     each as it finishes, then a summary by the machine that made them; the exit code (1: a
-    damaged run, or a difference on this machine's kind of CPU)."""
+    damaged run, or a difference on this machine's kind of CPU). ``against``: compare with
+    the same runs as another runs tree holds them instead of retraining (only the runs it
+    has; the machine compared with is the one its records name)."""
     import fnmatch
 
     here = machine()
     runs = [(r, d) for r, d in committed_runs(root) if not only or fnmatch.fnmatch(r, only)]
+    if against is not None:
+        runs = [(r, d) for r, d in runs if (against / r / "meta.json").is_file()]
     if not runs:
         print(f"verify: no finished run under {root}" + (f" matches {only!r}" if only else ""),
               file=out)
         return 1
     what = "every episode" if episodes is None else f"the first {episodes} episodes"
+    where = "retrained on"
+    if against is not None:
+        first = json.loads((against / runs[0][0] / "meta.json").read_text())
+        here = first.get("machine") or {}
+        where = f"against the same runs in {relative_path(against, project)}, made on"
     print(f"verify: {_count(len(runs), 'run')} under {relative_path(root, project)}, {what} "
-          f"of every seed, on {machine_kind(here)}", file=out, flush=True)
+          f"of every seed, {where} {machine_kind(here)}", file=out, flush=True)
     checks = []
     t0 = time.perf_counter()
     for k, (run, folder) in enumerate(runs, 1):
         t = time.perf_counter()
-        c = check_run(run, folder, episodes, here, relative_path(folder, project), retrain)
+        c = check_run(run, folder, episodes, here, relative_path(folder, project),
+                      retrain if against is None else from_tree(against)(run))
         checks.append(c)
         print(f"[{k}/{len(runs)} {time.perf_counter() - t:5.0f} s] {c.line()}", file=out,
               flush=True)
@@ -232,8 +254,12 @@ def _cmd(args: argparse.Namespace) -> int:
               f"{', '.join(known) or 'none'}", file=sys.stderr)
         return 2
     project = Path.cwd()
+    against = Path(args.against) if args.against else None
+    if against is not None and not against.is_dir():
+        print(f"error: --against {args.against}: no such runs folder", file=sys.stderr)
+        return 2
     return verify(runs_root(args.profile, args.reports), args.episodes, args.only, sys.stdout,
-                  project)
+                  project, against=against)
 
 
 def add_parser(sub: Any) -> None:
@@ -251,6 +277,9 @@ def add_parser(sub: Any) -> None:
                    help="episodes per seed to retrain and compare (default 150: runs made on "
                         "another kind of CPU part after 1-140; 'all': whole runs)")
     p.add_argument("--only", help="glob over run ids, e.g. 'dqn/acrobot/*' or 'replica/*'")
+    p.add_argument("--against", help="compare with the same runs in another runs folder (e.g. "
+                                     "reports/profiles/cpu-amd-epyc-avx512/runs: a retrain on "
+                                     "another machine) instead of retraining here")
     p.add_argument("--profile", default=FULL_PROFILE, help="profile (default full)")
     p.add_argument("--reports", default="reports", help="results tree (default reports)")
     p.add_argument("--params-dir", default="params", help="params tree (default params)")
