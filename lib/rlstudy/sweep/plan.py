@@ -283,9 +283,10 @@ def _hash_inputs(runs: list[Run], overrides: dict[str, Any], root: Path) -> None
             alg = run.cfg.algorithm
             if alg not in libs:
                 libs[alg] = (library_digest(alg), environment_digest(alg))
+            if run.cfg.device not in devices:  # resolved once per value (auto imports torch)
+                devices[run.cfg.device] = resolved_device(run.cfg.device)
             run.inputs.update(notebook=nb, library=libs[alg][0], environment=libs[alg][1],
-                              device=devices.setdefault(run.cfg.device,
-                                                        resolved_device(run.cfg.device)))
+                              device=devices[run.cfg.device])
     for run in runs:  # sources first: a derived run's hash includes its source's
         if not run.derived:
             run.inputs_hash = sha(canonical(run.inputs))
