@@ -245,7 +245,8 @@ def left_out(runs_root: str | Path) -> dict[str, str]:
         except (OSError, ValueError) as err:
             out[d.relative_to(root).as_posix()] = f"unreadable meta.json ({type(err).__name__})"
             continue
-        why = damaged(d, meta, _shown(d)) if isinstance(meta, dict) else "meta.json is not a mapping"
+        why = (damaged(d, meta, _shown(d)) if isinstance(meta, dict)
+               else "meta.json is not a mapping")
         if why:
             out[d.relative_to(root).as_posix()] = why
     return out
