@@ -49,7 +49,7 @@ def test_a_row_whose_retrained_mean_leaves_the_interval_is_counted_and_named(
     rows, _ = X.cross_cpu_table(x)
     (out,) = [r for _, r in rows.iterrows() if ", outside" in r.iloc[1]]
     assert out["Row"] == "T1.1"
-    assert "Some CPU (avx2; OPENBLAS_CORETYPE=Haswell): 1 runs" in x.retrained
+    assert "Some CPU with avx2: 1 runs" in x.retrained
     assert "(no CPU facts recorded)" in x.committed
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from rlstudy.report import plan
 from rlstudy.report.claims import Claim, timed_alone
+from rlstudy.report.cross_cpu import machines
 from rlstudy.report.explain import changed_claims, checkable_claims
 from rlstudy.report.facts import PartFacts, defect_effects, part_facts
 from rlstudy.report.numbering import REPORT, Numbering
@@ -114,8 +115,10 @@ def claims_changed_sentence(claims: list[Claim], replica_claims: list[Claim] | N
             f"under the original's own code ({refs.ref('claims')}): " + and_list(said) + ".")
 
 
-def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) -> list[str]:
-    """What the numbers above cannot say, with the numbers that bound it."""
+def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT,
+                cross: bool = False) -> list[str]:
+    """What the numbers above cannot say, with the numbers that bound it; ``cross``: the
+    appendix compares a retrain on another kind of CPU (its tables are numbered)."""
     seeds = sorted({s for p in part_facts(store) for s in p.seeds})
     undecided = sum(c.verdict == "inconclusive" for c in claims)
     out = [f"Seeds: each table row has {' or '.join(map(str, seeds)) or 'no'} seeds, as in the "
@@ -130,9 +133,15 @@ def limitations(store: RunStore, claims: list[Claim], refs: Numbering = REPORT) 
            "The replica follows the original's listings; where they are cut off (the line that "
            "standardises the returns: we divide by the per-episode standard deviation, as the "
            "rest of the line implies) or leave a choice open, it does what the listing does.",
-           f"One machine and one precision: every run trained on "
+           f"One precision, several machines: every run trained on "
            f"{', '.join(sorted({str(m.get('device')) for m in store.meta.values()})) or 'cpu'} "
-           f"in float32; " + (
+           f"in float32, on {machines(store) or 'one machine'}. The same config and seed give "
+           f"the same returns bit for bit on one kind of CPU, not across kinds: another "
+           f"kind's kernels round differently and learning amplifies it ("
+           + (f"{refs.ref('cross-cpu-rows')} and {refs.ref('cross-cpu-claims')} say which "
+              f"numbers and verdicts hold on another kind" if cross else
+              "no retrain on another kind is committed yet")
+           + "); " + (
                "the wall-time claims are judged on the first episodes of both runs, timed "
                "alone, not on whole runs, and on one machine's speed."
                if timed_alone(claims)

@@ -34,20 +34,21 @@ def cross_profiles(params_root: str | Path = "params") -> list[str]:
 
 
 def machines(store: RunStore) -> str:
-    """The kinds of machine a store's trained runs were made on, in words: CPU model and
-    vector extensions where the records have them, else the platforms' kernel builds."""
+    """The kinds of machine a store's trained runs were made on, in words, most runs first:
+    the CPU model and vector extensions where the records have them, else the platform's
+    kernel build ('v2771', named by the machines' platform strings)."""
     kinds: dict[str, int] = {}
     for meta in store.meta.values():
         if meta.get("results_from"):
             continue
         m: dict[str, Any] = meta.get("machine") or {}
         if m.get("cpu"):
-            env = m.get("kernel_env") or {}
-            kind = (f"{m['cpu']} ({', '.join(m.get('vector') or []) or 'no AVX2'}"
-                    + "".join(f"; {k}={v}" for k, v in sorted(env.items())) + ")")
+            kind = f"{m['cpu']} with {', '.join(m.get('vector') or []) or 'no AVX2'}"
         else:
             platform = str(m.get("platform", "?"))
-            kind = f"{platform} (no CPU facts recorded)"
+            build = next((part for part in platform.split("-") if part.startswith("v")
+                          and part[1:].isdigit()), platform)
+            kind = f"the {build} machines (no CPU facts recorded)"
         kinds[kind] = kinds.get(kind, 0) + 1
     return "; ".join(f"{k}: {n} runs" for k, n in sorted(kinds.items(), key=lambda x: -x[1]))
 
