@@ -161,7 +161,7 @@ def test_the_baseline_reading_is_a_fact_counted_from_the_runs(store):
     """baseline_light(): Figure 6's stuck seeds on each side, the learners' regret difference
     and first episodes, counted here from the runs; derived once per store and threshold."""
     from rlstudy.metrics import first_solved_episode
-    from rlstudy.report.failures import never_learned
+    from rlstudy.report.store import never_learned
 
     (_, without), (_, with_b) = D.FIGURE_RUNS
     b = D.baseline_light(store, -200.0)

@@ -150,7 +150,7 @@ def test_a_run_s_matrix_and_its_stuck_seeds_are_made_once_and_read_only(store):
     import numpy as np
     import pytest
 
-    from rlstudy.report.failures import never_learned
+    from rlstudy.report.store import never_learned
 
     run = "dqn/cartpole/type1_row1"
     m = store.matrix(run)

@@ -158,3 +158,26 @@ def test_defects_table_numbers_the_defects_with_their_lines_or_options():
     options = R.defects_table(options=True)
     assert list(options.columns) == ["#", "Defect", "Option"]
     assert options.iloc[0]["Option"] == "aggregation_scope: batch"
+
+
+def test_a_row_with_a_seed_that_never_learns_gives_the_learners_interval_too(tmp_path, runs_root):
+    """The mixture rule in Tables 1-8: the interval over all seeds mixes two populations, so
+    a row with a stuck seed also shows the learners' own interval (and the count)."""
+    import shutil
+
+    import pandas as pd
+
+    from report_fixtures import rewrite
+
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    run = root / "dqn/cartpole/type1_row1"
+    returns = pd.read_csv(run / "returns.csv")
+    returns.loc[returns["seed"] == returns["seed"].min(), "return"] = 9.0  # never learns
+    rewrite(run, "returns.csv", returns)
+    store = R.load_runs(root)
+    cell = R.format_table(store, 1).iloc[0]["Ours: regret\n[95% CI]"]
+    n = int(store.runs.loc["dqn/cartpole/type1_row1", "n_seeds"])
+    assert f"\nlearners ({n - 1} of {n}): [" in cell
+    assert "learners" not in R.format_table(R.load_runs(runs_root), 1).iloc[0][
+        "Ours: regret\n[95% CI]"]

@@ -29,13 +29,12 @@ from rlstudy.report.ablation_plan import (
     ablation_runs,
     reference,
 )
-from rlstudy.report.failures import never_learned
 from rlstudy.report.figures import MAX_BANDS, SMOOTH, VERDICT_COLORS
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import SEED_SOLVED, seed_episodes
 from rlstudy.report.plan import Outcome, Result
 from rlstudy.report.solved import greedy_means
-from rlstudy.report.store import RunStore
+from rlstudy.report.store import RunStore, never_learned
 from rlstudy.report.tables import return_range
 from rlstudy.report.text import (
     fmt_count,

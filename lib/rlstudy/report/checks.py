@@ -38,9 +38,8 @@ from rlstudy.report.claims import (
     wall_time_claim,
     with_holm,
 )
-from rlstudy.report.failures import never_learned
 from rlstudy.report.original import SECTIONS, SEED_SOLVED, STATED, STATED_WALL_TIME
-from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, table_runs
+from rlstudy.report.store import RunStore, figure_pair, many_seed_runs, never_learned, table_runs
 from rlstudy.report.tables import return_range, table_rows
 from rlstudy.report.text import fmt_bar, fmt_episodes, fmt_lr, fmt_p, fmt_regret, fmt_return
 from rlstudy.stats import cell_contrast, contrast_weights, fisher_p, is_number

@@ -3,7 +3,7 @@ policy's entropy), the fail rate of each REINFORCE variant on Acrobot-v1 with an
 interval and Fisher's test against its unchanged configuration, a uniform random policy's
 success rate as the yardstick; then the figure and the sentences, which compute nothing.
 
-A seed "never learns" by the report's rule (:func:`rlstudy.report.failures.never_learned`);
+A seed "never learns" by the report's rule (:func:`rlstudy.report.store.never_learned`);
 a *success* is an episode that reaches the goal (:func:`rlstudy.envfacts.successes`); the
 policy *collapses* at the first episode whose mean entropy falls below
 :data:`COLLAPSE` of the uniform policy's (log of the number of actions).
@@ -21,8 +21,7 @@ import pandas as pd
 from rlstudy import envfacts, layout
 from rlstudy.metrics import first_solved_episode
 from rlstudy.report import plan
-from rlstudy.report.failures import never_learned
-from rlstudy.report.store import RunStore
+from rlstudy.report.store import RunStore, never_learned
 from rlstudy.report.text import fmt_bar, fmt_p, fmt_regret, fmt_share_of, interval_text
 from rlstudy.stats import Interval, exact_interval, fisher_p, holm, t_interval, welch_interval
 

@@ -9,40 +9,19 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
 
-import numpy as np
 import pandas as pd
 
-from rlstudy import metrics
 from rlstudy.metrics import NEVER_LEARNED_RISE, NEVER_LEARNED_WINDOW
 from rlstudy.report.original import SEED_FIGURES
-from rlstudy.report.store import RunStore, many_seed_runs, read_only
+from rlstudy.report.store import RunStore, many_seed_runs, never_learned
 from rlstudy.report.tables import reproduction, return_range, run_label
 from rlstudy.report.text import fmt_bar, fmt_regret, fmt_share_of
 from rlstudy.stats import Interval, exact_interval
 
-__all__ = ["never_learned", "never_learned_rule", "Failures", "never_learned_regrets",
+__all__ = ["never_learned_rule", "Failures", "never_learned_regrets",
            "RowFailures", "WideFailures", "row_failures", "wide_failures", "failure_table",
            "all_learn_note"]
-
-
-def _floor(config: dict[str, Any]) -> float:
-    """The worst episodic return with unit rewards per step: optimal - max_steps
-    (CartPole-v1: 0, Acrobot-v1: -500)."""
-    return float(config["optimal_return"]) - float(config.get("max_steps") or 500)
-
-
-def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WINDOW
-                  ) -> np.ndarray:
-    """Per seed (sorted), the study's never-learn rule (:func:`rlstudy.metrics.never_learned`)
-    on one run of ``store``: [S] bool, read-only (computed once per run and window)."""
-    def derive(s: RunStore) -> np.ndarray:
-        cfg = s.config(run_id)
-        return read_only(metrics.never_learned(s.matrix(run_id), _floor(cfg),
-                                               float(cfg["optimal_return"]), window))
-
-    return store.derived(f"never_learned:{run_id}:{window}", derive)
 
 
 def never_learned_rule(envs: Iterable[str] = ("CartPole-v1", "Acrobot-v1")) -> str:

@@ -95,7 +95,9 @@ def tables_html(store: RunStore, tables: Iterable[int]) -> str:
         df = format_table(store, t)
         how = ("Regret is mean ± std over seeds with the 95% interval of the mean below it, "
                "for our corrected code and for the replica of the original's code; the "
-               "published regret is beside them, and ✓ marks it inside an interval"
+               "published regret is beside them, and ✓ marks it inside an interval; a row "
+               "with a seed that never learns also gives the interval of the seeds that learn "
+               "(the mixture rule: the interval over all seeds mixes the two)"
                if t == min(SEED_TABLES) else f"Columns as in Table {min(SEED_TABLES)}")
         parts.append(caption_html(f"Table {t}: {spec.caption}. {how}."))
         parts.append("<p class='missing'>No runs for this table.</p>" if df.empty else

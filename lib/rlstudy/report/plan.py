@@ -17,7 +17,7 @@ cannot both be true, so each check reports the one p-value that decides it (the 
 when neither does), and a false decision has at most 5% chance per check before Holm.
 
 Tests fit the data's shape, by a rule fixed before looking at outcomes: where a side has a
-seed that never learns (failures.never_learned) its values are a mixture, and the check uses
+seed that never learns (store.never_learned) its values are a mixture, and the check uses
 a test valid on any shape (a permutation test; the fraction of seeds with Wilson's interval);
 first-reaching times are censored at the run's length (Kaplan–Meier, log-rank); spreads use
 Brown–Forsythe; an interval cut at the possible values is marked and decides nothing.

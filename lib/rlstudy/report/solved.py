@@ -14,10 +14,9 @@ import pandas as pd
 from rlstudy.envfacts import solved_threshold
 from rlstudy.metrics import evaluation_means
 from rlstudy.report import plan
-from rlstudy.report.failures import never_learned
 from rlstudy.report.original import SEED_FIGURES, SEED_SOLVED
 from rlstudy.report.plan import Outcome
-from rlstudy.report.store import RunStore, figure_runs
+from rlstudy.report.store import RunStore, figure_runs, never_learned
 from rlstudy.report.tables import return_range, run_label
 from rlstudy.report.text import fmt_bar, fmt_return, interval_text
 from rlstudy.stats import Interval, t_interval

@@ -15,12 +15,19 @@ import numpy as np
 import pandas as pd
 
 from rlstudy import algorithms, layout
-from rlstudy.metrics import mean_std, regret, regret_per_episode, returns_matrix
+from rlstudy.metrics import (
+    NEVER_LEARNED_WINDOW,
+    mean_std,
+    regret,
+    regret_per_episode,
+    returns_matrix,
+)
+from rlstudy.metrics import never_learned as metrics_never_learned
 from rlstudy.report.original import SEED_FIGURES
 from rlstudy.results import damaged, load_evaluation, load_run
 from rlstudy.timing import load_timings
 
-__all__ = ["read_only", "discover_runs", "left_out",
+__all__ = ["read_only", "discover_runs", "left_out", "never_learned", "worst_return",
            "variant_label", "meta_series", "RunStore", "load_runs",
            "table_runs", "study_runs", "other_runs", "series_runs", "part_of", "trained_runs",
            "figure_runs", "figure_pair", "many_seed_runs", "timings_path"]
@@ -250,6 +257,24 @@ def left_out(runs_root: str | Path) -> dict[str, str]:
         if why:
             out[d.relative_to(root).as_posix()] = why
     return out
+
+
+def worst_return(config: dict[str, Any]) -> float:
+    """The worst episodic return with unit rewards per step: optimal - max_steps
+    (CartPole-v1: 0, Acrobot-v1: -500)."""
+    return float(config["optimal_return"]) - float(config.get("max_steps") or 500)
+
+
+def never_learned(store: RunStore, run_id: str, window: int = NEVER_LEARNED_WINDOW
+                  ) -> np.ndarray:
+    """Per seed (sorted), the study's never-learn rule (:func:`rlstudy.metrics.never_learned`)
+    on one run of ``store``: [S] bool, read-only (computed once per run and window)."""
+    def derive(s: RunStore) -> np.ndarray:
+        cfg = s.config(run_id)
+        return read_only(metrics_never_learned(s.matrix(run_id), worst_return(cfg),
+                                               float(cfg["optimal_return"]), window))
+
+    return store.derived(f"never_learned:{run_id}:{window}", derive)
 
 
 def timings_path(runs_root: str | Path) -> Path:

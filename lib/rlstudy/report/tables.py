@@ -22,6 +22,7 @@ from rlstudy.report.original import DEFECTS, SEED_FIGURES, SEED_TABLES, seed_epi
 from rlstudy.report.store import (
     RunStore,
     figure_runs,
+    never_learned,
     other_runs,
     series_runs,
     table_runs,
@@ -117,6 +118,7 @@ def _reproduction(store: RunStore) -> pd.DataFrame:
             pub = (float(r["published_regret"]) if is_number(r["published_regret"])
                    else math.nan)
             ci = t_interval(r["seed_regrets"])
+            learned = ~never_learned(store, r["run_id"])
             line = {"name": f"T{t}.{int(r['row'])}", "table": t, "row": int(r["row"]),
                     "env": r["env"], "algorithm": r["algorithm"], "variant": r["variant"],
                     "configuration": configuration_text(r), "run_id": r["run_id"],
@@ -124,12 +126,15 @@ def _reproduction(store: RunStore) -> pd.DataFrame:
                     "published": pub, "published_per_episode": r["published_per_episode"],
                     "ours_mean": r["regret_mean"], "ours_std": r["regret_std"], "ours_ci": ci,
                     "ours_position": position(ci, pub),
+                    "ours_learners": _learners(r["seed_regrets"], learned),
                     "ours_per_episode": r["regret_per_episode_mean"],
                     "replica_mean": math.nan, "replica_std": math.nan, "replica_ci": None,
-                    "replica_position": "–", "replica_run_id": None}
+                    "replica_position": "–", "replica_run_id": None, "replica_learners": None}
             if int(r["row"]) in rep.index:
                 q = rep.loc[int(r["row"])]
                 rci = t_interval(q["seed_regrets"])
+                line["replica_learners"] = _learners(q["seed_regrets"],
+                                                     ~never_learned(store, str(q["run_id"])))
                 line.update(replica_mean=q["regret_mean"], replica_std=q["regret_std"],
                             replica_ci=rci, replica_position=position(rci, pub),
                             replica_run_id=q["run_id"])
@@ -137,11 +142,29 @@ def _reproduction(store: RunStore) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
-def _cell(mean: float, std: float, ci: Interval | None) -> str:
-    """'130.9k ± 12.3k\n[115.6k, 146.2k]' (the newline becomes a line break in HTML)."""
+def _learners(regrets: Any, learned: Any) -> tuple[int, int, Interval] | None:
+    """(seeds that learn, seeds, the t interval of their regret) of a row with a seed that
+    never learns (the mixture rule: its interval over all seeds mixes two populations),
+    None when every seed learns or fewer than two do."""
+    import numpy as np
+
+    r, ok = np.asarray(regrets, np.float64), np.asarray(learned, bool)
+    if ok.all() or ok.sum() < 2:
+        return None
+    return int(ok.sum()), int(ok.size), t_interval(r[ok])
+
+
+def _cell(mean: float, std: float, ci: Interval | None,
+          learners: tuple[int, int, Interval] | None = None) -> str:
+    """'130.9k ± 12.3k\n[115.6k, 146.2k]' (the newline becomes a line break in HTML); on a
+    row with a seed that never learns, the learners' interval below it."""
     if ci is None or not math.isfinite(mean):
         return "–"
-    return f"{fmt_pm(mean, std)}\n{bounds_text(ci, fmt_regret)}"
+    out = f"{fmt_pm(mean, std)}\n{bounds_text(ci, fmt_regret)}"
+    if learners is not None:
+        k, n, lci = learners
+        out += f"\nlearners ({k} of {n}): {bounds_text(lci, fmt_regret)}"
+    return out
 
 
 _MARK = {"within": "✓ within", "below": "below", "above": "above", "–": "–"}
@@ -159,11 +182,12 @@ def format_table(store: RunStore, table: int) -> pd.DataFrame:
         "Row": rep["row"].astype(int),
         "Configuration": rep["configuration"],
         "Episodes × seeds": [f"{e:,} × {s}" for e, s in zip(rep["episodes"], rep["seeds"])],
-        "Ours: regret\n[95% CI]": [_cell(m, s, c) for m, s, c in
-                                   zip(rep["ours_mean"], rep["ours_std"], rep["ours_ci"])],
-        "Replica: regret\n[95% CI]": [_cell(m, s, c) for m, s, c in
+        "Ours: regret\n[95% CI]": [_cell(m, s, c, k) for m, s, c, k in
+                                   zip(rep["ours_mean"], rep["ours_std"], rep["ours_ci"],
+                                       rep["ours_learners"])],
+        "Replica: regret\n[95% CI]": [_cell(m, s, c, k) for m, s, c, k in
                                       zip(rep["replica_mean"], rep["replica_std"],
-                                          rep["replica_ci"])],
+                                          rep["replica_ci"], rep["replica_learners"])],
         "Published": rep["published"].map(fmt_regret),
         "Ours / replica vs published": [f"{_MARK[a]} / {_MARK[b]}" for a, b in
                                         zip(rep["ours_position"], rep["replica_position"])],
