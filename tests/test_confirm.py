@@ -107,3 +107,13 @@ def test_a_malformed_plan_is_one_line(tmp_path: Path):
                    "seeds_read: [100, 104]}\n")
     with pytest.raises(ValueError, match="is not a planned run of that code"):
         load_plan(bad)
+
+
+def test_the_method_says_the_plan_was_fixed_first_and_how_far_it_is():
+    from rlstudy.report.confirm import plan_sentence
+
+    plan = load_plan(PLAN_FILE)
+    none = plan_sentence(plan, 0, "abc1234")
+    assert "fixed in params/confirm/plan.yaml (commit abc1234) before any of its" in none
+    assert f"{len(plan.claims)} claim checks" in none and "first round's" in none
+    assert f"3 of its {len(plan.runs)} runs have trained" in plan_sentence(plan, 3, None)

@@ -35,6 +35,7 @@ from rlstudy.report.build import add_parser, build_report, external_refs, self_c
 from rlstudy.report.checks import check_claims, construction_notes
 from rlstudy.report.claims import Claim, claims_table
 from rlstudy.report.conclusions import discussion, limitations
+from rlstudy.report.confirm import load_plan, plan_commit, plan_sentence
 from rlstudy.report.cross_cpu import (
                                       cross_cpu_facts,
                                       cross_cpu_sentence,
@@ -137,7 +138,8 @@ from rlstudy.report.tables import (
                                       table_rows,
 )
 
-__all__ = ["construction_notes", "construction_sentence", "cross_cpu_facts",
+__all__ = ["load_plan", "plan_commit", "plan_sentence", "construction_notes",
+           "construction_sentence", "cross_cpu_facts",
            "cross_cpu_sentence", "cross_cpu_table", "load_cross",
            "baseline_in_light", "MATCHED_BASELINE", "ALGORITHMS", "inferences_table",
            "claims_summary_html",

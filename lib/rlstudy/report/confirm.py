@@ -13,7 +13,8 @@ from typing import Any
 
 import yaml
 
-__all__ = ["PLAN", "PlannedRun", "PlannedClaim", "Plan", "load_plan"]
+__all__ = ["PLAN", "PlannedRun", "PlannedClaim", "Plan", "load_plan", "plan_commit",
+           "plan_sentence"]
 
 #: where the plan lives, relative to the project root
 PLAN = Path("params/confirm/plan.yaml")
@@ -85,3 +86,32 @@ def load_plan(path: str | Path = PLAN) -> Plan:
         claims.append(PlannedClaim(str(c["claim"]), str(c["code"]), tuple(c["runs"]), seeds,
                                    dict(c.get("first_round") or {})))
     return Plan(tuple(runs), tuple(claims))
+
+
+def plan_commit(root: Path, path: Path = PLAN) -> str | None:
+    """The short hash of the commit that added the plan, or None (not committed, no git)."""
+    import subprocess
+
+    try:
+        out = subprocess.run(["git", "log", "--diff-filter=A", "--format=%h", "--", str(path)],
+                             cwd=root, capture_output=True, text=True, timeout=10,
+                             check=True).stdout.split()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out[-1] if out else None
+
+
+def plan_sentence(plan: Plan, trained: int, commit: str | None) -> str:
+    """The Method's sentence on the confirmatory round: what it checks, that it was fixed
+    first (and where), and how far it is."""
+    ours = sum(c.code == "study" for c in plan.claims)
+    fixed = f"commit {commit}" if commit else "its file"
+    state = ("none of its runs has trained yet, so every verdict below is the first round's"
+             if not trained else
+             f"{trained} of its {len(plan.runs)} runs have trained; their claims are judged "
+             f"on those fresh seeds alone once all of a claim's runs are there")
+    return (f"A confirmatory round is pre-registered: {len(plan.claims)} claim checks "
+            f"({ours} on our code, {len(plan.claims) - ours} on the replica's), each on fresh "
+            f"seeds (100 and up) that no earlier run of its configuration used, with its "
+            f"first-round test and margin, fixed in {PLAN} ({fixed}) before any of its "
+            f"{len(plan.runs)} runs trained; {state}.")
