@@ -19,12 +19,16 @@ def store(tmp_path_factory) -> R.RunStore:
     return R.load_runs(write_replica_runs(write_extra_runs(write_all_runs(root))))
 
 
-def test_claim_words_drop_the_reference_only():
-    assert F.claim_words("Type 1 has lower regret than type 2 (Tables 1, 2).") == \
-        "Type 1 has lower regret than type 2"
-    assert F.claim_words("Both solve it: a mean above 195 (Figure 5, 20 seeds).") == \
-        "Both solve it: a mean above 195"
-    assert F.claim_words("No reference here.") == "No reference here"
+def test_claim_words_come_from_the_claims_spec_not_its_text(store):
+    """No claim is read by matching its words: the checks set each claim's words from its
+    spec (report/claim_specs.py); a hand-made claim without them gives its text."""
+    import dataclasses
+
+    claims = R.check_claims(store)
+    c = next(c for c in claims if c.id == "dqn-cartpole/type1-lower")
+    assert F.claim_words(c) == "Type 1 has slightly lower regret than type 2"
+    assert all(F.claim_words(c) and F.claim_words(c) != c.text for c in claims)
+    assert F.claim_words(dataclasses.replace(c, words="")) == c.text.rstrip(".")
 
 
 def test_parts_count_the_rows_as_the_reproduction_places_them(store):
@@ -50,7 +54,7 @@ def test_claims_carry_both_verdicts_and_whether_our_runs_support_them(store):
         assert fact.ours == claim.verdict
         assert fact.holds is plan.supports(claim.kind, claim.verdict)
         assert (fact.holds is None) == (claim.verdict == "inconclusive")
-        assert fact.words == F.claim_words(claim.text)
+        assert fact.words == F.claim_words(claim)
 
 
 def test_unexplained_rows_are_those_neither_code_holds(store):

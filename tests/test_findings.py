@@ -16,7 +16,8 @@ def test_the_findings_files_have_the_issues_columns_and_the_same_bytes_twice(sto
     for k in ("claims", "rows"):
         assert first[k].read_bytes() == again[k].read_bytes()
     claims = pd.read_csv(first["claims"])
-    assert list(claims.columns) == ["claim_id", "claim", "quantity", "runs", "n_a", "n_b",
+    assert list(claims.columns) == ["claim_id", "claim", "said_in", "reads", "direction",
+                                    "margin", "quantity", "runs", "n_a", "n_b",
                                     "estimate", "low", "high", "clipped", "test", "p", "p_holm",
                                     "outcome_ours", "outcome_replica", "estimate_replica",
                                     "low_replica", "high_replica", "p_replica",
@@ -110,4 +111,19 @@ def test_every_undecided_claim_names_the_seeds_it_would_need_or_why_none_would(s
             assert (f"about {n:,} " if n <= 2000 else "more than 2,000 ") in c.reason
             if c.result.unit == "seeds a side":
                 assert row["runs_needed"] == len(c.runs) and row["minutes_needed"] > 0
+
+
+def test_claims_csv_is_written_from_the_claims_specs(store):
+    """Each claim's row carries its spec: where the original says it, what the check reads,
+    the direction and margin of its words; every claim checked has a spec, every spec a
+    claim."""
+    from rlstudy.report.claim_specs import SPECS, claim_id
+
+    ours = R.check_claims(store) + R.construction_notes(store)
+    frame = R.claims_frame(ours).set_index("claim_id")
+    assert (frame["reads"] != "").all() and (frame["direction"] != "").all()
+    assert frame.loc["dqn-cartpole/type1-lower", "direction"] == "slightly lower"
+    assert frame.loc["dqn-cartpole/softmax-general", "said_in"] == "Tables 1, 2"
+    specified = {claim_id(s, section) for s in SPECS for section in s.sections}
+    assert {c.id for c in ours} <= specified
 

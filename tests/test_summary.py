@@ -23,7 +23,7 @@ def test_the_summary_gives_findings_in_at_most_ten_sentences(store):
     said = [c for c in matched if c.verdict != "inconclusive"]
     from rlstudy.report.facts import claim_words
 
-    assert said and all(f"“{claim_words(c.text)}”" in text for c in said)
+    assert said and all(f"“{claim_words(c)}”" in text for c in said)
 
 
 def test_a_directional_claim_shown_negligible_is_worded_as_equal_within_the_margin():
@@ -74,7 +74,7 @@ def test_the_summary_words_every_mix_of_outcomes(store, ours: str, replica: str)
     for s in sentences:
         assert s.endswith(".") and not re.search(r"[a-z0-9)]\. [A-Z]", s), s
     decided = [c for c in mine if c.verdict != "inconclusive"]
-    assert all(f"“{claim_words(c.text)}”" in text for c in decided)
+    assert all(f"“{claim_words(c)}”" in text for c in decided)
     if not decided:
         assert f"All {len(mine)} checks of the original's conclusions stay undecided" in text
     else:

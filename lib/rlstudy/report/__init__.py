@@ -3,7 +3,8 @@ ablations, rendered by notebooks/report.ipynb and built to HTML and PDF by
 ``python -m rlstudy report``.
 
 Modules, each one concept, imports pointing up the list: ``original`` (the original
-report as data: citation, tables, figures, sections, defects, inferences), ``text`` (number
+report as data: citation, tables, figures, sections, defects, inferences), ``claim_specs``
+(the original's claims as data: one spec per claim), ``text`` (number
 formats), ``plan`` (the analysis plan: the verdict rule, the tests, Holm, the two codes'
 reading, for the claims and the ablations alike), ``confirm`` (the pre-registered
 confirmatory round's plan as data), ``store`` (finding and loading runs),

@@ -22,6 +22,7 @@ import pandas as pd
 
 from rlstudy.envfacts import SOLVED_THRESHOLD as GYM_SOLVED
 from rlstudy.report import plan
+from rlstudy.report.claim_specs import claim_text, spec
 from rlstudy.report.claims import (
     Claim,
     about_claim,
@@ -82,6 +83,7 @@ class _Wiring:
         self.rows = pd.concat([table_rows(store, t, series) for t in tables])
         self.threshold = SEED_SOLVED[env]
         self.notes: list[Claim] = []  # true by construction: shown as notes, not verdicts
+        self.words: dict[str, str] = {}  # slug -> the claim's words, from its spec
         self.labels = ("type 1", "type 2") if algo == "dqn" else ("without baseline",
                                                                   "with baseline")
         self.out: list[Claim] = []
@@ -100,12 +102,23 @@ class _Wiring:
         return (str(self.pair[0].name), str(self.pair[1].name)) if self.pair is not None \
             else None
 
+    def text(self, slug: str, **facts: Any) -> str:
+        """Claim ``slug``'s sentence in this section, from its spec (:mod:`claim_specs`)."""
+        base = {"fig": self.fig, "tables": ", ".join(map(str, self.tables)),
+                "table_b": self.tables[-1], "seeds": "", "env": self.env,
+                "bar": f"{self.threshold:g}",
+                "kinds": "types" if self.algo == "dqn" else "variants"}
+        words = spec(slug, self.section).words.format(**{**base, **facts})
+        self.words[slug] = f"{words[:1].upper()}{words[1:]}"
+        return claim_text(spec(slug, self.section), **{**base, **facts})
+
     def add(self, slug: str, text: str, build: Callable[[str], Claim], needs: bool,
             missing: str) -> None:
         """Append the claim ``build`` makes (given its id), or one awaiting its runs."""
         cid = self.prefix + slug
-        self.out.append(build(cid) if needs else missing_claim(cid, self.section, text,
-                                                               missing))
+        c = build(cid) if needs else missing_claim(cid, self.section, text, missing)
+        c.words = self.words.get(slug, "")
+        self.out.append(c)
 
     def ids(self) -> tuple[str, str]:
         """The widest runs' ids (a claim that reads them is built only when they exist)."""
@@ -250,7 +263,7 @@ def _dqn_claims(w: _Wiring) -> None:
              for _, sr in g[g["policy"] == "softmax"].iterrows()
              for _, er in g[g["policy"] == "epsilon_greedy"].iterrows()] if not pub.empty \
         else []
-    text = f"In general softmax has lower regret than epsilon-greedy (Tables {t_a}, {t_b})."
+    text = w.text("softmax-general")
     left_out = ("" if unmatched.empty else
                 "; left out, no epsilon-greedy row at its learning rate: " + ", ".join(
                     f"{_row_name(int(r['table']), int(r['row']))} (lr "
@@ -264,34 +277,33 @@ def _dqn_claims(w: _Wiring) -> None:
         f"softmax and epsilon-greedy rows at a common learning rate in Tables {t_a} and {t_b}")
     wide = "" if w.wide is None or w.pair is None or w.wide[0] == w.pair[0].name else \
         f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
-    text = f"Both types vary about equally across seeds (Figure {fig}{wide})."
+    text = w.text("spread-same", seeds=wide)
     w.add("spread-same", text, lambda cid: band_claim(
         cid, s, text, w.m(0)[:, :w.common()], w.m(1)[:, :w.common()], w.labels, "same",
         w.wide or (), f"said of Figure {fig}"), w.wide is not None, miss)
     limits = return_range(w.env)
     if w.env == "CartPole-v1":
-        text = f"Type 1 converges sooner than type 2 (Figure {fig})."
+        text = w.text("type1-sooner")
         w.add("type1-sooner", text, lambda cid: sooner_claim(
             cid, s, text, w.m(0), w.m(1), w.labels, w.threshold, 100, w.wide or (),
             f"said of Figure {fig}"), w.wide is not None, miss)
         about = STATED.dqn_cartpole_return
-        text = f"Both types converge to an episodic return of about {about:g} (Figure 2)."
+        text = w.text("about-250", about=f"{about:g}")
         w.add("about-250", text, lambda cid: about_claim(
             cid, s, text, {la: w.m(0)[:, -100:].mean(axis=1), lb: w.m(1)[:, -100:].mean(axis=1)},
             about, "return over the last 100 episodes", fmt_return, w.wide or (),
             f"about {about:g}, read from Figure 2", limits), w.wide is not None, miss)
-        _solved(w, f"Both types solve CartPole-v1: a last-100 mean return above "
-                   f"{w.threshold:g} (Figure {fig}).", "solved, from Figure 2")
+        _solved(w, w.text("solved"), "solved, from Figure 2")
     else:
         around = STATED.dqn_acrobot_converged_by
-        text = f"Both types converge after about {around:g} episodes (Figure {fig}{wide})."
+        text = w.text("converge-600", about=f"{around:g}", seeds=wide)
         w.add("converge-600", text, lambda cid: about_claim(
             cid, s, text, {la: converged_at(w.m(0), 500.0), lb: converged_at(w.m(1), 500.0)},
             around, "episode where the 100-episode mean reaches its final level (within 25; "
             "the earliest possible is episode 99, counted from 0)",
             fmt_episodes, w.wide or (), f"about {around:g} episodes, read from Figure 3"),
             w.wide is not None, miss)
-    text = f"Type 1 has slightly lower regret than type 2 (Figure {fig}'s configuration{wide})."
+    text = w.text("type1-lower", seeds=wide)
     w.add("type1-lower", text, lambda cid: _slightly(
         w.regret_claim(cid, text, 0, 1, w.published_pair())), w.wide is not None, miss)
     _dqn_row_claims(w)
@@ -313,16 +325,16 @@ def _dqn_row_claims(w: _Wiring) -> None:
     won = sum(int(_num(ra.loc[r, "published_regret"]) < _num(rb.loc[r, "published_regret"]))
               for r in common)
     both_rows = rows[rows["row"].isin(common)] if not rows.empty else rows
-    text = f"Type 1 has slightly lower regret than type 2 row for row (Tables {t_a}, {t_b})."
+    text = w.text("type1-rows")
     w.add("type1-rows", text, lambda cid: _slightly(_contrast(
         w, cid, text, both_rows, lambda r: 0 if int(r["table"]) == t_a else 1,
         lambda r: int(r["row"]), (la, lb), lambda r: int(r["row"]), "row",
         f"type 1 lower in {won}/{len(common)} rows")), bool(common),
         f"rows shared by Tables {t_a} and {t_b}")
-    _wall_time(w, "Both types take about the same wall time.", "same")
+    _wall_time(w, w.text("wall-time"), "same")
     if w.env == "Acrobot-v1":
         many = figure_pair(w.store, 4, w.series)
-        _smoother(w, "Averaging over more seeds gives a smoother learning curve (Figure 4 vs 3).",
+        _smoother(w, w.text("smoother", smoother="Figure 4 vs 3"),
                   (many[0].name, many[1].name) if many is not None else None,
                   "the runs of Figures 3 and 4", "Figure 4 slightly smoother")
 
@@ -351,10 +363,12 @@ def _smoother(w: _Wiring, text: str, many: tuple[str, str] | None, missing: str,
     few = w.pair
     if many is None or few is None or many == (few[0].name, few[1].name):
         return
-    w.notes.append(smoother_with_more_seeds(
+    note = smoother_with_more_seeds(
         w.prefix + "smoother", w.section, text,
         {la: w.store.matrix(few[0].name), lb: w.store.matrix(few[1].name)},
-        {la: w.store.matrix(many[0]), lb: w.store.matrix(many[1])}, many, original))
+        {la: w.store.matrix(many[0]), lb: w.store.matrix(many[1])}, many, original)
+    note.words = w.words.get("smoother", "")
+    w.notes.append(note)
 
 
 def _solved(w: _Wiring, text: str, original: str) -> None:
@@ -448,8 +462,7 @@ def _best_row(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
 def _reinforce_table_claims(w: _Wiring) -> None:
     """The claims about Tables 5-8's rows: the short rows, the best row's critic rate."""
     t_a, t_b = w.tables
-    text = (f"The 32-neuron rows, run for fewer episodes, have the lowest regret per episode "
-            f"(Tables {t_a}, {t_b}).")
+    text = w.text("short-rows")
     rows = w.rows
     w.add("short-rows", text, lambda cid: _contrast(
         w, cid, text, rows,
@@ -462,8 +475,7 @@ def _reinforce_table_claims(w: _Wiring) -> None:
     relation: Literal["lower", "equal"] = "lower" if w.env == "CartPole-v1" else "equal"
     rb = table_rows(w.store, t_b, w.series)
     best_pub = rb.loc[rb["published_regret"].idxmin()] if not rb.empty else None
-    text = (f"The lowest-regret with-baseline row has a critic learning rate "
-            f"{'lower than' if relation == 'lower' else 'equal to'} the policy's (Table {t_b}).")
+    text = w.text("best-row", relation="lower than" if relation == "lower" else "equal to")
     w.add("best-row", text, lambda cid: _best_row(
         w, cid, text, rb, relation,
         f"row {int(best_pub['row'])}: critic {fmt_lr(best_pub['critic_learning_rate'])}, policy "
@@ -502,50 +514,43 @@ def _reinforce_claims(w: _Wiring, matched: tuple[str, str] | None) -> None:
     miss = f"the runs of Figure {fig}"
     n = "" if w.wide is None else f", {int(w.store.runs.loc[w.wide[0], 'n_seeds'])} seeds"
     _reinforce_table_claims(w)
-    text = (f"The baseline variant's learning curves vary much less across seeds (Figure "
-            f"{fig}{n}).")
+    text = w.text("baseline-spread", seeds=n)
     w.add("baseline-spread", text, lambda cid: band_claim(
         cid, s, text, w.m(1)[:, :w.common()], w.m(0)[:, :w.common()], (lb, la), "much lower",
         (w.ids()[1], w.ids()[0]), f"said of Figure {fig}: much lower"), w.wide is not None,
         miss)
-    text = f"The baseline variant converges faster (Figure {fig}{n})."
+    text = w.text("baseline-sooner", seeds=n)
     w.add("baseline-sooner", text, lambda cid: sooner_claim(
         cid, s, text, w.m(1), w.m(0), (lb, la), w.threshold, 100, (w.ids()[1], w.ids()[0]),
         f"said of Figure {fig}"), w.wide is not None, miss)
     if w.env == "Acrobot-v1":
         for k, label, target in ((1, lb, STATED.with_baseline_reaches_100_by),
                                  (0, la, STATED.without_baseline_reaches_100_by)):
-            text = (f"{label.capitalize()} reaches a return of −100 by about episode "
-                    f"{target:.0f} (Figure 6{n}).")
+            text = w.text(f"reach-{target:.0f}", label=label, about=f"{target:.0f}", seeds=n)
             w.add(f"reach-{target:.0f}", text, _reach(w, text, k, label, target),
                   w.wide is not None, miss)
-    text = f"The baseline variant has lower regret (Figure {fig}{n})."
+    text = w.text("baseline-lower", seeds=n)
     w.add("baseline-lower", text, lambda cid: w.regret_claim(cid, text, 1, 0,
                                                              w.published_pair()),
           w.wide is not None, miss)
     if matched is not None:
         with_b, without = matched
-        text = (f"The baseline variant has lower regret, at the same policy step size "
-                f"(Figure {fig}'s setting, ablation).")
+        text = w.text("baseline-matched")
         e = int(min(w.store.runs.loc[with_b, "episodes_run"],
                     w.store.runs.loc[without, "episodes_run"]))
         w.add("baseline-matched", text, lambda cid: values_claim(
             cid, s, text, w.store.seed_regrets(with_b, e), w.store.seed_regrets(without, e),
             (w.learned(with_b), w.learned(without)), (lb, la), (with_b, without),
             original="not run in the original"), True, "")
-    _solved(w, f"Both variants solve {w.env}: a last-100 mean return above {w.threshold:g} "
-               f"(Figure {fig}{n}).", f"solved, from Figure {fig}")
+    _solved(w, w.text("solved", seeds=n), f"solved, from Figure {fig}")
     if w.env == "CartPole-v1":
         almost = STATED.reinforce_cartpole_return
-        text = (f"Both variants converge to an episodic return of almost {almost:g} "
-                f"(Figure {fig}{n}).")
+        text = w.text("about-500", about=f"{almost:g}", seeds=n)
         w.add("about-500", text, lambda cid: _almost(w, cid, text, almost), w.wide is not None,
               miss)
-    _smoother(w, f"Averaging over more seeds gives a smoother learning curve (Figure {fig}b vs "
-                 f"{fig}).", w.wide, f"the wider runs of Figure {fig}",
-              "said of Figure " + str(fig))
-    _wall_time(w, "The baseline variant takes longer to train (it also trains a critic).",
-               "longer")
+    _smoother(w, w.text("smoother", smoother=f"Figure {fig}b vs {fig}"), w.wide,
+              f"the wider runs of Figure {fig}", "said of Figure " + str(fig))
+    _wall_time(w, w.text("wall-time"), "longer")
 
 
 def check_claims(store: RunStore, series: str | None = None,

@@ -76,6 +76,7 @@ class Claim:
     numbers: dict[str, Any] = field(default_factory=dict)
     awaiting: str = ""  # the runs a claim without them awaits ('' when it has its runs)
     level: float = plan.ALPHA  # the level Holm demands of it in the worst case: α / checks
+    words: str = ""  # the claim's words without where the original says them (its spec's)
 
     @property
     def raw(self) -> Outcome:

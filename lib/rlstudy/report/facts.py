@@ -8,7 +8,6 @@ words these facts (:mod:`rlstudy.report.summary`) and computes nothing of its ow
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,10 +147,10 @@ def covered_runs(store: RunStore) -> set[str]:
     return ablation_runs() | diagnosis_runs() | study_extras(store)
 
 
-def claim_words(text: str) -> str:
-    """The claim's words without its trailing reference: 'Type 1 has lower regret than type 2
-    (Tables 1, 2).' -> 'Type 1 has lower regret than type 2'."""
-    return re.sub(r"\s*\([^()]*\)\.?$", "", text.strip()).rstrip(".")
+def claim_words(c: Claim) -> str:
+    """The claim's words without where the original says them, from its spec (set by the
+    checks); a hand-made claim without them gives its whole text."""
+    return c.words or c.text.rstrip(".")
 
 
 def part_facts(store: RunStore) -> tuple[PartFacts, ...]:
@@ -273,7 +272,7 @@ def _claims(claims: list[Claim], replica: list[Claim] | None) -> tuple[ClaimFact
     out = []
     for c in claims:
         q = by.get(c.id)
-        out.append(ClaimFact(c.id, claim_words(c.text), c.section, c.verdict,
+        out.append(ClaimFact(c.id, claim_words(c), c.section, c.verdict,
                              q.verdict if q else None,
                              reading(c.kind, c.verdict, q.verdict if q else None),
                              supports(c.kind, c.verdict)))

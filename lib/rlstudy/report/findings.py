@@ -14,6 +14,7 @@ from typing import Any
 
 import pandas as pd
 
+from rlstudy.report.claim_specs import spec_of_id
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import checked_claims
 from rlstudy.report.failures import Failures, row_failures
@@ -22,7 +23,8 @@ from rlstudy.report.tables import reproduction
 
 __all__ = ["CLAIM_COLUMNS", "ROW_COLUMNS", "claims_frame", "rows_frame", "write_findings"]
 
-CLAIM_COLUMNS = ["claim_id", "claim", "quantity", "runs", "n_a", "n_b", "estimate", "low",
+CLAIM_COLUMNS = ["claim_id", "claim", "said_in", "reads", "direction", "margin", "quantity",
+                 "runs", "n_a", "n_b", "estimate", "low",
                  "high", "clipped", "test", "p", "p_holm", "outcome_ours", "outcome_replica",
                  "estimate_replica", "low_replica", "high_replica", "p_replica",
                  "p_holm_replica", "n_a_replica", "n_b_replica", "replica_not_checked",
@@ -78,7 +80,7 @@ def claims_frame(ours: list[Claim], replica: list[Claim] | None = None,
     rows = []
     for c in ours:
         r, q = c.result, checked.get(c.id)
-        row = {"claim_id": c.id, "claim": c.text, "quantity": r.quantity,
+        row = {"claim_id": c.id, "claim": c.text, **_spec_fields(c), "quantity": r.quantity,
                "runs": ";".join(c.runs + (q.runs if q else ())), "n_a": r.n_a,
                "n_b": r.n_b, "estimate": _num(r.estimate), "low": _num(r.low),
                "high": _num(r.high), "clipped": r.clipped, "test": r.test,
@@ -94,6 +96,17 @@ def claims_frame(ours: list[Claim], replica: list[Claim] | None = None,
                        **{f"{k}_replica": v for k, v in need(q, store).items()})
         rows.append(row)
     return pd.DataFrame(rows, columns=CLAIM_COLUMNS)
+
+
+def _spec_fields(c: Claim) -> dict[str, str]:
+    """Where the original says a claim, what each code's check reads, the direction and the
+    margin its words give: from its spec (empty for a claim that has none)."""
+    try:
+        s = spec_of_id(c.id, c.section)
+    except (KeyError, IndexError):
+        return {"said_in": "", "reads": "", "direction": "", "margin": ""}
+    return {"said_in": c.text[len(c.words):].strip(" .()") if c.words else "",
+            "reads": s.reads, "direction": s.direction, "margin": s.margin}
 
 
 def _why_unchecked(q: Claim | None) -> str:
