@@ -149,3 +149,26 @@ def test_a_regression_across_rows_leaves_out_the_seeds_that_never_learn(tmp_path
     assert after.result.n_a + after.result.n_b == before.result.n_a + before.result.n_b - 1
     assert "left out of the regression (the mixture rule): 1 of" in after.sentence
     assert "Fisher p" in after.sentence
+
+
+def test_an_effect_that_flips_with_another_factor_depends_on_it(tmp_path):
+    """Softmax far better at one learning rate and far worse at the other, in both tables:
+    not one verdict but "depends on the learning rate", with the verdict at each level."""
+    rows = {}
+    for t in (1, 2):
+        agg = "mean" if t == 1 else "max"
+        k = 0
+        for policy, lr, speed in (("softmax", 1.0e-3, 3.0), ("epsilon_greedy", 1.0e-3, 1.0),
+                                  ("softmax", 1.0e-4, 1.0), ("epsilon_greedy", 1.0e-4, 3.0)):
+            k += 1
+            raw = dict(algorithm="dqn", env="CartPole-v1", aggregation=agg, policy=policy,
+                       learning_rate=lr, episodes=120, table=t, row=k,
+                       seeds=list(range(6)))
+            rows[f"t{t}r{k}"] = write_run(tmp_path / "dqn/cartpole" / f"t{t}r{k}", raw,
+                                          speed=speed, noise=0.01, seed=10 * t + k)
+    store = R.load_runs(tmp_path)
+    c = next(c for c in R.check_claims(store) if c.id == "dqn-cartpole/softmax-general")
+    assert c.raw == "depends", (c.raw, c.sentence)
+    assert "depends on the learning rate: learning rate 1e-3: softmax lower" in c.sentence
+    assert "learning rate 1e-4: softmax higher" in c.sentence
+    assert R.reading(c.kind, "depends", None) == "depends on a factor"

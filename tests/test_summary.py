@@ -49,6 +49,8 @@ OUTCOME_MIXES = {  # ours' headline outcome per claim, cycled over the claims
     "all undecided": ["inconclusive"], "refuted and undecided": ["refuted", "inconclusive"],
     "confirmed and undecided": ["confirmed", "inconclusive"],
     "every outcome": ["confirmed", "refuted", "equivalent", "inconclusive"],
+    "depends and undecided": ["depends", "inconclusive"],
+    "only depends": ["depends"],
 }
 REPLICA_MIXES = {"replica not checked": None, "replica undecided": ["inconclusive"],
                  "replica the same": "same", "replica the other way": ["refuted", "confirmed"]}
@@ -75,7 +77,12 @@ def test_the_summary_words_every_mix_of_outcomes(store, ours: str, replica: str)
         assert s.endswith(".") and not re.search(r"[a-z0-9)]\. [A-Z]", s), s
     decided = [c for c in mine if c.verdict != "inconclusive"]
     assert all(f"“{claim_words(c)}”" in text for c in decided)
+    if any(c.verdict == "depends" for c in mine):
+        assert "on another factor the rows differ in" in text
+    undecided = sum(c.verdict == "inconclusive" for c in mine)
+    if undecided and decided:
+        assert f"{undecided} stay undecided" in text
     if not decided:
         assert f"All {len(mine)} checks of the original's conclusions stay undecided" in text
-    else:
+    elif any(c.verdict not in ("inconclusive", "depends") for c in mine):
         assert "our corrected runs support" in text or "our corrected runs contradict" in text

@@ -231,14 +231,18 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
         parts = ", ".join(f"{split_name} {lv}: {math.exp(k.estimate):.2f}× (p {fmt_p(k.p)})"
                           for lv, k in per)
         detail = f"per {split_name}: {parts}" if len(per) > 1 else ""
-        if len(signs) > 1:  # decided both ways (Bonferroni over the levels): not in general
-            lv, k = max(((lv, k) for lv, k in per if k.estimate > 0), key=lambda x: -x[1].p)
-            res = plan.mark(plan.ratio_contrast(k, (res.n_a, res.n_b),
-                                                res.test), outcome="refuted",
-                            p=min(1.0, k.p * len(per)))
-            detail = (f"the effect depends on the {split_name} ({parts}): {labels[0]} is "
-                      f"higher at {split_name} {lv}, so not lower in general (p "
-                      f"{fmt_p(res.p)}, Bonferroni over the {len(per)} levels)")
+        if len(signs) > 1:  # decided both ways (Bonferroni over the levels): it depends
+            weakest = max((k.p for _, k in per if k.p < plan.ALPHA / len(per)))
+            res = plan.mark(res, outcome="depends", p=min(1.0, weakest * len(per)),
+                            reason=f"depends on the {split_name}")
+            verdicts = ", ".join(
+                f"{split_name} {lv}: {labels[0]} "
+                f"{'lower' if k.estimate < 0 else 'higher'} ({math.exp(k.estimate):.2f}×, p "
+                f"{fmt_p(k.p)})" if k.p < plan.ALPHA / len(per) else
+                f"{split_name} {lv}: undecided ({math.exp(k.estimate):.2f}×, p {fmt_p(k.p)})"
+                for lv, k in per)
+            detail = (f"depends on the {split_name}: {verdicts} (each level's p against "
+                      f"{plan.ALPHA / len(per):.3g}, Bonferroni over the {len(per)} levels)")
     every = [sum(int(r["n_seeds"]) for _, r in rows.iterrows() if side(r) == k) for k in (0, 1)]
     mixture = ("" if not stuck else
                "the seeds that never learn left out of the regression (the mixture rule): "

@@ -54,6 +54,7 @@ PRINT_CSS = """
   .verdict-refuted { color: #b42318; font-weight: bold; }
   .verdict-equivalent { color: #0072b2; font-weight: bold; }
   .verdict-inconclusive { color: #6b6b6b; font-weight: bold; }
+  .verdict-depends { color: #8a5a00; font-weight: bold; }
   td.rl-code { font-family: "DejaVu Sans Mono", monospace; font-size: 0.92em; }
   div.missing { border: 2px solid #b42318; padding: 0.4em 0.8em; background: #fff4f2; }
   @page { size: A4; margin: 14mm 12mm 16mm 12mm;

@@ -43,8 +43,11 @@ __all__ = ["Outcome", "OUTCOMES", "Kind", "ALPHA", "UNTIMED", "NEGLIGIBLE", "ABO
            "adjust",
            "supports", "reading", "READINGS", "with_reason", "mark", "plan_text"]
 
-Outcome = Literal["confirmed", "refuted", "equivalent", "inconclusive"]
-OUTCOMES: tuple[Outcome, ...] = ("confirmed", "refuted", "equivalent", "inconclusive")
+#: "depends": a claim "in general" whose effect goes one way at some level of another factor
+#: and the other way at another (the verdict at each level is in its sentence)
+Outcome = Literal["confirmed", "refuted", "equivalent", "inconclusive", "depends"]
+OUTCOMES: tuple[Outcome, ...] = ("confirmed", "refuted", "equivalent", "inconclusive",
+                                 "depends")
 #: "a lower than b" / "about x", "about the same" / "a slightly lower than b" (a negligible
 #: difference of either sign does not contradict "slightly": equivalent supports it)
 Kind = Literal["directional", "same", "slightly"]
@@ -403,7 +406,7 @@ def with_reason(r: Result, headline: Outcome, p_holm: float, level: float = ALPH
 
 def supports(kind: Kind, outcome: Outcome | None) -> bool | None:
     """Does the outcome say the claim is true (True), false (False) or neither (None)?"""
-    if outcome in (None, "inconclusive"):
+    if outcome in (None, "inconclusive", "depends"):
         return None
     if outcome == "equivalent":
         return kind in ("same", "slightly")
@@ -411,12 +414,15 @@ def supports(kind: Kind, outcome: Outcome | None) -> bool | None:
 
 
 READINGS = ("true of both codes", "true of the original's code only",
-            "true of the corrected code only", "true of neither", "undecided")
+            "true of the corrected code only", "true of neither", "undecided",
+            "depends on a factor")
 
 
 def reading(kind: Kind, ours: Outcome, replica: Outcome | None) -> str:
     """The plain reading of a claim's two headline outcomes: ours (the corrected code, the
     algorithm as described) and the replica's (the original's code, defects and all)."""
+    if "depends" in (ours, replica):
+        return READINGS[5]
     o, r = supports(kind, ours), supports(kind, replica)
     if o is None or r is None:
         return "undecided"

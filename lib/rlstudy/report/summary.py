@@ -50,7 +50,7 @@ def summary_table(store: RunStore, claims: list[Claim]) -> pd.DataFrame:
                                                                f"{p.above}",
                      "Replica holds the published value": f"{p.replica_held} of "
                                                           f"{p.replica_rows}",
-                     "Claims: confirmed / refuted / equivalent / inconclusive":
+                     "Claims: " + " / ".join(OUTCOMES):
                          " / ".join(str(sum(c.verdict == v for c in mine)) for v in OUTCOMES),
                      "Largest gap (ours / published)":
                          f"{p.furthest_row}: {p.furthest_ratio:.2f}×" if p.furthest_row else "–",
@@ -163,7 +163,8 @@ def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str
     from its parts (never cut out of another sentence), so every mix of outcomes words."""
     if not claims:
         return []
-    open_ = sum(c.holds is None for c in claims)
+    depends = [c for c in claims if c.ours == "depends"]
+    open_ = sum(c.holds is None for c in claims) - len(depends)
     if open_ == len(claims):
         return [f"All {len(claims)} checks of the original's conclusions stay undecided at "
                 f"these seeds ({refs.ref('claims-detail')} says what each would need)."]
@@ -186,6 +187,15 @@ def _claims_findings(claims: tuple[ClaimFact, ...], refs: Numbering) -> list[str
             items.append(f"“{words}” ({'; '.join(envs)})")
         subject = "They" if out else lead
         out.append(f"{subject} {verb} " + and_list(items) + _replica_clause(mine) + ".")
+    if not out and open_:  # neither supported nor contradicted: only the undecided to say
+        out.append(f"Of {len(claims)} checks of the original's conclusions, {open_} stay "
+                   f"undecided at these seeds ({refs.ref('claims-detail')} says what each "
+                   f"would need).")
+    if depends:
+        said = and_list(f"“{c.words}” ({c.section.split(' on ')[-1]})" for c in depends)
+        out.append(f"{said} {'depends' if len(depends) == 1 else 'depend'} on another factor "
+                   f"the rows differ in: true at some of its levels, not at others "
+                   f"({refs.ref('claims-detail')} gives the verdict at each).")
     return out
 
 
