@@ -550,6 +550,37 @@ def test_a_variant_reruns_the_table_rows_with_its_fields(tmp_path: Path, capsys)
     assert rc_ == 0 and "1 run: " in out and "would run dqn/cartpole/a ->" in out
 
 
+def test_the_confirmatory_plan_decides_which_codes_run_its_files_on_which_seeds(tmp_path):
+    """A confirmatory file runs only for the codes its plan names, each on the plan's seeds
+    (the replica on more seeds than ours where the plan says so), never by the variant's
+    own coverage; other files are untouched."""
+    plan_yaml = """runs:
+- {id: dqn/cartpole/a-confirm, from: x, code: study, seeds: [100, 101]}
+- {id: replica/dqn/cartpole/a-confirm, from: x, code: replica, seeds: [100, 104]}
+- {id: replica/dqn/cartpole/b-confirm, from: x, code: replica, seeds: [100, 102]}
+claims: []
+"""
+    tmp = _tree(tmp_path, {"dqn/cartpole/a-confirm.yaml": DQN.replace("[0, 1]", "[100, 101]"),
+                           "dqn/cartpole/b-confirm.yaml": DQN, "dqn/cartpole/c.yaml": ROW,
+                           "variants/replica.yaml": REPLICA.replace("table_rows", "study"),
+                           "confirm/plan.yaml": plan_yaml})
+    runs = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
+                                    {"episodes": 2}, tmp)}
+    assert sorted(runs) == ["dqn/cartpole/a-confirm", "dqn/cartpole/c",
+                            "replica/dqn/cartpole/a-confirm", "replica/dqn/cartpole/b-confirm",
+                            "replica/dqn/cartpole/c"]
+    assert list(runs["dqn/cartpole/a-confirm"].cfg.seeds) == [100, 101]
+    assert list(runs["replica/dqn/cartpole/a-confirm"].cfg.seeds) == [100, 101, 102, 103, 104]
+    assert list(runs["replica/dqn/cartpole/b-confirm"].cfg.seeds) == [100, 101, 102]
+    assert runs["replica/dqn/cartpole/b-confirm"].cfg.aggregation_scope == "batch"
+    smoke = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
+                                     {"episodes": 2, "seeds": [0]}, tmp)}
+    assert list(smoke["replica/dqn/cartpole/b-confirm"].cfg.seeds) == [0]  # the profile's win
+    (tmp / "params/confirm/plan.yaml").write_text("runs:\n- {id: x}\n")
+    with pytest.raises(ConfigError, match="malformed confirmatory plan"):
+        plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {}, tmp)
+
+
 def test_a_damaged_run_is_stale_and_named_with_how_to_restore_it(tmp_path: Path):
     """A finished, up-to-date run whose returns.csv no longer has the bytes its meta.json
     records runs again, and the plan says which file and how to restore it."""

@@ -60,7 +60,7 @@ from rlstudy.sweep.hashing import (
 )
 
 __all__ = ["BUDGET_FIELDS", "load_profile", "Run", "Variant", "load_variants", "plan",
-           "select", "up_to_date", "damage", "why_invalid", "duplicate_rows"]
+           "select", "up_to_date", "damage", "why_invalid", "duplicate_rows", "confirm_codes"]
 
 #: The only fields a profile may override.
 BUDGET_FIELDS = ("episodes", "seeds", "eval_episodes")
@@ -232,14 +232,44 @@ def _variant_run(variant: Variant, base: Run, overrides: dict[str, Any], profile
 # --------------------------------------------------------------------------- the plan
 
 
+def confirm_codes(params_root: str | Path) -> dict[str, dict[str, list[int]]]:
+    """The confirmatory plan's runs (``params/confirm/plan.yaml``): their params file's run
+    id -> {code: seeds} ('study' for ours, a variant's name for its runs); {} without a plan.
+    The plan, not the variant's ``of``, decides which codes run such a file, on which seeds."""
+    path = Path(params_root) / "confirm" / "plan.yaml"
+    if not path.is_file():
+        return {}
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+        out: dict[str, dict[str, list[int]]] = {}
+        for r in raw.get("runs", []):
+            code, rid, (first, last) = str(r["code"]), str(r["id"]), r["seeds"]
+            base = rid if code == "study" else rid.split("/", 1)[1]
+            out.setdefault(base, {})[code] = list(range(int(first), int(last) + 1))
+    except (yaml.YAMLError, KeyError, TypeError, ValueError, AttributeError) as err:
+        raise ConfigError(f"{path}: malformed confirmatory plan ({type(err).__name__}: {err}); "
+                          "each run needs id, code and seeds: [first, last]") from None
+    return out
+
+
 def plan(params_root: Path, reports_root: Path, notebooks: Path, profile: str,
          overrides: dict[str, Any], root: Path) -> list[Run]:
-    """Every params file under ``params_root`` as a Run, then each variant's runs, with hashes."""
-    runs = [_params_run(path, params_root, reports_root, notebooks, profile, overrides)
-            for path in params_files(params_root)]
+    """Every params file under ``params_root`` as a Run, then each variant's runs, with hashes.
+    A file of the confirmatory plan runs only for the codes the plan names, each on the seeds
+    it gives (unless the profile sets the seeds)."""
+    confirm = confirm_codes(params_root)
+    bases = [_params_run(path, params_root, reports_root, notebooks, profile, overrides)
+             for path in params_files(params_root)]
+    runs = [r for r in bases if r.name not in confirm or "study" in confirm[r.name]]
     for variant in load_variants(params_root):
-        runs += [_variant_run(variant, base, overrides, profile, reports_root)
-                 for base in runs if base.variant is None and variant.covers(base.name, base.cfg)]
+        for base in bases:
+            codes = confirm.get(base.name)
+            if codes is None and variant.covers(base.name, base.cfg):
+                runs.append(_variant_run(variant, base, overrides, profile, reports_root))
+            elif codes is not None and variant.name in codes and base.cfg is not None:
+                seeds = {} if "seeds" in overrides else {"seeds": codes[variant.name]}
+                runs.append(_variant_run(variant, base, {**overrides, **seeds}, profile,
+                                         reports_root))
     # a derived run takes its seeds from the study's run of that file, never a variant's
     by_path = {r.params.resolve(): r for r in runs if r.variant is None}
     for run in runs:
