@@ -117,3 +117,25 @@ def test_the_method_says_the_plan_was_fixed_first_and_how_far_it_is():
     assert "fixed in params/confirm/plan.yaml (commit abc1234) before any of its" in none
     assert f"{len(plan.claims)} claim checks" in none and "first round's" in none
     assert f"3 of its {len(plan.runs)} runs have trained" in plan_sentence(plan, 3, None)
+
+
+def test_the_rounds_params_files_are_their_sources_configuration_on_the_plans_seeds(tmp_path):
+    """Generated from the plan: each file trains its source's configuration (the same
+    training fields) on the planned seeds, and places itself in no table or figure."""
+    import yaml
+
+    from rlstudy.report.confirm import params_texts
+
+    plan = load_plan(PLAN_FILE)
+    texts = params_texts(plan, ROOT)
+    assert len(texts) == len({r.id.removeprefix("replica/") for r in plan.runs})
+    for r in plan.runs:
+        rel = f"params/{r.id.removeprefix('replica/')}.yaml"
+        path = tmp_path / Path(rel).name
+        path.write_text(texts[rel])
+        cfg, src = load_config(path), load_config(ROOT / r.source)
+        assert config_hash(cfg) == config_hash(src), rel
+        assert cfg.table is None and cfg.figure is None and cfg.results_from is None
+        raw = yaml.safe_load(texts[rel])
+        if r.code == "study":
+            assert tuple(raw["seeds"]) == r.seeds

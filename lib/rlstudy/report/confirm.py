@@ -14,7 +14,7 @@ from typing import Any
 import yaml
 
 __all__ = ["PLAN", "PlannedRun", "PlannedClaim", "Plan", "load_plan", "plan_commit",
-           "plan_sentence"]
+           "plan_sentence", "params_texts"]
 
 #: where the plan lives, relative to the project root
 PLAN = Path("params/confirm/plan.yaml")
@@ -115,3 +115,34 @@ def plan_sentence(plan: Plan, trained: int, commit: str | None) -> str:
             f"seeds (100 and up) that no earlier run of its configuration used, with its "
             f"first-round test and margin, fixed in {PLAN} ({fixed}) before any of its "
             f"{len(plan.runs)} runs trained; {state}.")
+
+
+#: fields of a source params file that place it in the study; a confirmatory run drops them
+_PLACING = ("table", "row", "figure", "results_from", "published_regret", "seeds", "label")
+
+
+def params_texts(plan: Plan, root: Path) -> dict[str, str]:
+    """{params file (relative to ``root``): its YAML} of every confirmatory run: the source
+    file's configuration without what places it in the study (table, row, figure,
+    results_from, published value), on the plan's seeds (ours where our code runs it, else
+    the replica's: the sweep gives each code its own, :func:`rlstudy.sweep.plan.confirm_codes`).
+    Written once, after the plan's commit; the sweep trains them."""
+    by_base: dict[str, list[PlannedRun]] = {}
+    for r in plan.runs:
+        by_base.setdefault(r.id if r.code == "study" else r.id.split("/", 1)[1], []).append(r)
+    out = {}
+    for base, runs in sorted(by_base.items()):
+        raw = yaml.safe_load((root / runs[0].source).read_text())
+        kept = {k: v for k, v in raw.items() if k not in _PLACING}
+        study = [r for r in runs if r.code == "study"]
+        seeds = list((study or runs)[0].seeds)
+        codes = " and ".join(sorted({"ours" if r.code == "study" else "the replica's"
+                                     for r in runs}))
+        head = (f"# The confirmatory round (params/confirm/plan.yaml): {runs[0].source}'s "
+                f"configuration on fresh seeds, for {codes} code; generated from the plan, "
+                f"not edited by hand\n")
+        body = yaml.safe_dump({**kept, "seeds": seeds,
+                               "label": f"{raw.get('label', base)}, confirmatory seeds"},
+                              sort_keys=False, width=100, allow_unicode=True)
+        out[f"params/{base}.yaml"] = head + body
+    return out
