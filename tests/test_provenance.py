@@ -84,3 +84,11 @@ def test_the_machine_line_names_the_cpu_where_the_record_has_it():
         "2 CPUs, x86_64, Linux, AMD EPYC (avx2)"
     assert _machine({**base, "cpu": "Old", "vector": []}) == "2 CPUs, x86_64, Linux, Old (no AVX2)"
     assert _machine(None) is None
+
+
+def test_the_provenance_says_what_reproduces_where(store):
+    """The machines the runs were made on, and that bit for bit holds per kind of CPU."""
+    table = R.provenance_table(store, "full").set_index("item")["value"]
+    said = table["what reproduces where"]
+    assert said.startswith("made on ") and "on one kind of CPU" in said
+    assert "make verify" in said

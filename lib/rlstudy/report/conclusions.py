@@ -8,11 +8,11 @@ from __future__ import annotations
 
 from rlstudy.report import plan
 from rlstudy.report.claims import Claim, timed_alone
-from rlstudy.report.cross_cpu import machines
 from rlstudy.report.explain import changed_claims, checkable_claims
 from rlstudy.report.facts import PartFacts, defect_effects, part_facts
 from rlstudy.report.numbering import REPORT, Numbering
 from rlstudy.report.original import DEFECT_NAMES
+from rlstudy.report.provenance import machines
 from rlstudy.report.store import RunStore
 from rlstudy.report.text import and_list, fmt_count, fmt_pct
 

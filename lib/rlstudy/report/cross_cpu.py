@@ -17,12 +17,13 @@ import pandas as pd
 from rlstudy import layout
 from rlstudy.report.claims import Claim
 from rlstudy.report.explain import checked_claims
+from rlstudy.report.provenance import machines
 from rlstudy.report.store import RunStore, load_runs
 from rlstudy.report.tables import reproduction
 from rlstudy.report.text import fmt_regret
 
 __all__ = ["CROSS_PREFIX", "cross_profiles", "CrossCpu", "cross_cpu_facts", "cross_cpu_table",
-           "cross_cpu_sentence", "machines", "load_cross"]
+           "cross_cpu_sentence", "load_cross"]
 
 #: profiles whose runs retrain the study and the replica on another kind of CPU
 CROSS_PREFIX = "cpu-"
@@ -31,26 +32,6 @@ CROSS_PREFIX = "cpu-"
 def cross_profiles(params_root: str | Path = "params") -> list[str]:
     """The profiles (``params/profiles/cpu-*.yaml``) that retrain the study on another CPU."""
     return [p for p in layout.profile_names(params_root) if p.startswith(CROSS_PREFIX)]
-
-
-def machines(store: RunStore) -> str:
-    """The kinds of machine a store's trained runs were made on, in words, most runs first:
-    the CPU model and vector extensions where the records have them, else the platform's
-    kernel build ('v2771', named by the machines' platform strings)."""
-    kinds: dict[str, int] = {}
-    for meta in store.meta.values():
-        if meta.get("results_from"):
-            continue
-        m: dict[str, Any] = meta.get("machine") or {}
-        if m.get("cpu"):
-            kind = f"{m['cpu']} with {', '.join(m.get('vector') or []) or 'no AVX2'}"
-        else:
-            platform = str(m.get("platform", "?"))
-            build = next((part for part in platform.split("-") if part.startswith("v")
-                          and part[1:].isdigit()), platform)
-            kind = f"the {build} machines (no CPU facts recorded)"
-        kinds[kind] = kinds.get(kind, 0) + 1
-    return "; ".join(f"{k}: {n} runs" for k, n in sorted(kinds.items(), key=lambda x: -x[1]))
 
 
 @dataclass(frozen=True)

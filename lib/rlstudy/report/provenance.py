@@ -18,7 +18,8 @@ from rlstudy.report.text import fmt_minutes
 from rlstudy.results import package_versions
 from rlstudy.stats import is_number
 
-__all__ = ["timing_table", "timing_summary", "elapsed_s", "busy_s", "provenance_table"]
+__all__ = ["timing_table", "timing_summary", "elapsed_s", "busy_s", "provenance_table",
+           "machines"]
 
 
 def timing_table(store: RunStore) -> pd.DataFrame:
@@ -82,6 +83,26 @@ def busy_s(metas: Iterable[dict[str, Any]]) -> float | None:
     return total + end - start
 
 
+def machines(store: RunStore) -> str:
+    """The kinds of machine a store's trained runs were made on, in words, most runs first:
+    the CPU model and vector extensions where the records have them, else the platform's
+    kernel build ('v2771', named by the machines' platform strings)."""
+    kinds: dict[str, int] = {}
+    for meta in store.meta.values():
+        if meta.get("results_from"):
+            continue
+        m: dict[str, Any] = meta.get("machine") or {}
+        if m.get("cpu"):
+            kind = f"{m['cpu']} with {', '.join(m.get('vector') or []) or 'no AVX2'}"
+        else:
+            platform = str(m.get("platform", "?"))
+            build = next((part for part in platform.split("-") if part.startswith("v")
+                          and part[1:].isdigit()), platform)
+            kind = f"the {build} machines (no CPU facts recorded)"
+        kinds[kind] = kinds.get(kind, 0) + 1
+    return "; ".join(f"{k}: {n} runs" for k, n in sorted(kinds.items(), key=lambda x: -x[1]))
+
+
 def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
     """Where the numbers come from: commits, versions, machines, dates, profile, total time.
     No build date: the same runs give the same table (the runs' own dates are in it)."""
@@ -112,6 +133,10 @@ def provenance_table(store: RunStore, profile: str) -> pd.DataFrame:
         ("git commits of the runs (each run's is in its record)",
          uniq(m.get("git_commit") for m in metas)),
         ("machines of the runs", uniq(_machine(m.get("machine")) for m in metas)),
+        ("what reproduces where", f"made on {machines(store) or 'no recorded machine'}; the "
+         "same config and seed give the same returns bit for bit on one kind of CPU in one "
+         "environment (make verify retrains every run and says which do here), not across "
+         "kinds"),
         ("devices", uniq(m.get("device") for m in metas)),
     ]
     rows += [(f"version: {k} (runs)", "; ".join(sorted(v))) for k, v in sorted(versions.items())]
