@@ -3,14 +3,16 @@
 A check turns per-seed numbers into a :class:`Result` (the quantity, its test, estimate,
 95% interval, p-value and the unadjusted outcome); :func:`adjust` applies Holm over every
 check with a p-value and gives the headline outcome; :func:`reading` reads a claim's pair of
-outcomes (our corrected code, the replica of the original's). Four outcomes:
+outcomes (our corrected code, the replica of the original's). Five outcomes:
 
 - *confirmed*: the test rejects "no effect" and the effect lies on the side claimed;
 - *refuted*: it rejects and the effect lies on the other side (for an "about" claim: the
   quantity lies outside the stated margin);
 - *equivalent*: TOST shows the quantity inside the stated margin (an "about" claim holds;
   a directional claim's effect is negligible);
-- *inconclusive*: none of these, with what it would need.
+- *inconclusive*: none of these, with what it would need;
+- *depends*: a claim "in general" whose effect goes one way at one level of another factor
+  and the other way at another (the verdict at each level in its sentence).
 
 The null hypotheses of a directional test ("no effect") and of TOST ("at least the margin")
 cannot both be true, so each check reports the one p-value that decides it (the smaller
@@ -441,12 +443,14 @@ def plan_text(n_checks: int, n_tests: int, timed: bool) -> str:
         f"One check per claim of the original, on every seed the study has for the "
         f"configuration it is about (Figure 4's 10 seeds for Figure 3's claims, the 20-seed "
         f"runs for Figures 5–6's; 5 where that is all there is), fixed before looking at "
-        f"outcomes, with the same seeds on the replica's runs as on ours. Four outcomes: "
+        f"outcomes, with the same seeds on the replica's runs as on ours. Five outcomes: "
         f"confirmed (the test rejects “no effect” and the effect lies "
         f"on the side claimed), refuted (it lies on the other side; for an “about” claim, "
         f"outside its margin), equivalent (two one-sided tests, TOST, put the quantity inside "
-        f"its margin: an “about” claim holds, or a directional claim's effect is negligible) "
-        f"and inconclusive, with the seeds it would need. Margins, chosen here from the "
+        f"its margin: an “about” claim holds, or a directional claim's effect is negligible), "
+        f"inconclusive, with the seeds it would need, and “depends on” a factor (a claim "
+        f"“in general” whose effect goes one way at one level of another factor and the other "
+        f"way at another: the verdict at each level). Margins, chosen here from the "
         f"claims' words: “about x” and “about the same” within ±{ABOUT:.0%} (a value read "
         f"off a figure); a difference of regret within ±{NEGLIGIBLE:.0%} of the other side's "
         f"mean (or a ratio of geometric means within 1.1×) is negligible, which does not "
@@ -481,7 +485,8 @@ def plan_text(n_checks: int, n_tests: int, timed: bool) -> str:
             f"A claim about wall time is not tested: {UNTIMED}. ") +
         f"An interval cut at the values the quantity can take is marked † and decides "
         f"nothing. Each test's size or coverage was checked by simulation on data shaped like "
-        f"these runs' (within 2 points of nominal). {n_checks} checks, {n_tests} with a "
+        f"these runs' (within 2 points of nominal), except the band widths' seed bootstrap, "
+        f"new and not simulated yet. {n_checks} checks, {n_tests} with a "
         f"p-value; Holm's adjustment runs over all {n_tests} and the headline verdict is the "
         f"adjusted one (unadjusted beside it); a check without a p-value says how it is "
         f"decided. Every claim is judged on our corrected runs and on the replica's, and the "
