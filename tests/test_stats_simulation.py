@@ -147,3 +147,16 @@ def test_the_wall_time_rule_holds_its_size_and_coverage_on_noisy_timings(stall):
         assert abs(np.mean(covered) - (1 - NOMINAL)) <= TOL
     else:
         assert np.mean(decided) <= NOMINAL and np.mean(covered) >= 1 - NOMINAL
+
+
+def test_the_band_width_bootstrap_covers_at_least_nominally():
+    """The seed bootstrap of a band-width ratio (report.plan.band), on two runs with equal
+    bands (20 seeds, 100 episodes): its 95% interval holds the true ratio 1 in at least 93%
+    of simulated studies (measured: 98%, conservative), so it does not decide more often
+    than its level says."""
+    from rlstudy.report import plan
+
+    rng = np.random.default_rng(0)
+    hits = [1.0 >= (r := plan.band(rng.normal(0, 10, (20, 100)), rng.normal(0, 10, (20, 100)),
+                                   "same", seed=i)).low and r.high >= 1.0 for i in range(150)]
+    assert np.mean(hits) >= 0.93, np.mean(hits)

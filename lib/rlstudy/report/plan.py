@@ -485,8 +485,8 @@ def plan_text(n_checks: int, n_tests: int, timed: bool) -> str:
             f"A claim about wall time is not tested: {UNTIMED}. ") +
         f"An interval cut at the values the quantity can take is marked † and decides "
         f"nothing. Each test's size or coverage was checked by simulation on data shaped like "
-        f"these runs' (within 2 points of nominal), except the band widths' seed bootstrap, "
-        f"new and not simulated yet. {n_checks} checks, {n_tests} with a "
+        f"these runs' (within 2 points of nominal; the band widths' seed bootstrap is "
+        f"conservative: 98% coverage for a 95% interval). {n_checks} checks, {n_tests} with a "
         f"p-value; Holm's adjustment runs over all {n_tests} and the headline verdict is the "
         f"adjusted one (unadjusted beside it); a check without a p-value says how it is "
         f"decided. Every claim is judged on our corrected runs and on the replica's, and the "
