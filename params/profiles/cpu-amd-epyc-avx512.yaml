@@ -4,5 +4,8 @@
 # reports/profiles/cpu-amd-epyc-avx512/ and never replace the full profile's; the full report's
 # appendix compares the two (which table rows and verdicts hold across kinds of CPU).
 #   .venv/bin/python -m rlstudy sweep --profile cpu-amd-epyc-avx512 --only '[dru]*/*/*'
-# (the glob takes dqn/, reinforce/, uniform/ and replica/ runs: every run but the ablations)
+# (the glob takes dqn/, reinforce/, uniform/ and replica/ runs: every run but the ablations).
+# Trained 24 December 2026 (68 runs, 4,770 s on two workers). The 9 replica runs that the full
+# profile itself first trained on this machine that day (its Figure 4-6 and fresh-seed runs)
+# were copied in, not retrained: same kind, same environment, the same files by construction.
 {}

@@ -47,6 +47,7 @@ class CrossCpu:
     replica_held: tuple[int, int]
     ours_same: tuple[int, int]  # claims with the same verdict on both
     replica_same: tuple[int, int]
+    same_kind: int = 0  # runs whose committed record names the retrain's kind of CPU too
 
 
 def _held(ci: Any, mean: float) -> bool | None:
@@ -94,9 +95,15 @@ def cross_cpu_facts(committed: RunStore, retrained: RunStore,
         both = cl[cl[x].notna() & cl[y].notna()]
         return int((both[x] == both[y]).sum()), len(both)
 
+    def kind(meta: dict[str, Any]) -> tuple[Any, ...]:
+        m = meta.get("machine") or {}
+        return (m.get("cpu"), tuple(sorted(m.get("vector") or [])))
+
+    same_kind = sum(1 for r, meta in retrained.meta.items() if r in committed.meta
+                    and kind(meta)[0] and kind(meta) == kind(committed.meta[r]))
     return CrossCpu(machines(committed), machines(retrained), frame, cl, held("ours"),
                     held("replica"), same("ours", "ours_retrained"),
-                    same("replica", "replica_retrained"))
+                    same("replica", "replica_retrained"), same_kind)
 
 
 def _cell(ci: Any, mean: float, held: bool | None) -> str:
@@ -118,7 +125,11 @@ def cross_cpu_table(x: CrossCpu) -> tuple[pd.DataFrame, pd.DataFrame]:
                              _cell(*v) for v in x.rows["replica"]]}) if not x.rows.empty \
         else pd.DataFrame()
     c = x.claims.fillna("")
-    moved = c[(c["ours"] != c["ours_retrained"]) | (c["replica"] != c["replica_retrained"])]
+
+    def differs(a: str, b: str) -> pd.Series:  # both runs check it, and the verdicts differ
+        return (c[a] != "") & (c[b] != "") & (c[a] != c[b])
+
+    moved = c[differs("ours", "ours_retrained") | differs("replica", "replica_retrained")]
 
     def pair(a: str, b: str) -> str:
         return f"{a or 'not checked'} → {b or 'not checked'}"
@@ -142,7 +153,9 @@ def cross_cpu_sentence(x: CrossCpu) -> str:
             f"amplifies it). What holds: the retrained mean regret lies inside the committed "
             f"95% interval on {ok} of {on} table rows of ours and {rk} of {rn} of the "
             f"replica's; {om} of {omn} verdicts on our code and {rm} of {rmn} on the "
-            f"replica's are the same (of the claims both runs check).")
+            f"replica's are the same (of the claims both runs check)"
+            + (f"; {x.same_kind} of the retrained runs were made on this kind for the "
+               f"committed study too, and are the same files" if x.same_kind else "") + ".")
 
 
 def load_cross(params_root: str | Path, reports: str | Path = "reports"
