@@ -8,4 +8,6 @@
 # Trained 24 December 2026 (68 runs, 4,770 s on two workers). The 9 replica runs that the full
 # profile itself first trained on this machine that day (its Figure 4-6 and fresh-seed runs)
 # were copied in, not retrained: same kind, same environment, the same files by construction.
+# Its own findings (claims.csv, rows.csv) and report.html beside the runs:
+#   .venv/bin/python -m rlstudy report --profile cpu-amd-epyc-avx512 --no-pdf
 {}
