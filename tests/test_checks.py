@@ -172,3 +172,31 @@ def test_an_effect_that_flips_with_another_factor_depends_on_it(tmp_path):
     assert "depends on the learning rate: learning rate 1e-3: softmax lower" in c.sentence
     assert "learning rate 1e-4: softmax higher" in c.sentence
     assert R.reading(c.kind, "depends", None) == "depends on a factor"
+
+
+def test_a_row_whose_seeds_all_never_learn_leaves_the_regression_and_is_named(tmp_path,
+                                                                              runs_root):
+    """A row with fewer than two seeds that learn has no mean among the learners: it leaves
+    the contrast (named), instead of a weight on an empty cell making a bogus effect."""
+    import math
+    import shutil
+
+    import pandas as pd
+
+    from report_fixtures import rewrite
+
+    root = tmp_path / "runs"
+    shutil.copytree(runs_root, root)
+    before = next(c for c in R.check_claims(R.load_runs(root))
+                  if c.id == "reinforce-acrobot/short-rows")
+    run = root / before.runs[0]
+    returns = pd.read_csv(run / "returns.csv")
+    returns["return"] = -500.0  # every seed of the row never learns
+    rewrite(run, "returns.csv", returns)
+    after = next(c for c in R.check_claims(R.load_runs(root))
+                 if c.id == "reinforce-acrobot/short-rows")
+    assert "left out, fewer than 2 seeds that learn: " in after.sentence
+    shutil.rmtree(run)  # the same contrast as over the rows without it
+    without = next(c for c in R.check_claims(R.load_runs(root))
+                   if c.id == "reinforce-acrobot/short-rows")
+    assert math.isclose(after.result.estimate, without.result.estimate, rel_tol=1e-9)

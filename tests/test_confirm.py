@@ -139,3 +139,10 @@ def test_the_rounds_params_files_are_their_sources_configuration_on_the_plans_se
         raw = yaml.safe_load(texts[rel])
         if r.code == "study":
             assert tuple(raw["seeds"]) == r.seeds
+
+
+def test_a_plan_entry_missing_a_field_is_one_line(tmp_path: Path):
+    bad = tmp_path / "plan.yaml"
+    bad.write_text("runs:\n- {id: a-confirm, code: study, seeds: [100, 101]}\nclaims: []\n")
+    with pytest.raises(ValueError, match="malformed entry .*a run needs id, from, code, seeds"):
+        load_plan(bad)

@@ -576,9 +576,10 @@ claims: []
     smoke = {r.name: r for r in plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny",
                                      {"episodes": 2, "seeds": [0]}, tmp)}
     assert list(smoke["replica/dqn/cartpole/b-confirm"].cfg.seeds) == [0]  # the profile's win
-    (tmp / "params/confirm/plan.yaml").write_text("runs:\n- {id: x}\n")
-    with pytest.raises(ConfigError, match="malformed confirmatory plan"):
-        plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {}, tmp)
+    for text in ("runs:\n- {id: x}\n", "runs:\n- {id: dqn-x, code: replica, seeds: [1, 2]}\n"):
+        (tmp / "params/confirm/plan.yaml").write_text(text)
+        with pytest.raises(ConfigError, match="malformed confirmatory plan"):
+            plan(tmp / "params", tmp / "reports", NOTEBOOKS, "tiny", {}, tmp)
 
 
 def test_a_damaged_run_is_stale_and_named_with_how_to_restore_it(tmp_path: Path):
@@ -970,8 +971,10 @@ def test_a_sweep_refuses_to_start_while_an_installed_version_is_not_its_pin(tmp_
     rc, out, fake = _fake_sweep(tmp, dry_run=True)
     assert rc == 2 and out.startswith("error: ") and "pandas" in out and fake.started == []
     assert "\n" not in out.strip()
-    env.write_text("no-such-package-here==1.0\n")
-    assert "not installed" in (pin_mismatch(env) or "")
+    env.write_text("ruff==0.0.1\npytest==1.0\n")  # a linter's or the tests' pins: not checked
+    assert pin_mismatch(env) is None
+    env.write_text('torch==9.9.9 ; sys_platform == "linux"\n')  # a marker is not the version
+    assert "torch is pinned at 9.9.9 but" in (pin_mismatch(env) or "")
 
 
 def test_the_device_enters_the_key_resolved(tmp_path: Path, monkeypatch):

@@ -84,7 +84,8 @@ def test_a_difference_on_this_machine_s_kind_of_cpu_is_an_error(made_here: Path,
     _alter(root, rehash=True)
     rc, out = _verify(root)
     assert rc == 1
-    assert "differs   dqn/cartpole/tiny: seed 1 from episode 3 (1 identical); THIS machine" in out
+    assert ("differs   dqn/cartpole/tiny: seed 1 from episode 3 (1 identical); the same kind "
+            "as the retrain's") in out
     assert "a bug, not rounding" in out.splitlines()[-1]
     rc, out = _verify(root, episodes=3)  # the altered episode is not compared
     assert rc == 0 and "through episode 3" in out
@@ -142,3 +143,15 @@ def test_against_another_tree_compares_without_retraining(made_here: Path, tmp_p
     empty.mkdir()
     rc = verify(made_here, None, None, io.StringIO(), made_here.parent, against=empty)
     assert rc == 1  # no run to compare
+
+
+def test_a_damaged_retrain_in_the_other_tree_is_a_problem_not_a_traceback(made_here: Path,
+                                                                         tmp_path: Path):
+    import shutil
+
+    other = tmp_path / "other"
+    shutil.copytree(made_here, other)
+    (other / "dqn/cartpole/tiny/returns.csv").write_text("seed,episode\n0,")
+    out = io.StringIO()
+    rc = verify(made_here, None, None, out, made_here.parent, against=other)
+    assert rc == 1 and "PROBLEM   dqn/cartpole/tiny: its retrain: " in out.getvalue()

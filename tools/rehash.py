@@ -264,8 +264,10 @@ def _made_elsewhere(meta: dict[str, Any], here: dict[str, Any]) -> bool:
 
     made = meta.get("machine", {})
     if made.get("cpu") and here.get("cpu"):
-        other = (made["cpu"], sorted(made.get("vector") or []), made.get("kernel_env") or {}) \
-            != (here["cpu"], sorted(here.get("vector") or []), here.get("kernel_env") or {})
+        other = (made["cpu"], sorted(made.get("vector") or [])) != \
+            (here["cpu"], sorted(here.get("vector") or []))
+        if not other and "kernel_env" in made and "kernel_env" in here:
+            other = made["kernel_env"] != here["kernel_env"]  # unknown settings: not elsewhere
     else:
         other = made.get("platform") != here["platform"]
     return other and meta.get("versions") == package_versions()

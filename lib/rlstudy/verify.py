@@ -65,7 +65,7 @@ class Check:
                     f"{self.episodes}")
         parts = ", ".join(f"seed {s} from episode {e}" for s, e in sorted(self.first_diff.items()))
         same = len(self.seeds) - len(self.first_diff)
-        kind = ("THIS machine's kind: a bug, not rounding" if self.same_kind else
+        kind = ("the same kind as the retrain's: a bug, not rounding" if self.same_kind else
                 f"made on {self.made_on}")
         return (f"differs   {self.run}: {parts}" + (f" ({same} identical)" if same else "")
                 + f"; {kind}")
@@ -86,9 +86,12 @@ def _same_kind(machine: dict[str, Any], here: dict[str, Any]) -> bool | None:
     kernel settings (None: the record has no CPU facts)."""
     if not machine.get("cpu") or not here.get("cpu"):
         return None
-    return (machine["cpu"] == here["cpu"]
-            and sorted(machine.get("vector") or []) == sorted(here.get("vector") or [])
-            and (machine.get("kernel_env") or {}) == (here.get("kernel_env") or {}))
+    if sorted(machine.get("vector") or []) != sorted(here.get("vector") or []) or \
+            machine["cpu"] != here["cpu"]:
+        return False
+    if "kernel_env" not in machine or "kernel_env" not in here:
+        return None  # a record from before kernel settings were recorded: not known
+    return bool(machine["kernel_env"] == here["kernel_env"])
 
 
 def committed_runs(root: Path) -> list[tuple[str, Path]]:
@@ -163,7 +166,11 @@ def check_run(run: str, folder: Path, episodes: int | None, here: dict[str, Any]
     if why is not None:
         return Check(run, 0, seeds, made_on=made_on, same_kind=same, problem=why)
     n = int(config["episodes"]) if episodes is None else min(episodes, int(config["episodes"]))
-    new = retrain(config, n)
+    try:
+        new = retrain(config, n)
+    except (OSError, ValueError, KeyError) as err:  # a retrain read from another tree
+        return Check(run, n, seeds, made_on=made_on, same_kind=same,
+                     problem=f"its retrain does not load ({type(err).__name__}: {err})")
     return Check(run, n, seeds, first_differences(old, new, n), made_on, same)
 
 
@@ -197,8 +204,14 @@ def verify(root: Path, episodes: int | None, only: str | None, out: TextIO,
     t0 = time.perf_counter()
     for k, (run, folder) in enumerate(runs, 1):
         t = time.perf_counter()
-        c = check_run(run, folder, episodes, here, relative_path(folder, project),
-                      retrain if against is None else from_tree(against)(run))
+        against_here, why = here, None
+        if against is not None:  # the machine and files of this run's retrain, as recorded
+            other = json.loads((against / run / "meta.json").read_text())
+            against_here = other.get("machine") or {}
+            why = damaged(against / run, other, relative_path(against / run, project))
+        c = (Check(run, 0, (), problem=f"its retrain: {why}") if why else
+             check_run(run, folder, episodes, against_here, relative_path(folder, project),
+                       retrain if against is None else from_tree(against)(run)))
         checks.append(c)
         print(f"[{k}/{len(runs)} {time.perf_counter() - t:5.0f} s] {c.line()}", file=out,
               flush=True)

@@ -204,11 +204,16 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
     rows were matched (said in the claim's detail)."""
     y, cells, runs, stuck = _log_regrets(w, rows)
 
+    counts = {name: cells.count(name) for name in set(cells)}
+    thin = [name for name in (_row_name(int(r["table"]), int(r["row"]))
+                              for _, r in rows.iterrows()) if counts.get(name, 0) < 2]
+
     def groups(keep: Callable[[pd.Series], bool]) -> dict[Any, tuple[list[str], list[str]]]:
         g: dict[Any, tuple[list[str], list[str]]] = {}
         for _, r in rows.iterrows():
             s = side(r)
-            if s is None or (s == 0 and not keep(r)):
+            if s is None or (s == 0 and not keep(r)) or \
+                    _row_name(int(r["table"]), int(r["row"])) in thin:  # < 2 learners: no mean
                 continue
             g.setdefault(stratum(r), ([], []))[s].append(_row_name(int(r["table"]),
                                                                     int(r["row"])))
@@ -249,7 +254,9 @@ def _contrast(w: _Wiring, cid: str, text: str, rows: pd.DataFrame,
                + ", ".join(f"{k} of {n} in {row}" for row, (k, n) in stuck.items())
                + f"; seeds that learn: {labels[0]} {seeds[0]} of {every[0]}, {labels[1]} "
                f"{seeds[1]} of {every[1]}, Fisher p "
-               f"{fmt_p(fisher_p(seeds[0], every[0], seeds[1], every[1]))}")
+               f"{fmt_p(fisher_p(seeds[0], every[0], seeds[1], every[1]))}"
+               + (f"; left out, fewer than 2 seeds that learn: {', '.join(thin)}" if thin
+                  else ""))
     detail = "; ".join(x for x in (matched_note, mixture, detail) if x)
     return contrast_claim(cid, w.section, text, res, labels, runs, detail, original)
 

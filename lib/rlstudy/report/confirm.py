@@ -61,6 +61,14 @@ def _span(source: str, what: str, value: Any) -> tuple[int, ...]:
 def load_plan(path: str | Path = PLAN) -> Plan:
     """The plan at ``path``; ValueError (one line: the file, the entry, what is wrong) when
     an entry is malformed or a claim reads a run the plan does not train or seeds it lacks."""
+    try:
+        return _load_plan(path)
+    except (KeyError, TypeError, AttributeError) as err:
+        raise ValueError(f"{path}: malformed entry ({type(err).__name__}: {err}); a run needs "
+                         "id, from, code, seeds; a claim claim, code, runs, seeds_read") from None
+
+
+def _load_plan(path: str | Path) -> Plan:
     source = str(path)
     raw = yaml.safe_load(Path(path).read_text())
     if not isinstance(raw, dict) or not isinstance(raw.get("runs"), list) \
@@ -108,8 +116,8 @@ def plan_sentence(plan: Plan, trained: int, commit: str | None) -> str:
     fixed = f"commit {commit}" if commit else "its file"
     state = ("none of its runs has trained yet, so every verdict below is the first round's"
              if not trained else
-             f"{trained} of its {len(plan.runs)} runs have trained; their claims are judged "
-             f"on those fresh seeds alone once all of a claim's runs are there")
+             f"{trained} of its {len(plan.runs)} runs have trained, and none of its claims is "
+             f"judged on them yet: every verdict below is still the first round's")
     return (f"A confirmatory round is pre-registered: {len(plan.claims)} claim checks "
             f"({ours} on our code, {len(plan.claims) - ours} on the replica's), each on fresh "
             f"seeds (100 and up) that no earlier run of its configuration used, with its "

@@ -100,7 +100,8 @@ def cross_cpu_facts(committed: RunStore, retrained: RunStore,
         return (m.get("cpu"), tuple(sorted(m.get("vector") or [])))
 
     same_kind = sum(1 for r, meta in retrained.meta.items() if r in committed.meta
-                    and kind(meta)[0] and kind(meta) == kind(committed.meta[r]))
+                    and kind(meta)[0] and kind(meta) == kind(committed.meta[r])
+                    and meta.get("files") and meta.get("files") == committed.meta[r].get("files"))
     return CrossCpu(machines(committed), machines(retrained), frame, cl, held("ours"),
                     held("replica"), same("ours", "ours_retrained"),
                     same("replica", "replica_retrained"), same_kind)

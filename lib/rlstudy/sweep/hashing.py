@@ -253,13 +253,17 @@ def environment_digest(algorithm: str, package_dir: str | Path | None = None) ->
 
 
 def pin_mismatch(environment_txt: Path) -> str | None:
-    """One line naming the first package whose installed version is not its pin in
-    ``environment_txt`` (a local label such as ``+cpu`` aside), or None (all agree, or there
-    is no such file)."""
+    """One line naming the first package the runs' code imports (any algorithm's) whose
+    installed version is not its pin in ``environment_txt`` (a local label such as ``+cpu``
+    aside; a linter's or the report's pins are not checked), or None (all agree, or there is
+    no such file)."""
     if not environment_txt.is_file():
         return None
+    training = {d for alg in algorithms.names() for d, _ in installed_versions(alg)}
     for line in environment_txt.read_text().splitlines():
-        line = line.split("#", 1)[0].strip()
+        line = line.split("#", 1)[0].split(";", 1)[0].strip()
+        if _normalise(line.partition("==")[0].strip()) not in training:
+            continue
         name, sep, pin = line.partition("==")
         if not sep:
             continue

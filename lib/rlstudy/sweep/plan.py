@@ -244,6 +244,8 @@ def confirm_codes(params_root: str | Path) -> dict[str, dict[str, list[int]]]:
         out: dict[str, dict[str, list[int]]] = {}
         for r in raw.get("runs", []):
             code, rid, (first, last) = str(r["code"]), str(r["id"]), r["seeds"]
+            if code != "study" and not rid.startswith(f"{code}/"):
+                raise ValueError(f"run {rid!r} of code {code!r} is not named {code}/...")
             base = rid if code == "study" else rid.split("/", 1)[1]
             out.setdefault(base, {})[code] = list(range(int(first), int(last) + 1))
     except (yaml.YAMLError, KeyError, TypeError, ValueError, AttributeError) as err:
