@@ -126,9 +126,14 @@ def test_a_slightly_lower_claim_is_marked_so(store):
     assert kinds["dqn-cartpole/type1-lower"] == kinds["dqn-acrobot/type1-rows"] == "slightly"
 
 
-def test_a_regression_across_rows_leaves_out_the_seeds_that_never_learn(tmp_path, runs_root):
-    """The mixture rule in the regressions over rows: a stuck seed's regret does not stand
-    among the learners'; the claim names the rows it affects and tests the fractions."""
+def _short_rows(root):
+    return next(c for c in R.check_claims(R.load_runs(root))
+                if c.id == "reinforce-acrobot/short-rows")
+
+
+def _never_learning(tmp_path, runs_root, every_seed: bool):
+    """A copy of the runs whose first row of the short-rows claim has its first seed (or
+    every seed) never reach the goal: (runs root, that run's folder, the claim before)."""
     import shutil
 
     import pandas as pd
@@ -137,15 +142,20 @@ def test_a_regression_across_rows_leaves_out_the_seeds_that_never_learn(tmp_path
 
     root = tmp_path / "runs"
     shutil.copytree(runs_root, root)
-    before = next(c for c in R.check_claims(R.load_runs(root))
-                  if c.id == "reinforce-acrobot/short-rows")
+    before = _short_rows(root)
     run = root / before.runs[0]
     returns = pd.read_csv(run / "returns.csv")
-    seed = sorted(returns["seed"].unique())[0]
-    returns.loc[returns["seed"] == seed, "return"] = -500.0  # never reaches the goal
+    stuck = (returns["seed"] == returns["seed"].min()) if not every_seed else slice(None)
+    returns.loc[stuck, "return"] = -500.0
     rewrite(run, "returns.csv", returns)
-    after = next(c for c in R.check_claims(R.load_runs(root))
-                 if c.id == "reinforce-acrobot/short-rows")
+    return root, run, before
+
+
+def test_a_regression_across_rows_leaves_out_the_seeds_that_never_learn(tmp_path, runs_root):
+    """The mixture rule in the regressions over rows: a stuck seed's regret does not stand
+    among the learners'; the claim names the rows it affects and tests the fractions."""
+    root, _, before = _never_learning(tmp_path, runs_root, every_seed=False)
+    after = _short_rows(root)
     assert after.result.n_a + after.result.n_b == before.result.n_a + before.result.n_b - 1
     assert "left out of the regression (the mixture rule): 1 of" in after.sentence
     assert "Fisher p" in after.sentence
@@ -181,22 +191,9 @@ def test_a_row_whose_seeds_all_never_learn_leaves_the_regression_and_is_named(tm
     import math
     import shutil
 
-    import pandas as pd
-
-    from report_fixtures import rewrite
-
-    root = tmp_path / "runs"
-    shutil.copytree(runs_root, root)
-    before = next(c for c in R.check_claims(R.load_runs(root))
-                  if c.id == "reinforce-acrobot/short-rows")
-    run = root / before.runs[0]
-    returns = pd.read_csv(run / "returns.csv")
-    returns["return"] = -500.0  # every seed of the row never learns
-    rewrite(run, "returns.csv", returns)
-    after = next(c for c in R.check_claims(R.load_runs(root))
-                 if c.id == "reinforce-acrobot/short-rows")
+    root, run, _ = _never_learning(tmp_path, runs_root, every_seed=True)
+    after = _short_rows(root)
     assert "left out, fewer than 2 seeds that learn: " in after.sentence
     shutil.rmtree(run)  # the same contrast as over the rows without it
-    without = next(c for c in R.check_claims(R.load_runs(root))
-                   if c.id == "reinforce-acrobot/short-rows")
+    without = _short_rows(root)
     assert math.isclose(after.result.estimate, without.result.estimate, rel_tol=1e-9)
